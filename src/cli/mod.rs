@@ -1,0 +1,54 @@
+//! The command line: argument parsing, file loading and output.
+//!
+//! This is the only module that reads files or writes to the terminal. Each
+//! subcommand lives in its own file and turns library values into text.
+
+mod check;
+mod fs;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+pub use fs::DiskLoader;
+pub use output::Format;
+
+/// Exit status: success.
+pub const EXIT_OK: u8 = 0;
+/// Exit status: the input has errors (or warnings under `--deny warnings`).
+pub const EXIT_ERRORS: u8 = 1;
+/// Exit status: the command line itself is wrong (bad flag, missing file).
+pub const EXIT_USAGE: u8 = 2;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "cindy",
+    version,
+    about = "A toolchain for robots that take instructions from human teammates in open worlds"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Check knowledge bases (.kb) and planning files (.pddl) for mistakes.
+    Check(check::Args),
+}
+
+/// Parses the process arguments and runs the chosen subcommand.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            let usage = err.use_stderr();
+            let _ = err.print();
+            return ExitCode::from(if usage { EXIT_USAGE } else { EXIT_OK });
+        }
+    };
+    let status = match cli.command {
+        Command::Check(args) => check::run(args),
+    };
+    ExitCode::from(status)
+}

@@ -1,0 +1,183 @@
+//! Rendering diagnostics: ariadne for people, JSON for tools.
+
+use super::{Diagnostic, Severity};
+use crate::source::Sources;
+use ariadne::{Config, IndexType, Label, Report, ReportKind};
+use serde::Serialize;
+
+/// Renders every diagnostic for a terminal (or, with `color == false`, for
+/// snapshots and pipes).
+pub fn render(diagnostics: &[Diagnostic], sources: &Sources, color: bool) -> String {
+    diagnostics
+        .iter()
+        .map(|d| render_one(d, sources, color))
+        .collect()
+}
+
+/// Renders one diagnostic.
+pub fn render_one(diagnostic: &Diagnostic, sources: &Sources, color: bool) -> String {
+    let Some(primary) = diagnostic.primary_span() else {
+        return render_without_span(diagnostic);
+    };
+    let kind = match diagnostic.severity {
+        Severity::Error => ReportKind::Error,
+        Severity::Warning => ReportKind::Warning,
+        Severity::Note => ReportKind::Advice,
+    };
+    let name = |id| sources.get(id).name.clone();
+    let config = Config::default()
+        .with_color(color)
+        .with_index_type(IndexType::Byte);
+    let mut report = Report::build(kind, (name(primary.source), primary.range()))
+        .with_config(config)
+        .with_code(diagnostic.code)
+        .with_message(&diagnostic.message);
+    for (order, label) in diagnostic.labels.iter().enumerate() {
+        let mut l = Label::new((name(label.span.source), clamp(label, sources)))
+            .with_order(order as i32)
+            .with_priority(if label.primary { 1 } else { 0 });
+        if !label.message.is_empty() {
+            l = l.with_message(&label.message);
+        }
+        report = report.with_label(l);
+    }
+    if let Some(help) = &diagnostic.help {
+        report = report.with_help(help);
+    }
+    for note in &diagnostic.notes {
+        report = report.with_note(note);
+    }
+    let cache = ariadne::sources(
+        sources
+            .iter()
+            .map(|(_, f)| (f.name.clone(), f.text.clone())),
+    );
+    let mut out = Vec::new();
+    if report.finish().write(cache, &mut out).is_err() {
+        return render_without_span(diagnostic);
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Keeps a label's range inside its text (a span may point one past the end
+/// for "unexpected end of file").
+fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
+    let len = sources.get(label.span.source).text.len();
+    let start = (label.span.start as usize).min(len);
+    let end = (label.span.end as usize).clamp(start, len);
+    start..end
+}
+
+fn render_without_span(d: &Diagnostic) -> String {
+    let mut out = format!("[{}] {}: {}\n", d.code, d.severity, d.message);
+    if let Some(help) = &d.help {
+        out.push_str(&format!("    help: {help}\n"));
+    }
+    for note in &d.notes {
+        out.push_str(&format!("    note: {note}\n"));
+    }
+    out
+}
+
+/// The machine-readable form of one diagnostic: positions as 1-based line and
+/// column (in characters) and as byte offsets.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonDiagnostic {
+    /// `error`, `warning` or `note`.
+    pub severity: Severity,
+    /// Stable code.
+    pub code: &'static str,
+    /// The message.
+    pub message: String,
+    /// Every label, primary first in source order as given.
+    pub labels: Vec<JsonLabel>,
+    /// Help line, if any.
+    pub help: Option<String>,
+    /// Notes.
+    pub notes: Vec<String>,
+}
+
+/// One label of a [`JsonDiagnostic`].
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonLabel {
+    /// The file's display name.
+    pub file: String,
+    /// 1-based line of the start.
+    pub line: usize,
+    /// 1-based column (characters) of the start.
+    pub column: usize,
+    /// 1-based line of the end.
+    pub end_line: usize,
+    /// 1-based column of the end.
+    pub end_column: usize,
+    /// Byte offset of the start.
+    pub start: u32,
+    /// Byte offset one past the end.
+    pub end: u32,
+    /// The label's message.
+    pub message: String,
+    /// Whether this label marks the mistake itself.
+    pub primary: bool,
+}
+
+/// Converts diagnostics to their JSON form.
+pub fn to_json(diagnostics: &[Diagnostic], sources: &Sources) -> Vec<JsonDiagnostic> {
+    diagnostics
+        .iter()
+        .map(|d| JsonDiagnostic {
+            severity: d.severity,
+            code: d.code,
+            message: d.message.clone(),
+            labels: d
+                .labels
+                .iter()
+                .map(|l| {
+                    let file = sources.get(l.span.source);
+                    let (line, column) = file.line_col(l.span.start as usize);
+                    let (end_line, end_column) = file.line_col(l.span.end as usize);
+                    JsonLabel {
+                        file: file.name.clone(),
+                        line,
+                        column,
+                        end_line,
+                        end_column,
+                        start: l.span.start,
+                        end: l.span.end,
+                        message: l.message.clone(),
+                        primary: l.primary,
+                    }
+                })
+                .collect(),
+            help: d.help.clone(),
+            notes: d.notes.clone(),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::Span;
+
+    #[test]
+    fn renders_primary_label_without_color() {
+        let mut sources = Sources::new();
+        let id = sources.add("a.kb", "p(X) => q(Y).\n");
+        let d = Diagnostic::error("E0001", "unsafe variable `Y`")
+            .with_primary(Span::new(id, 10, 11), "not bound in the body")
+            .with_help("bind `Y` in a positive body literal");
+        let text = render(&[d], &sources, false);
+        assert!(text.contains("E0001"), "{text}");
+        assert!(text.contains("a.kb:1:11"), "{text}");
+        assert!(text.contains("not bound in the body"), "{text}");
+    }
+
+    #[test]
+    fn json_has_line_and_column() {
+        let mut sources = Sources::new();
+        let id = sources.add("a.kb", "x.\np(X) => q(Y).\n");
+        let d = Diagnostic::warning("W0001", "m").with_primary(Span::new(id, 13, 14), "");
+        let json = to_json(&[d], &sources);
+        assert_eq!((json[0].labels[0].line, json[0].labels[0].column), (2, 11));
+    }
+}

@@ -1,0 +1,19 @@
+//! cindy: a toolchain for robots that take instructions from human teammates
+//! in open worlds.
+//!
+//! The crate reproduces the DIARC architecture with the Sapa Replan planner
+//! (Talamadupula, Briggs, Scheutz, Kambhampati): an utterance becomes surface
+//! semantics, pragmatic rules turn it into beliefs, belief rules into goals,
+//! goals into open-world temporal plans, and plans run in a grid-world
+//! simulator whose observations flow back. See `ARCHITECTURE.md` for the map.
+//!
+//! Every stage is a module; stages exchange small typed values and never
+//! reach into each other's internals. Only [`cli`] touches files and the
+//! terminal.
+
+#![warn(missing_docs)]
+
+pub mod cli;
+pub mod diag;
+pub mod source;
+pub mod syntax;

@@ -1,0 +1,199 @@
+//! Source texts and spans shared by every front end.
+//!
+//! The library never reads files itself: the CLI (or a test) loads text into a
+//! [`Sources`] table, and every stage refers to text through a [`SourceId`] and
+//! byte [`Span`]s. Line and column numbers are computed only when a diagnostic
+//! is rendered.
+
+use serde::Serialize;
+
+/// Index of one text in a [`Sources`] table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct SourceId(pub u32);
+
+/// A byte range `start..end` in one source text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub struct Span {
+    /// Which text the range belongs to.
+    pub source: SourceId,
+    /// First byte of the range.
+    pub start: u32,
+    /// One past the last byte of the range.
+    pub end: u32,
+}
+
+impl Span {
+    /// A span over `start..end` of `source`.
+    pub fn new(source: SourceId, start: usize, end: usize) -> Span {
+        Span {
+            source,
+            start: start as u32,
+            end: end as u32,
+        }
+    }
+
+    /// The smallest span covering both `self` and `other` (same source).
+    pub fn to(self, other: Span) -> Span {
+        Span {
+            source: self.source,
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
+    }
+
+    /// The byte range as a `Range<usize>`.
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+}
+
+/// One loaded text: its display name (a path relative to where the user ran the
+/// command, or a label such as `<stdin>`) and its contents.
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    /// The name diagnostics print.
+    pub name: String,
+    /// The full text.
+    pub text: String,
+    line_starts: Vec<u32>,
+}
+
+impl SourceFile {
+    /// The 1-based line and column (in characters) of byte `offset`.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let line = match self.line_starts.binary_search(&(offset as u32)) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        let start = self.line_starts[line] as usize;
+        let mut col_start = offset;
+        while !self.text.is_char_boundary(col_start) {
+            col_start -= 1;
+        }
+        let column = self.text[start..col_start].chars().count() + 1;
+        (line + 1, column)
+    }
+}
+
+/// Every text a run has loaded, indexed by [`SourceId`].
+#[derive(Clone, Debug, Default)]
+pub struct Sources {
+    files: Vec<SourceFile>,
+}
+
+impl Sources {
+    /// An empty table.
+    pub fn new() -> Sources {
+        Sources::default()
+    }
+
+    /// Adds a text and returns its id.
+    pub fn add(&mut self, name: impl Into<String>, text: impl Into<String>) -> SourceId {
+        let text = text.into();
+        let mut line_starts = vec![0u32];
+        line_starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i as u32 + 1),
+        );
+        self.files.push(SourceFile {
+            name: name.into(),
+            text,
+            line_starts,
+        });
+        SourceId(self.files.len() as u32 - 1)
+    }
+
+    /// The text with id `id`.
+    pub fn get(&self, id: SourceId) -> &SourceFile {
+        &self.files[id.0 as usize]
+    }
+
+    /// The id of the text named `name`, if loaded.
+    pub fn find(&self, name: &str) -> Option<SourceId> {
+        self.files
+            .iter()
+            .position(|f| f.name == name)
+            .map(|i| SourceId(i as u32))
+    }
+
+    /// All loaded texts with their ids, in load order.
+    pub fn iter(&self) -> impl Iterator<Item = (SourceId, &SourceFile)> {
+        self.files
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (SourceId(i as u32), f))
+    }
+}
+
+/// How a front end asks for another file (a KB `include`, a scenario's map).
+///
+/// The CLI implements it over the real file system; tests implement it over a
+/// map of strings. Keeping I/O behind this trait keeps the library pure.
+pub trait FileLoader {
+    /// Reads the file at `path` (already resolved by the caller) as text.
+    fn load(&self, path: &std::path::Path) -> Result<String, LoadError>;
+}
+
+/// Why a file could not be loaded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LoadError {
+    /// No such file.
+    NotFound,
+    /// The path names a directory.
+    IsDirectory,
+    /// The bytes are not UTF-8; `offset` is the first bad byte.
+    NotUtf8 {
+        /// Byte offset of the first invalid sequence.
+        offset: usize,
+    },
+    /// Any other I/O failure, with the system's message.
+    Io(String),
+}
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoadError::NotFound => write!(f, "no such file"),
+            LoadError::IsDirectory => write!(f, "it is a directory, not a file"),
+            LoadError::NotUtf8 { offset } => {
+                write!(
+                    f,
+                    "the file is not UTF-8 text (bad byte at offset {offset})"
+                )
+            }
+            LoadError::Io(message) => write!(f, "{message}"),
+        }
+    }
+}
+
+/// A [`FileLoader`] over an in-memory map, for tests and fuzzing.
+#[derive(Clone, Debug, Default)]
+pub struct MemoryLoader {
+    /// Files by path.
+    pub files: std::collections::BTreeMap<std::path::PathBuf, String>,
+}
+
+impl FileLoader for MemoryLoader {
+    fn load(&self, path: &std::path::Path) -> Result<String, LoadError> {
+        self.files.get(path).cloned().ok_or(LoadError::NotFound)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_characters() {
+        let mut sources = Sources::new();
+        let id = sources.add("a", "ab\ncdé f\n");
+        let file = sources.get(id);
+        assert_eq!(file.line_col(0), (1, 1));
+        assert_eq!(file.line_col(3), (2, 1));
+        assert_eq!(file.line_col(7), (2, 4));
+        assert_eq!(file.line_col(100), (3, 1));
+    }
+}
