@@ -15,5 +15,13 @@
 
 pub mod cli;
 pub mod diag;
+pub mod dialogue;
+pub mod ground;
+pub mod lint;
+pub mod logic;
+pub mod nl;
+pub mod pddl;
+pub mod planner;
+pub mod sim;
 pub mod source;
 pub mod syntax;

@@ -1,0 +1,1 @@
+//! The dialogue component: pragmatic rules and discourse state.

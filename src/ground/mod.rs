@@ -1,0 +1,1 @@
+//! Grounding a typed planning task by relaxed reachability.

@@ -1,0 +1,1 @@
+//! Lints over knowledge bases: one file per lint, one registry table of codes.

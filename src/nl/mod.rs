@@ -1,0 +1,2 @@
+//! Language understanding and generation: tokenizer, lexicon, chart parser,
+//! references, templates.

@@ -1,0 +1,1 @@
+//! PDDL AST → typed, syntax-independent planning task, with semantic checks.

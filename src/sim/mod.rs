@@ -1,0 +1,2 @@
+//! The grid-world simulator: map, topology, hidden truth, robot, faults,
+//! traces and rendering.
