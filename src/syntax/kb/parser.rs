@@ -1,0 +1,759 @@
+//! KB text → [`KbFile`]: the pest grammar plus the walk that turns pest's
+//! pairs into owned, spanned AST values at once.
+//!
+//! The text is first split into items by [`super::scan`]; each item is parsed
+//! on its own, so a file with three mistakes gets three diagnostics and the
+//! other items still reach the linter.
+
+use super::ast::*;
+use super::codes;
+use super::expected::syntax_error;
+use super::scan;
+use crate::diag::Diagnostic;
+use crate::source::{SourceId, Span};
+use pest::Parser as _;
+use pest::iterators::Pair;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/kb.pest"]
+pub(crate) struct KbParser;
+
+/// Limits for parsing one KB text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ParseOptions {
+    /// Deepest nesting of brackets (and of operator chains) in one item. The
+    /// check runs before the recursive parser, so deeper input gets a
+    /// diagnostic instead of overflowing the stack.
+    pub max_depth: usize,
+}
+
+impl ParseOptions {
+    /// The default nesting limit: far beyond any hand-written term, and safe
+    /// on a 2 MiB thread stack.
+    pub const DEFAULT_MAX_DEPTH: usize = 128;
+}
+
+impl Default for ParseOptions {
+    fn default() -> ParseOptions {
+        ParseOptions {
+            max_depth: ParseOptions::DEFAULT_MAX_DEPTH,
+        }
+    }
+}
+
+/// Parses one KB text.
+///
+/// Never panics and never stops at the first mistake: every item that parses
+/// is in the returned file, and every one that does not has a diagnostic.
+pub fn parse(text: &str, source: SourceId, options: &ParseOptions) -> (KbFile, Vec<Diagnostic>) {
+    let (chunks, mut diagnostics) = scan::split(text, source, options.max_depth);
+    let mut items = Vec::new();
+    for chunk in chunks.iter().filter(|c| c.has_content && !c.broken) {
+        let slice = &text[chunk.start..chunk.end];
+        match KbParser::parse(Rule::item_only, slice) {
+            Ok(mut pairs) => {
+                let mut builder = Builder {
+                    source,
+                    offset: chunk.start,
+                    max_depth: options.max_depth,
+                };
+                let Some(item_pair) = pairs.next() else {
+                    continue;
+                };
+                match builder.item(item_pair) {
+                    Ok(item) => items.push(item),
+                    Err(d) => diagnostics.push(d),
+                }
+            }
+            Err(error) => {
+                diagnostics.push(syntax_error(&error, text, chunk.start, chunk.end, source))
+            }
+        }
+    }
+    if items.is_empty() && diagnostics.is_empty() {
+        diagnostics.push(
+            Diagnostic::warning(codes::EMPTY_FILE, "this file defines nothing")
+                .with_primary(Span::new(source, 0, 0), "no facts, rules or declarations")
+                .with_help("add items, or delete the file"),
+        );
+    }
+    (KbFile { source, items }, diagnostics)
+}
+
+type Built<T> = Result<T, Diagnostic>;
+
+/// Walks the pairs of one item. `offset` is where the item starts in the
+/// whole text, so spans point into the author's file.
+struct Builder {
+    source: SourceId,
+    offset: usize,
+    max_depth: usize,
+}
+
+impl Builder {
+    fn span(&self, pair: &Pair<Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(self.source, self.offset + s.start(), self.offset + s.end())
+    }
+
+    fn item(&mut self, pair: Pair<Rule>) -> Built<Item> {
+        Ok(match pair.as_rule() {
+            Rule::include => Item::Include(self.include(pair)?),
+            Rule::declaration => Item::Declaration(self.declaration(pair)?),
+            Rule::section => Item::Section(self.section(pair)?),
+            Rule::fact => Item::Fact(self.fact(pair)?),
+            Rule::belief_rule => Item::Rule(self.rule(pair)?),
+            Rule::pragmatic => Item::Pragmatic(Box::new(self.pragmatic(pair)?)),
+            other => return Err(self.internal(&pair, other)),
+        })
+    }
+
+    /// A grammar/walker mismatch: a bug in cindy, reported rather than
+    /// panicking.
+    fn internal(&self, pair: &Pair<Rule>, rule: Rule) -> Diagnostic {
+        Diagnostic::error(
+            codes::SYNTAX,
+            "cindy could not read this item (internal parser error)",
+        )
+        .with_primary(self.span(pair), format!("unexpected {rule:?}"))
+        .with_help("please report this as a bug in cindy")
+    }
+
+    fn include(&mut self, pair: Pair<Rule>) -> Built<Include> {
+        let span = self.span(&pair);
+        let string = pair
+            .into_inner()
+            .find(|p| p.as_rule() == Rule::string)
+            .ok_or_else(|| {
+                Diagnostic::error(codes::SYNTAX, "include without a path").with_primary(span, "")
+            })?;
+        let path_span = self.span(&string);
+        let path = self.string(string)?;
+        Ok(Include {
+            path,
+            path_span,
+            span,
+        })
+    }
+
+    fn declaration(&mut self, pair: Pair<Rule>) -> Built<Declaration> {
+        let span = self.span(&pair);
+        let mut predicate = None;
+        let mut sorts = None;
+        let mut arity = 0;
+        let mut origin = None;
+        let mut after_from = false;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::symbol if after_from => origin = Some(self.ident(&p)),
+                Rule::symbol => predicate = Some(self.ident(&p)),
+                Rule::kw_from => after_from = true,
+                Rule::decl_sorts => {
+                    let list: Vec<Ident> = p
+                        .into_inner()
+                        .filter(|s| s.as_rule() == Rule::symbol)
+                        .map(|s| self.ident(&s))
+                        .collect();
+                    arity = list.len();
+                    sorts = Some(list);
+                }
+                Rule::decl_arity => {
+                    if let Some(n) = p.into_inner().find(|n| n.as_rule() == Rule::integer) {
+                        let s = self.span(&n);
+                        arity = n.as_str().parse::<usize>().map_err(|_| number_range(s))?;
+                    }
+                }
+                _ => {}
+            }
+        }
+        let predicate = predicate.ok_or_else(|| {
+            Diagnostic::error(codes::SYNTAX, "declaration without a name").with_primary(span, "")
+        })?;
+        Ok(Declaration {
+            predicate,
+            arity,
+            sorts,
+            origin,
+            span,
+        })
+    }
+
+    fn section(&mut self, pair: Pair<Rule>) -> Built<Section> {
+        let span = self.span(&pair);
+        let mut name = None;
+        let mut entries = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::symbol => name = Some(self.ident(&p)),
+                Rule::expr => entries.push(self.expr(p)?),
+                _ => {}
+            }
+        }
+        let name = name.ok_or_else(|| {
+            Diagnostic::error(codes::SYNTAX, "section without a name").with_primary(span, "")
+        })?;
+        Ok(Section {
+            name,
+            entries,
+            span,
+        })
+    }
+
+    fn fact(&mut self, pair: Pair<Rule>) -> Built<Fact> {
+        let span = self.span(&pair);
+        let mut atom = None;
+        let mut confidence = None;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::atom => atom = Some(self.atom(p)?),
+                Rule::confidence => confidence = Some(self.confidence(p)?),
+                _ => {}
+            }
+        }
+        let atom = atom.ok_or_else(|| {
+            Diagnostic::error(codes::SYNTAX, "fact without an atom").with_primary(span, "")
+        })?;
+        Ok(Fact {
+            atom,
+            confidence,
+            span,
+        })
+    }
+
+    fn rule(&mut self, pair: Pair<Rule>) -> Built<BeliefRule> {
+        let span = self.span(&pair);
+        let (mut name, mut confidence) = (None, None);
+        let (mut body, mut head) = (Vec::new(), Vec::new());
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::rule_label => (name, confidence) = self.label(p)?,
+                Rule::body => body = self.literals(p)?,
+                Rule::heads => {
+                    for a in p.into_inner().filter(|a| a.as_rule() == Rule::atom) {
+                        head.push(self.atom(a)?);
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(BeliefRule {
+            name,
+            confidence,
+            body,
+            head,
+            span,
+        })
+    }
+
+    fn pragmatic(&mut self, pair: Pair<Rule>) -> Built<PragmaticRule> {
+        let span = self.span(&pair);
+        let mut name = None;
+        let mut utterance = None;
+        let mut context = Vec::new();
+        let mut effects = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::rule_label => {
+                    let (n, confidence) = self.label(p)?;
+                    name = n;
+                    if let Some(c) = confidence {
+                        return Err(Diagnostic::error(codes::SYNTAX, "pragmatic rules take no confidence")
+                            .with_primary(c.span, "not allowed here")
+                            .with_help(
+                                "put the confidence on the belief rules that use what the utterance means",
+                            ));
+                    }
+                }
+                Rule::utterance => utterance = Some(self.utterance(p)?),
+                Rule::context => context = self.literals(p)?,
+                Rule::effects => {
+                    for e in p.into_inner().filter(|e| e.as_rule() == Rule::effect) {
+                        effects.push(self.effect(e)?);
+                    }
+                }
+                _ => {}
+            }
+        }
+        let utterance = utterance.ok_or_else(|| {
+            Diagnostic::error(codes::SYNTAX, "pragmatic rule without an utterance")
+                .with_primary(span, "")
+        })?;
+        Ok(PragmaticRule {
+            name,
+            utterance,
+            context,
+            effects,
+            span,
+        })
+    }
+
+    fn label(&mut self, pair: Pair<Rule>) -> Built<(Option<Ident>, Option<Confidence>)> {
+        let (mut name, mut confidence) = (None, None);
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::symbol => name = Some(self.ident(&p)),
+                Rule::confidence => confidence = Some(self.confidence(p)?),
+                _ => {}
+            }
+        }
+        Ok((name, confidence))
+    }
+
+    fn confidence(&mut self, pair: Pair<Rule>) -> Built<Confidence> {
+        let span = self.span(&pair);
+        let mut values = Vec::new();
+        for p in pair.into_inner().filter(|p| p.as_rule() == Rule::number) {
+            let s = self.span(&p);
+            let text: String = p.as_str().chars().filter(|c| !c.is_whitespace()).collect();
+            let value: f64 = text.parse().map_err(|_| number_range(s))?;
+            if !value.is_finite() {
+                return Err(number_range(s));
+            }
+            values.push(value);
+        }
+        let lo = values.first().copied().unwrap_or(1.0);
+        let hi = values.get(1).copied().unwrap_or(lo);
+        Ok(Confidence { lo, hi, span })
+    }
+
+    fn utterance(&mut self, pair: Pair<Rule>) -> Built<UtterancePattern> {
+        let span = self.span(&pair);
+        let mut kind = None;
+        let mut terms = Vec::new();
+        let mut modifiers = None;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::symbol => kind = Some(self.ident(&p)),
+                Rule::expr => terms.push(self.expr(p)?),
+                Rule::modifiers => modifiers = Some(self.modifiers(p)?),
+                _ => {}
+            }
+        }
+        let (Some(kind), Some(modifiers), 3) = (kind, modifiers, terms.len()) else {
+            return Err(
+                Diagnostic::error(codes::SYNTAX, "malformed utterance pattern")
+                    .with_primary(span, ""),
+            );
+        };
+        let mut terms = terms.into_iter();
+        let (Some(speaker), Some(listener), Some(semantics)) =
+            (terms.next(), terms.next(), terms.next())
+        else {
+            return Err(
+                Diagnostic::error(codes::SYNTAX, "malformed utterance pattern")
+                    .with_primary(span, ""),
+            );
+        };
+        Ok(UtterancePattern {
+            kind,
+            speaker,
+            listener,
+            semantics,
+            modifiers,
+            span,
+        })
+    }
+
+    fn modifiers(&mut self, pair: Pair<Rule>) -> Built<ModifierSet> {
+        let span = self.span(&pair);
+        let mut items = Vec::new();
+        let mut open = false;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::expr => items.push(self.expr(p)?),
+                Rule::wildcard => open = true,
+                _ => {}
+            }
+        }
+        Ok(ModifierSet { items, open, span })
+    }
+
+    fn effect(&mut self, pair: Pair<Rule>) -> Built<Effect> {
+        let mut retract = false;
+        let mut term = None;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::kw_retract => retract = true,
+                Rule::expr => term = Some(self.expr(p)?),
+                _ => {}
+            }
+        }
+        let Some(term) = term else {
+            return Err(Diagnostic::error(codes::SYNTAX, "effect without a term"));
+        };
+        Ok(if retract {
+            Effect::Retract { term }
+        } else {
+            Effect::Assert { term }
+        })
+    }
+
+    fn literals(&mut self, pair: Pair<Rule>) -> Built<Vec<Literal>> {
+        let mut out = Vec::new();
+        for p in pair.into_inner() {
+            let span = self.span(&p);
+            match p.as_rule() {
+                Rule::atom => out.push(Literal::Positive(self.atom(p)?)),
+                Rule::negative => {
+                    let atom = p
+                        .into_inner()
+                        .find(|a| a.as_rule() == Rule::atom)
+                        .map(|a| self.atom(a))
+                        .transpose()?;
+                    let Some(atom) = atom else {
+                        return Err(Diagnostic::error(codes::SYNTAX, "`not` without an atom")
+                            .with_primary(span, ""));
+                    };
+                    out.push(Literal::Negative { atom, span });
+                }
+                Rule::compare => out.push(self.compare(p)?),
+                Rule::variable => out.push(Literal::Variable(self.variable(&p))),
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+
+    fn compare(&mut self, pair: Pair<Rule>) -> Built<Literal> {
+        let span = self.span(&pair);
+        let mut sides = Vec::new();
+        let mut op = CompareOp::Eq;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::expr => sides.push(self.expr(p)?),
+                Rule::cmp_op => {
+                    op = match p.as_str() {
+                        "!=" => CompareOp::Ne,
+                        "<=" => CompareOp::Le,
+                        ">=" => CompareOp::Ge,
+                        "<" => CompareOp::Lt,
+                        ">" => CompareOp::Gt,
+                        _ => CompareOp::Eq,
+                    }
+                }
+                _ => {}
+            }
+        }
+        let mut sides = sides.into_iter();
+        let (Some(lhs), Some(rhs)) = (sides.next(), sides.next()) else {
+            return Err(
+                Diagnostic::error(codes::SYNTAX, "comparison without two sides")
+                    .with_primary(span, ""),
+            );
+        };
+        Ok(Literal::Compare { op, lhs, rhs, span })
+    }
+
+    fn atom(&mut self, pair: Pair<Rule>) -> Built<Atom> {
+        let span = self.span(&pair);
+        let mut predicate = None;
+        let mut args = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::symbol => predicate = Some(self.ident(&p)),
+                Rule::expr => args.push(self.expr(p)?),
+                _ => {}
+            }
+        }
+        let predicate = predicate.ok_or_else(|| {
+            Diagnostic::error(codes::SYNTAX, "atom without a name").with_primary(span, "")
+        })?;
+        Ok(Atom {
+            predicate,
+            args,
+            span,
+        })
+    }
+
+    fn ident(&self, pair: &Pair<Rule>) -> Ident {
+        Ident {
+            name: pair.as_str().to_string(),
+            span: self.span(pair),
+        }
+    }
+
+    fn variable(&self, pair: &Pair<Rule>) -> Term {
+        let kind = match pair.as_str() {
+            "_" => TermKind::Wildcard,
+            name => TermKind::Variable(name.to_string()),
+        };
+        Term {
+            kind,
+            span: self.span(pair),
+        }
+    }
+
+    /// `expr`: products joined by `+`/`-`, folded to the left.
+    fn expr(&mut self, pair: Pair<Rule>) -> Built<Term> {
+        Ok(self.expr_with_height(pair)?.0)
+    }
+
+    fn expr_with_height(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let Some(first) = inner.next() else {
+            return Err(Diagnostic::error(codes::SYNTAX, "empty expression").with_primary(span, ""));
+        };
+        let mut acc = self.product(first)?;
+        while let (Some(op), Some(next)) = (inner.next(), inner.next()) {
+            let op = if op.as_str() == "+" {
+                ArithOp::Add
+            } else {
+                ArithOp::Sub
+            };
+            let rhs = self.product(next)?;
+            acc = self.arith(op, acc, rhs)?;
+        }
+        Ok(acc)
+    }
+
+    /// `product`: unary terms joined by `*`, `/`, `mod`, folded to the left.
+    fn product(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let Some(first) = inner.next() else {
+            return Err(Diagnostic::error(codes::SYNTAX, "empty expression").with_primary(span, ""));
+        };
+        let mut acc = self.unary(first)?;
+        while let (Some(op), Some(next)) = (inner.next(), inner.next()) {
+            let op = match op.as_str() {
+                "*" => ArithOp::Mul,
+                "/" => ArithOp::Div,
+                _ => ArithOp::Mod,
+            };
+            let rhs = self.unary(next)?;
+            acc = self.arith(op, acc, rhs)?;
+        }
+        Ok(acc)
+    }
+
+    fn arith(&self, op: ArithOp, lhs: (Term, usize), rhs: (Term, usize)) -> Built<(Term, usize)> {
+        let height = lhs.1.max(rhs.1) + 1;
+        let span = lhs.0.span.to(rhs.0.span);
+        self.check_depth(height, span)?;
+        let kind = TermKind::Arith {
+            op,
+            lhs: Box::new(lhs.0),
+            rhs: Box::new(rhs.0),
+        };
+        Ok((Term { kind, span }, height))
+    }
+
+    fn check_depth(&self, height: usize, span: Span) -> Built<()> {
+        if height > self.max_depth {
+            return Err(Diagnostic::error(codes::TOO_DEEP, "terms nest too deeply")
+                .with_primary(
+                    span,
+                    format!(
+                        "this term nests {height} levels deep (the limit is {})",
+                        self.max_depth
+                    ),
+                )
+                .with_help("split the expression, or raise the nesting limit (`--max-depth`)"));
+        }
+        Ok(())
+    }
+
+    /// `unary`: any number of `-` before a primary term. A `-` directly on a
+    /// number literal folds into the literal (`-3` is the integer −3).
+    fn unary(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
+        let span = self.span(&pair);
+        let mut negs = Vec::new();
+        let mut primary = None;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::neg => negs.push(self.span(&p)),
+                Rule::lparen | Rule::rparen => {}
+                _ => primary = Some(p),
+            }
+        }
+        let Some(primary) = primary else {
+            return Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""));
+        };
+        let negated_literal =
+            !negs.is_empty() && matches!(primary.as_rule(), Rule::integer | Rule::decimal);
+        let (mut term, mut height) = if negated_literal {
+            let minus = negs.pop().unwrap_or(span);
+            let (t, h) = self.number(&primary, true)?;
+            (
+                Term {
+                    span: minus.to(t.span),
+                    ..t
+                },
+                h,
+            )
+        } else {
+            self.primary(primary)?
+        };
+        while let Some(minus) = negs.pop() {
+            height += 1;
+            let span = minus.to(term.span);
+            self.check_depth(height, span)?;
+            term = Term {
+                kind: TermKind::Neg(Box::new(term)),
+                span,
+            };
+        }
+        Ok((term, height))
+    }
+
+    fn primary(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
+        let span = self.span(&pair);
+        let leaf = |kind| Ok((Term { kind, span }, 1));
+        match pair.as_rule() {
+            Rule::integer | Rule::decimal => self.number(&pair, false),
+            Rule::string => leaf(TermKind::String(self.string(pair)?)),
+            Rule::symbol => leaf(TermKind::Symbol(pair.as_str().to_string())),
+            Rule::wildcard => leaf(TermKind::Wildcard),
+            Rule::variable => Ok((self.variable(&pair), 1)),
+            Rule::expr => self.expr_with_height(pair),
+            Rule::compound => {
+                let mut functor = None;
+                let mut args = Vec::new();
+                let mut height = 0;
+                for p in pair.into_inner() {
+                    match p.as_rule() {
+                        Rule::symbol => functor = Some(self.ident(&p)),
+                        Rule::expr => {
+                            let (t, h) = self.expr_with_height(p)?;
+                            height = height.max(h);
+                            args.push(t);
+                        }
+                        _ => {}
+                    }
+                }
+                let Some(functor) = functor else {
+                    return Err(
+                        Diagnostic::error(codes::SYNTAX, "compound term without a name")
+                            .with_primary(span, ""),
+                    );
+                };
+                self.check_depth(height + 1, span)?;
+                Ok((
+                    Term {
+                        kind: TermKind::Compound { functor, args },
+                        span,
+                    },
+                    height + 1,
+                ))
+            }
+            Rule::set => {
+                let mut items = Vec::new();
+                let mut height = 0;
+                for p in pair.into_inner().filter(|p| p.as_rule() == Rule::expr) {
+                    let (t, h) = self.expr_with_height(p)?;
+                    height = height.max(h);
+                    items.push(t);
+                }
+                self.check_depth(height + 1, span)?;
+                Ok((
+                    Term {
+                        kind: TermKind::Set(items),
+                        span,
+                    },
+                    height + 1,
+                ))
+            }
+            other => Err(self.internal(&pair, other)),
+        }
+    }
+
+    fn number(&self, pair: &Pair<Rule>, negative: bool) -> Built<(Term, usize)> {
+        let span = self.span(pair);
+        let text = pair.as_str();
+        let kind = if pair.as_rule() == Rule::integer {
+            let value: i128 = text.parse().map_err(|_| number_range(span))?;
+            let value = if negative { -value } else { value };
+            TermKind::Integer(i64::try_from(value).map_err(|_| number_range(span))?)
+        } else {
+            let value: f64 = text.parse().map_err(|_| number_range(span))?;
+            if !value.is_finite() {
+                return Err(number_range(span));
+            }
+            TermKind::Decimal(if negative { -value } else { value })
+        };
+        Ok((Term { kind, span }, 1))
+    }
+
+    /// Decodes a string literal's escapes: `\"`, `\\`, `\n`, `\t`, `\r`,
+    /// `\u{…}`.
+    fn string(&self, pair: Pair<Rule>) -> Built<String> {
+        let body = pair.into_inner().find(|p| p.as_rule() == Rule::string_body);
+        let Some(body) = body else {
+            return Ok(String::new());
+        };
+        let start = self.offset + body.as_span().start();
+        decode_escapes(body.as_str()).map_err(|(at, len)| {
+            Diagnostic::error(codes::BAD_ESCAPE, "unknown escape in a string")
+                .with_primary(
+                    Span::new(self.source, start + at, start + at + len),
+                    "not a known escape",
+                )
+                .with_help("the escapes are `\\\"`, `\\\\`, `\\n`, `\\t`, `\\r` and `\\u{…}`")
+        })
+    }
+}
+
+/// Decodes escapes; on failure returns the byte offset and length of the bad
+/// escape within `body`.
+fn decode_escapes(body: &str) -> Result<String, (usize, usize)> {
+    let mut out = String::with_capacity(body.len());
+    let mut chars = body.char_indices();
+    while let Some((i, c)) = chars.next() {
+        if c != '\\' {
+            out.push(c);
+            continue;
+        }
+        let Some((_, e)) = chars.next() else {
+            return Err((i, 1));
+        };
+        match e {
+            '"' => out.push('"'),
+            '\\' => out.push('\\'),
+            'n' => out.push('\n'),
+            't' => out.push('\t'),
+            'r' => out.push('\r'),
+            'u' => {
+                let rest = &body[i + 2..];
+                let close = rest.find('}');
+                let code = close
+                    .filter(|_| rest.starts_with('{'))
+                    .and_then(|end| u32::from_str_radix(&rest[1..end], 16).ok())
+                    .and_then(char::from_u32);
+                match (code, close) {
+                    (Some(ch), Some(end)) => {
+                        out.push(ch);
+                        // Skip `{…}`.
+                        for _ in 0..rest[..=end].chars().count() {
+                            chars.next();
+                        }
+                    }
+                    _ => return Err((i, 2)),
+                }
+            }
+            other => return Err((i, 1 + other.len_utf8())),
+        }
+    }
+    Ok(out)
+}
+
+fn number_range(span: Span) -> Diagnostic {
+    Diagnostic::error(codes::NUMBER_RANGE, "number out of range")
+        .with_primary(span, "too large")
+        .with_help("integers are 64-bit (up to 9223372036854775807); decimals must be finite")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_decode() {
+        assert_eq!(
+            decode_escapes(r#"a\"b\\\n\u{e9}"#),
+            Ok("a\"b\\\né".to_string())
+        );
+        assert_eq!(decode_escapes(r"x\q"), Err((1, 2)));
+        assert_eq!(decode_escapes(r"x\u{zz}"), Err((1, 2)));
+    }
+}
