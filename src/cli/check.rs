@@ -20,6 +20,9 @@ pub struct Args {
     /// Treat these diagnostic classes as errors (`warnings`).
     #[arg(long, value_name = "CLASS")]
     deny: Vec<DenyClass>,
+    /// Deepest nesting of terms accepted in a knowledge base.
+    #[arg(long, default_value_t = crate::syntax::kb::ParseOptions::DEFAULT_MAX_DEPTH)]
+    max_depth: usize,
 }
 
 /// What `--deny` can promote to errors.
@@ -50,7 +53,12 @@ pub fn run(args: Args) -> u8 {
         .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
         .cloned()
         .collect();
-    diagnostics.extend(check_kb(&args.paths, &kb_files, &mut sources));
+    diagnostics.extend(check_kb(
+        &args.paths,
+        &kb_files,
+        args.max_depth,
+        &mut sources,
+    ));
     diagnostics.extend(check_pddl(&pddl_files, &mut sources));
     crate::diag::sort(&mut diagnostics);
     print_diagnostics(&diagnostics, &sources, args.format);
@@ -77,7 +85,12 @@ pub fn run(args: Args) -> u8 {
 /// for a file named directly, its own directory): includes may not leave
 /// it. Files of one root are loaded together, so a file that another
 /// includes is read once.
-fn check_kb(args: &[PathBuf], files: &[PathBuf], sources: &mut Sources) -> Vec<Diagnostic> {
+fn check_kb(
+    args: &[PathBuf],
+    files: &[PathBuf],
+    max_depth: usize,
+    sources: &mut Sources,
+) -> Vec<Diagnostic> {
     let mut by_root: std::collections::BTreeMap<PathBuf, Vec<PathBuf>> = Default::default();
     for file in files {
         let root = args
@@ -91,7 +104,8 @@ fn check_kb(args: &[PathBuf], files: &[PathBuf], sources: &mut Sources) -> Vec<D
     let mut diagnostics = Vec::new();
     for (root, entries) in by_root {
         let loader = kb_io::Utf8ReportingLoader::default();
-        let options = crate::syntax::kb::LoadOptions::with_root(root);
+        let mut options = crate::syntax::kb::LoadOptions::with_root(root);
+        options.parse.max_depth = max_depth;
         let (kb, found) = crate::syntax::kb::load(&entries, &loader, sources, &options);
         diagnostics.extend(loader.fix_positions(found, sources));
         diagnostics.extend(crate::lint::check(&kb));
@@ -99,7 +113,7 @@ fn check_kb(args: &[PathBuf], files: &[PathBuf], sources: &mut Sources) -> Vec<D
     diagnostics
 }
 
-mod kb_io {
+pub(super) mod kb_io {
     //! Reading KB files for `check` and `fmt`, with positions for bytes that
     //! are not UTF-8.
 
@@ -156,6 +170,17 @@ mod kb_io {
                     };
                     not_utf8(path, *offset, text, sources)
                 })
+                .collect()
+        }
+    }
+
+    impl Utf8ReportingLoader {
+        /// A positioned diagnostic for every non-UTF-8 file read so far.
+        pub fn not_utf8_diagnostics(&self, sources: &mut Sources) -> Vec<Diagnostic> {
+            self.bad
+                .borrow()
+                .iter()
+                .map(|(path, offset, text)| not_utf8(path, *offset, text, sources))
                 .collect()
         }
     }

@@ -4,6 +4,7 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod fmt;
 mod fs;
 mod output;
 
@@ -35,6 +36,8 @@ struct Cli {
 enum Command {
     /// Check knowledge bases (.kb) and planning files (.pddl) for mistakes.
     Check(check::Args),
+    /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
+    Fmt(fmt::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -49,6 +52,7 @@ pub fn main() -> ExitCode {
     };
     let status = match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Fmt(args) => fmt::run(args),
     };
     ExitCode::from(status)
 }

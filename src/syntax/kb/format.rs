@@ -156,7 +156,12 @@ fn write_rule(
         let comma = if i + 1 < body.len() { "," } else { "" };
         write!(f, "\n    {part}{comma}")?;
     }
-    write!(f, "\n    {middle} {}.", tail.join(", "))
+    let tail_line = format!("    {middle} {}.", tail.join(", "));
+    if tail_line.len() <= LINE_WIDTH {
+        return write!(f, "\n{tail_line}");
+    }
+    let indent = " ".repeat(4 + middle.len() + 1);
+    write!(f, "\n    {middle} {}.", tail.join(&format!(",\n{indent}")))
 }
 
 impl Display for BeliefRule {
@@ -210,9 +215,9 @@ impl Display for Section {
 impl Display for Confidence {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         if self.lo == self.hi {
-            write!(f, "[{}]", self.lo)
+            write!(f, "[{}]", decimal(self.lo))
         } else {
-            write!(f, "[{}, {}]", self.lo, self.hi)
+            write!(f, "[{}, {}]", decimal(self.lo), decimal(self.hi))
         }
     }
 }

@@ -1,0 +1,303 @@
+//! The index every lint reads: each use of each predicate, and what the KB
+//! produces.
+
+use crate::source::Span;
+use crate::syntax::kb::LoadedKb;
+use crate::syntax::kb::ast::*;
+use std::collections::BTreeSet;
+use std::fmt;
+
+/// A predicate: name and number of arguments (`goal/3`).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct PredicateKey {
+    /// The name.
+    pub name: String,
+    /// The number of arguments.
+    pub arity: usize,
+}
+
+impl PredicateKey {
+    /// The key of an atom.
+    pub fn of(atom: &Atom) -> PredicateKey {
+        PredicateKey {
+            name: atom.predicate.name.clone(),
+            arity: atom.args.len(),
+        }
+    }
+
+    /// The key of a term used as an atom (a compound or a bare symbol), if
+    /// it is one.
+    pub fn of_term(term: &Term) -> Option<PredicateKey> {
+        match &term.kind {
+            TermKind::Compound { functor, args } => Some(PredicateKey {
+                name: functor.name.clone(),
+                arity: args.len(),
+            }),
+            TermKind::Symbol(name) => Some(PredicateKey {
+                name: name.clone(),
+                arity: 0,
+            }),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for PredicateKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.name, self.arity)
+    }
+}
+
+/// How an item uses a predicate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Role {
+    /// Asserted by a fact.
+    Fact,
+    /// Concluded by a belief rule.
+    Head,
+    /// Asserted or retracted by a pragmatic rule.
+    Effect,
+    /// Declared `external`.
+    Declared,
+    /// A positive condition of a belief rule.
+    Body,
+    /// A condition under `not` (in a rule or a pragmatic context).
+    Negated,
+    /// A positive condition of a pragmatic rule's context.
+    Context,
+}
+
+impl Role {
+    /// Whether this use makes facts of the predicate exist.
+    pub fn produces(self) -> bool {
+        matches!(
+            self,
+            Role::Fact | Role::Head | Role::Effect | Role::Declared
+        )
+    }
+}
+
+/// One use of a predicate.
+#[derive(Clone, Debug)]
+pub struct Use {
+    /// Which predicate.
+    pub key: PredicateKey,
+    /// How it is used.
+    pub role: Role,
+    /// The atom (or declaration) that uses it.
+    pub span: Span,
+}
+
+/// A loaded KB with its predicate uses indexed.
+pub struct Program<'a> {
+    /// The KB itself.
+    pub kb: &'a LoadedKb,
+    /// Every predicate use, in load order.
+    pub uses: Vec<Use>,
+    /// Every predicate something produces.
+    pub produced: BTreeSet<PredicateKey>,
+}
+
+impl<'a> Program<'a> {
+    /// Indexes `kb`.
+    pub fn new(kb: &'a LoadedKb) -> Program<'a> {
+        let mut uses = Vec::new();
+        for item in kb.items() {
+            collect_uses(item, &mut uses);
+        }
+        let mut produced: BTreeSet<PredicateKey> = uses
+            .iter()
+            .filter(|u| u.role.produces())
+            .map(|u| u.key.clone())
+            .collect();
+        let mut program = Program {
+            kb,
+            uses,
+            produced: BTreeSet::new(),
+        };
+        produced.extend(program.produced_through_variables());
+        program.produced = produced;
+        program
+    }
+
+    /// Every belief rule.
+    pub fn rules(&self) -> impl Iterator<Item = &'a BeliefRule> {
+        self.kb.items().filter_map(|i| match i {
+            Item::Rule(r) => Some(r),
+            _ => None,
+        })
+    }
+
+    /// Every pragmatic rule.
+    pub fn pragmatics(&self) -> impl Iterator<Item = &'a PragmaticRule> {
+        self.kb.items().filter_map(|i| match i {
+            Item::Pragmatic(p) => Some(p.as_ref()),
+            _ => None,
+        })
+    }
+
+    /// What a pragmatic rule asserts through a variable (`G` in `ack(_, B,
+    /// yes, {}) when itk(B, G) := G`): the functors that the producers of
+    /// the context atom put in that argument position.
+    fn produced_through_variables(&self) -> Vec<PredicateKey> {
+        let mut out = Vec::new();
+        for rule in self.pragmatics() {
+            for effect in &rule.effects {
+                let Effect::Assert { term } = effect else {
+                    continue;
+                };
+                let TermKind::Variable(name) = &term.kind else {
+                    continue;
+                };
+                for literal in &rule.context {
+                    let Literal::Positive(atom) = literal else {
+                        continue;
+                    };
+                    for (index, arg) in atom.args.iter().enumerate() {
+                        if matches!(&arg.kind, TermKind::Variable(v) if v == name) {
+                            out.extend(self.functors_at(&PredicateKey::of(atom), index));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The functors that produced facts of `key` carry at argument `index`.
+    fn functors_at(&self, key: &PredicateKey, index: usize) -> Vec<PredicateKey> {
+        let mut out = Vec::new();
+        let mut visit = |atom_args: &[Term]| {
+            if let Some(k) = atom_args.get(index).and_then(PredicateKey::of_term) {
+                out.push(k);
+            }
+        };
+        for item in self.kb.items() {
+            match item {
+                Item::Fact(f) if PredicateKey::of(&f.atom) == *key => visit(&f.atom.args),
+                Item::Rule(r) => {
+                    for h in r.head.iter().filter(|h| PredicateKey::of(h) == *key) {
+                        visit(&h.args);
+                    }
+                }
+                Item::Pragmatic(p) => {
+                    for e in &p.effects {
+                        if let Effect::Assert { term } = e
+                            && let TermKind::Compound { args, .. } = &term.kind
+                            && PredicateKey::of_term(term).as_ref() == Some(key)
+                        {
+                            visit(args);
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+}
+
+fn collect_uses(item: &Item, uses: &mut Vec<Use>) {
+    let mut push = |key, role, span| uses.push(Use { key, role, span });
+    match item {
+        Item::Fact(f) => push(PredicateKey::of(&f.atom), Role::Fact, f.atom.span),
+        Item::Rule(r) => {
+            for literal in &r.body {
+                if let Some((atom, negated)) = literal_atom(literal) {
+                    let role = if negated { Role::Negated } else { Role::Body };
+                    push(PredicateKey::of(atom), role, atom.span);
+                }
+            }
+            for h in &r.head {
+                push(PredicateKey::of(h), Role::Head, h.span);
+            }
+        }
+        Item::Pragmatic(p) => {
+            for literal in &p.context {
+                if let Some((atom, negated)) = literal_atom(literal) {
+                    let role = if negated {
+                        Role::Negated
+                    } else {
+                        Role::Context
+                    };
+                    push(PredicateKey::of(atom), role, atom.span);
+                }
+            }
+            for e in &p.effects {
+                let (Effect::Assert { term } | Effect::Retract { term }) = e;
+                if let Some(key) = PredicateKey::of_term(term) {
+                    push(key, Role::Effect, term.span);
+                }
+            }
+        }
+        Item::Declaration(d) => push(
+            PredicateKey {
+                name: d.predicate.name.clone(),
+                arity: d.arity,
+            },
+            Role::Declared,
+            d.span,
+        ),
+        Item::Include(_) | Item::Section(_) => {}
+    }
+}
+
+/// The atom of a positive or negative literal, and whether it is negated.
+pub fn literal_atom(literal: &Literal) -> Option<(&Atom, bool)> {
+    match literal {
+        Literal::Positive(a) => Some((a, false)),
+        Literal::Negative { atom, .. } => Some((atom, true)),
+        _ => None,
+    }
+}
+
+/// Every variable occurrence in `term` (not `_`), in text order.
+pub fn term_vars<'t>(term: &'t Term, out: &mut Vec<(&'t str, Span)>) {
+    match &term.kind {
+        TermKind::Variable(name) => out.push((name, term.span)),
+        TermKind::Compound { args: items, .. } | TermKind::Set(items) => {
+            for t in items {
+                term_vars(t, out);
+            }
+        }
+        TermKind::Arith { lhs, rhs, .. } => {
+            term_vars(lhs, out);
+            term_vars(rhs, out);
+        }
+        TermKind::Neg(t) => term_vars(t, out),
+        TermKind::Wildcard
+        | TermKind::Symbol(_)
+        | TermKind::Integer(_)
+        | TermKind::Decimal(_)
+        | TermKind::String(_) => {}
+    }
+}
+
+/// Every variable occurrence in an atom's arguments.
+pub fn atom_vars<'t>(atom: &'t Atom, out: &mut Vec<(&'t str, Span)>) {
+    for t in &atom.args {
+        term_vars(t, out);
+    }
+}
+
+/// Every variable occurrence in a literal.
+pub fn literal_vars<'t>(literal: &'t Literal, out: &mut Vec<(&'t str, Span)>) {
+    match literal {
+        Literal::Positive(a) | Literal::Negative { atom: a, .. } => atom_vars(a, out),
+        Literal::Compare { lhs, rhs, .. } => {
+            term_vars(lhs, out);
+            term_vars(rhs, out);
+        }
+        Literal::Variable(t) => term_vars(t, out),
+    }
+}
+
+/// Every variable occurrence in an utterance pattern.
+pub fn utterance_vars<'t>(u: &'t UtterancePattern, out: &mut Vec<(&'t str, Span)>) {
+    term_vars(&u.speaker, out);
+    term_vars(&u.listener, out);
+    term_vars(&u.semantics, out);
+    for t in &u.modifiers.items {
+        term_vars(t, out);
+    }
+}

@@ -1,0 +1,72 @@
+//! Conditions that nothing produces (`W0205`).
+//!
+//! **What it finds.** A predicate used as a condition (in a rule body or a
+//! pragmatic context) that no fact asserts, no rule concludes, no pragmatic
+//! rule asserts and no `external` declaration announces.
+//!
+//! **Why it matters.** Such a condition can never hold, so its rule never
+//! fires (or, under `not`, always holds) — usually a misspelt name. The
+//! warning suggests the closest known predicate. If the facts come from
+//! outside the KB (dialogue, perception), declare them:
+//! `external room(place) from perception.`
+
+use super::edit_distance;
+use super::program::{PredicateKey, Program, Role};
+use crate::diag::Diagnostic;
+use std::collections::BTreeSet;
+
+/// The code.
+pub const CODE: &str = "W0205";
+
+/// Runs the lint, once per predicate (at its first unproduced use).
+pub fn check(program: &Program) -> Vec<Diagnostic> {
+    let produced_names: BTreeSet<&str> = program.produced.iter().map(|k| k.name.as_str()).collect();
+    let mut reported = BTreeSet::new();
+    let mut out = Vec::new();
+    for u in &program.uses {
+        if u.role.produces() || program.produced.contains(&u.key) || !reported.insert(&u.key) {
+            continue;
+        }
+        if produced_names.contains(u.key.name.as_str()) {
+            // Produced with another arity: the arity lint says that better.
+            continue;
+        }
+        let mut d = Diagnostic::warning(CODE, format!("nothing produces `{}`", u.key))
+            .with_primary(
+                u.span,
+                match u.role {
+                    Role::Negated => "so `not` here always holds",
+                    _ => "so this condition never holds",
+                },
+            );
+        d = match suggestion(&u.key, &program.produced) {
+            Some(s) => d.with_help(format!("did you mean `{}`?", s.name)),
+            None => d.with_help(format!(
+                "add facts or rules for `{}`, or declare it: `external {}/{}.`",
+                u.key, u.key.name, u.key.arity
+            )),
+        };
+        out.push(d);
+    }
+    out
+}
+
+/// The produced predicate closest in spelling, preferring the same arity.
+fn suggestion<'a>(
+    key: &PredicateKey,
+    produced: &'a BTreeSet<PredicateKey>,
+) -> Option<&'a PredicateKey> {
+    let limit = (key.name.chars().count() / 3).max(1);
+    produced
+        .iter()
+        .map(|p| {
+            (
+                edit_distance(&key.name, &p.name),
+                usize::from(p.arity != key.arity),
+                p,
+            )
+        })
+        .filter(|(d, _, _)| *d <= limit)
+        .min_by(|a, b| (a.0, a.1, a.2).cmp(&(b.0, b.1, b.2)))
+        .map(|(_, _, p)| p)
+}
