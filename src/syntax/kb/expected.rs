@@ -15,6 +15,7 @@ use pest::error::{Error, ErrorVariant, InputLocation};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Expected {
     Token(&'static str),
+    Condition,
     Term,
     Atom,
     Name,
@@ -31,7 +32,11 @@ enum Expected {
 impl Expected {
     fn words(self) -> String {
         match self {
+            Expected::Token("[") => "`[` (a confidence)".into(),
             Expected::Token(t) => format!("`{t}`"),
+            Expected::Condition => {
+                "a condition (an atom such as `p(X)`, `not p(X)` or a comparison)".into()
+            }
             Expected::Term => "a term".into(),
             Expected::Atom => "an atom such as `p(X)`".into(),
             Expected::Name => "a lower-case name".into(),
@@ -80,6 +85,7 @@ fn describe(rule: Rule) -> Option<Expected> {
         Rule::integer | Rule::number => Number,
         Rule::string | Rule::string_body => Str,
         Rule::symbol | Rule::keyword => Name,
+        Rule::pred_name => Atom,
         Rule::variable => Variable,
         Rule::atom | Rule::negative | Rule::heads => Atom,
         Rule::compare | Rule::cmp_op => Comparison,
@@ -130,7 +136,17 @@ pub(crate) fn syntax_error(
     };
     let (span, label) = place(text, source, start, pos, &expected);
     let mut d = Diagnostic::error(codes::SYNTAX, message).with_primary(span, label);
-    if let Some(help) = hint(text, pos, &expected) {
+    for (close, open) in [(")", '('), ("}", '{'), ("]", '[')] {
+        if expected.contains(&Expected::Token(close))
+            && let Some(at) = unclosed(text, start, pos, open)
+        {
+            d = d.with_secondary(
+                Span::new(source, at, at + 1),
+                format!("this `{open}` is not closed"),
+            );
+        }
+    }
+    if let Some(help) = hint(text, start, pos, &expected) {
         d = d.with_help(help);
     }
     d
@@ -145,7 +161,16 @@ fn simplify(expected: &mut Vec<Expected>) {
     if structural {
         expected.retain(|e| !matches!(e, Expected::Operator | Expected::Comparison));
     }
-    if expected.contains(&Expected::Term) {
+    if expected.contains(&Expected::Token(")")) || expected.contains(&Expected::Token(",")) {
+        // `(` only continues a name into a compound term: rarely the point.
+        expected.retain(|e| *e != Expected::Token("("));
+    }
+    if expected.contains(&Expected::Term) && expected.contains(&Expected::Atom) {
+        expected.retain(|e| !matches!(e, Expected::Term | Expected::Atom));
+        expected.push(Expected::Condition);
+        expected.sort();
+    }
+    if expected.contains(&Expected::Term) || expected.contains(&Expected::Condition) {
         expected.retain(|e| {
             !matches!(
                 e,
@@ -264,9 +289,57 @@ fn place(
     (Span::new(source, pos, pos + len), "unexpected here".into())
 }
 
+/// The last bracket `open` in `text[start..pos]` that is still open at
+/// `pos` (strings and comments skipped).
+fn unclosed(text: &str, start: usize, pos: usize, open: char) -> Option<usize> {
+    let close = match open {
+        '(' => b')',
+        '{' => b'}',
+        _ => b']',
+    };
+    let bytes = &text.as_bytes()[start..pos.min(text.len())];
+    let mut stack = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
+                    i += if bytes[i] == b'\\' { 2 } else { 1 };
+                }
+            }
+            b'%' => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b if b == open as u8 => stack.push(start + i),
+            b if b == close => {
+                stack.pop();
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    stack.pop()
+}
+
 /// A hint for the mistakes authors make most.
-fn hint(text: &str, pos: usize, expected: &[Expected]) -> Option<String> {
-    let rest = &text[pos.min(text.len())..];
+fn hint(text: &str, start: usize, pos: usize, expected: &[Expected]) -> Option<String> {
+    let pos = pos.min(text.len());
+    let rest = &text[pos..];
+    if text[..pos].ends_with('-') && rest.starts_with('>') {
+        return Some("a belief rule's arrow is `=>`".into());
+    }
+    if rest.starts_with(":=") && !expected.contains(&Expected::Token(":=")) {
+        return Some(
+            "a pragmatic rule's utterance has four arguments: `kind(Speaker, Listener, Semantics, {modifiers})`; write `{}` for no modifiers"
+                .into(),
+        );
+    }
+    if expected.contains(&Expected::EndOfItem) && text[..pos].ends_with('.') {
+        return Some("put a space or a line break after the `.` that ends an item".into());
+    }
     let word: String = rest
         .chars()
         .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
@@ -303,6 +376,17 @@ fn hint(text: &str, pos: usize, expected: &[Expected]) -> Option<String> {
         .into_iter()
         .rev()
         .collect();
+    if rest.starts_with('(') && previous == "not" {
+        return Some("write `not p(X)`, without parentheses around the atom".into());
+    }
+    if rest.starts_with(')') && text[..pos].trim_end().ends_with('(') {
+        return Some(
+            "a predicate with no arguments is written without parentheses: `p`, not `p()`".into(),
+        );
+    }
+    if rest.starts_with(')') && unclosed(text, start, pos, '(').is_none() {
+        return Some("this `)` closes no `(`".into());
+    }
     if rest.starts_with('(') && previous.starts_with(|c: char| c.is_ascii_uppercase()) {
         return Some(format!(
             "`{previous}` starts with a capital letter, so it is a variable; predicate and function names start with a lower-case letter"

@@ -146,7 +146,7 @@ impl Builder {
         for p in pair.into_inner() {
             match p.as_rule() {
                 Rule::symbol if after_from => origin = Some(self.ident(&p)),
-                Rule::symbol => predicate = Some(self.ident(&p)),
+                Rule::pred_name => predicate = Some(self.ident(&p)),
                 Rule::kw_from => after_from = true,
                 Rule::decl_sorts => {
                     let list: Vec<Ident> = p
@@ -323,7 +323,7 @@ impl Builder {
         let mut modifiers = None;
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::symbol => kind = Some(self.ident(&p)),
+                Rule::pred_name => kind = Some(self.ident(&p)),
                 Rule::expr => terms.push(self.expr(p)?),
                 Rule::modifiers => modifiers = Some(self.modifiers(p)?),
                 _ => {}
@@ -450,7 +450,7 @@ impl Builder {
         let mut args = Vec::new();
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::symbol => predicate = Some(self.ident(&p)),
+                Rule::pred_name => predicate = Some(self.ident(&p)),
                 Rule::expr => args.push(self.expr(p)?),
                 _ => {}
             }

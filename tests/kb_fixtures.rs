@@ -1,0 +1,149 @@
+//! Authoring mistakes: every entry of `tests/fixtures/kb/bad/` is checked by
+//! the real `cindy check` binary, and its source with the rendered output is
+//! snapshotted. `expected.txt` names the code each fixture must produce, so
+//! a fixture that stops finding its mistake fails even if someone accepts
+//! the snapshot. Everything in `tests/fixtures/kb/ok/` must check clean.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn fixtures(dir: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/kb")
+        .join(dir)
+}
+
+/// Runs `cindy ARGS` in `dir`; returns (stdout, stderr, exit code).
+fn cindy(dir: &Path, args: &[&str]) -> (String, String, i32) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cindy"))
+        .args(args)
+        .current_dir(dir)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run cindy");
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        out.status.code().unwrap_or(-1),
+    )
+}
+
+/// Every file of a fixture (a file, or a directory's files), with its text.
+fn fixture_sources(path: &Path, base: &Path) -> String {
+    let mut files = Vec::new();
+    collect(path, &mut files);
+    files.sort();
+    let mut out = String::new();
+    for file in files {
+        let name = file
+            .strip_prefix(base)
+            .unwrap_or(&file)
+            .display()
+            .to_string();
+        let bytes = std::fs::read(&file).expect("read fixture");
+        out.push_str(&format!(
+            "── {name} ──\n{}",
+            String::from_utf8_lossy(&bytes)
+        ));
+        if !out.ends_with('\n') {
+            out.push_str("⏎ (no newline at end of file)\n");
+        }
+    }
+    out
+}
+
+fn collect(path: &Path, out: &mut Vec<PathBuf>) {
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).expect("read dir").flatten() {
+            collect(&entry.path(), out);
+        }
+    } else {
+        out.push(path.to_path_buf());
+    }
+}
+
+/// `name code...` lines of `expected.txt`.
+fn expectations() -> Vec<(String, Vec<String>)> {
+    let text = std::fs::read_to_string(fixtures("bad").join("expected.txt")).expect("expected.txt");
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            let mut words = l.split_whitespace().map(String::from);
+            let name = words.next().unwrap_or_default();
+            (name, words.collect())
+        })
+        .collect()
+}
+
+#[test]
+fn every_bad_fixture_is_diagnosed() {
+    let dir = fixtures("bad");
+    let expected = expectations();
+    let mut entries: Vec<String> = std::fs::read_dir(&dir)
+        .expect("bad fixtures")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "expected.txt")
+        .collect();
+    entries.sort();
+    assert!(entries.len() >= 30, "only {} fixtures", entries.len());
+    let listed: Vec<&str> = expected.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        entries, listed,
+        "expected.txt must list every fixture, sorted"
+    );
+    for (name, codes) in &expected {
+        let (_, stderr, status) = cindy(&dir, &["check", name]);
+        for code in codes {
+            assert!(
+                stderr.contains(&format!("[{code}]")),
+                "{name}: no {code} in\n{stderr}"
+            );
+        }
+        let wants_error = codes.iter().any(|c| c.starts_with('E'));
+        assert_eq!(
+            status,
+            if wants_error { 1 } else { 0 },
+            "{name}: exit status\n{stderr}"
+        );
+        let snapshot = format!(
+            "{}── $ cindy check {name} (exit {status}) ──\n{stderr}",
+            fixture_sources(&dir.join(name), &dir)
+        );
+        insta::assert_snapshot!(name.trim_end_matches(".kb"), snapshot);
+    }
+}
+
+#[test]
+fn json_output_has_positions() {
+    let dir = fixtures("bad");
+    let (stdout, _, status) = cindy(
+        &dir,
+        &["check", "--format", "json", "misspelt_predicate.kb"],
+    );
+    assert_eq!(status, 0);
+    let value: serde_json::Value = serde_json::from_str(&stdout).expect("valid JSON");
+    insta::assert_json_snapshot!("misspelt_predicate_json", value);
+}
+
+#[test]
+fn warnings_fail_under_deny_warnings() {
+    let dir = fixtures("bad");
+    let (_, _, status) = cindy(&dir, &["check", "--deny", "warnings", "singleton_typo.kb"]);
+    assert_eq!(status, 1);
+}
+
+#[test]
+fn good_fixtures_and_the_shipped_kb_check_clean() {
+    let (stdout, stderr, status) = cindy(&fixtures("ok"), &["check", "."]);
+    assert_eq!((stdout.as_str(), stderr.as_str(), status), ("", "", 0));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (stdout, stderr, status) = cindy(root, &["check", "kb"]);
+    assert_eq!((stdout.as_str(), stderr.as_str(), status), ("", "", 0));
+}
+
+#[test]
+fn a_missing_path_is_a_usage_error() {
+    let (_, stderr, status) = cindy(&fixtures("bad"), &["check", "no-such-file.kb"]);
+    assert_eq!(status, 2, "{stderr}");
+}

@@ -1,0 +1,119 @@
+//! The canonical printer: parse → format → parse gives the same tree
+//! (spans aside), formatting is idempotent, comments survive, and the shipped
+//! KB and the good fixtures are already in canonical form.
+
+use cindy::source::Sources;
+use cindy::syntax::kb::ast::KbFile;
+use cindy::syntax::kb::format::format_file;
+use cindy::syntax::kb::{ParseOptions, parse};
+use std::path::{Path, PathBuf};
+
+fn parse_clean(name: &str, text: &str) -> KbFile {
+    let mut sources = Sources::new();
+    let id = sources.add(name, text.to_string());
+    let (file, diags) = parse(text, id, &ParseOptions::default());
+    let errors: Vec<_> = diags.iter().filter(|d| d.is_error()).collect();
+    assert!(errors.is_empty(), "{name}: {errors:?}\n{text}");
+    file
+}
+
+/// The tree without spans: spans are `#[serde(skip)]`.
+fn shape(file: &KbFile) -> serde_json::Value {
+    serde_json::to_value(file).expect("serialise")
+}
+
+fn kb_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).expect("dir").flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            kb_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "kb") {
+            out.push(path);
+        }
+    }
+}
+
+/// Every .kb text that parses without errors: the shipped KB, the good
+/// fixtures and those bad fixtures whose mistakes are not syntax errors.
+fn corpus() -> Vec<(String, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut paths = Vec::new();
+    kb_files(&root.join("kb"), &mut paths);
+    kb_files(&root.join("tests/fixtures/kb"), &mut paths);
+    paths.sort();
+    paths
+        .into_iter()
+        .filter_map(|p| {
+            let text = std::fs::read_to_string(&p).ok()?;
+            let mut sources = Sources::new();
+            let id = sources.add("x", text.clone());
+            let (_, diags) = parse(&text, id, &ParseOptions::default());
+            diags
+                .iter()
+                .all(|d| !d.is_error())
+                .then(|| (p.display().to_string(), text))
+        })
+        .collect()
+}
+
+#[test]
+fn parse_format_parse_gives_the_same_tree() {
+    let corpus = corpus();
+    assert!(corpus.len() >= 25, "corpus too small: {}", corpus.len());
+    for (name, text) in corpus {
+        let first = parse_clean(&name, &text);
+        let printed = format_file(&text, &first);
+        let second = parse_clean(&name, &printed);
+        assert_eq!(shape(&first), shape(&second), "{name}:\n{printed}");
+        let again = format_file(&printed, &second);
+        assert_eq!(printed, again, "{name}: formatting is not idempotent");
+    }
+}
+
+#[test]
+fn the_shipped_kb_and_good_fixtures_are_canonical() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut paths = Vec::new();
+    kb_files(&root.join("kb"), &mut paths);
+    kb_files(&root.join("tests/fixtures/kb/ok"), &mut paths);
+    for path in paths {
+        let text = std::fs::read_to_string(&path).expect("read");
+        let file = parse_clean(&path.display().to_string(), &text);
+        assert_eq!(
+            format_file(&text, &file),
+            text,
+            "{} is not canonical",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn formatting_normalises_layout_and_keeps_comments() {
+    let text = "% people\ncommander( cmdrX ).   % the boss\n\n\n\n/* rank */ rank:commander(A),crewman(B)=>outranks(A,B).\nx :p( X ) , not q(X)=> r( X ) . % end\n% last\n";
+    let file = parse_clean("t.kb", text);
+    insta::assert_snapshot!(format_file(text, &file), @r"
+    % people
+    commander(cmdrX). % the boss
+
+    /* rank */
+    rank: commander(A), crewman(B) => outranks(A, B).
+    x: p(X), not q(X) => r(X). % end
+    % last
+    ");
+}
+
+#[test]
+fn numbers_strings_and_operators_keep_their_meaning() {
+    let text =
+        "p(1.0, -2, - 3, -(4), 2 - (3 - 4), (2 - 3) - 4, 2 * (3 + 4), -(X + 1), \"a\\nb\", 1e0).\n";
+    // `1e0` is not a number: the text is a syntax error after `1`.
+    let mut sources = Sources::new();
+    let id = sources.add("t.kb", text);
+    let (_, diags) = parse(text, id, &ParseOptions::default());
+    assert_eq!(diags.len(), 1);
+    let text =
+        "p(1.0, -2, - 3, -(4), 2 - (3 - 4), (2 - 3) - 4, 2 * (3 + 4), -(X + 1), \"a\\nb\").\n";
+    let file = parse_clean("t.kb", text);
+    insta::assert_snapshot!(format_file(text, &file), @r#"p(1.0, -2, -3, -(4), 2 - (3 - 4), 2 - 3 - 4, 2 * (3 + 4), -(X + 1), "a\nb")."#);
+}
