@@ -25,3 +25,4 @@ pub mod planner;
 pub mod sim;
 pub mod source;
 pub mod syntax;
+pub mod world;

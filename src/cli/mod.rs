@@ -6,6 +6,7 @@
 mod check;
 mod fs;
 mod output;
+mod sim;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +36,8 @@ struct Cli {
 enum Command {
     /// Check knowledge bases (.kb) and planning files (.pddl) for mistakes.
     Check(check::Args),
+    /// Run a plan open-loop in the grid-world simulator.
+    Sim(sim::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -49,6 +52,7 @@ pub fn main() -> ExitCode {
     };
     let status = match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Sim(args) => sim::run(args),
     };
     ExitCode::from(status)
 }

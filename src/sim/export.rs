@@ -1,0 +1,158 @@
+//! The map as PDDL objects and init facts for a USAR problem, limited to
+//! what the robot may know at the start.
+//!
+//! What is exported (the USAR vocabulary contract): the robot, known humans
+//! and known locations as typed objects; door colours as `color` objects;
+//! `(at cindy L)`, `(handempty cindy)`, `(at H L)` for humans whose place is
+//! known; `(connected A B)` both ways for every passage between known
+//! locations; `(doorcolor R C)`; `(= (distance A B) S)` for every connected
+//! pair, from the shortest walk through the passage. Never exported: items
+//! (they are hidden until sensed), blocked doors and other faults. When
+//! `endroom` is unknown, the room at the end of the hallway is typed `room`.
+
+use super::model::MapModel;
+use super::topology::{LocId, LocationKind};
+use crate::world::Atom;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// What the robot does not know at the start.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Knowledge {
+    /// Unknown location and human names, and `endroom` for "which room is
+    /// at the end of the hallway".
+    pub unknown: BTreeSet<String>,
+}
+
+impl Knowledge {
+    /// The knowledge the map declares (its `unknown` lines).
+    pub fn of_map(model: &MapModel) -> Knowledge {
+        Knowledge {
+            unknown: model.unknown.clone(),
+        }
+    }
+
+    /// Whether the robot knows `name`.
+    pub fn knows(&self, name: &str) -> bool {
+        !self.unknown.contains(name)
+    }
+}
+
+/// One init fact.
+#[derive(Clone, Debug, PartialEq, PartialOrd)]
+pub enum InitFact {
+    /// A true atom.
+    Atom(Atom),
+    /// `(= (distance a b) seconds)`.
+    Distance(String, String, f64),
+}
+
+impl std::fmt::Display for InitFact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            InitFact::Atom(a) => write!(f, "{a}"),
+            InitFact::Distance(a, b, s) => write!(f, "(= (distance {a} {b}) {s:.3})"),
+        }
+    }
+}
+
+/// The objects and init facts of a USAR problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProblemFacts {
+    /// Objects by type, names sorted within each type.
+    pub objects: BTreeMap<String, Vec<String>>,
+    /// Init facts: atoms sorted, then distances sorted.
+    pub init: Vec<InitFact>,
+}
+
+impl std::fmt::Display for ProblemFacts {
+    /// PDDL `(:objects …)` and `(:init …)` sections.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "(:objects")?;
+        for (type_name, names) in &self.objects {
+            writeln!(f, "  {} - {type_name}", names.join(" "))?;
+        }
+        writeln!(f, ")")?;
+        writeln!(f, "(:init")?;
+        for fact in &self.init {
+            writeln!(f, "  {fact}")?;
+        }
+        writeln!(f, ")")
+    }
+}
+
+/// Exports what the robot may know of `model`.
+pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
+    let topology = &model.topology;
+    let known = |l: LocId| knowledge.knows(&topology.locations[l].name);
+    let end_room = topology.end_room();
+    let mut objects: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut add = |t: &str, n: &str| {
+        objects
+            .entry(t.to_string())
+            .or_default()
+            .push(n.to_string())
+    };
+    add("robot", &model.robot);
+    for (l, loc) in topology.locations.iter().enumerate() {
+        if !known(l) {
+            continue;
+        }
+        let kind = match loc.kind {
+            LocationKind::Room(_) if Some(l) == end_room && knowledge.knows("endroom") => "endroom",
+            LocationKind::Room(_) => "room",
+            LocationKind::Hallway => "hallway",
+        };
+        add(kind, &loc.name);
+    }
+    for (human, _) in &model.humans {
+        add("human", human);
+    }
+    let mut atoms = BTreeSet::new();
+    let robot_at = topology.locations[model.robot_start].name.as_str();
+    atoms.insert(Atom::new("at", &[&model.robot, robot_at]));
+    atoms.insert(Atom::new("handempty", &[&model.robot]));
+    for (human, l) in &model.humans {
+        if knowledge.knows(human) && known(*l) {
+            atoms.insert(Atom::new("at", &[human, &topology.locations[*l].name]));
+        }
+    }
+    let mut colours = BTreeSet::new();
+    let mut distances = Vec::new();
+    for p in &topology.passages {
+        let (a, b) = p.joins;
+        if !known(a) || !known(b) {
+            continue;
+        }
+        let (na, nb) = (&topology.locations[a].name, &topology.locations[b].name);
+        atoms.insert(Atom::new("connected", &[na, nb]));
+        atoms.insert(Atom::new("connected", &[nb, na]));
+        let seconds = p.steps as f64 * topology.scale;
+        distances.push(InitFact::Distance(na.clone(), nb.clone(), seconds));
+        distances.push(InitFact::Distance(nb.clone(), na.clone(), seconds));
+    }
+    for (l, loc) in topology.locations.iter().enumerate() {
+        if known(l) && loc.kind.is_room() {
+            for colour in topology.door_colours(l) {
+                if topology
+                    .doors
+                    .iter()
+                    .any(|d| d.colour == colour && known(d.joins.0) && known(d.joins.1))
+                {
+                    atoms.insert(Atom::new("doorcolor", &[&loc.name, colour]));
+                    colours.insert(colour.to_string());
+                }
+            }
+        }
+    }
+    for c in colours {
+        add("color", &c);
+    }
+    for names in objects.values_mut() {
+        names.sort();
+        names.dedup();
+    }
+    distances.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+    let mut init: Vec<InitFact> = atoms.into_iter().map(InitFact::Atom).collect();
+    init.extend(distances);
+    ProblemFacts { objects, init }
+}

@@ -1,0 +1,381 @@
+//! The execution interface between an executive and a world.
+//!
+//! This is a contract: the simulator ([`crate::sim::Simulator`]) implements
+//! [`World`], tests implement it with [`ScriptedWorld`], and the executive
+//! drives either one without knowing which. Values are small and printable:
+//! a [`Command`] is a ground action in the USAR vocabulary
+//! (`(move cindy r1 h1)`), a [`Step`] says when it ran, how it ended
+//! ([`Outcome`]) and what the robot perceived ([`Observation`]s, in PDDL
+//! terms so they can update a planning problem directly).
+//!
+//! Rules every world follows:
+//! - One command runs at a time, from [`World::now`] to its end; time never
+//!   goes backwards.
+//! - A command that is not an action of the domain, or has the wrong number
+//!   of arguments, is `Rejected` and takes no time.
+//! - A command whose conditions do not hold in the real world (at its start
+//!   or at its end) `Failed`: the reason says why, and the observations
+//!   carry the facts the robot learned by failing (a blocked door, an item
+//!   that is not there).
+//! - Sensing reports only what is really there.
+
+use serde::Serialize;
+
+/// Simulated time in milliseconds since the start of the run. Integer so that
+/// runs are exactly reproducible.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct Time(pub u64);
+
+impl Time {
+    /// The time `seconds` after the start (rounded to the millisecond;
+    /// negative and non-finite values clamp to 0).
+    pub fn from_seconds(seconds: f64) -> Time {
+        if seconds.is_finite() && seconds > 0.0 {
+            Time((seconds * 1000.0).round() as u64)
+        } else {
+            Time(0)
+        }
+    }
+
+    /// Seconds since the start.
+    pub fn seconds(self) -> f64 {
+        self.0 as f64 / 1000.0
+    }
+
+    /// This time plus `d`.
+    pub fn after(self, d: Time) -> Time {
+        Time(self.0.saturating_add(d.0))
+    }
+}
+
+impl std::fmt::Display for Time {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{:03}", self.0 / 1000, self.0 % 1000)
+    }
+}
+
+/// A ground action to execute: `(name arg…)`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct Command {
+    /// The action's name (`move`, `lookfor`, `pickup`, `handover`).
+    pub name: String,
+    /// Its arguments in the domain's order.
+    pub args: Vec<String>,
+}
+
+impl Command {
+    /// A command from a name and arguments.
+    pub fn new(name: &str, args: &[&str]) -> Command {
+        Command {
+            name: name.to_string(),
+            args: args.iter().map(|a| a.to_string()).collect(),
+        }
+    }
+}
+
+impl std::fmt::Display for Command {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({}", self.name)?;
+        for a in &self.args {
+            write!(f, " {a}")?;
+        }
+        write!(f, ")")
+    }
+}
+
+/// A ground atom in the domain's vocabulary: `(at mk1 r1)`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct Atom {
+    /// The predicate.
+    pub predicate: String,
+    /// Its arguments.
+    pub args: Vec<String>,
+}
+
+impl Atom {
+    /// An atom from a predicate and arguments.
+    pub fn new(predicate: &str, args: &[&str]) -> Atom {
+        Atom {
+            predicate: predicate.to_string(),
+            args: args.iter().map(|a| a.to_string()).collect(),
+        }
+    }
+}
+
+impl std::fmt::Display for Atom {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "({}", self.predicate)?;
+        for a in &self.args {
+            write!(f, " {a}")?;
+        }
+        write!(f, ")")
+    }
+}
+
+/// Something the robot perceived.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Observation {
+    /// An object the robot had not seen before, with its type (`medkit`).
+    /// Its facts (location, visual attributes) follow as `Holds`.
+    NewObject {
+        /// The object's name in the world.
+        name: String,
+        /// Its type (a subtype of `item`).
+        type_name: String,
+    },
+    /// A fact observed true (includes closure facts such as `lookedfor`).
+    Holds {
+        /// The fact.
+        atom: Atom,
+    },
+    /// A fact observed false (an item is not where it was believed, a
+    /// passage is blocked, a human has left).
+    NotHolds {
+        /// The fact.
+        atom: Atom,
+    },
+}
+
+impl std::fmt::Display for Observation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Observation::NewObject { name, type_name } => write!(f, "new {name} - {type_name}"),
+            Observation::Holds { atom } => write!(f, "{atom}"),
+            Observation::NotHolds { atom } => write!(f, "(not {atom})"),
+        }
+    }
+}
+
+/// Why an action failed in the world.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum Failure {
+    /// The robot was not where the action says it starts.
+    RobotNotAt {
+        /// Where the action assumed it was.
+        location: String,
+    },
+    /// No passage joins the two locations.
+    NotConnected {
+        /// From.
+        from: String,
+        /// To.
+        to: String,
+    },
+    /// The passage is blocked.
+    Blocked {
+        /// From.
+        from: String,
+        /// To.
+        to: String,
+    },
+    /// An item or human is not at the location.
+    NotThere {
+        /// The item or human.
+        what: String,
+        /// Where it was expected.
+        location: String,
+    },
+    /// The robot's hand is not empty.
+    HandFull,
+    /// The robot does not hold the item.
+    NotHolding {
+        /// The item.
+        item: String,
+    },
+    /// The action failed by chance (a scripted failure probability).
+    Chance,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::RobotNotAt { location } => write!(f, "the robot is not at {location}"),
+            Failure::NotConnected { from, to } => write!(f, "no passage joins {from} and {to}"),
+            Failure::Blocked { from, to } => {
+                write!(f, "the passage between {from} and {to} is blocked")
+            }
+            Failure::NotThere { what, location } => write!(f, "{what} is not at {location}"),
+            Failure::HandFull => write!(f, "the robot's hand is not empty"),
+            Failure::NotHolding { item } => write!(f, "the robot does not hold {item}"),
+            Failure::Chance => write!(f, "the action failed (scripted failure probability)"),
+        }
+    }
+}
+
+/// How a command ended.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+pub enum Outcome {
+    /// It did what the domain says.
+    Succeeded,
+    /// The world did not allow it; no effect beyond what `Failure` says.
+    Failed {
+        /// Why.
+        failure: Failure,
+    },
+    /// Not an action of the domain (or malformed); no time passed.
+    Rejected {
+        /// Why, in words.
+        reason: String,
+    },
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Succeeded => write!(f, "succeeded"),
+            Outcome::Failed { failure } => write!(f, "failed: {failure}"),
+            Outcome::Rejected { reason } => write!(f, "rejected: {reason}"),
+        }
+    }
+}
+
+/// One executed command.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Step {
+    /// What was asked.
+    pub command: Command,
+    /// When it started.
+    pub start: Time,
+    /// When it ended (equal to `start` when rejected).
+    pub end: Time,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// What the robot perceived while doing it, in order.
+    pub observations: Vec<Observation>,
+}
+
+impl std::fmt::Display for Step {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "{}..{} {} {}",
+            self.start, self.end, self.command, self.outcome
+        )?;
+        for o in &self.observations {
+            writeln!(f, "  {o}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A world an executive can act in.
+pub trait World {
+    /// The current simulated time.
+    fn now(&self) -> Time;
+
+    /// Runs `command` from now until it ends and reports what happened.
+    fn execute(&mut self, command: &Command) -> Step;
+
+    /// Lets time pass, the robot idle, until `time` (no-op if it is not in
+    /// the future); returns what the robot perceived meanwhile.
+    fn wait_until(&mut self, time: Time) -> Vec<Observation>;
+}
+
+/// One scripted answer of a [`ScriptedWorld`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScriptedStep {
+    /// The command the script expects next.
+    pub expect: Command,
+    /// How long it takes.
+    pub duration: Time,
+    /// How it ends.
+    pub outcome: Outcome,
+    /// What the robot perceives.
+    pub observations: Vec<Observation>,
+}
+
+/// A world that answers from a script, for testing executives: each command
+/// must be the next one the script expects, otherwise it is rejected.
+#[derive(Clone, Debug, Default)]
+pub struct ScriptedWorld {
+    script: std::collections::VecDeque<ScriptedStep>,
+    now: Time,
+}
+
+impl ScriptedWorld {
+    /// A world that will answer with `script`, in order.
+    pub fn new(script: Vec<ScriptedStep>) -> ScriptedWorld {
+        ScriptedWorld {
+            script: script.into(),
+            now: Time(0),
+        }
+    }
+
+    /// How many scripted steps are left.
+    pub fn remaining(&self) -> usize {
+        self.script.len()
+    }
+}
+
+impl World for ScriptedWorld {
+    fn now(&self) -> Time {
+        self.now
+    }
+
+    fn execute(&mut self, command: &Command) -> Step {
+        let start = self.now;
+        let reject = |reason: String| Step {
+            command: command.clone(),
+            start,
+            end: start,
+            outcome: Outcome::Rejected { reason },
+            observations: Vec::new(),
+        };
+        match self.script.front() {
+            None => reject("the script has no more steps".into()),
+            Some(next) if next.expect != *command => {
+                reject(format!("the script expected {}", next.expect))
+            }
+            Some(_) => {
+                let Some(next) = self.script.pop_front() else {
+                    return reject("the script has no more steps".into());
+                };
+                self.now = start.after(next.duration);
+                Step {
+                    command: next.expect,
+                    start,
+                    end: self.now,
+                    outcome: next.outcome,
+                    observations: next.observations,
+                }
+            }
+        }
+    }
+
+    fn wait_until(&mut self, time: Time) -> Vec<Observation> {
+        self.now = self.now.max(time);
+        Vec::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scripted_world_answers_in_order_and_rejects_surprises() {
+        let mv = Command::new("move", &["cindy", "r1", "h1"]);
+        let mut world = ScriptedWorld::new(vec![ScriptedStep {
+            expect: mv.clone(),
+            duration: Time::from_seconds(4.0),
+            outcome: Outcome::Succeeded,
+            observations: vec![Observation::Holds {
+                atom: Atom::new("at", &["cmdrZ", "h1"]),
+            }],
+        }]);
+        let other = world.execute(&Command::new("lookfor", &["cindy", "mk", "r1"]));
+        assert!(matches!(other.outcome, Outcome::Rejected { .. }));
+        assert_eq!(world.now(), Time(0));
+        let step = world.execute(&mv);
+        assert_eq!(
+            step.to_string(),
+            "0.000..4.000 (move cindy r1 h1) succeeded\n  (at cmdrZ h1)\n"
+        );
+        assert_eq!(world.remaining(), 0);
+        world.wait_until(Time(1000));
+        assert_eq!(world.now(), Time(4000));
+    }
+}
