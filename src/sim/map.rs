@@ -523,11 +523,23 @@ impl MapParser {
             });
         }
         if !closed {
-            self.diagnostics.push(
-                Diagnostic::error(codes::BAD_GRID, "the grid is never closed")
-                    .with_primary(keyword_span, "this grid")
-                    .with_help("end the drawing with a line that says `end`"),
-            );
+            // Guess where the drawing stops: at the first row that reads like
+            // a declaration; parse the rest as declarations again.
+            let stop = rows.iter().position(|r| {
+                let first = r.text.split_whitespace().next().unwrap_or("");
+                KEYWORDS.split(", ").any(|k| k == first)
+            });
+            let mut d = Diagnostic::error(codes::BAD_GRID, "the grid is never closed")
+                .with_primary(keyword_span, "this grid")
+                .with_help("end the drawing with a line that says `end`");
+            if let Some(k) = stop {
+                let row = &rows[k];
+                let span = Span::new(self.source, row.offset, row.offset + row.text.len());
+                d = d.with_secondary(span, "the drawing seems to end before this declaration");
+                lines.pos = row.offset;
+                rows.truncate(k);
+            }
+            self.diagnostics.push(d);
         }
         while rows.last().is_some_and(|r| r.text.is_empty()) {
             rows.pop();

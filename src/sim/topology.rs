@@ -217,6 +217,9 @@ pub fn build(map: &MapFile) -> (Option<Topology>, Vec<Diagnostic>) {
     let mut locations = Vec::new();
     for (id, decl) in map.locations.iter().enumerate() {
         let cells = std::mem::take(&mut grouped[id]);
+        if legend.rejected.contains(&id) {
+            continue;
+        }
         if let Some(location) = location(map, &kinds, id, decl, cells, &mut diagnostics) {
             locations.push(location);
         }
@@ -271,6 +274,9 @@ fn has_errors(diagnostics: &[Diagnostic]) -> bool {
 
 /// Which character means what.
 struct Legend {
+    /// Locations whose character was already taken (reported once, as a
+    /// duplicate, not again as "not drawn").
+    rejected: std::collections::BTreeSet<LocId>,
     locations: BTreeMap<char, LocId>,
     entrances: BTreeMap<char, LocId>,
     doors: BTreeMap<char, usize>,
@@ -299,6 +305,7 @@ impl Legend {
             }
         };
         let mut legend = Legend {
+            rejected: std::collections::BTreeSet::new(),
             locations: BTreeMap::new(),
             entrances: BTreeMap::new(),
             doors: BTreeMap::new(),
@@ -306,6 +313,8 @@ impl Legend {
         for (id, decl) in map.locations.iter().enumerate() {
             if claim(decl.cell, diagnostics) {
                 legend.locations.insert(decl.cell.ch, id);
+            } else {
+                legend.rejected.insert(id);
             }
             if let Some(e) = decl.entrance
                 && claim(e, diagnostics)
