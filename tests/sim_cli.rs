@@ -1,0 +1,64 @@
+//! `cindy sim` end to end: whole command output snapshotted.
+
+use std::process::Command;
+
+fn cindy(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cindy"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run cindy");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn sim_runs_a_plan_and_prints_trace_and_renderings() {
+    let (code, stdout, stderr) = cindy(&[
+        "sim",
+        "domains/usar/maps/s1.map",
+        "--plan",
+        "domains/usar/maps/s1.plan",
+        "--render-every",
+        "7.5",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    insta::assert_snapshot!(stdout);
+}
+
+#[test]
+fn sim_prints_json_lines() {
+    let (code, stdout, _) = cindy(&[
+        "sim",
+        "domains/usar/maps/s2-faulted.map",
+        "--plan",
+        "domains/usar/maps/s2.plan",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    for line in stdout.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).expect(line);
+        assert!(v["event"].is_string());
+    }
+    assert!(stdout.contains("\"reason\":\"blocked\""));
+}
+
+#[test]
+fn sim_reports_bad_maps_and_plans() {
+    let (code, _, stderr) = cindy(&[
+        "sim",
+        "tests/fixtures/maps/err/unknown_location.map",
+        "--plan",
+        "tests/fixtures/maps/bad.plan",
+    ]);
+    assert_eq!(code, 1);
+    insta::assert_snapshot!(stderr);
+    let (code, _, stderr) = cindy(&["sim", "no/such.map"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("cannot read no/such.map"));
+}
