@@ -62,3 +62,16 @@ fn sim_reports_bad_maps_and_plans() {
     assert_eq!(code, 2);
     assert!(stderr.contains("cannot read no/such.map"));
 }
+
+#[test]
+fn sim_warns_about_plan_steps_it_will_reject() {
+    let (code, stdout, stderr) = cindy(&[
+        "sim",
+        "domains/usar/maps/s1.map",
+        "--plan",
+        "tests/fixtures/maps/rejected.plan",
+    ]);
+    assert_eq!(code, 0, "warnings do not stop the run");
+    assert!(stdout.contains("rejected:"));
+    insta::assert_snapshot!(stderr);
+}

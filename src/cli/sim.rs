@@ -86,6 +86,9 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
         }
         None => None,
     };
+    if let (Some(m), Some(p)) = (model.as_ref(), plan.as_ref()) {
+        diagnostics.extend(run::check_plan(m, p));
+    }
     crate::diag::sort(&mut diagnostics);
     let failed = diagnostics.iter().any(Diagnostic::is_error);
     if !diagnostics.is_empty() {

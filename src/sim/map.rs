@@ -204,7 +204,7 @@ pub struct MapFile {
     pub faults: Vec<FaultDecl>,
 }
 
-/// Diagnostic codes of the map parser and checker (E0700–E0729, W0700–W0709).
+/// Diagnostic codes of the map parser and checker (E0701–E0715, W0701–W0703).
 pub mod codes {
     /// A line starts with an unknown keyword.
     pub const UNKNOWN_KEYWORD: &str = "E0701";
@@ -241,6 +241,8 @@ pub mod codes {
     pub const END_ROOM_MISMATCH: &str = "W0701";
     /// A location the robot can never reach.
     pub const UNREACHABLE: &str = "W0702";
+    /// A plan step the simulator will reject (checked against the map).
+    pub const PLAN_STEP_REJECTED: &str = "W0703";
 }
 
 /// The grid characters with a built-in meaning.

@@ -68,6 +68,15 @@ pub enum Fault {
 /// The actions the simulator executes (the USAR domain).
 pub const ACTIONS: [&str; 4] = ["move", "lookfor", "pickup", "handover"];
 
+/// The durations of domains/usar/domain.pddl, used when a map declares none.
+pub fn default_duration(action: &str) -> f64 {
+    match action {
+        "lookfor" => 5.0,
+        "pickup" | "handover" => 2.0,
+        _ => 1.0,
+    }
+}
+
 /// A map ready to simulate.
 #[derive(Clone, Debug)]
 pub struct MapModel {
@@ -81,7 +90,7 @@ pub struct MapModel {
     pub humans: Vec<(String, LocId)>,
     /// Items of the hidden truth, in declaration order.
     pub items: Vec<Item>,
-    /// Seconds of `lookfor`, `pickup`, `handover` (default 1 each).
+    /// Seconds of `lookfor`, `pickup`, `handover` declared by the map.
     pub durations: BTreeMap<String, f64>,
     /// Names the robot does not know at the start (locations, humans,
     /// `endroom`).
@@ -91,9 +100,13 @@ pub struct MapModel {
 }
 
 impl MapModel {
-    /// The duration in seconds of a non-move action.
+    /// The duration in seconds of a non-move action: the map's `duration`
+    /// line, else the USAR domain's (lookfor 5, pickup 2, handover 2).
     pub fn duration(&self, action: &str) -> f64 {
-        self.durations.get(action).copied().unwrap_or(1.0)
+        self.durations
+            .get(action)
+            .copied()
+            .unwrap_or_else(|| default_duration(action))
     }
 
     /// The name of location `id`.
