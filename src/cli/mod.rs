@@ -7,6 +7,7 @@ mod check;
 mod fmt;
 mod fs;
 mod output;
+mod sim;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -38,6 +39,8 @@ enum Command {
     Check(check::Args),
     /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
     Fmt(fmt::Args),
+    /// Run a plan open-loop in the grid-world simulator.
+    Sim(sim::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -53,6 +56,7 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Sim(args) => sim::run(args),
     };
     ExitCode::from(status)
 }
