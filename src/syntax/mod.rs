@@ -6,3 +6,4 @@
 //! [`crate::diag::Diagnostic`]s that speak the author's language.
 
 pub mod kb;
+pub mod pddl;

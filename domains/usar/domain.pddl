@@ -1,0 +1,78 @@
+; The urban search and rescue domain of the paper (Talamadupula et al.,
+; "Planning for human-robot teaming in open worlds", sections 3, 5 and 6).
+;
+; A robot (cindy) moves between rooms and a hallway, looks for items,
+; picks them up and hands them to humans. Durations are seconds of simulated
+; time; move durations are the map's shortest-path distances, which the
+; problem gives as (distance ?a ?b).
+;
+; lookfor is the sensing action of open-world quantified goals: it closes
+; the world for one item and one room ((lookedfor ?i ?l)) and, optimistically,
+; finds the item there ((found ?i ?l), (at ?i ?l)); the executive replans
+; when the world says otherwise.
+;
+; Names and argument orders are the vocabulary contract shared with the
+; simulator and the planner (briefs/USAR.md): extend, never rename.
+
+(define (domain usar)
+  (:requirements :typing :durative-actions :numeric-fluents :negative-preconditions)
+
+  (:types
+    location locatable color symbol shape - object
+    room hallway - location
+    endroom - room
+    robot human item - locatable
+    medkit - item)
+
+  (:predicates
+    (at ?x - locatable ?l - location)
+    (connected ?a - location ?b - location)
+    (holding ?r - robot ?i - item)
+    (handempty ?r - robot)
+    (has ?h - human ?i - item)
+    (lookedfor ?i - item ?l - room)
+    (found ?i - item ?l - room)
+    (hascolor ?i - item ?c - color)
+    (hassymbol ?i - item ?s - symbol)
+    (hasshape ?i - item ?s - shape)
+    (doorcolor ?l - room ?c - color))
+
+  (:functions
+    (distance ?a - location ?b - location) - number)
+
+  (:durative-action move
+    :parameters (?r - robot ?from - location ?to - location)
+    :duration (= ?duration (distance ?from ?to))
+    :condition (and (at start (at ?r ?from))
+                    (over all (connected ?from ?to)))
+    :effect (and (at start (not (at ?r ?from)))
+                 (at end (at ?r ?to))))
+
+  (:durative-action lookfor
+    :parameters (?r - robot ?i - item ?l - room)
+    :duration (= ?duration 5)
+    :condition (and (at start (not (lookedfor ?i ?l)))
+                    (over all (at ?r ?l)))
+    :effect (and (at end (lookedfor ?i ?l))
+                 (at end (found ?i ?l))
+                 (at end (at ?i ?l))))
+
+  (:durative-action pickup
+    :parameters (?r - robot ?i - item ?l - location)
+    :duration (= ?duration 2)
+    :condition (and (at start (at ?i ?l))
+                    (at start (handempty ?r))
+                    (over all (at ?r ?l)))
+    :effect (and (at start (not (handempty ?r)))
+                 (at start (not (at ?i ?l)))
+                 (at end (holding ?r ?i))))
+
+  (:durative-action handover
+    :parameters (?r - robot ?i - item ?h - human ?l - location)
+    :duration (= ?duration 2)
+    :condition (and (at start (holding ?r ?i))
+                    (over all (at ?r ?l))
+                    (over all (at ?h ?l)))
+    :effect (and (at end (not (holding ?r ?i)))
+                 (at end (handempty ?r))
+                 (at end (has ?h ?i)))))

@@ -1,0 +1,38 @@
+; S3 with a deadline ("You have five minutes."): a room's reward counts only if
+; its medkit is found within 300 seconds, so rooms too far away do not pay.
+(define (problem usar-s3-deadline)
+  (:domain usar)
+  (:requirements :open-world-goals :soft-goals :goal-deadlines)
+  (:objects
+    cindy - robot
+    cmdrX cmdrZ - human
+    hall - hallway
+    room1 room2 room3 - room
+    room4 - endroom
+    white green blue red - color
+    redcross - symbol
+    box - shape)
+  (:init
+    (at cindy room1)
+    (handempty cindy)
+    (at cmdrX room1)
+    (at cmdrZ room2)
+    (doorcolor room1 white)
+    (doorcolor room2 green)
+    (doorcolor room3 blue)
+    (doorcolor room4 red)
+    (connected room1 hall) (connected hall room1)
+    (= (distance room1 hall) 4) (= (distance hall room1) 4)
+    (connected room2 hall) (connected hall room2)
+    (= (distance room2 hall) 6) (= (distance hall room2) 6)
+    (connected room3 hall) (connected hall room3)
+    (= (distance room3 hall) 8) (= (distance hall room3) 8)
+    (connected room4 hall) (connected hall room4)
+    (= (distance room4 hall) 12) (= (distance hall room4) 12))
+  (:open
+    (forall ?r - room
+      (sense ?mk - medkit
+        (lookedfor ?mk ?r)
+        (and (hascolor ?mk white) (hassymbol ?mk redcross) (hasshape ?mk box))
+        (:goal (within 300 (found ?mk ?r)) [100] - soft))))
+  (:metric maximize (- 0 (total-time))))

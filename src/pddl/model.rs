@@ -1,0 +1,678 @@
+//! The typed planning task: what grounding, search, validation and the
+//! open-world machinery work on.
+//!
+//! Nothing here depends on PDDL syntax. Every name is interned once and
+//! referred to by a small id ([`TypeId`], [`ObjectId`], [`PredicateId`],
+//! [`FunctionId`]); variables are indices into the [`Variable`] table of
+//! their scope (an action, an axiom, the goals, an open goal). Names are
+//! matched case-insensitively and displayed with the spelling of their first
+//! declaration (`cmdrZ` stays `cmdrZ`).
+
+use std::collections::{BTreeMap, BTreeSet};
+
+pub use crate::syntax::pddl::ast::{AssignOp, BinOp, CompareOp, Quantifier, TimeSpec};
+
+macro_rules! id_type {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name(pub u32);
+        impl $name {
+            /// The id as an index into its table.
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+    };
+}
+
+id_type!(
+    /// A type; `TypeId(0)` is `object`.
+    TypeId
+);
+id_type!(
+    /// An object or constant.
+    ObjectId
+);
+id_type!(
+    /// A predicate.
+    PredicateId
+);
+id_type!(
+    /// A numeric (or object) function.
+    FunctionId
+);
+id_type!(
+    /// A variable of one scope.
+    VarId
+);
+
+/// Where a type or object comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Origin {
+    /// Built into PDDL (`object`).
+    Builtin,
+    /// The domain (`:types`, `:constants`).
+    Domain,
+    /// The problem (`:objects`, cindy's problem `:types`).
+    Problem,
+    /// Created while running (OWQG runtime objects such as `medkit!1`, types
+    /// learnt from a human).
+    Runtime,
+}
+
+/// A type and its parent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TypeDef {
+    /// Display name.
+    pub name: String,
+    /// The parent type; `None` only for `object`.
+    pub parent: Option<TypeId>,
+    /// Who declared it.
+    pub origin: Origin,
+}
+
+/// An object or constant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Display name.
+    pub name: String,
+    /// Its declared types (usually one; an object declared twice with two
+    /// types has both).
+    pub types: Vec<TypeId>,
+    /// Domain constant, problem object or runtime object.
+    pub origin: Origin,
+}
+
+impl Object {
+    /// Whether the system created this object at run time (OWQG).
+    pub fn is_runtime(&self) -> bool {
+        self.origin == Origin::Runtime
+    }
+}
+
+/// A typed parameter of a predicate or function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// Name without `?`.
+    pub name: String,
+    /// Accepted types (more than one for `(either …)`).
+    pub types: Vec<TypeId>,
+}
+
+/// A predicate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Predicate {
+    /// Display name.
+    pub name: String,
+    /// Parameters.
+    pub params: Vec<Param>,
+    /// Whether an axiom (`:derived`) defines it.
+    pub derived: bool,
+}
+
+/// A function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Function {
+    /// Display name.
+    pub name: String,
+    /// Parameters.
+    pub params: Vec<Param>,
+    /// `None` for numeric functions, the type for object fluents.
+    pub object_type: Option<TypeId>,
+}
+
+/// A variable of one scope.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    /// Name without `?`.
+    pub name: String,
+    /// Accepted types.
+    pub types: Vec<TypeId>,
+}
+
+/// An argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Term {
+    /// A constant or object.
+    Object(ObjectId),
+    /// A variable of the enclosing scope.
+    Var(VarId),
+}
+
+/// A lifted atom.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Atom {
+    /// The predicate.
+    pub predicate: PredicateId,
+    /// Its arguments.
+    pub args: Vec<Term>,
+}
+
+/// A lifted function application.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FluentRef {
+    /// The function.
+    pub function: FunctionId,
+    /// Its arguments.
+    pub args: Vec<Term>,
+}
+
+/// A numeric expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// A constant.
+    Number(f64),
+    /// A function value.
+    Fluent(FluentRef),
+    /// `?duration` of the enclosing durative action.
+    Duration,
+    /// `(total-time)` in a metric.
+    TotalTime,
+    /// `(is-violated p)` in a metric: how many times `p` is violated.
+    IsViolated(String),
+    /// `(- e)`.
+    Neg(Box<Expr>),
+    /// `(op a b)`.
+    Op(BinOp, Box<Expr>, Box<Expr>),
+}
+
+/// A condition (precondition, goal, effect condition).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Condition {
+    /// Always true (an empty precondition).
+    True,
+    /// A predicate holds.
+    Atom(Atom),
+    /// Two terms denote the same object.
+    Equal(Term, Term),
+    /// Negation.
+    Not(Box<Condition>),
+    /// Conjunction.
+    And(Vec<Condition>),
+    /// Disjunction.
+    Or(Vec<Condition>),
+    /// `a → b`.
+    Imply(Box<Condition>, Box<Condition>),
+    /// Universal quantification over variables of the scope.
+    Forall(Vec<VarId>, Box<Condition>),
+    /// Existential quantification over variables of the scope.
+    Exists(Vec<VarId>, Box<Condition>),
+    /// Numeric comparison.
+    Compare(CompareOp, Expr, Expr),
+    /// A named preference (in a precondition; goal preferences live in
+    /// [`Goals::preferences`]).
+    Preference(String, Box<Condition>),
+    /// A condition at a time point of a durative action (only inside
+    /// conditional effects of durative actions).
+    Timed(TimeSpec, Box<Condition>),
+}
+
+/// One simple effect, with the `forall` variables and `when` condition that
+/// guard it (nested `and`/`forall`/`when` are flattened when lowering).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Effect {
+    /// Universally quantified variables (from enclosing `forall`s).
+    pub forall: Vec<VarId>,
+    /// The `when` condition (`Condition::True` when unconditional).
+    pub condition: Condition,
+    /// What happens.
+    pub kind: EffectKind,
+}
+
+/// What a simple effect does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EffectKind {
+    /// Makes an atom true.
+    Add(Atom),
+    /// Makes an atom false.
+    Delete(Atom),
+    /// Changes a function value.
+    Numeric {
+        /// `assign`, `increase`, ….
+        op: AssignOp,
+        /// The changed function.
+        fluent: FluentRef,
+        /// The operand (may use `?duration`).
+        value: Expr,
+    },
+}
+
+/// `(op ?duration value)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DurationConstraint {
+    /// `=`, `<=`, `>=`, `<`, `>`.
+    pub op: CompareOp,
+    /// The bound.
+    pub value: Expr,
+}
+
+/// An action schema.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Action {
+    /// Display name.
+    pub name: String,
+    /// The parameters, in order (indices into `vars`).
+    pub params: Vec<VarId>,
+    /// Every variable of the action: parameters first, then quantified ones.
+    pub vars: Vec<Variable>,
+    /// Conditions and effects.
+    pub body: ActionBody,
+}
+
+/// Instantaneous or durative.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ActionBody {
+    /// A classical action.
+    Instant {
+        /// Precondition.
+        precondition: Condition,
+        /// Effects.
+        effects: Vec<Effect>,
+    },
+    /// A PDDL 2.1 durative action.
+    Durative(Box<DurativeBody>),
+}
+
+/// The parts of a durative action.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DurativeBody {
+    /// Duration constraints (all must hold); empty means any duration.
+    pub duration: Vec<DurationConstraint>,
+    /// `at start` conditions.
+    pub at_start: Condition,
+    /// `over all` conditions.
+    pub over_all: Condition,
+    /// `at end` conditions.
+    pub at_end: Condition,
+    /// `at start` effects.
+    pub start_effects: Vec<Effect>,
+    /// `at end` effects.
+    pub end_effects: Vec<Effect>,
+}
+
+impl Action {
+    /// Whether this is a durative action.
+    pub fn is_durative(&self) -> bool {
+        matches!(self.body, ActionBody::Durative(_))
+    }
+}
+
+/// A derived predicate's rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axiom {
+    /// The derived predicate.
+    pub predicate: PredicateId,
+    /// Its parameters (indices into `vars`).
+    pub params: Vec<VarId>,
+    /// Parameters, then quantified variables.
+    pub vars: Vec<Variable>,
+    /// When it holds.
+    pub body: Condition,
+}
+
+/// A ground atom.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundAtom {
+    /// The predicate.
+    pub predicate: PredicateId,
+    /// The objects.
+    pub args: Vec<ObjectId>,
+}
+
+/// A ground function application.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundFluent {
+    /// The function.
+    pub function: FunctionId,
+    /// The objects.
+    pub args: Vec<ObjectId>,
+}
+
+/// What a timed initial literal does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TimedEvent {
+    /// The atom becomes true.
+    Add(GroundAtom),
+    /// The atom becomes false.
+    Delete(GroundAtom),
+    /// The function takes the value.
+    Assign(GroundFluent, f64),
+}
+
+/// `(at 10 (p a))`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedLiteral {
+    /// When, in time units from the start.
+    pub time: f64,
+    /// What happens.
+    pub event: TimedEvent,
+}
+
+/// The initial state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Init {
+    /// True atoms (closed world: everything else is false).
+    pub facts: BTreeSet<GroundAtom>,
+    /// Function values (undefined when absent).
+    pub values: BTreeMap<GroundFluent, f64>,
+    /// Timed initial literals, in time order.
+    pub timed: Vec<TimedLiteral>,
+}
+
+/// A goal with its reward and deadline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GoalItem {
+    /// The formula, over the variables of its scope.
+    pub condition: Condition,
+    /// `Some(r)` for a soft goal worth `r` (`[100] - soft`); `None` for a
+    /// hard goal.
+    pub reward: Option<f64>,
+    /// The goal must hold by this time (`(within 300 …)`).
+    pub deadline: Option<f64>,
+}
+
+impl GoalItem {
+    /// Whether the plan may skip this goal.
+    pub fn is_soft(&self) -> bool {
+        self.reward.is_some()
+    }
+}
+
+/// A PDDL3 goal preference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Preference {
+    /// Its name (`p0`, or `anonymous` when unnamed).
+    pub name: String,
+    /// Variables of enclosing `forall`s (one preference per binding).
+    pub forall: Vec<VarId>,
+    /// The preferred condition.
+    pub condition: Condition,
+}
+
+/// Everything the problem asks for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Goals {
+    /// Variables bound by quantifiers in goal formulas.
+    pub vars: Vec<Variable>,
+    /// Hard and reward-carrying soft goals, in file order.
+    pub items: Vec<GoalItem>,
+    /// PDDL3 preferences (their costs are in [`Task::preference_costs`]).
+    pub preferences: Vec<Preference>,
+}
+
+/// An open-world quantified goal (paper, section 5.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenGoal {
+    /// `forall` (every object of the quantified type) or `exists` (one).
+    /// A block without a quantifier is a `forall` over no variables.
+    pub quantifier: Quantifier,
+    /// The block's variables: quantified ones first, then the sensed one.
+    pub vars: Vec<Variable>,
+    /// The quantified variables (`?r - room`).
+    pub quantified: Vec<VarId>,
+    /// The sensed variable (`?mk`).
+    pub sense_var: VarId,
+    /// The sensed type (`medkit`); runtime objects get this type.
+    pub sense_type: TypeId,
+    /// The closure condition (`(lookedfor ?mk ?r)`): once true, sensing is done.
+    pub closure: Atom,
+    /// What holds of a sensed object (`(hascolor ?mk white)`).
+    pub facts: Vec<Atom>,
+    /// The goals each instance adds.
+    pub goals: Vec<GoalItem>,
+}
+
+/// The metric.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    /// `maximize` or `minimize`.
+    pub maximize: bool,
+    /// The expression.
+    pub expr: Expr,
+}
+
+/// A planning task: a domain and (optionally) a problem, resolved and typed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Task {
+    /// The domain's name.
+    pub domain_name: String,
+    /// The problem's name (empty for a domain checked alone).
+    pub problem_name: String,
+    /// Declared requirements (without `:`), of domain and problem.
+    pub requirements: BTreeSet<String>,
+    /// Types; index 0 is `object`.
+    pub types: Vec<TypeDef>,
+    /// Constants, then objects, then runtime objects.
+    pub objects: Vec<Object>,
+    /// Predicates.
+    pub predicates: Vec<Predicate>,
+    /// Functions.
+    pub functions: Vec<Function>,
+    /// Action schemas.
+    pub actions: Vec<Action>,
+    /// Derived-predicate rules.
+    pub axioms: Vec<Axiom>,
+    /// The initial state.
+    pub init: Init,
+    /// The goals.
+    pub goals: Goals,
+    /// Open-world quantified goals.
+    pub open: Vec<OpenGoal>,
+    /// The metric, if any.
+    pub metric: Option<Metric>,
+    /// Cost of violating each preference, by name, read off the metric
+    /// (positive = worse), in the metric's minimising sense.
+    pub preference_costs: BTreeMap<String, f64>,
+    index: Index,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Index {
+    types: BTreeMap<String, TypeId>,
+    objects: BTreeMap<String, ObjectId>,
+    predicates: BTreeMap<String, PredicateId>,
+    functions: BTreeMap<String, FunctionId>,
+    actions: BTreeMap<String, usize>,
+}
+
+/// Case-folded lookup key of a name.
+pub fn key(name: &str) -> String {
+    name.to_ascii_lowercase()
+}
+
+/// Why [`Task::add_type`] or [`Task::add_runtime_object`] refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AddError {
+    /// The name is taken.
+    Exists(String),
+    /// The parent or object type does not exist.
+    UnknownType(String),
+}
+
+impl std::fmt::Display for AddError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AddError::Exists(n) => write!(f, "`{n}` is already defined"),
+            AddError::UnknownType(n) => write!(f, "there is no type `{n}`"),
+        }
+    }
+}
+
+impl Task {
+    /// A task with only the type `object`.
+    pub fn empty() -> Task {
+        let mut t = Task::default();
+        t.types.push(TypeDef {
+            name: "object".into(),
+            parent: None,
+            origin: Origin::Builtin,
+        });
+        t.index.types.insert("object".into(), TypeId(0));
+        t
+    }
+
+    /// The type named `name` (any case).
+    pub fn type_id(&self, name: &str) -> Option<TypeId> {
+        self.index.types.get(&key(name)).copied()
+    }
+    /// The object or constant named `name`.
+    pub fn object_id(&self, name: &str) -> Option<ObjectId> {
+        self.index.objects.get(&key(name)).copied()
+    }
+    /// The predicate named `name`.
+    pub fn predicate_id(&self, name: &str) -> Option<PredicateId> {
+        self.index.predicates.get(&key(name)).copied()
+    }
+    /// The function named `name`.
+    pub fn function_id(&self, name: &str) -> Option<FunctionId> {
+        self.index.functions.get(&key(name)).copied()
+    }
+    /// The action named `name`.
+    pub fn action(&self, name: &str) -> Option<&Action> {
+        self.index
+            .actions
+            .get(&key(name))
+            .map(|&i| &self.actions[i])
+    }
+
+    /// A type by id.
+    pub fn type_def(&self, id: TypeId) -> &TypeDef {
+        &self.types[id.index()]
+    }
+    /// An object by id.
+    pub fn object(&self, id: ObjectId) -> &Object {
+        &self.objects[id.index()]
+    }
+    /// A predicate by id.
+    pub fn predicate(&self, id: PredicateId) -> &Predicate {
+        &self.predicates[id.index()]
+    }
+    /// A function by id.
+    pub fn function(&self, id: FunctionId) -> &Function {
+        &self.functions[id.index()]
+    }
+
+    /// Whether `sub` is `sup` or below it.
+    pub fn is_subtype(&self, sub: TypeId, sup: TypeId) -> bool {
+        let mut t = Some(sub);
+        let mut steps = 0;
+        while let Some(id) = t {
+            if id == sup {
+                return true;
+            }
+            steps += 1;
+            if steps > self.types.len() {
+                return false;
+            }
+            t = self.types.get(id.index()).and_then(|d| d.parent);
+        }
+        false
+    }
+
+    /// Whether object `o` belongs to one of `types`.
+    pub fn object_has_type(&self, o: ObjectId, types: &[TypeId]) -> bool {
+        self.object(o)
+            .types
+            .iter()
+            .any(|&t| types.iter().any(|&s| self.is_subtype(t, s)))
+    }
+
+    /// Every object belonging to one of `types`, in id order.
+    pub fn objects_of(&self, types: &[TypeId]) -> Vec<ObjectId> {
+        (0..self.objects.len() as u32)
+            .map(ObjectId)
+            .filter(|&o| self.object_has_type(o, types))
+            .collect()
+    }
+
+    /// Adds a subtype of `parent` (cindy extension: problems and the
+    /// dialogue add types such as `fire-extinguisher - item`).
+    pub fn add_type(
+        &mut self,
+        name: &str,
+        parent: TypeId,
+        origin: Origin,
+    ) -> Result<TypeId, AddError> {
+        if self.type_id(name).is_some() {
+            return Err(AddError::Exists(name.into()));
+        }
+        if parent.index() >= self.types.len() {
+            return Err(AddError::UnknownType(format!("#{}", parent.0)));
+        }
+        let id = TypeId(self.types.len() as u32);
+        self.types.push(TypeDef {
+            name: name.into(),
+            parent: Some(parent),
+            origin,
+        });
+        self.index.types.insert(key(name), id);
+        Ok(id)
+    }
+
+    /// Adds an object of type `ty`.
+    pub fn add_object(
+        &mut self,
+        name: &str,
+        ty: TypeId,
+        origin: Origin,
+    ) -> Result<ObjectId, AddError> {
+        if self.object_id(name).is_some() {
+            return Err(AddError::Exists(name.into()));
+        }
+        if ty.index() >= self.types.len() {
+            return Err(AddError::UnknownType(format!("#{}", ty.0)));
+        }
+        let id = ObjectId(self.objects.len() as u32);
+        self.objects.push(Object {
+            name: name.into(),
+            types: vec![ty],
+            origin,
+        });
+        self.index.objects.insert(key(name), id);
+        Ok(id)
+    }
+
+    /// Adds a system-generated object such as `medkit!1`: the first free
+    /// name `BASE!N`.
+    pub fn add_runtime_object(&mut self, base: &str, ty: TypeId) -> Result<ObjectId, AddError> {
+        let mut n = 1;
+        while self.object_id(&format!("{base}!{n}")).is_some() {
+            n += 1;
+        }
+        self.add_object(&format!("{base}!{n}"), ty, Origin::Runtime)
+    }
+
+    pub(crate) fn add_predicate(&mut self, p: Predicate) -> Result<PredicateId, AddError> {
+        if self.predicate_id(&p.name).is_some() {
+            return Err(AddError::Exists(p.name));
+        }
+        let id = PredicateId(self.predicates.len() as u32);
+        self.index.predicates.insert(key(&p.name), id);
+        self.predicates.push(p);
+        Ok(id)
+    }
+
+    pub(crate) fn add_function(&mut self, f: Function) -> Result<FunctionId, AddError> {
+        if self.function_id(&f.name).is_some() {
+            return Err(AddError::Exists(f.name));
+        }
+        let id = FunctionId(self.functions.len() as u32);
+        self.index.functions.insert(key(&f.name), id);
+        self.functions.push(f);
+        Ok(id)
+    }
+
+    pub(crate) fn add_action(&mut self, a: Action) -> Result<(), AddError> {
+        if self.action(&a.name).is_some() {
+            return Err(AddError::Exists(a.name));
+        }
+        self.index.actions.insert(key(&a.name), self.actions.len());
+        self.actions.push(a);
+        Ok(())
+    }
+
+    pub(crate) fn set_type_parent(&mut self, t: TypeId, parent: TypeId) {
+        self.types[t.index()].parent = Some(parent);
+    }
+}

@@ -1,0 +1,99 @@
+//! Every IPC domain and problem in `../shared/benchmarks/ipc/` must parse,
+//! lower and check without errors. The test lists every failure.
+
+use cindy::diag::render;
+use cindy::source::Sources;
+use std::path::{Path, PathBuf};
+
+fn benchmark_root() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let candidates = [
+        std::env::var_os("CINDY_IPC_DIR").map(PathBuf::from),
+        Some(manifest.join("../shared/benchmarks/ipc")),
+        Some(manifest.join("../../shared/benchmarks/ipc")),
+        Some(PathBuf::from("/work/shared/benchmarks/ipc")),
+    ];
+    candidates
+        .into_iter()
+        .flatten()
+        .find(|p| p.is_dir())
+        .expect("the IPC benchmarks are missing: set CINDY_IPC_DIR to shared/benchmarks/ipc")
+}
+
+/// (domain, problem) pairs: `pNN.pddl` goes with `domain-pNN.pddl` when
+/// that exists, else with `domain.pddl`.
+fn pairs(root: &Path) -> Vec<(PathBuf, PathBuf)> {
+    let mut out = Vec::new();
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    for track in std::fs::read_dir(root).unwrap().flatten() {
+        if track.path().is_dir() {
+            for d in std::fs::read_dir(track.path()).unwrap().flatten() {
+                if d.path().is_dir() {
+                    dirs.push(d.path());
+                }
+            }
+        }
+    }
+    dirs.sort();
+    for dir in dirs {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .collect();
+        files.sort();
+        for f in &files {
+            let name = f.file_name().unwrap().to_string_lossy().to_string();
+            if name.starts_with("domain") || !name.ends_with(".pddl") {
+                continue;
+            }
+            let own = dir.join(format!("domain-{name}"));
+            let domain = if own.exists() {
+                own
+            } else {
+                dir.join("domain.pddl")
+            };
+            out.push((domain, f.clone()));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_ipc_benchmark_loads_without_errors() {
+    let root = benchmark_root();
+    let pairs = pairs(&root);
+    assert!(
+        pairs.len() >= 300,
+        "expected the 300 IPC problems, found {}",
+        pairs.len()
+    );
+    let mut failures = Vec::new();
+    for (domain, problem) in &pairs {
+        let mut sources = Sources::new();
+        let dt = std::fs::read_to_string(domain).unwrap();
+        let pt = std::fs::read_to_string(problem).unwrap();
+        let did = sources.add(domain.display().to_string(), dt.clone());
+        let pid = sources.add(problem.display().to_string(), pt.clone());
+        let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
+        let errors: Vec<_> = diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .cloned()
+            .collect();
+        if task.is_none() || !errors.is_empty() {
+            failures.push(format!(
+                "{}:\n{}",
+                problem.display(),
+                render(&errors, &sources, false)
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} problems fail:\n{}",
+        failures.len(),
+        pairs.len(),
+        failures.join("\n")
+    );
+}
