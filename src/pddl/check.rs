@@ -200,6 +200,9 @@ fn unused_predicates(task: &Task, map: &SourceMap, out: &mut Vec<Diagnostic>) {
     }
 }
 
+/// Relaxed reachability over predicates: an action is enabled once every
+/// predicate its conditions require can be true; its add effects then can
+/// be. An action never enabled can never be applied.
 fn unusable_actions(task: &Task, map: &SourceMap, out: &mut Vec<Diagnostic>) {
     let mut achievable: BTreeSet<PredicateId> =
         task.init.facts.iter().map(|f| f.predicate).collect();
@@ -208,22 +211,39 @@ fn unusable_actions(task: &Task, map: &SourceMap, out: &mut Vec<Diagnostic>) {
             achievable.insert(a.predicate);
         }
     }
-    for a in &task.actions {
-        for e in effects(a) {
-            if let EffectKind::Add(x) = &e.kind {
-                achievable.insert(x.predicate);
-            }
-        }
-    }
     for ax in &task.axioms {
         achievable.insert(ax.predicate);
     }
-    for (i, a) in task.actions.iter().enumerate() {
-        let mut needed = BTreeSet::new();
-        for c in conditions(a) {
-            required_predicates(c, &mut needed);
+    let needed: Vec<BTreeSet<PredicateId>> = task
+        .actions
+        .iter()
+        .map(|a| {
+            let mut needed = BTreeSet::new();
+            for c in conditions(a) {
+                required_predicates(c, &mut needed);
+            }
+            needed
+        })
+        .collect();
+    let mut enabled = vec![false; task.actions.len()];
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for (i, a) in task.actions.iter().enumerate() {
+            if enabled[i] || !needed[i].is_subset(&achievable) {
+                continue;
+            }
+            enabled[i] = true;
+            changed = true;
+            for e in effects(a) {
+                if let EffectKind::Add(x) = &e.kind {
+                    achievable.insert(x.predicate);
+                }
+            }
         }
-        let Some(missing) = needed.iter().find(|p| !achievable.contains(p)) else {
+    }
+    for (i, a) in task.actions.iter().enumerate() {
+        let Some(missing) = needed[i].iter().find(|p| !achievable.contains(p)) else {
             continue;
         };
         let Some(span) = map.actions.get(i) else {
@@ -237,7 +257,9 @@ fn unusable_actions(task: &Task, map: &SourceMap, out: &mut Vec<Diagnostic>) {
             )
             .with_primary(
                 *span,
-                format!("needs `{name}`, which neither `:init` nor any action makes true"),
+                format!(
+                    "needs `{name}`, which neither `:init` nor any applicable action makes true"
+                ),
             )
             .with_help(format!(
                 "add a `({name} …)` fact to `:init`, or an action that adds it"

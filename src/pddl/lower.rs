@@ -90,7 +90,10 @@ impl Lowerer {
         if let Some((message, span)) = self.context.last() {
             d = d.with_secondary(*span, message.clone());
         }
-        self.diagnostics.push(d);
+        // One mistake, one diagnostic: `?a ?b - rooom` resolves the type twice.
+        if !self.diagnostics.contains(&d) {
+            self.diagnostics.push(d);
+        }
     }
 
     pub(crate) fn feature(&mut self, requirement: &'static str, span: Span) {
@@ -814,8 +817,11 @@ impl Lowerer {
                     Diagnostic::error(
                         codes::E_TYPE_MISMATCH,
                         format!(
-                            "`{arg}` is a {got}, but `{}` of {what} `{}` must be a {want}",
-                            p.name, name.text
+                            "`{arg}` is {} {got}, but `{}` of {what} `{}` must be {} {want}",
+                            article(&got),
+                            p.name,
+                            name.text,
+                            article(&want)
                         ),
                     )
                     .with_primary(a.span(), format!("of type {got}")),
@@ -1084,6 +1090,14 @@ pub(crate) fn conj(mut parts: Vec<Condition>) -> Condition {
         0 => Condition::True,
         1 => parts.remove(0),
         _ => Condition::And(parts),
+    }
+}
+
+/// `a` or `an` before a back-quoted name.
+fn article(quoted: &str) -> &'static str {
+    match quoted.trim_start_matches('`').chars().next() {
+        Some('a' | 'e' | 'i' | 'o' | 'u' | 'A' | 'E' | 'I' | 'O' | 'U') => "an",
+        _ => "a",
     }
 }
 

@@ -47,9 +47,11 @@ impl Lowerer {
         self.goals(&p.goals);
         self.context.pop();
         for o in &p.open {
-            self.feature("open-world-goals", o.span);
-            self.context
-                .push(("in this open-world goal".into(), o.span));
+            self.feature("open-world-goals", o.sense.name.span);
+            self.context.push((
+                format!("in the open-world goal sensing `?{}`", o.sense.name.text),
+                o.sense.name.span,
+            ));
             if let Some(open) = self.open_goal(o) {
                 self.task.open.push(open);
             }

@@ -444,10 +444,9 @@ impl Reader {
                 continue;
             };
             let Some(value) = body.get(i + 1).filter(|v| keyword(v).is_none()) else {
-                self.missing(
-                    &format!("a value for `{key}`"),
-                    key_expr.span.to(body[body.len() - 1].span),
-                    &ctx,
+                self.error(
+                    Diagnostic::error(codes::E_UNEXPECTED, format!("`{key}` has no value {ctx}"))
+                        .with_primary(key_expr.span, format!("expected a value after `{key}`")),
                 );
                 i += 1;
                 continue;

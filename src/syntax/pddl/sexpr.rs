@@ -204,20 +204,28 @@ pub(crate) fn read(
             }
         }
     }
-    while stack.len() > 1 {
-        let Some(frame) = stack.pop() else { break };
+    // Report the innermost open bracket: the missing `)` belongs to it or to
+    // something inside it (the outer ones only look unclosed because of it).
+    if stack.len() > 1 {
+        let open = stack.len() - 1;
+        let frame = &stack[open];
         let what = if frame.bracket { "[" } else { "(" };
         let closer = if frame.bracket { "]" } else { ")" };
-        diagnostics.push(
-            Diagnostic::error(
-                codes::E_UNBALANCED,
-                format!("this `{what}` is never closed"),
-            )
-            .with_primary(span(frame.start, frame.start + 1), "opened here")
-            .with_secondary(span(text.len(), text.len()), "the file ends here")
-            .with_help(format!("add `{closer}` where the expression should end")),
-        );
-        ok = false;
+        let mut d = Diagnostic::error(
+            codes::E_UNBALANCED,
+            format!("this `{what}` is never closed"),
+        )
+        .with_primary(span(frame.start, frame.start + 1), "opened here")
+        .with_secondary(span(text.len(), text.len()), "the file ends here")
+        .with_help(format!("add `{closer}` where the expression should end"));
+        if open > 1 {
+            d = d.with_note(format!(
+                "{} enclosing bracket(s) are left open as well",
+                open - 1
+            ));
+        }
+        diagnostics.push(d);
+        return None;
     }
     let top = stack.pop().map(|f| f.items).unwrap_or_default();
     ok.then_some(top)
