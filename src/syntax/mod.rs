@@ -7,3 +7,4 @@
 
 pub mod kb;
 pub mod plan;
+pub mod pddl;
