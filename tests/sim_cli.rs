@@ -75,3 +75,42 @@ fn sim_warns_about_plan_steps_it_will_reject() {
     assert!(stdout.contains("rejected:"));
     insta::assert_snapshot!(stderr);
 }
+
+#[test]
+fn sim_writes_an_html_page_of_svg_frames() {
+    let path = std::env::temp_dir().join(format!("cindy-sim-{}.html", std::process::id()));
+    let path_text = path.to_string_lossy().into_owned();
+    let (code, _, stderr) = cindy(&[
+        "sim",
+        "domains/usar/maps/s3.map",
+        "--plan",
+        "domains/usar/maps/s3.plan",
+        "--render-every",
+        "20",
+        "--html",
+        &path_text,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let page = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(page.starts_with("<!DOCTYPE html>"));
+    assert!(
+        page.matches("<svg").count() >= 5,
+        "a frame at 0, 20, 40, 60, 80 and the end"
+    );
+}
+
+#[test]
+fn sim_topology_respects_what_the_robot_does_not_know() {
+    let (code, stdout, _) = cindy(&[
+        "sim",
+        "domains/usar/maps/s1.map",
+        "--topology",
+        "--unknown",
+        "endroom",
+    ]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("r1 r2 r3 r4 - room"), "{stdout}");
+    assert!(!stdout.contains("- endroom"));
+    assert!(stdout.contains("r2: the room with the green door"));
+}

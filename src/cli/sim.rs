@@ -5,6 +5,7 @@ use super::fs::DiskLoader;
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
 use crate::diag::Diagnostic;
+use crate::sim::describe;
 use crate::sim::export::{self, Knowledge};
 use crate::sim::{SimConfig, Simulator, map, model, render, run, trace};
 use crate::source::{FileLoader, Sources};
@@ -29,9 +30,14 @@ pub struct Args {
     /// A side file of `fault …` lines added to the map's faults.
     #[arg(long, value_name = "FILE")]
     faults: Option<PathBuf>,
-    /// Print the topology and the PDDL facts the robot starts with.
+    /// Print the topology, the PDDL facts the robot starts with and the
+    /// places the dialogue can refer to.
     #[arg(long)]
     topology: bool,
+    /// A location or human the robot does not know at the start, or
+    /// `endroom` (added to the map's `unknown` lines; for --topology).
+    #[arg(long, value_name = "NAME")]
+    unknown: Vec<String>,
     /// Write an HTML page with an SVG frame per rendered moment.
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
@@ -92,14 +98,25 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
     crate::diag::sort(&mut diagnostics);
     let failed = diagnostics.iter().any(Diagnostic::is_error);
     if !diagnostics.is_empty() {
-        print_diagnostics(&diagnostics, &sources, args.format);
+        match args.format {
+            // One JSON line, so stdout stays JSON lines.
+            Format::Json => out(&serde_json::json!({
+                "event": "diagnostics",
+                "diagnostics": crate::diag::to_json(&diagnostics, &sources),
+            })
+            .to_string()),
+            Format::Human => print_diagnostics(&diagnostics, &sources, args.format),
+        }
     }
     let Some(model) = model.filter(|_| !failed) else {
         return Err(EXIT_ERRORS);
     };
     if args.topology && args.format == Format::Human {
         out(&model.topology.to_string());
-        out(&export::export(&model, &Knowledge::of_map(&model)).to_string());
+        let mut knowledge = Knowledge::of_map(&model);
+        knowledge.unknown.extend(args.unknown.iter().cloned());
+        out(&export::export(&model, &knowledge).to_string());
+        out(&references(&model, &knowledge));
     }
     let mut sim = Simulator::new(model, SimConfig { seed: args.seed });
     let Some(plan) = plan else {
@@ -178,4 +195,19 @@ fn print_event(event: &trace::TraceEvent, format: Format) {
         Format::Human => out(&event.to_string()),
         Format::Json => out(&event.to_json_line()),
     }
+}
+
+/// What each location can be called from the robot's start.
+fn references(model: &crate::sim::MapModel, knowledge: &Knowledge) -> String {
+    let mut text = String::from("references from the robot's start:\n");
+    for (l, loc) in model.topology.locations.iter().enumerate() {
+        let names: Vec<String> = describe::describe(model, model.robot_start, knowledge, l)
+            .iter()
+            .map(ToString::to_string)
+            .collect();
+        if !names.is_empty() {
+            text.push_str(&format!("  {}: {}\n", loc.name, names.join("; ")));
+        }
+    }
+    text
 }

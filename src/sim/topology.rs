@@ -207,9 +207,9 @@ enum CellKind {
 /// diagnostic and the result is `None` when the grid cannot be interpreted.
 pub fn build(map: &MapFile) -> (Option<Topology>, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
-    let Some(grid_span) = map.grid_span else {
+    if map.grid_span.is_none() {
         return (None, diagnostics);
-    };
+    }
     let legend = Legend::new(map, &mut diagnostics);
     let rows = padded_rows(map);
     let kinds = classify(map, &rows, &legend, &mut diagnostics);
@@ -227,7 +227,7 @@ pub fn build(map: &MapFile) -> (Option<Topology>, Vec<Diagnostic>) {
     if locations.len() != map.locations.len() || has_errors(&diagnostics) {
         return (None, diagnostics);
     }
-    let doors = doors(map, &kinds, &legend, &mut diagnostics);
+    let doors = doors(map, &kinds, &mut diagnostics);
     if has_errors(&diagnostics) {
         return (None, diagnostics);
     }
@@ -239,7 +239,6 @@ pub fn build(map: &MapFile) -> (Option<Topology>, Vec<Diagnostic>) {
         &locations,
         &passages,
         &doors,
-        &legend,
         &mut diagnostics,
     );
     let name = map
@@ -253,7 +252,6 @@ pub fn build(map: &MapFile) -> (Option<Topology>, Vec<Diagnostic>) {
         .enumerate()
         .map(|(i, l)| (l.name.clone(), i))
         .collect();
-    let _ = grid_span;
     let topology = Topology {
         name,
         scale,
@@ -549,17 +547,11 @@ fn anchor(cells: &[Cell]) -> Cell {
     best
 }
 
-fn doors(
-    map: &MapFile,
-    kinds: &[Vec<CellKind>],
-    legend: &Legend,
-    diagnostics: &mut Vec<Diagnostic>,
-) -> Vec<Door> {
+fn doors(map: &MapFile, kinds: &[Vec<CellKind>], diagnostics: &mut Vec<Diagnostic>) -> Vec<Door> {
     let height = kinds.len();
     let width = kinds.first().map_or(0, Vec::len);
     let mut assigned = vec![vec![false; width]; height];
     let mut out = Vec::new();
-    let _ = legend;
     for (r, row) in kinds.iter().enumerate() {
         for (c, &kind) in row.iter().enumerate() {
             let CellKind::Door(decl) = kind else { continue };
@@ -728,7 +720,6 @@ fn hallway_ends(
     locations: &[Location],
     passages: &[Passage],
     doors: &[Door],
-    legend: &Legend,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<HallwayEnd> {
     let height = kinds.len();
@@ -791,7 +782,6 @@ fn hallway_ends(
             room: best,
         });
     }
-    let _ = legend;
     out
 }
 
