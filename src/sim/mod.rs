@@ -6,6 +6,22 @@
 //! faults) → [`Simulator`] (a [`crate::world::World`] on a discrete-event
 //! clock) → `trace` and `render`. `export` turns a model into PDDL facts, and
 //! `describe` resolves the dialogue's descriptions of places.
+//!
+//! ```
+//! use cindy::sim::{SimConfig, Simulator, load_map};
+//! use cindy::source::SourceId;
+//! use cindy::world::{Command, Outcome, World};
+//! let text = "grid\n#####\n#aa##\n##w##\n#...#\n#####\nend\n\
+//!             hallway h1 '.'\nroom r1 'a'\ndoor 'w' white\nrobot cindy in h1\n\
+//!             item mk1 medkit in r1 color white\n";
+//! let (model, diagnostics) = load_map(text, SourceId(0));
+//! assert!(diagnostics.is_empty());
+//! let mut world = Simulator::new(model.unwrap(), SimConfig { seed: 1 });
+//! let step = world.execute(&Command::new("move", &["cindy", "h1", "r1"]));
+//! assert_eq!(step.outcome, Outcome::Succeeded);
+//! let seen = world.execute(&Command::new("lookfor", &["cindy", "medkit!1", "r1"]));
+//! assert_eq!(seen.observations.last().unwrap().to_string(), "(lookedfor medkit!1 r1)");
+//! ```
 
 pub mod describe;
 pub mod engine;

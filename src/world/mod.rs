@@ -17,7 +17,10 @@
 //!   or at its end) `Failed`: the reason says why, and the observations
 //!   carry the facts the robot learned by failing (a blocked door, an item
 //!   that is not there).
-//! - Sensing reports only what is really there.
+//! - Sensing reports only what is really there, under the world's own names
+//!   (`mk1`): matching a planner's runtime object (`medkit!1`) to a sensed
+//!   object, by type and visual attributes, is the executive's job. The
+//!   closure fact `(lookedfor medkit!1 r1)` names the object looked for.
 
 use serde::Serialize;
 
