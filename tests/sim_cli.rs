@@ -110,7 +110,10 @@ fn sim_topology_respects_what_the_robot_does_not_know() {
         "endroom",
     ]);
     assert_eq!(code, 0);
-    assert!(stdout.contains("r1 r2 r3 r4 - room"), "{stdout}");
+    assert!(
+        stdout.contains("room1 room2 room3 room4 - room"),
+        "{stdout}"
+    );
     assert!(!stdout.contains("- endroom"));
-    assert!(stdout.contains("r2: the room with the green door"));
+    assert!(stdout.contains("room2: the room with the green door"));
 }
