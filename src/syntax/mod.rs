@@ -6,5 +6,5 @@
 //! [`crate::diag::Diagnostic`]s that speak the author's language.
 
 pub mod kb;
-pub mod plan;
 pub mod pddl;
+pub mod plan;
