@@ -97,3 +97,40 @@ fn every_ipc_benchmark_loads_without_errors() {
         failures.join("\n")
     );
 }
+
+/// Printing the AST and parsing the print gives the same print: the parser
+/// keeps everything the printer shows, on every IPC file and the USAR files.
+#[test]
+fn every_file_round_trips_through_the_ast_printer() {
+    use cindy::syntax::pddl::{ParseLimits, parse};
+    let root = benchmark_root();
+    let mut files: Vec<PathBuf> = pairs(&root).into_iter().flat_map(|(d, p)| [d, p]).collect();
+    let usar = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar");
+    files.push(usar.join("domain.pddl"));
+    for f in std::fs::read_dir(usar.join("problems")).unwrap().flatten() {
+        files.push(f.path());
+    }
+    files.sort();
+    files.dedup();
+    let mut failures = Vec::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap();
+        let limits = ParseLimits::default();
+        let (first, _) = parse(&text, cindy::source::SourceId(0), &limits);
+        let Some(first) = first else {
+            failures.push(format!("{}: does not parse", path.display()));
+            continue;
+        };
+        let printed = first.to_string();
+        let (second, diags) = parse(&printed, cindy::source::SourceId(1), &limits);
+        match second {
+            Some(second)
+                if second.to_string() == printed && diags.iter().all(|d| !d.is_error()) => {}
+            _ => failures.push(format!(
+                "{}: the print does not read back:\n{printed}",
+                path.display()
+            )),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -50,3 +50,14 @@ fn usar_s3_deadline() {
 fn usar_s4_existential() {
     insta::assert_snapshot!(usar("s4.pddl"));
 }
+
+/// The AST as the parser reads it, printed back as normalised PDDL.
+#[test]
+fn usar_s3_ast_print() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar/problems/s3-deadline.pddl");
+    let text = std::fs::read_to_string(root).unwrap();
+    let (file, diagnostics) =
+        cindy::syntax::pddl::parse(&text, cindy::source::SourceId(0), &Default::default());
+    assert!(diagnostics.is_empty());
+    insta::assert_snapshot!(file.unwrap().to_string());
+}

@@ -45,10 +45,6 @@ fn number(e: &SExpr) -> Option<f64> {
 }
 
 impl Reader {
-    fn span(&self, s: Span) -> Span {
-        s
-    }
-
     fn error(&mut self, d: Diagnostic) {
         self.diagnostics.push(d);
     }
@@ -126,7 +122,7 @@ impl Reader {
             self.error(
                 Diagnostic::error(
                     codes::E_NOT_DEFINE,
-                    format!("unexpected {} after the `define`", extra.describe()),
+                    format!("found {} after the end of the `define`", extra.describe()),
                 )
                 .with_primary(extra.span, "outside the definition")
                 .with_secondary(first.span, "the definition ends here")
@@ -1308,7 +1304,7 @@ impl Reader {
         Some(Metric {
             maximize,
             expr,
-            span: self.span(span),
+            span,
         })
     }
 }
