@@ -12,6 +12,7 @@
 mod check;
 pub mod codes;
 mod display;
+mod formula;
 mod lower;
 pub mod model;
 mod problem;

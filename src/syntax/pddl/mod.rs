@@ -7,7 +7,9 @@
 //! here and are folded when the task is built.
 
 pub mod ast;
+mod formula;
 mod print;
+mod problem;
 mod reader;
 mod sexpr;
 
