@@ -149,6 +149,25 @@ pub struct Atom {
     pub args: Vec<Term>,
 }
 
+impl Atom {
+    /// The ground atom under a binding of the scope's variables; `None` if a
+    /// variable is unbound.
+    pub fn ground(&self, bind: impl Fn(VarId) -> Option<ObjectId>) -> Option<GroundAtom> {
+        let args = self
+            .args
+            .iter()
+            .map(|t| match t {
+                Term::Object(o) => Some(*o),
+                Term::Var(v) => bind(*v),
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(GroundAtom {
+            predicate: self.predicate,
+            args,
+        })
+    }
+}
+
 /// A lifted function application.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FluentRef {
@@ -643,6 +662,39 @@ impl Task {
         self.add_object(&format!("{base}!{n}"), ty, Origin::Runtime)
     }
 
+    /// The ground atom `(predicate args…)` by names, checking that the
+    /// predicate exists, the count, and that each object fits its parameter.
+    pub fn ground_atom(&self, predicate: &str, args: &[&str]) -> Result<GroundAtom, String> {
+        let p = self
+            .predicate_id(predicate)
+            .ok_or_else(|| format!("there is no predicate `{predicate}`"))?;
+        let params = &self.predicate(p).params;
+        if params.len() != args.len() {
+            return Err(format!(
+                "predicate `{predicate}` takes {} arguments, not {}",
+                params.len(),
+                args.len()
+            ));
+        }
+        let mut ids = Vec::with_capacity(args.len());
+        for (name, param) in args.iter().zip(params) {
+            let o = self
+                .object_id(name)
+                .ok_or_else(|| format!("there is no object `{name}`"))?;
+            if !self.object_has_type(o, &param.types) {
+                return Err(format!(
+                    "`{name}` does not fit parameter `?{}` of `{predicate}`",
+                    param.name
+                ));
+            }
+            ids.push(o);
+        }
+        Ok(GroundAtom {
+            predicate: p,
+            args: ids,
+        })
+    }
+
     pub(crate) fn add_predicate(&mut self, p: Predicate) -> Result<PredicateId, AddError> {
         if self.predicate_id(&p.name).is_some() {
             return Err(AddError::Exists(p.name));
@@ -674,5 +726,104 @@ impl Task {
 
     pub(crate) fn set_type_parent(&mut self, t: TypeId, parent: TypeId) {
         self.types[t.index()].parent = Some(parent);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn task() -> Task {
+        let mut t = Task::empty();
+        let item = t.add_type("item", TypeId(0), Origin::Domain).unwrap();
+        let medkit = t.add_type("medkit", item, Origin::Domain).unwrap();
+        let room = t.add_type("room", TypeId(0), Origin::Domain).unwrap();
+        t.add_object("Room1", room, Origin::Problem).unwrap();
+        t.add_object("kit", medkit, Origin::Problem).unwrap();
+        t.add_predicate(Predicate {
+            name: "in".into(),
+            params: vec![
+                Param {
+                    name: "i".into(),
+                    types: vec![item],
+                },
+                Param {
+                    name: "r".into(),
+                    types: vec![room],
+                },
+            ],
+            derived: false,
+        })
+        .unwrap();
+        t
+    }
+
+    #[test]
+    fn names_are_case_insensitive_and_keep_their_spelling() {
+        let t = task();
+        let r = t.object_id("ROOM1").unwrap();
+        assert_eq!(t.object(r).name, "Room1");
+        assert!(t.type_id("MedKit").is_some());
+    }
+
+    #[test]
+    fn subtypes_and_objects_of() {
+        let t = task();
+        let (item, medkit, room) = (
+            t.type_id("item").unwrap(),
+            t.type_id("medkit").unwrap(),
+            t.type_id("room").unwrap(),
+        );
+        assert!(t.is_subtype(medkit, item));
+        assert!(t.is_subtype(medkit, TypeId(0)));
+        assert!(!t.is_subtype(item, medkit));
+        assert_eq!(t.objects_of(&[item]), vec![t.object_id("kit").unwrap()]);
+        assert_eq!(t.objects_of(&[room, item]).len(), 2);
+    }
+
+    #[test]
+    fn runtime_objects_get_fresh_names() {
+        let mut t = task();
+        let medkit = t.type_id("medkit").unwrap();
+        let a = t.add_runtime_object("medkit", medkit).unwrap();
+        let b = t.add_runtime_object("medkit", medkit).unwrap();
+        assert_eq!(t.object(a).name, "medkit!1");
+        assert_eq!(t.object(b).name, "medkit!2");
+        assert!(t.object(b).is_runtime());
+        assert_eq!(
+            t.add_object("KIT", medkit, Origin::Runtime),
+            Err(AddError::Exists("KIT".into()))
+        );
+    }
+
+    #[test]
+    fn ground_atoms_by_name_are_type_checked() {
+        let t = task();
+        assert!(t.ground_atom("in", &["kit", "room1"]).is_ok());
+        assert!(
+            t.ground_atom("in", &["room1", "kit"])
+                .unwrap_err()
+                .contains("does not fit")
+        );
+        assert!(
+            t.ground_atom("in", &["kit"])
+                .unwrap_err()
+                .contains("takes 2")
+        );
+        assert!(t.ground_atom("on", &[]).is_err());
+    }
+
+    #[test]
+    fn lifted_atoms_ground_under_a_binding() {
+        let t = task();
+        let kit = t.object_id("kit").unwrap();
+        let room = t.object_id("room1").unwrap();
+        let atom = Atom {
+            predicate: PredicateId(0),
+            args: vec![Term::Var(VarId(0)), Term::Object(room)],
+        };
+        let g = atom.ground(|v| (v == VarId(0)).then_some(kit)).unwrap();
+        assert_eq!(t.show_ground_atom(&g), "(in kit Room1)");
+        assert!(atom.ground(|_| None).is_none());
     }
 }
