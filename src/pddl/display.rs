@@ -377,6 +377,14 @@ impl Display for Task {
             let dir = if m.maximize { "maximize" } else { "minimize" };
             writeln!(f, "metric: {dir} {}", show.expr(&m.expr))?;
         }
+        if !self.preference_costs.is_empty() {
+            let costs: Vec<String> = self
+                .preference_costs
+                .iter()
+                .map(|(p, c)| format!("{p} {c}"))
+                .collect();
+            writeln!(f, "preference costs: {}", costs.join(", "))?;
+        }
         Ok(())
     }
 }

@@ -127,7 +127,7 @@ impl Lowerer {
         let w = key(wanted);
         names
             .map(|n| (edit_distance(&key(n), &w), n))
-            .filter(|(d, n)| *d <= 1.max(n.len().min(w.len()) / 3))
+            .filter(|(d, n)| *d <= 1.max(n.len().min(w.len()) / 4))
             .min()
             .map(|(_, n)| n.to_string())
     }
@@ -198,6 +198,11 @@ impl Lowerer {
                 ast::TypeRef::Named(p) => match self.task.type_id(&p.text) {
                     Some(p) => p,
                     None if key(&p.text) == "number" => continue,
+                    // A problem's new types must extend known ones.
+                    None if origin != Origin::Domain => {
+                        let _ = self.resolve_type(p);
+                        continue;
+                    }
                     None => match self.task.add_type(&p.text, TypeId(0), origin) {
                         Ok(p) => p,
                         Err(_) => continue,
@@ -614,18 +619,40 @@ pub(crate) fn article(quoted: &str) -> &'static str {
     }
 }
 
-/// Levenshtein distance, for "did you mean" hints.
+/// Edit distance with adjacent transpositions (optimal string alignment),
+/// for "did you mean" hints: `claer` is one edit from `clear`.
 fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
         }
     }
-    row[b.len()]
+    d[a.len()][b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn edit_distance_counts_transpositions_once() {
+        assert_eq!(super::edit_distance("claer", "clear"), 1);
+        assert_eq!(super::edit_distance("rooom", "room"), 1);
+        assert_eq!(super::edit_distance("widget", "gadget"), 2);
+        assert_eq!(super::edit_distance("", "abc"), 3);
+    }
 }
