@@ -6,7 +6,8 @@
 //! exists, else against the folder's `_domain.pddl` (whose own warnings are
 //! left out of the snapshot).
 //! `tests/fixtures/pddl/ok/NAME.pddl`: each must load without errors; the
-//! snapshot holds the task dump (and any warnings).
+//! snapshot holds the task dump (and any warnings). Problems there without
+//! their own domain are checked against `domains/usar/domain.pddl`.
 
 use cindy::diag::{Diagnostic, render, to_json};
 use cindy::pddl::Task;
@@ -45,16 +46,18 @@ fn check(kind: &str, path: &Path) -> (Sources, Option<Task>, Vec<Diagnostic>) {
     if let Some(PddlFile::Problem(_)) = file {
         let stem = path.file_stem().unwrap().to_string_lossy().to_string();
         let own = path.with_file_name(format!("{stem}.domain.pddl"));
-        let domain = if own.exists() {
-            own
-        } else {
-            path.with_file_name("_domain.pddl")
-        };
+        let shared = path.with_file_name("_domain.pddl");
+        let usar = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar/domain.pddl");
+        let domain = [own, shared]
+            .into_iter()
+            .find(|p| p.exists())
+            .unwrap_or(usar);
         let dtext = std::fs::read_to_string(&domain).unwrap();
-        let did = sources.add(
-            format!("{kind}/{}", domain.file_name().unwrap().to_string_lossy()),
-            dtext.clone(),
-        );
+        let dname = match domain.strip_prefix(env!("CARGO_MANIFEST_DIR")) {
+            Ok(rel) if rel.starts_with("domains") => rel.display().to_string(),
+            _ => format!("{kind}/{}", domain.file_name().unwrap().to_string_lossy()),
+        };
+        let did = sources.add(dname, dtext.clone());
         let (task, mut diags) = cindy::pddl::load(&dtext, did, &text, id);
         // Warnings about the shared helper domain are not the fixture's point.
         if domain.file_name().is_some_and(|n| n == "_domain.pddl") {

@@ -452,7 +452,7 @@ pub struct Metric {
 }
 
 /// A planning task: a domain and (optionally) a problem, resolved and typed.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Task {
     /// The domain's name.
     pub domain_name: String,
@@ -518,17 +518,39 @@ impl std::fmt::Display for AddError {
     }
 }
 
+impl Default for Task {
+    /// The same as [`Task::empty`]: every task has the type `object`.
+    fn default() -> Task {
+        Task::empty()
+    }
+}
+
 impl Task {
     /// A task with only the type `object`.
     pub fn empty() -> Task {
-        let mut t = Task::default();
-        t.types.push(TypeDef {
-            name: "object".into(),
-            parent: None,
-            origin: Origin::Builtin,
-        });
-        t.index.types.insert("object".into(), TypeId(0));
-        t
+        let mut index = Index::default();
+        index.types.insert("object".into(), TypeId(0));
+        Task {
+            domain_name: String::new(),
+            problem_name: String::new(),
+            requirements: BTreeSet::new(),
+            types: vec![TypeDef {
+                name: "object".into(),
+                parent: None,
+                origin: Origin::Builtin,
+            }],
+            objects: Vec::new(),
+            predicates: Vec::new(),
+            functions: Vec::new(),
+            actions: Vec::new(),
+            axioms: Vec::new(),
+            init: Init::default(),
+            goals: Goals::default(),
+            open: Vec::new(),
+            metric: None,
+            preference_costs: BTreeMap::new(),
+            index,
+        }
     }
 
     /// The type named `name` (any case).
