@@ -190,7 +190,8 @@ impl Lowerer {
             let Some(id) = self.task.type_id(&t.name.text) else {
                 continue;
             };
-            if id == TypeId(0) {
+            // `object`, and domain types a problem redeclared (reported above).
+            if id == TypeId(0) || self.task.type_def(id).origin != origin {
                 continue;
             }
             let parent = match &t.ty {
