@@ -207,17 +207,7 @@ impl Lowerer {
         let terms: Vec<Term> = terms.into_iter().collect::<Option<_>>()?;
         let mut ok = true;
         for ((t, p), a) in terms.iter().zip(params).zip(args) {
-            let have = self.term_types(scope, *t);
-            let fits = match t {
-                Term::Object(o) => self.task.object_has_type(*o, &p.types),
-                // A variable fits when its type and the parameter's overlap:
-                // a wider variable type only restricts which bindings apply.
-                Term::Var(_) => have.iter().any(|&h| {
-                    p.types
-                        .iter()
-                        .any(|&w| self.task.is_subtype(h, w) || self.task.is_subtype(w, h))
-                }),
-            };
+            let fits = self.fits(scope, *t, &p.types);
             if !fits {
                 ok = false;
                 let show = |ts: &[TypeId]| {
@@ -226,6 +216,7 @@ impl Lowerer {
                         .collect::<Vec<_>>()
                         .join(" or ")
                 };
+                let have = self.term_types(scope, *t);
                 let (want, got) = (show(&p.types), show(&have));
                 let arg = match a {
                     ast::Term::Var(n) => format!("?{}", n.text),
@@ -247,6 +238,20 @@ impl Lowerer {
             }
         }
         ok.then_some(terms)
+    }
+
+    /// Whether term `t` can be of one of `types`. A variable fits when its
+    /// type and the parameter's overlap: a wider variable type only
+    /// restricts which bindings apply.
+    fn fits(&self, scope: &Scope, t: Term, types: &[TypeId]) -> bool {
+        match t {
+            Term::Object(o) => self.task.object_has_type(o, types),
+            Term::Var(v) => scope.vars[v.index()].types.iter().any(|&h| {
+                types
+                    .iter()
+                    .any(|&w| self.task.is_subtype(h, w) || self.task.is_subtype(w, h))
+            }),
+        }
     }
 
     pub(crate) fn atom(&mut self, scope: &Scope, a: &ast::Atom) -> Option<Atom> {
@@ -272,8 +277,11 @@ impl Lowerer {
             self.report(d);
             return None;
         };
-        let params = self.task.predicate(pred).params.clone();
-        let args = self.args(scope, "predicate", &a.name, &a.args, &params, a.span)?;
+        // Borrow the parameters out of the task while checking (no copy per atom).
+        let params = std::mem::take(&mut self.task.predicates[pred.index()].params);
+        let args = self.args(scope, "predicate", &a.name, &a.args, &params, a.span);
+        self.task.predicates[pred.index()].params = params;
+        let args = args?;
         Some(Atom {
             predicate: pred,
             args,
@@ -302,8 +310,10 @@ impl Lowerer {
         } else {
             self.feature("numeric-fluents", a.span);
         }
-        let params = self.task.function(f).params.clone();
-        let args = self.args(scope, "function", &a.name, &a.args, &params, a.span)?;
+        let params = std::mem::take(&mut self.task.functions[f.index()].params);
+        let args = self.args(scope, "function", &a.name, &a.args, &params, a.span);
+        self.task.functions[f.index()].params = params;
+        let args = args?;
         Some(FluentRef { function: f, args })
     }
 

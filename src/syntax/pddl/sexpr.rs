@@ -78,6 +78,20 @@ impl SExpr {
     }
 }
 
+/// A word that is a decimal number (`10`, `-3`, `2.5`, `.5`); names such as
+/// `10-floor`, `inf` or `1e3x` are not.
+fn number(word: &str) -> Option<f64> {
+    let digits = word.strip_prefix('-').unwrap_or(word);
+    let plain = !digits.is_empty()
+        && digits.chars().all(|c| c.is_ascii_digit() || c == '.')
+        && digits.chars().filter(|&c| c == '.').count() <= 1
+        && digits.chars().any(|c| c.is_ascii_digit());
+    if !plain {
+        return None;
+    }
+    word.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
 struct Frame {
     start: usize,
     bracket: bool,
@@ -186,11 +200,10 @@ pub(crate) fn read(
                 let kind = match rule {
                     Rule::variable => AtomKind::Variable,
                     Rule::keyword => AtomKind::Keyword,
-                    Rule::number => match raw.parse::<f64>() {
-                        Ok(v) if v.is_finite() => AtomKind::Number(v),
-                        _ => AtomKind::Name,
+                    _ => match number(raw) {
+                        Some(v) => AtomKind::Number(v),
+                        None => AtomKind::Name,
                     },
-                    _ => AtomKind::Name,
                 };
                 if let Some(top) = stack.last_mut() {
                     top.items.push(SExpr {
@@ -229,4 +242,20 @@ pub(crate) fn read(
     }
     let top = stack.pop().map(|f| f.items).unwrap_or_default();
     ok.then_some(top)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_are_plain_decimals() {
+        assert_eq!(number("10"), Some(10.0));
+        assert_eq!(number("-3"), Some(-3.0));
+        assert_eq!(number("2.5"), Some(2.5));
+        assert_eq!(number(".5"), Some(0.5));
+        for name in ["10-floor", "-", ".", "1e3", "inf", "NaN", "1.2.3", "-x"] {
+            assert_eq!(number(name), None, "{name}");
+        }
+    }
 }
