@@ -254,6 +254,27 @@ impl Lowerer {
         }
     }
 
+    /// An atom an effect may change: derived predicates follow from their
+    /// rules and cannot be set.
+    fn changeable_atom(&mut self, scope: &Scope, a: &ast::Atom) -> Option<Atom> {
+        let atom = self.atom(scope, a)?;
+        if self.task.predicate(atom.predicate).derived {
+            self.report(
+                Diagnostic::error(
+                    codes::E_MISPLACED,
+                    format!(
+                        "`{}` is a derived predicate: effects cannot change it",
+                        a.name.text
+                    ),
+                )
+                .with_primary(a.span, "effect on a derived predicate")
+                .with_help("change the facts its `:derived` rule reads instead"),
+            );
+            return None;
+        }
+        Some(atom)
+    }
+
     pub(crate) fn atom(&mut self, scope: &Scope, a: &ast::Atom) -> Option<Atom> {
         let Some(pred) = self.task.predicate_id(&a.name.text) else {
             let mut d = Diagnostic::error(
@@ -419,11 +440,11 @@ impl Lowerer {
                 }
             }
             K::Add(a) => {
-                let k = self.atom(scope, a).map(EffectKind::Add);
+                let k = self.changeable_atom(scope, a).map(EffectKind::Add);
                 simple(self, k, start, end, forall, guards);
             }
             K::Delete(a) => {
-                let k = self.atom(scope, a).map(EffectKind::Delete);
+                let k = self.changeable_atom(scope, a).map(EffectKind::Delete);
                 simple(self, k, start, end, forall, guards);
             }
             K::Numeric(op, target, value) => {

@@ -349,6 +349,12 @@ impl Lowerer {
                 self.duplicate("function", &f.signature.name);
             }
         }
+        // Mark derived predicates first, so effects on them can be refused.
+        for x in &d.derived {
+            if let Some(p) = self.task.predicate_id(&x.head.name.text) {
+                self.task.predicates[p.index()].derived = true;
+            }
+        }
         for a in &d.actions {
             self.context
                 .push((format!("in action `{}`", a.name.text), a.name.span));
