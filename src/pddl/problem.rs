@@ -80,6 +80,16 @@ impl Lowerer {
             match e {
                 ast::InitElement::Fact(a) => {
                     if let Some(g) = self.ground_atom(a) {
+                        if self.task.predicate(g.predicate).derived {
+                            self.report(
+                                Diagnostic::error(
+                                    codes::E_MISPLACED,
+                                    format!("`{}` is a derived predicate and cannot be given in `:init`", a.name.text),
+                                )
+                                .with_primary(a.span, "derived from its `:derived` rule"),
+                            );
+                            continue;
+                        }
                         if let Some(first) = fact_spans.get(&g) {
                             let first = *first;
                             self.report(
