@@ -176,3 +176,31 @@ fn deep_nesting_is_a_diagnostic_not_a_crash() {
         assert_eq!(too_deep, depth > 95, "depth {depth}");
     }
 }
+
+#[test]
+fn long_flat_lists_do_not_nest_deeply() {
+    // A metric over 20 000 preferences is flat in the text; the model must
+    // not turn it into a 20 000-deep tree (drop and printing recurse).
+    let n = 20_000;
+    let prefs: String = (0..n).map(|i| format!("(preference p{i} (p))")).collect();
+    let terms: String = (0..n)
+        .map(|i| format!("(* {i} (is-violated p{i}))"))
+        .collect();
+    let domain = "(define (domain d) (:requirements :preferences) (:predicates (p)) (:action a :parameters () :precondition (and) :effect (p)))";
+    let problem = format!(
+        "(define (problem q) (:domain d) (:init) (:goal (and {prefs})) (:metric minimize (+ {terms})))"
+    );
+    let mut sources = Sources::new();
+    let d = sources.add("d.pddl", domain);
+    let p = sources.add("p.pddl", problem.clone());
+    let (task, diagnostics) = cindy::pddl::load(domain, d, &problem, p);
+    assert!(
+        diagnostics.iter().all(|d| !d.is_error()),
+        "{}",
+        cindy::diag::render(&diagnostics, &sources, false)
+    );
+    let task = task.unwrap();
+    assert_eq!(task.preference_costs.len(), n);
+    assert_eq!(task.preference_costs["p19999"], 19_999.0);
+    assert!(task.to_string().len() > n);
+}

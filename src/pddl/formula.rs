@@ -377,9 +377,7 @@ impl Lowerer {
             ast::FExp::Op(op, xs, _) => {
                 let parts: Vec<Option<Expr>> =
                     xs.iter().map(|x| self.expr(scope, x, place)).collect();
-                let mut parts = parts.into_iter().collect::<Option<Vec<_>>>()?.into_iter();
-                let first = parts.next()?;
-                parts.fold(first, |acc, x| Expr::Op(*op, Box::new(acc), Box::new(x)))
+                balanced(*op, parts.into_iter().collect::<Option<Vec<_>>>()?)?
             }
             ast::FExp::IsViolated(n, span) => {
                 self.report(
@@ -529,6 +527,22 @@ impl Lowerer {
                 }
                 self.effect(scope, body, place, forall, guards, Some(*t), start, end);
             }
+        }
+    }
+}
+
+/// `(op e1 … en)` as a balanced tree of binary operations, so that a sum of
+/// ten thousand terms (a metric over many preferences) is 14 levels deep,
+/// not ten thousand. Only `+` and `*` take more than two operands, and both
+/// are associative.
+pub(crate) fn balanced(op: BinOp, mut parts: Vec<Expr>) -> Option<Expr> {
+    match parts.len() {
+        0 => None,
+        1 => parts.pop(),
+        n => {
+            let right = parts.split_off(n / 2);
+            let (a, b) = (balanced(op, parts)?, balanced(op, right)?);
+            Some(Expr::Op(op, Box::new(a), Box::new(b)))
         }
     }
 }

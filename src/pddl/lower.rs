@@ -69,6 +69,8 @@ pub(crate) struct Lowerer {
     /// Lowering the amount of an `(increase (total-cost) …)`: static
     /// functions there fall under `:action-costs`.
     pub(crate) in_cost: bool,
+    /// (code, place, message) of every diagnostic so far, to drop repeats.
+    reported: std::collections::HashSet<(&'static str, Option<Span>, String)>,
 }
 
 fn tname(n: &ast::Name) -> &str {
@@ -83,6 +85,7 @@ impl Lowerer {
             map: SourceMap::default(),
             context: Vec::new(),
             in_cost: false,
+            reported: Default::default(),
         }
     }
 
@@ -91,7 +94,8 @@ impl Lowerer {
             d = d.with_secondary(*span, message.clone());
         }
         // One mistake, one diagnostic: `?a ?b - rooom` resolves the type twice.
-        if !self.diagnostics.contains(&d) {
+        let key = (d.code, d.primary_span(), d.message.clone());
+        if self.reported.insert(key) {
             self.diagnostics.push(d);
         }
     }

@@ -462,9 +462,7 @@ impl Lowerer {
             ast::FExp::Op(op, xs, _) => {
                 let parts: Vec<Option<Expr>> =
                     xs.iter().map(|x| self.metric_expr(x, prefs)).collect();
-                let mut parts = parts.into_iter().collect::<Option<Vec<_>>>()?.into_iter();
-                let first = parts.next()?;
-                Some(parts.fold(first, |acc, x| Expr::Op(*op, Box::new(acc), Box::new(x))))
+                super::formula::balanced(*op, parts.into_iter().collect::<Option<Vec<_>>>()?)
             }
             other => self.expr(&Scope::default(), other, Place::default()),
         }
