@@ -171,7 +171,7 @@ fn check_pddl(files: &[PathBuf], domain: Option<&Path>, sources: &mut Sources) -
             diagnostics.push(diag);
         }
     }
-    diagnostics.sort_by_key(|d| format!("{d:?}"));
+    diagnostics.sort_by_cached_key(|d| format!("{d:?}"));
     diagnostics.dedup();
     diagnostics
 }
