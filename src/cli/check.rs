@@ -180,6 +180,8 @@ fn check_pddl(files: &[PathBuf], domain: Option<&Path>, sources: &mut Sources) -
 #[derive(Default)]
 struct PddlFiles {
     files: Vec<LoadedPddl>,
+    /// Index into `files` by canonical path.
+    by_path: std::collections::HashMap<PathBuf, usize>,
 }
 
 struct LoadedPddl {
@@ -197,7 +199,7 @@ impl PddlFiles {
         diagnostics: &mut Vec<Diagnostic>,
     ) -> Option<usize> {
         let identity = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        if let Some(i) = self.files.iter().position(|f| f.path == identity) {
+        if let Some(&i) = self.by_path.get(&identity) {
             return Some(i);
         }
         let text = match DiskLoader.load(path) {
@@ -213,6 +215,7 @@ impl PddlFiles {
         let id = sources.add(path.display().to_string(), text);
         let (ast, diags) = parse(&sources.get(id).text, id, &ParseLimits::default());
         diagnostics.extend(diags);
+        self.by_path.insert(identity.clone(), self.files.len());
         self.files.push(LoadedPddl {
             path: identity,
             ast,
