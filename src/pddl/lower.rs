@@ -69,6 +69,8 @@ pub(crate) struct Lowerer {
     /// Lowering the amount of an `(increase (total-cost) …)`: static
     /// functions there fall under `:action-costs`.
     pub(crate) in_cost: bool,
+    /// Record no features (initial values).
+    pub(crate) quiet_features: bool,
     /// (code, place, message) of every diagnostic so far, to drop repeats.
     reported: std::collections::HashSet<(&'static str, Option<Span>, String)>,
 }
@@ -85,6 +87,7 @@ impl Lowerer {
             map: SourceMap::default(),
             context: Vec::new(),
             in_cost: false,
+            quiet_features: false,
             reported: Default::default(),
         }
     }
@@ -101,7 +104,9 @@ impl Lowerer {
     }
 
     pub(crate) fn feature(&mut self, requirement: &'static str, span: Span) {
-        self.map.features.entry(requirement).or_insert(span);
+        if !self.quiet_features {
+            self.map.features.entry(requirement).or_insert(span);
+        }
     }
 
     // ---- types ------------------------------------------------------------

@@ -167,8 +167,14 @@ impl Lowerer {
             .sort_by(|a, b| a.time.total_cmp(&b.time));
     }
 
+    /// An initial value's fluent. Initial values are data for the functions
+    /// the domain declares; how the domain uses them decides which
+    /// requirement they need, so they record no feature themselves.
     fn ground_fluent(&mut self, f: &ast::Atom) -> Option<GroundFluent> {
-        let r = self.fluent(&Scope::default(), f)?;
+        self.quiet_features = true;
+        let r = self.fluent(&Scope::default(), f);
+        self.quiet_features = false;
+        let r = r?;
         Some(GroundFluent {
             function: r.function,
             args: ground_args(&r.args),
