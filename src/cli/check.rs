@@ -248,7 +248,16 @@ impl PddlFiles {
                 .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "pddl"))
             {
                 let mut quiet = Vec::new();
+                // A problem with its own `domain-<problem>` file belongs to that one.
+                let own = p
+                    .file_name()
+                    .map(|n| p.with_file_name(format!("domain-{}", n.to_string_lossy())));
+                let elsewhere = own.is_some_and(|o| {
+                    o.exists()
+                        && std::fs::canonicalize(&o).ok().as_ref() != Some(&self.files[domain].path)
+                });
                 if let Some(i) = self.load(p, sources, &mut quiet)
+                    && !elsewhere
                     && matches!(&self.files[i].ast, Some(ast::PddlFile::Problem(p)) if p.domain.text.to_ascii_lowercase() == wanted)
                 {
                     out.push(i);
