@@ -296,7 +296,7 @@ fn check_pddl(files: &[PathBuf], domain: Option<&Path>, sources: &mut Sources) -
             diagnostics.push(diag);
         }
     }
-    diagnostics.sort_by_key(|d| format!("{d:?}"));
+    diagnostics.sort_by_cached_key(|d| format!("{d:?}"));
     diagnostics.dedup();
     diagnostics
 }
@@ -305,6 +305,8 @@ fn check_pddl(files: &[PathBuf], domain: Option<&Path>, sources: &mut Sources) -
 #[derive(Default)]
 struct PddlFiles {
     files: Vec<LoadedPddl>,
+    /// Index into `files` by canonical path.
+    by_path: std::collections::HashMap<PathBuf, usize>,
 }
 
 struct LoadedPddl {
@@ -322,7 +324,7 @@ impl PddlFiles {
         diagnostics: &mut Vec<Diagnostic>,
     ) -> Option<usize> {
         let identity = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        if let Some(i) = self.files.iter().position(|f| f.path == identity) {
+        if let Some(&i) = self.by_path.get(&identity) {
             return Some(i);
         }
         let text = match DiskLoader.load(path) {
@@ -338,6 +340,7 @@ impl PddlFiles {
         let id = sources.add(path.display().to_string(), text);
         let (ast, diags) = parse(&sources.get(id).text, id, &ParseLimits::default());
         diagnostics.extend(diags);
+        self.by_path.insert(identity.clone(), self.files.len());
         self.files.push(LoadedPddl {
             path: identity,
             ast,
@@ -370,7 +373,16 @@ impl PddlFiles {
                 .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "pddl"))
             {
                 let mut quiet = Vec::new();
+                // A problem with its own `domain-<problem>` file belongs to that one.
+                let own = p
+                    .file_name()
+                    .map(|n| p.with_file_name(format!("domain-{}", n.to_string_lossy())));
+                let elsewhere = own.is_some_and(|o| {
+                    o.exists()
+                        && std::fs::canonicalize(&o).ok().as_ref() != Some(&self.files[domain].path)
+                });
                 if let Some(i) = self.load(p, sources, &mut quiet)
+                    && !elsewhere
                     && matches!(&self.files[i].ast, Some(ast::PddlFile::Problem(p)) if p.domain.text.to_ascii_lowercase() == wanted)
                 {
                     out.push(i);

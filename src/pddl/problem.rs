@@ -80,6 +80,16 @@ impl Lowerer {
             match e {
                 ast::InitElement::Fact(a) => {
                     if let Some(g) = self.ground_atom(a) {
+                        if self.task.predicate(g.predicate).derived {
+                            self.report(
+                                Diagnostic::error(
+                                    codes::E_MISPLACED,
+                                    format!("`{}` is a derived predicate and cannot be given in `:init`", a.name.text),
+                                )
+                                .with_primary(a.span, "derived from its `:derived` rule"),
+                            );
+                            continue;
+                        }
                         if let Some(first) = fact_spans.get(&g) {
                             let first = *first;
                             self.report(
@@ -157,8 +167,14 @@ impl Lowerer {
             .sort_by(|a, b| a.time.total_cmp(&b.time));
     }
 
+    /// An initial value's fluent. Initial values are data for the functions
+    /// the domain declares; how the domain uses them decides which
+    /// requirement they need, so they record no feature themselves.
     fn ground_fluent(&mut self, f: &ast::Atom) -> Option<GroundFluent> {
-        let r = self.fluent(&Scope::default(), f)?;
+        self.quiet_features = true;
+        let r = self.fluent(&Scope::default(), f);
+        self.quiet_features = false;
+        let r = r?;
         Some(GroundFluent {
             function: r.function,
             args: ground_args(&r.args),
@@ -452,9 +468,7 @@ impl Lowerer {
             ast::FExp::Op(op, xs, _) => {
                 let parts: Vec<Option<Expr>> =
                     xs.iter().map(|x| self.metric_expr(x, prefs)).collect();
-                let mut parts = parts.into_iter().collect::<Option<Vec<_>>>()?.into_iter();
-                let first = parts.next()?;
-                Some(parts.fold(first, |acc, x| Expr::Op(*op, Box::new(acc), Box::new(x))))
+                super::formula::balanced(*op, parts.into_iter().collect::<Option<Vec<_>>>()?)
             }
             other => self.expr(&Scope::default(), other, Place::default()),
         }
