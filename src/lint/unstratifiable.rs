@@ -18,10 +18,11 @@
 use super::program::{PredicateKey, Program, literal_atom};
 use crate::diag::Diagnostic;
 use crate::source::Span;
+use crate::syntax::kb::ast::Atom;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, EdgeIndex, NodeIndex};
 use petgraph::visit::EdgeRef;
-use std::collections::{BTreeMap, BTreeSet, VecDeque};
+use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
 
 /// The code.
 pub const CODE: &str = "E0206";
@@ -40,20 +41,15 @@ struct Dependency {
 /// negative edge.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
     let mut graph: DiGraph<PredicateKey, Dependency> = DiGraph::new();
-    let mut nodes: BTreeMap<PredicateKey, NodeIndex> = BTreeMap::new();
-    let mut node = |graph: &mut DiGraph<PredicateKey, Dependency>, key: PredicateKey| {
-        *nodes
-            .entry(key.clone())
-            .or_insert_with(|| graph.add_node(key))
-    };
+    let mut nodes: HashMap<(&str, usize), NodeIndex> = HashMap::new();
     for rule in program.rules() {
         for literal in &rule.body {
             let Some((atom, negative)) = literal_atom(literal) else {
                 continue;
             };
-            let from = node(&mut graph, PredicateKey::of(atom));
+            let from = node(&mut graph, &mut nodes, atom);
             for head in &rule.head {
-                let to = node(&mut graph, PredicateKey::of(head));
+                let to = node(&mut graph, &mut nodes, head);
                 let dependency = Dependency {
                     negative,
                     literal: atom.span,
@@ -79,6 +75,17 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// The graph node of an atom's predicate, added on first sight.
+fn node<'a>(
+    graph: &mut DiGraph<PredicateKey, Dependency>,
+    nodes: &mut HashMap<(&'a str, usize), NodeIndex>,
+    atom: &'a Atom,
+) -> NodeIndex {
+    *nodes
+        .entry((atom.predicate.name.as_str(), atom.args.len()))
+        .or_insert_with(|| graph.add_node(PredicateKey::of(atom)))
 }
 
 /// The diagnostic for negative edge `edge` (body `u` → head `v`) and the

@@ -73,23 +73,16 @@ fn describe(rule: Rule) -> Option<Expected> {
         Rule::kw_when => Token("when"),
         Rule::kw_not => Atom,
         Rule::kw_include | Rule::kw_external | Rule::kw_section | Rule::kw_retract => Item,
-        Rule::expr
-        | Rule::product
-        | Rule::unary
-        | Rule::compound
-        | Rule::set
-        | Rule::wildcard
-        | Rule::decimal
-        | Rule::neg
-        | Rule::effect => Term,
-        Rule::integer | Rule::number => Number,
+        Rule::expr | Rule::compound | Rule::set | Rule::wildcard | Rule::neg | Rule::effect => Term,
+        Rule::numeral | Rule::number => Number,
         Rule::string | Rule::string_body => Str,
-        Rule::symbol | Rule::keyword => Name,
+        Rule::symbol => Name,
         Rule::pred_name => Atom,
         Rule::variable => Variable,
         Rule::atom | Rule::negative | Rule::heads => Atom,
-        Rule::compare | Rule::cmp_op => Comparison,
-        Rule::add_op | Rule::mul_op => Operator,
+        Rule::condition => Condition,
+        Rule::cmp_op => Comparison,
+        Rule::bin_op => Operator,
         Rule::include
         | Rule::declaration
         | Rule::section
@@ -97,7 +90,11 @@ fn describe(rule: Rule) -> Option<Expected> {
         | Rule::belief_rule
         | Rule::pragmatic
         | Rule::rule_label
-        | Rule::item_only => Item,
+        | Rule::item_only
+        | Rule::rule_only
+        | Rule::rules_only
+        | Rule::items_only
+        | Rule::pragmatic_only => Item,
         Rule::EOI => EndOfItem,
         _ => return None,
     })
@@ -331,7 +328,11 @@ fn hint(text: &str, start: usize, pos: usize, expected: &[Expected]) -> Option<S
     if text[..pos].ends_with('-') && rest.starts_with('>') {
         return Some("a belief rule's arrow is `=>`".into());
     }
-    if rest.starts_with(":=") && !expected.contains(&Expected::Token(":=")) {
+    let in_pragmatic = text[start..].contains(":=") && !text[start..pos].contains(":=");
+    let utterance_too_short =
+        in_pragmatic && rest.starts_with(')') && expected.contains(&Expected::Token(","));
+    if utterance_too_short || (rest.starts_with(":=") && !expected.contains(&Expected::Token(":=")))
+    {
         return Some(
             "a pragmatic rule's utterance has four arguments: `kind(Speaker, Listener, Semantics, {modifiers})`; write `{}` for no modifiers"
                 .into(),

@@ -48,26 +48,21 @@ impl Default for ParseOptions {
 pub fn parse(text: &str, source: SourceId, options: &ParseOptions) -> (KbFile, Vec<Diagnostic>) {
     let (chunks, mut diagnostics) = scan::split(text, source, options.max_depth);
     let mut items = Vec::new();
-    for chunk in chunks.iter().filter(|c| c.has_content && !c.broken) {
-        let slice = &text[chunk.start..chunk.end];
-        match KbParser::parse(Rule::item_only, slice) {
-            Ok(mut pairs) => {
-                let mut builder = Builder {
-                    source,
-                    offset: chunk.start,
-                    max_depth: options.max_depth,
-                };
-                let Some(item_pair) = pairs.next() else {
-                    continue;
-                };
-                match builder.item(item_pair) {
-                    Ok(item) => items.push(item),
-                    Err(d) => diagnostics.push(d),
-                }
-            }
-            Err(error) => {
-                diagnostics.push(syntax_error(&error, text, chunk.start, chunk.end, source))
-            }
+    let mut builder = Builder {
+        source,
+        offset: 0,
+        max_depth: options.max_depth,
+    };
+    let parseable: Vec<&scan::Chunk> = chunks
+        .iter()
+        .filter(|c| c.has_content && !c.broken)
+        .collect();
+    for run in runs(&parseable) {
+        if run.len() > 1 && parse_run(text, run, &mut builder, &mut items, &mut diagnostics) {
+            continue;
+        }
+        for chunk in run {
+            parse_chunk(text, chunk, &mut builder, &mut items, &mut diagnostics);
         }
     }
     if items.is_empty() && diagnostics.is_empty() {
@@ -80,7 +75,108 @@ pub fn parse(text: &str, source: SourceId, options: &ParseOptions) -> (KbFile, V
     (KbFile { source, items }, diagnostics)
 }
 
+/// The entry rule for one chunk, chosen from what the scanner saw in it.
+fn entry_rule(chunk: &scan::Chunk) -> Rule {
+    if chunk.has_assign {
+        Rule::pragmatic_only
+    } else if chunk.has_arrow {
+        Rule::rule_only
+    } else {
+        Rule::item_only
+    }
+}
+
+/// Most items parsed in one pest call: bounds the token queue's memory.
+const RUN_LENGTH: usize = 256;
+
+/// Splits chunks into runs of adjacent chunks of one kind (belief rules, or
+/// facts and other items; pragmatic rules stay alone).
+fn runs<'c>(chunks: &'c [&'c scan::Chunk]) -> Vec<&'c [&'c scan::Chunk]> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for i in 1..=chunks.len() {
+        let split = i == chunks.len()
+            || i - start == RUN_LENGTH
+            || chunks[i].start != chunks[i - 1].end
+            || entry_rule(chunks[i]) != entry_rule(chunks[i - 1])
+            || entry_rule(chunks[i]) == Rule::pragmatic_only;
+        if split {
+            out.push(&chunks[start..i]);
+            start = i;
+        }
+    }
+    out
+}
+
+/// The fast path: parses a whole run in one call. Returns false (having
+/// added nothing) when the run has a syntax error somewhere.
+fn parse_run(
+    text: &str,
+    run: &[&scan::Chunk],
+    builder: &mut Builder,
+    items: &mut Vec<Item>,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> bool {
+    let (Some(first), Some(last)) = (run.first(), run.last()) else {
+        return false;
+    };
+    let rule = if entry_rule(first) == Rule::rule_only {
+        Rule::rules_only
+    } else {
+        Rule::items_only
+    };
+    let Ok(pairs) = KbParser::parse(rule, &text[first.start..last.end]) else {
+        return false;
+    };
+    builder.offset = first.start;
+    for pair in pairs.filter(|p| p.as_rule() != Rule::EOI) {
+        match builder.item(pair) {
+            Ok(item) => items.push(item),
+            Err(d) => diagnostics.push(d),
+        }
+    }
+    true
+}
+
+/// Parses one chunk, reporting its syntax error if it has one.
+fn parse_chunk(
+    text: &str,
+    chunk: &scan::Chunk,
+    builder: &mut Builder,
+    items: &mut Vec<Item>,
+    diagnostics: &mut Vec<Diagnostic>,
+) {
+    let slice = &text[chunk.start..chunk.end];
+    match KbParser::parse(entry_rule(chunk), slice) {
+        Ok(mut pairs) => {
+            builder.offset = chunk.start;
+            if let Some(pair) = pairs.next() {
+                match builder.item(pair) {
+                    Ok(item) => items.push(item),
+                    Err(d) => diagnostics.push(d),
+                }
+            }
+        }
+        Err(error) => diagnostics.push(syntax_error(
+            &error,
+            text,
+            chunk.start,
+            chunk.end,
+            chunk_source(builder),
+        )),
+    }
+}
+
+fn chunk_source(builder: &Builder) -> SourceId {
+    builder.source
+}
+
 type Built<T> = Result<T, Diagnostic>;
+
+/// Words the grammar uses as keywords; never names.
+const RESERVED: [&str; 8] = [
+    "not", "mod", "include", "external", "from", "section", "when", "retract",
+];
 
 /// Walks the pairs of one item. `offset` is where the item starts in the
 /// whole text, so spans point into the author's file.
@@ -145,20 +241,20 @@ impl Builder {
         let mut after_from = false;
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::symbol if after_from => origin = Some(self.ident(&p)),
-                Rule::pred_name => predicate = Some(self.ident(&p)),
+                Rule::symbol if after_from => origin = Some(self.ident(&p)?),
+                Rule::pred_name => predicate = Some(self.ident(&p)?),
                 Rule::kw_from => after_from = true,
                 Rule::decl_sorts => {
                     let list: Vec<Ident> = p
                         .into_inner()
                         .filter(|s| s.as_rule() == Rule::symbol)
                         .map(|s| self.ident(&s))
-                        .collect();
+                        .collect::<Built<_>>()?;
                     arity = list.len();
                     sorts = Some(list);
                 }
                 Rule::decl_arity => {
-                    if let Some(n) = p.into_inner().find(|n| n.as_rule() == Rule::integer) {
+                    if let Some(n) = p.into_inner().find(|n| n.as_rule() == Rule::numeral) {
                         let s = self.span(&n);
                         arity = n.as_str().parse::<usize>().map_err(|_| number_range(s))?;
                     }
@@ -184,7 +280,7 @@ impl Builder {
         let mut entries = Vec::new();
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::symbol => name = Some(self.ident(&p)),
+                Rule::symbol => name = Some(self.ident(&p)?),
                 Rule::expr => entries.push(self.expr(p)?),
                 _ => {}
             }
@@ -291,7 +387,7 @@ impl Builder {
         let (mut name, mut confidence) = (None, None);
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::symbol => name = Some(self.ident(&p)),
+                Rule::symbol => name = Some(self.ident(&p)?),
                 Rule::confidence => confidence = Some(self.confidence(p)?),
                 _ => {}
             }
@@ -323,7 +419,7 @@ impl Builder {
         let mut modifiers = None;
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::pred_name => kind = Some(self.ident(&p)),
+                Rule::pred_name => kind = Some(self.ident(&p)?),
                 Rule::expr => terms.push(self.expr(p)?),
                 Rule::modifiers => modifiers = Some(self.modifiers(p)?),
                 _ => {}
@@ -406,42 +502,43 @@ impl Builder {
                     };
                     out.push(Literal::Negative { atom, span });
                 }
-                Rule::compare => out.push(self.compare(p)?),
-                Rule::variable => out.push(Literal::Variable(self.variable(&p))),
+                Rule::condition => out.push(self.condition(p)?),
                 _ => {}
             }
         }
         Ok(out)
     }
 
-    fn compare(&mut self, pair: Pair<Rule>) -> Built<Literal> {
+    /// `expr` or `expr op expr`. A lone term must be an atom (a name or a
+    /// compound) or a variable.
+    fn condition(&mut self, pair: Pair<Rule>) -> Built<Literal> {
         let span = self.span(&pair);
         let mut sides = Vec::new();
-        let mut op = CompareOp::Eq;
+        let mut op = None;
         for p in pair.into_inner() {
             match p.as_rule() {
                 Rule::expr => sides.push(self.expr(p)?),
                 Rule::cmp_op => {
-                    op = match p.as_str() {
+                    op = Some(match p.as_str() {
                         "!=" => CompareOp::Ne,
                         "<=" => CompareOp::Le,
                         ">=" => CompareOp::Ge,
                         "<" => CompareOp::Lt,
                         ">" => CompareOp::Gt,
                         _ => CompareOp::Eq,
-                    }
+                    })
                 }
                 _ => {}
             }
         }
         let mut sides = sides.into_iter();
-        let (Some(lhs), Some(rhs)) = (sides.next(), sides.next()) else {
-            return Err(
-                Diagnostic::error(codes::SYNTAX, "comparison without two sides")
-                    .with_primary(span, ""),
-            );
-        };
-        Ok(Literal::Compare { op, lhs, rhs, span })
+        match (sides.next(), op, sides.next()) {
+            (Some(lhs), Some(op), Some(rhs)) => Ok(Literal::Compare { op, lhs, rhs, span }),
+            (Some(term), None, None) => term_literal(term),
+            _ => {
+                Err(Diagnostic::error(codes::SYNTAX, "malformed condition").with_primary(span, ""))
+            }
+        }
     }
 
     fn atom(&mut self, pair: Pair<Rule>) -> Built<Atom> {
@@ -450,7 +547,7 @@ impl Builder {
         let mut args = Vec::new();
         for p in pair.into_inner() {
             match p.as_rule() {
-                Rule::pred_name => predicate = Some(self.ident(&p)),
+                Rule::pred_name => predicate = Some(self.ident(&p)?),
                 Rule::expr => args.push(self.expr(p)?),
                 _ => {}
             }
@@ -465,11 +562,28 @@ impl Builder {
         })
     }
 
-    fn ident(&self, pair: &Pair<Rule>) -> Ident {
-        Ident {
-            name: pair.as_str().to_string(),
-            span: self.span(pair),
+    /// A name; reserved words are rejected here rather than in the grammar,
+    /// which keeps the grammar from testing every name against them.
+    fn ident(&self, pair: &Pair<Rule>) -> Built<Ident> {
+        let name = pair.as_str();
+        let span = self.span(pair);
+        if RESERVED.contains(&name) {
+            let help = if name == "not" {
+                "write `not p(X)`, without parentheses around the atom".to_string()
+            } else {
+                format!("`{name}` is a reserved word; choose another name")
+            };
+            return Err(Diagnostic::error(
+                codes::SYNTAX,
+                format!("`{name}` cannot be used as a name"),
+            )
+            .with_primary(span, "a reserved word")
+            .with_help(help));
         }
+        Ok(Ident {
+            name: name.to_string(),
+            span,
+        })
     }
 
     fn variable(&self, pair: &Pair<Rule>) -> Term {
@@ -488,41 +602,54 @@ impl Builder {
         Ok(self.expr_with_height(pair)?.0)
     }
 
+    /// A flat `expr` (operands with prefix `-`s, joined by operators) with
+    /// precedence applied: `* / mod` first, then `+ -`, each to the left.
     fn expr_with_height(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
         let span = self.span(&pair);
-        let mut inner = pair.into_inner();
-        let Some(first) = inner.next() else {
-            return Err(Diagnostic::error(codes::SYNTAX, "empty expression").with_primary(span, ""));
-        };
-        let mut acc = self.product(first)?;
-        while let (Some(op), Some(next)) = (inner.next(), inner.next()) {
-            let op = if op.as_str() == "+" {
-                ArithOp::Add
-            } else {
-                ArithOp::Sub
-            };
-            let rhs = self.product(next)?;
-            acc = self.arith(op, acc, rhs)?;
+        let mut operands: Vec<(Term, usize)> = Vec::new();
+        let mut ops: Vec<ArithOp> = Vec::new();
+        let mut negs: Vec<Span> = Vec::new();
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::neg => negs.push(self.span(&p)),
+                Rule::lparen | Rule::rparen => {}
+                Rule::bin_op => ops.push(match p.as_str() {
+                    "+" => ArithOp::Add,
+                    "-" => ArithOp::Sub,
+                    "*" => ArithOp::Mul,
+                    "/" => ArithOp::Div,
+                    _ => ArithOp::Mod,
+                }),
+                _ => {
+                    let operand = self.negated(std::mem::take(&mut negs), p)?;
+                    operands.push(operand);
+                }
+            }
         }
-        Ok(acc)
-    }
-
-    /// `product`: unary terms joined by `*`, `/`, `mod`, folded to the left.
-    fn product(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
-        let span = self.span(&pair);
-        let mut inner = pair.into_inner();
-        let Some(first) = inner.next() else {
-            return Err(Diagnostic::error(codes::SYNTAX, "empty expression").with_primary(span, ""));
+        if operands.len() != ops.len() + 1 {
+            return Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""));
+        }
+        // Fold products into sums' operands, then fold the sums.
+        let mut operands = operands.into_iter();
+        let Some(first) = operands.next() else {
+            return Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""));
         };
-        let mut acc = self.unary(first)?;
-        while let (Some(op), Some(next)) = (inner.next(), inner.next()) {
-            let op = match op.as_str() {
-                "*" => ArithOp::Mul,
-                "/" => ArithOp::Div,
-                _ => ArithOp::Mod,
-            };
-            let rhs = self.unary(next)?;
-            acc = self.arith(op, acc, rhs)?;
+        let mut sum_terms = vec![first];
+        let mut sum_ops = Vec::new();
+        for (op, operand) in ops.into_iter().zip(operands) {
+            if matches!(op, ArithOp::Add | ArithOp::Sub) {
+                sum_ops.push(op);
+                sum_terms.push(operand);
+            } else if let Some(lhs) = sum_terms.pop() {
+                sum_terms.push(self.arith(op, lhs, operand)?);
+            }
+        }
+        let mut terms = sum_terms.into_iter();
+        let Some(mut acc) = terms.next() else {
+            return Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""));
+        };
+        for (op, operand) in sum_ops.into_iter().zip(terms) {
+            acc = self.arith(op, acc, operand)?;
         }
         Ok(acc)
     }
@@ -554,26 +681,13 @@ impl Builder {
         Ok(())
     }
 
-    /// `unary`: any number of `-` before a primary term. A `-` directly on a
-    /// number literal folds into the literal (`-3` is the integer −3).
-    fn unary(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
-        let span = self.span(&pair);
-        let mut negs = Vec::new();
-        let mut primary = None;
-        for p in pair.into_inner() {
-            match p.as_rule() {
-                Rule::neg => negs.push(self.span(&p)),
-                Rule::lparen | Rule::rparen => {}
-                _ => primary = Some(p),
-            }
-        }
-        let Some(primary) = primary else {
-            return Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""));
-        };
-        let negated_literal =
-            !negs.is_empty() && matches!(primary.as_rule(), Rule::integer | Rule::decimal);
+    /// A primary term under the `-`s written before it. A `-` directly on
+    /// a number literal folds into the literal (`-3` is the integer −3).
+    fn negated(&mut self, mut negs: Vec<Span>, primary: Pair<Rule>) -> Built<(Term, usize)> {
+        let negated_literal = !negs.is_empty() && primary.as_rule() == Rule::numeral;
         let (mut term, mut height) = if negated_literal {
-            let minus = negs.pop().unwrap_or(span);
+            let primary_span = self.span(&primary);
+            let minus = negs.pop().unwrap_or(primary_span);
             let (t, h) = self.number(&primary, true)?;
             (
                 Term {
@@ -601,9 +715,8 @@ impl Builder {
         let span = self.span(&pair);
         let leaf = |kind| Ok((Term { kind, span }, 1));
         match pair.as_rule() {
-            Rule::integer | Rule::decimal => self.number(&pair, false),
+            Rule::numeral => self.number(&pair, false),
             Rule::string => leaf(TermKind::String(self.string(pair)?)),
-            Rule::symbol => leaf(TermKind::Symbol(pair.as_str().to_string())),
             Rule::wildcard => leaf(TermKind::Wildcard),
             Rule::variable => Ok((self.variable(&pair), 1)),
             Rule::expr => self.expr_with_height(pair),
@@ -613,7 +726,7 @@ impl Builder {
                 let mut height = 0;
                 for p in pair.into_inner() {
                     match p.as_rule() {
-                        Rule::symbol => functor = Some(self.ident(&p)),
+                        Rule::symbol => functor = Some(self.ident(&p)?),
                         Rule::expr => {
                             let (t, h) = self.expr_with_height(p)?;
                             height = height.max(h);
@@ -628,6 +741,9 @@ impl Builder {
                             .with_primary(span, ""),
                     );
                 };
+                if args.is_empty() {
+                    return leaf(TermKind::Symbol(functor.name));
+                }
                 self.check_depth(height + 1, span)?;
                 Ok((
                     Term {
@@ -661,7 +777,7 @@ impl Builder {
     fn number(&self, pair: &Pair<Rule>, negative: bool) -> Built<(Term, usize)> {
         let span = self.span(pair);
         let text = pair.as_str();
-        let kind = if pair.as_rule() == Rule::integer {
+        let kind = if !text.contains('.') {
             let value: i128 = text.parse().map_err(|_| number_range(span))?;
             let value = if negative { -value } else { value };
             TermKind::Integer(i64::try_from(value).map_err(|_| number_range(span))?)
@@ -691,6 +807,28 @@ impl Builder {
                 )
                 .with_help("the escapes are `\\\"`, `\\\\`, `\\n`, `\\t`, `\\r` and `\\u{…}`")
         })
+    }
+}
+
+/// A lone term used as a condition: an atom (name or compound) or a
+/// variable.
+fn term_literal(term: Term) -> Built<Literal> {
+    let span = term.span;
+    match term.kind {
+        TermKind::Compound { functor, args } => Ok(Literal::Positive(Atom {
+            predicate: functor,
+            args,
+            span,
+        })),
+        TermKind::Symbol(name) => Ok(Literal::Positive(Atom {
+            predicate: Ident { name, span },
+            args: Vec::new(),
+            span,
+        })),
+        TermKind::Variable(_) | TermKind::Wildcard => Ok(Literal::Variable(term)),
+        _ => Err(Diagnostic::error(codes::SYNTAX, "this is not a condition")
+            .with_primary(span, "a term on its own")
+            .with_help("a condition is an atom such as `p(X)`, `not p(X)`, a comparison such as `X < 3`, or a variable bound to an atom")),
     }
 }
 

@@ -22,6 +22,10 @@ pub(crate) struct Chunk {
     pub has_content: bool,
     /// Whether the chunk was already diagnosed and must not be parsed.
     pub broken: bool,
+    /// Whether `:=` occurs outside strings and comments (a pragmatic rule).
+    pub has_assign: bool,
+    /// Whether `=>` occurs outside strings and comments (a belief rule).
+    pub has_arrow: bool,
 }
 
 /// Splits `text` into item chunks and reports what the scan alone can see.
@@ -57,6 +61,8 @@ struct Current {
     broken: bool,
     /// `Some(true)` once the first word is known to be `section`.
     is_section: Option<bool>,
+    has_assign: bool,
+    has_arrow: bool,
 }
 
 impl Current {
@@ -67,6 +73,8 @@ impl Current {
             has_content: false,
             broken: false,
             is_section: None,
+            has_assign: false,
+            has_arrow: false,
         }
     }
 }
@@ -113,6 +121,11 @@ impl Scanner<'_> {
                 }
                 _ => {
                     self.mark_content(&mut chunk, i);
+                    match (b, bytes.get(i + 1)) {
+                        (b':', Some(b'=')) => chunk.has_assign = true,
+                        (b'=', Some(b'>')) => chunk.has_arrow = true,
+                        _ => {}
+                    }
                     i += 1;
                 }
             }
@@ -157,6 +170,8 @@ impl Scanner<'_> {
             end,
             has_content: chunk.has_content,
             broken: chunk.broken,
+            has_assign: chunk.has_assign,
+            has_arrow: chunk.has_arrow,
         });
         Current::new(end)
     }

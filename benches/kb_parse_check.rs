@@ -1,0 +1,138 @@
+//! Benchmark: parse and check a generated KB of 100,000 rules (target: under
+//! 1 s on the project machine). Prints the median of several runs of each
+//! stage; run with `cargo bench --bench kb_parse_check`.
+//!
+//! The generated KB looks like a real one: named rules with confidences,
+//! three-literal bodies with a comparison and a stratified negation,
+//! compound arguments, and the facts that make every condition produced, so
+//! every lint does its full work and reports nothing.
+
+use cindy::source::{MemoryLoader, Sources};
+use cindy::syntax::kb::{LoadOptions, ParseOptions, load, parse};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+const RULES: usize = 100_000;
+const PREDICATES: usize = 500;
+const RUNS: usize = 5;
+
+fn generate() -> String {
+    let mut text = String::with_capacity(RULES * 110);
+    text.push_str("% generated benchmark KB\nexternal sensed(agent, term) from perception.\n");
+    for k in 0..PREDICATES {
+        text.push_str(&format!("q{k}(a{k}, {k}).\n"));
+    }
+    for k in 0..50 {
+        text.push_str(&format!("s{k}(b{k}).\n"));
+    }
+    for i in 0..RULES {
+        let (a, b, c, s) = (
+            i % PREDICATES,
+            (i + 1) % PREDICATES,
+            (i + 7) % PREDICATES,
+            i % 50,
+        );
+        text.push_str(&format!(
+            "r{i} [0.9]: p{a}(X, have(Y, kit)), q{b}(Y, Z), not s{s}(X), Z > {i} => p{c}(X, have(Z, kit)).\n"
+        ));
+    }
+    for k in 0..PREDICATES {
+        text.push_str(&format!(
+            "seed{k}: sensed(A, T) => p{k}(A, have(T, kit)).\n"
+        ));
+    }
+    text
+}
+
+fn median(mut times: Vec<Duration>) -> Duration {
+    times.sort();
+    times[times.len() / 2]
+}
+
+fn main() {
+    let text = generate();
+    println!(
+        "KB: {RULES} rules + {} other items, {:.1} MB; median of {RUNS} runs",
+        2 * PREDICATES + 50 + 1,
+        text.len() as f64 / 1e6
+    );
+
+    let mut parse_times = Vec::new();
+    for _ in 0..RUNS {
+        let mut sources = Sources::new();
+        let id = sources.add("bench.kb", text.clone());
+        let start = Instant::now();
+        let (file, diags) = parse(&text, id, &ParseOptions::default());
+        parse_times.push(start.elapsed());
+        assert!(diags.is_empty(), "{diags:?}");
+        assert_eq!(file.items.len(), RULES + 2 * PREDICATES + 50 + 1);
+    }
+
+    let mut loader = MemoryLoader::default();
+    loader
+        .files
+        .insert(PathBuf::from("kb/bench.kb"), text.clone());
+    let mut check_times = Vec::new();
+    let mut total_times = Vec::new();
+    for _ in 0..RUNS {
+        let mut sources = Sources::new();
+        let start = Instant::now();
+        let (kb, diags) = load(
+            &[PathBuf::from("kb/bench.kb")],
+            &loader,
+            &mut sources,
+            &LoadOptions::with_root("kb"),
+        );
+        let loaded = start.elapsed();
+        let lints = cindy::lint::check(&kb);
+        let total = start.elapsed();
+        assert!(
+            diags.is_empty() && lints.is_empty(),
+            "{diags:?} {:?}",
+            lints.first()
+        );
+        check_times.push(total - loaded);
+        total_times.push(total);
+    }
+    // Each lint on its own, on the last loaded KB.
+    let mut sources = Sources::new();
+    let (kb, _) = load(
+        &[PathBuf::from("kb/bench.kb")],
+        &loader,
+        &mut sources,
+        &LoadOptions::with_root("kb"),
+    );
+    let start = Instant::now();
+    let program = cindy::lint::Program::new(&kb);
+    println!("  index:          {:>8.1} ms", ms(start.elapsed()));
+    for lint in cindy::lint::REGISTRY {
+        let start = Instant::now();
+        let found = (lint.run)(&program);
+        println!(
+            "  {:<14}  {:>8.1} ms  ({} found)",
+            lint.code,
+            ms(start.elapsed()),
+            found.len()
+        );
+    }
+    let (p, c, t) = (
+        median(parse_times),
+        median(check_times),
+        median(total_times),
+    );
+    println!(
+        "parse:            {:>8.1} ms  ({:.0} rules/s)",
+        ms(p),
+        RULES as f64 / p.as_secs_f64()
+    );
+    println!(
+        "lint (all {:>2}):    {:>8.1} ms",
+        cindy::lint::REGISTRY.len(),
+        ms(c)
+    );
+    println!("load+parse+lint:  {:>8.1} ms  (target < 1000 ms)", ms(t));
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
