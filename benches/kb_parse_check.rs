@@ -58,12 +58,14 @@ fn main() {
     );
 
     let mut parse_times = Vec::new();
+    let mut parse_cpu = Vec::new();
     for _ in 0..RUNS {
         let mut sources = Sources::new();
         let id = sources.add("bench.kb", text.clone());
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), cpu());
         let (file, diags) = parse(&text, id, &ParseOptions::default());
         parse_times.push(start.elapsed());
+        parse_cpu.push(cpu() - cpu_start);
         assert!(diags.is_empty(), "{diags:?}");
         assert_eq!(file.items.len(), RULES + 2 * PREDICATES + 50 + 1);
     }
@@ -74,9 +76,10 @@ fn main() {
         .insert(PathBuf::from("kb/bench.kb"), text.clone());
     let mut check_times = Vec::new();
     let mut total_times = Vec::new();
+    let mut total_cpu = Vec::new();
     for _ in 0..RUNS {
         let mut sources = Sources::new();
-        let start = Instant::now();
+        let (start, cpu_start) = (Instant::now(), cpu());
         let (kb, diags) = load(
             &[PathBuf::from("kb/bench.kb")],
             &loader,
@@ -93,6 +96,7 @@ fn main() {
         );
         check_times.push(total - loaded);
         total_times.push(total);
+        total_cpu.push(cpu() - cpu_start);
     }
     // Each lint on its own, on the last loaded KB.
     let mut sources = Sources::new();
@@ -102,9 +106,9 @@ fn main() {
         &mut sources,
         &LoadOptions::with_root("kb"),
     );
-    let start = Instant::now();
+    let start = cpu();
     let program = cindy::lint::Program::new(&kb);
-    println!("  index:          {:>8.1} ms", ms(start.elapsed()));
+    println!("  index:          {:>8.1} ms cpu", ms(cpu() - start));
     for lint in cindy::lint::REGISTRY {
         let start = Instant::now();
         let found = (lint.run)(&program);
@@ -131,6 +135,15 @@ fn main() {
         ms(c)
     );
     println!("load+parse+lint:  {:>8.1} ms  (target < 1000 ms)", ms(t));
+}
+
+/// CPU time of this (single) thread so far, from `/proc/self/schedstat`:
+/// unlike wall time it does not grow when other processes share the cores.
+fn cpu() -> Duration {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+        .map_or(Duration::ZERO, Duration::from_nanos)
 }
 
 fn ms(d: Duration) -> f64 {

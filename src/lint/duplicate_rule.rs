@@ -14,14 +14,15 @@ use super::program::Program;
 use crate::diag::Diagnostic;
 use crate::source::Span;
 use crate::syntax::kb::ast::*;
-use std::collections::{BTreeMap, HashMap};
+use rustc_hash::FxHashMap;
+use std::fmt::Write as _;
 
 /// The code.
 pub const CODE: &str = "W0208";
 
 /// Runs the lint.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
-    let mut first: HashMap<String, Span> = HashMap::new();
+    let mut first: FxHashMap<String, Span> = FxHashMap::default();
     let mut out = Vec::new();
     for item in program.kb.items() {
         let Some((what, key, span)) = canonical(item) else {
@@ -42,74 +43,133 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
     out
 }
 
-/// The item's text with its name removed and its variables renamed in order
-/// of appearance.
+/// A key for the item: its structure with its name removed and its
+/// variables numbered in order of appearance (written without cloning the
+/// item, since every rule of a large KB goes through here).
 fn canonical(item: &Item) -> Option<(&'static str, String, Span)> {
-    let mut names = BTreeMap::new();
+    let mut key = Key::default();
     match item {
-        Item::Fact(f) => Some(("fact", item.to_string(), f.span)),
+        Item::Fact(f) => {
+            key.atom(&f.atom);
+            key.confidence(&f.confidence);
+            Some(("fact", key.out, f.span))
+        }
         Item::Rule(r) => {
-            let mut r = r.clone();
-            r.name = None;
-            for l in &mut r.body {
-                rename_literal(l, &mut names);
-            }
-            for a in &mut r.head {
-                a.args.iter_mut().for_each(|t| rename(t, &mut names));
-            }
-            Some(("rule", r.to_string(), r.span))
+            key.confidence(&r.confidence);
+            r.body.iter().for_each(|l| key.literal(l));
+            key.out.push_str("=>");
+            r.head.iter().for_each(|a| key.atom(a));
+            Some(("rule", key.out, r.span))
         }
         Item::Pragmatic(p) => {
-            let mut p = p.as_ref().clone();
-            p.name = None;
-            let u = &mut p.utterance;
-            for t in [&mut u.speaker, &mut u.listener, &mut u.semantics] {
-                rename(t, &mut names);
+            let u = &p.utterance;
+            key.out.push_str(&u.kind.name);
+            for t in [&u.speaker, &u.listener, &u.semantics] {
+                key.term(t);
             }
-            u.modifiers
-                .items
-                .iter_mut()
-                .for_each(|t| rename(t, &mut names));
-            for l in &mut p.context {
-                rename_literal(l, &mut names);
-            }
-            for e in &mut p.effects {
+            key.out.push_str(if u.modifiers.open { "{|" } else { "{" });
+            u.modifiers.items.iter().for_each(|t| key.term(t));
+            key.out.push_str("when");
+            p.context.iter().for_each(|l| key.literal(l));
+            key.out.push_str(":=");
+            for e in &p.effects {
                 let (Effect::Assert { term } | Effect::Retract { term }) = e;
-                rename(term, &mut names);
+                key.out.push_str(if matches!(e, Effect::Retract { .. }) {
+                    "-"
+                } else {
+                    "+"
+                });
+                key.term(term);
             }
-            Some(("pragmatic rule", p.to_string(), p.span))
+            Some(("pragmatic rule", key.out, p.span))
         }
         _ => None,
     }
 }
 
-fn rename_literal(literal: &mut Literal, names: &mut BTreeMap<String, String>) {
-    match literal {
-        Literal::Positive(a) | Literal::Negative { atom: a, .. } => {
-            a.args.iter_mut().for_each(|t| rename(t, names));
-        }
-        Literal::Compare { lhs, rhs, .. } => {
-            rename(lhs, names);
-            rename(rhs, names);
-        }
-        Literal::Variable(t) => rename(t, names),
-    }
+/// Writes an unambiguous key: every node is tagged and every list closed.
+#[derive(Default)]
+struct Key<'a> {
+    out: String,
+    variables: Vec<&'a str>,
 }
 
-fn rename(term: &mut Term, names: &mut BTreeMap<String, String>) {
-    match &mut term.kind {
-        TermKind::Variable(name) => {
-            let next = format!("V{}", names.len());
-            *name = names.entry(name.clone()).or_insert(next).clone();
+impl<'a> Key<'a> {
+    fn confidence(&mut self, c: &Option<Confidence>) {
+        if let Some(c) = c {
+            let _ = write!(self.out, "[{:?},{:?}]", c.lo, c.hi);
         }
-        TermKind::Compound { args: items, .. } | TermKind::Set(items) => {
-            items.iter_mut().for_each(|t| rename(t, names));
+    }
+
+    fn atom(&mut self, atom: &'a Atom) {
+        let _ = write!(self.out, "a{}(", atom.predicate.name);
+        atom.args.iter().for_each(|t| self.term(t));
+        self.out.push(')');
+    }
+
+    fn literal(&mut self, literal: &'a Literal) {
+        match literal {
+            Literal::Positive(a) => self.atom(a),
+            Literal::Negative { atom, .. } => {
+                self.out.push('!');
+                self.atom(atom);
+            }
+            Literal::Compare { op, lhs, rhs, .. } => {
+                let _ = write!(self.out, "c{op}");
+                self.term(lhs);
+                self.term(rhs);
+            }
+            Literal::Variable(t) => self.term(t),
         }
-        TermKind::Arith { lhs, rhs, .. } => {
-            rename(lhs, names);
-            rename(rhs, names);
+        self.out.push(';');
+    }
+
+    fn term(&mut self, term: &'a Term) {
+        match &term.kind {
+            TermKind::Variable(name) => {
+                let index = match self.variables.iter().position(|v| v == name) {
+                    Some(i) => i,
+                    None => {
+                        self.variables.push(name);
+                        self.variables.len() - 1
+                    }
+                };
+                let _ = write!(self.out, "V{index} ");
+            }
+            TermKind::Wildcard => self.out.push_str("_ "),
+            TermKind::Symbol(s) => {
+                let _ = write!(self.out, "s{s} ");
+            }
+            TermKind::Integer(n) => {
+                let _ = write!(self.out, "i{n} ");
+            }
+            TermKind::Decimal(x) => {
+                let _ = write!(self.out, "d{x:?} ");
+            }
+            TermKind::String(s) => {
+                let _ = write!(self.out, "q{s:?} ");
+            }
+            TermKind::Compound { functor, args } => {
+                let _ = write!(self.out, "f{}(", functor.name);
+                args.iter().for_each(|t| self.term(t));
+                self.out.push(')');
+            }
+            TermKind::Set(items) => {
+                self.out.push('{');
+                items.iter().for_each(|t| self.term(t));
+                self.out.push('}');
+            }
+            TermKind::Arith { op, lhs, rhs } => {
+                let _ = write!(self.out, "o{op}(");
+                self.term(lhs);
+                self.term(rhs);
+                self.out.push(')');
+            }
+            TermKind::Neg(t) => {
+                self.out.push_str("n(");
+                self.term(t);
+                self.out.push(')');
+            }
         }
-        TermKind::Neg(t) => rename(t, names),
-        _ => {}
     }
 }

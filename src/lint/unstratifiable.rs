@@ -22,7 +22,8 @@ use crate::syntax::kb::ast::Atom;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::{DiGraph, EdgeIndex, NodeIndex};
 use petgraph::visit::EdgeRef;
-use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
+use rustc_hash::FxHashMap;
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 /// The code.
 pub const CODE: &str = "E0206";
@@ -41,7 +42,7 @@ struct Dependency {
 /// negative edge.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
     let mut graph: DiGraph<PredicateKey, Dependency> = DiGraph::new();
-    let mut nodes: HashMap<(&str, usize), NodeIndex> = HashMap::new();
+    let mut nodes: FxHashMap<(&str, usize), NodeIndex> = FxHashMap::default();
     for rule in program.rules() {
         for literal in &rule.body {
             let Some((atom, negative)) = literal_atom(literal) else {
@@ -80,7 +81,7 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
 /// The graph node of an atom's predicate, added on first sight.
 fn node<'a>(
     graph: &mut DiGraph<PredicateKey, Dependency>,
-    nodes: &mut HashMap<(&'a str, usize), NodeIndex>,
+    nodes: &mut FxHashMap<(&'a str, usize), NodeIndex>,
     atom: &'a Atom,
 ) -> NodeIndex {
     *nodes
