@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 const RULES: usize = 100_000;
 const PREDICATES: usize = 500;
-const RUNS: usize = 5;
+const RUNS: usize = 3;
 
 fn generate() -> String {
     let mut text = String::with_capacity(RULES * 110);
@@ -110,12 +110,12 @@ fn main() {
     let program = cindy::lint::Program::new(&kb);
     println!("  index:          {:>8.1} ms cpu", ms(cpu() - start));
     for lint in cindy::lint::REGISTRY {
-        let start = Instant::now();
+        let start = cpu();
         let found = (lint.run)(&program);
         println!(
-            "  {:<14}  {:>8.1} ms  ({} found)",
+            "  {:<14}  {:>8.1} ms cpu  ({} found)",
             lint.code,
-            ms(start.elapsed()),
+            ms(cpu() - start),
             found.len()
         );
     }
@@ -124,20 +124,26 @@ fn main() {
         median(check_times),
         median(total_times),
     );
+    let (pc, tc) = (median(parse_cpu), median(total_cpu));
     println!(
-        "parse:            {:>8.1} ms  ({:.0} rules/s)",
+        "parse:            {:>8.1} ms wall {:>8.1} ms cpu  ({:.0} rules per cpu second)",
         ms(p),
-        RULES as f64 / p.as_secs_f64()
+        ms(pc),
+        RULES as f64 / pc.as_secs_f64()
     );
     println!(
-        "lint (all {:>2}):    {:>8.1} ms",
+        "lint (all {:>2}):    {:>8.1} ms wall",
         cindy::lint::REGISTRY.len(),
         ms(c)
     );
-    println!("load+parse+lint:  {:>8.1} ms  (target < 1000 ms)", ms(t));
+    println!(
+        "load+parse+lint:  {:>8.1} ms wall {:>8.1} ms cpu  (target < 1000 ms)",
+        ms(t),
+        ms(tc)
+    );
 }
 
-/// CPU time of this (single) thread so far, from `/proc/self/schedstat`:
+/// CPU time of this (single) thread so far, from `/proc/thread-self/schedstat`:
 /// unlike wall time it does not grow when other processes share the cores.
 fn cpu() -> Duration {
     std::fs::read_to_string("/proc/thread-self/schedstat")

@@ -43,6 +43,7 @@ struct Dependency {
 pub fn check(program: &Program) -> Vec<Diagnostic> {
     let mut graph: DiGraph<PredicateKey, Dependency> = DiGraph::new();
     let mut nodes: FxHashMap<(&str, usize), NodeIndex> = FxHashMap::default();
+    let mut seen: FxHashMap<(NodeIndex, NodeIndex, bool), EdgeIndex> = FxHashMap::default();
     for rule in program.rules() {
         for literal in &rule.body {
             let Some((atom, negative)) = literal_atom(literal) else {
@@ -56,7 +57,11 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
                     literal: atom.span,
                     head: head.span,
                 };
-                graph.add_edge(from, to, dependency);
+                // One edge per (body, head, sign): the first in text order
+                // is the one a diagnostic shows, and parallel edges would
+                // only slow the component search down.
+                seen.entry((from, to, negative))
+                    .or_insert_with(|| graph.add_edge(from, to, dependency));
             }
         }
     }

@@ -606,10 +606,18 @@ impl Builder {
     /// precedence applied: `* / mod` first, then `+ -`, each to the left.
     fn expr_with_height(&mut self, pair: Pair<Rule>) -> Built<(Term, usize)> {
         let span = self.span(&pair);
+        let inner = pair.into_inner();
+        // Most terms are a single operand: no lists to build.
+        if inner.len() == 1
+            && let Some(only) = inner.clone().next()
+            && only.as_rule() != Rule::neg
+        {
+            return self.negated(Vec::new(), only);
+        }
         let mut operands: Vec<(Term, usize)> = Vec::new();
         let mut ops: Vec<ArithOp> = Vec::new();
         let mut negs: Vec<Span> = Vec::new();
-        for p in pair.into_inner() {
+        for p in inner {
             match p.as_rule() {
                 Rule::neg => negs.push(self.span(&p)),
                 Rule::lparen | Rule::rparen => {}
