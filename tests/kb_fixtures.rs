@@ -147,3 +147,40 @@ fn a_missing_path_is_a_usage_error() {
     let (_, stderr, status) = cindy(&fixtures("bad"), &["check", "no-such-file.kb"]);
     assert_eq!(status, 2, "{stderr}");
 }
+
+#[test]
+fn fmt_prints_checks_and_writes() {
+    let ok = fixtures("ok");
+    let (stdout, stderr, status) = cindy(&ok, &["fmt", "everything.kb"]);
+    assert_eq!(status, 0, "{stderr}");
+    let original = std::fs::read_to_string(ok.join("everything.kb")).expect("read");
+    assert_eq!(stdout, original, "the good fixture is canonical");
+    let (_, stderr, status) = cindy(&ok, &["fmt", "--check", "everything.kb", "parts/people.kb"]);
+    assert_eq!((status, stderr.as_str()), (0, ""));
+
+    let dir = std::env::temp_dir().join(format!("cindy-fmt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(
+        dir.join("messy.kb"),
+        "rank :commander( A ),crewman(B)=>outranks(A,B) .\n",
+    )
+    .expect("write");
+    let (_, _, status) = cindy(&dir, &["fmt", "--check", "messy.kb"]);
+    assert_eq!(status, 1);
+    let (_, stderr, status) = cindy(&dir, &["fmt", "--write", "messy.kb"]);
+    assert_eq!(status, 0, "{stderr}");
+    let written = std::fs::read_to_string(dir.join("messy.kb")).expect("read");
+    assert_eq!(
+        written,
+        "rank: commander(A), crewman(B) => outranks(A, B).\n"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fmt_refuses_files_with_syntax_errors() {
+    let (stdout, stderr, status) = cindy(&fixtures("bad"), &["fmt", "missing_dot.kb"]);
+    assert_eq!(status, 1);
+    assert_eq!(stdout, "");
+    assert!(stderr.contains("[E0101]"), "{stderr}");
+}
