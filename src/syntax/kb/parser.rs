@@ -162,13 +162,9 @@ fn parse_chunk(
             text,
             chunk.start,
             chunk.end,
-            chunk_source(builder),
+            builder.source,
         )),
     }
-}
-
-fn chunk_source(builder: &Builder) -> SourceId {
-    builder.source
 }
 
 type Built<T> = Result<T, Diagnostic>;
