@@ -7,15 +7,44 @@ use serde::Serialize;
 
 /// Renders every diagnostic for a terminal (or, with `color == false`, for
 /// snapshots and pipes).
+///
+/// The ariadne source cache is built once for the whole batch, and only from
+/// the texts the diagnostics point into: a run with thousands of findings
+/// must not copy every loaded file once per finding.
 pub fn render(diagnostics: &[Diagnostic], sources: &Sources, color: bool) -> String {
+    let mut cache = source_cache(diagnostics, sources);
     diagnostics
         .iter()
-        .map(|d| render_one(d, sources, color))
+        .map(|d| render_with(d, sources, color, &mut cache))
         .collect()
 }
 
 /// Renders one diagnostic.
 pub fn render_one(diagnostic: &Diagnostic, sources: &Sources, color: bool) -> String {
+    let mut cache = source_cache(std::slice::from_ref(diagnostic), sources);
+    render_with(diagnostic, sources, color, &mut cache)
+}
+
+/// An ariadne cache of the texts that `diagnostics` label.
+fn source_cache(diagnostics: &[Diagnostic], sources: &Sources) -> impl ariadne::Cache<String> {
+    let mut wanted: Vec<_> = diagnostics
+        .iter()
+        .flat_map(|d| d.labels.iter().map(|l| l.span.source))
+        .collect();
+    wanted.sort();
+    wanted.dedup();
+    ariadne::sources(wanted.into_iter().map(|id| {
+        let file = sources.get(id);
+        (file.name.clone(), file.text.clone())
+    }))
+}
+
+fn render_with(
+    diagnostic: &Diagnostic,
+    sources: &Sources,
+    color: bool,
+    cache: &mut impl ariadne::Cache<String>,
+) -> String {
     let Some(primary) = diagnostic.primary_span() else {
         return render_without_span(diagnostic);
     };
@@ -47,11 +76,6 @@ pub fn render_one(diagnostic: &Diagnostic, sources: &Sources, color: bool) -> St
     for note in &diagnostic.notes {
         report = report.with_note(note);
     }
-    let cache = ariadne::sources(
-        sources
-            .iter()
-            .map(|(_, f)| (f.name.clone(), f.text.clone())),
-    );
     let mut out = Vec::new();
     if report.finish().write(cache, &mut out).is_err() {
         return render_without_span(diagnostic);
