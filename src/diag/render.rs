@@ -48,6 +48,13 @@ fn render_with(
     let Some(primary) = diagnostic.primary_span() else {
         return render_without_span(diagnostic);
     };
+    if diagnostic
+        .labels
+        .iter()
+        .any(|l| labelled_line_len(l, sources) > MAX_SNIPPET_LINE)
+    {
+        return render_located(diagnostic, sources);
+    }
     let kind = match diagnostic.severity {
         Severity::Error => ReportKind::Error,
         Severity::Warning => ReportKind::Warning,
@@ -90,6 +97,47 @@ fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
     let start = (label.span.start as usize).min(len);
     let end = (label.span.end as usize).clamp(start, len);
     start..end
+}
+
+/// Longest source line (in bytes) shown as a snippet. A diagnostic on a
+/// 10 MB single-line file must not print 10 MB: past this it is rendered
+/// with positions only.
+const MAX_SNIPPET_LINE: usize = 400;
+
+/// Length in bytes of the longest line a label touches.
+fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
+    let text = &sources.get(label.span.source).text;
+    let range = clamp(label, sources);
+    let start = text[..range.start].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[range.end..]
+        .find('\n')
+        .map_or(text.len(), |i| range.end + i);
+    end - start
+}
+
+/// The compact form for labels on very long lines: `file:line:col` and the
+/// label's message, no snippet.
+fn render_located(d: &Diagnostic, sources: &Sources) -> String {
+    let mut out = format!("[{}] {}: {}\n", d.code, d.severity, d.message);
+    for label in &d.labels {
+        let file = sources.get(label.span.source);
+        let (line, column) = file.line_col(label.span.start as usize);
+        out.push_str(&format!(
+            "   --> {}:{line}:{column} (line too long to show)",
+            file.name
+        ));
+        if !label.message.is_empty() {
+            out.push_str(&format!(": {}", label.message));
+        }
+        out.push('\n');
+    }
+    if let Some(help) = &d.help {
+        out.push_str(&format!("    help: {help}\n"));
+    }
+    for note in &d.notes {
+        out.push_str(&format!("    note: {note}\n"));
+    }
+    out
 }
 
 fn render_without_span(d: &Diagnostic) -> String {
@@ -194,6 +242,19 @@ mod tests {
         assert!(text.contains("E0001"), "{text}");
         assert!(text.contains("a.kb:1:11"), "{text}");
         assert!(text.contains("not bound in the body"), "{text}");
+    }
+
+    #[test]
+    fn a_label_on_a_huge_line_shows_its_position_not_the_line() {
+        let mut sources = Sources::new();
+        let text = format!("{} oops", "a".repeat(10_000));
+        let id = sources.add("big.kb", text);
+        let d =
+            Diagnostic::error("E0001", "bad").with_primary(Span::new(id, 10_001, 10_005), "here");
+        let out = render(&[d], &sources, false);
+        assert!(out.len() < 300, "{out}");
+        assert!(out.contains("big.kb:1:10002"), "{out}");
+        assert!(out.contains("here"), "{out}");
     }
 
     #[test]
