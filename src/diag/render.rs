@@ -102,7 +102,7 @@ fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
 /// Longest source line (in bytes) shown as a snippet. A diagnostic on a
 /// 10 MB single-line file must not print 10 MB: past this it is rendered
 /// with positions only.
-const MAX_SNIPPET_LINE: usize = 400;
+const MAX_SNIPPET_LINE: usize = 1000;
 
 /// Length in bytes of the longest line a label touches.
 fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
@@ -118,7 +118,12 @@ fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
 /// The compact form for labels on very long lines: `file:line:col` and the
 /// label's message, no snippet.
 fn render_located(d: &Diagnostic, sources: &Sources) -> String {
-    let mut out = format!("[{}] {}: {}\n", d.code, d.severity, d.message);
+    let kind = match d.severity {
+        Severity::Error => "Error",
+        Severity::Warning => "Warning",
+        Severity::Note => "Advice",
+    };
+    let mut out = format!("[{}] {kind}: {}\n", d.code, d.message);
     for label in &d.labels {
         let file = sources.get(label.span.source);
         let (line, column) = file.line_col(label.span.start as usize);
