@@ -1,0 +1,1119 @@
+//! Rule compilation: strata from the predicate dependency graph, join plans
+//! with their join order and the indexes they probe, all decided before
+//! any fact is seen.
+//!
+//! Each rule gets
+//! * a **full plan**, used when a stratum is first evaluated;
+//! * one **trigger plan** per positive literal, negated literal and
+//!   variable literal: the literal is matched against a small set of changed
+//!   facts first, then the rest of the body is joined against the database
+//!   (semi-naive evaluation, overdeletion and re-insertion all use these);
+//! * one **rederive plan** per head: the head's variables are bound from a
+//!   fact that lost a derivation, and the body is evaluated goal-directed to
+//!   see whether another derivation remains.
+//!
+//! Join order is greedy: filters (comparisons, negations, built-ins, bound
+//! variable literals) run as soon as their variables are bound; among the
+//! positive atoms, the one with the most bound positions (constants or
+//! bound variables, at any depth inside nested terms) goes next. The bound
+//! positions of that atom, up to [`MAX_KEY`] of them, form the key of a hash
+//! index on its predicate, identified by the paths from the atom's root
+//! (`[1, 0]` is the first argument of the second argument).
+
+use super::conf::Conf;
+use super::program::{BodyLit, Builtin, Pat, Program, Var};
+use super::term::{Pred, Sym, TermId, TermStore};
+use crate::diag::Diagnostic;
+use crate::source::Span;
+use crate::syntax::kb::ast::{ArithOp, CompareOp};
+use petgraph::graph::{DiGraph, NodeIndex};
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// Most positions one index key covers; further bound positions are
+/// checked by matching.
+pub const MAX_KEY: usize = 3;
+
+/// A path from an atom's root to a subterm: argument numbers from 0.
+pub type Path = Vec<u8>;
+
+/// A matching pattern where each variable occurrence already knows whether
+/// it binds (first occurrence in plan order) or checks.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MPat {
+    /// First occurrence: bind the variable to the subterm.
+    Bind(u16),
+    /// Later occurrence: the subterm must equal the variable's value.
+    Check(u16),
+    /// `_`.
+    Wild,
+    /// A ground subterm.
+    Const(TermId),
+    /// `f(…)` with some non-ground argument.
+    App(Sym, Box<[MPat]>),
+}
+
+/// An arithmetic or term expression evaluated over bound variables.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// A bound variable.
+    Var(u16),
+    /// A ground term.
+    Const(TermId),
+    /// A compound built from bound parts.
+    App(Sym, Box<[Expr]>),
+    /// Arithmetic.
+    Arith(ArithOp, Box<Expr>, Box<Expr>),
+    /// Negation.
+    Neg(Box<Expr>),
+}
+
+/// Where one component of an index key comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum KeySrc {
+    /// A constant in the pattern.
+    Const(TermId),
+    /// A variable bound earlier.
+    Var(u16),
+}
+
+/// An index: a predicate and the positions its key is made of.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct IndexSpec {
+    /// Which relation.
+    pub pred: Pred,
+    /// Paths of the key positions.
+    pub paths: Vec<Path>,
+}
+
+/// Identifies an [`IndexSpec`] in [`Compiled::indexes`].
+pub type IndexId = usize;
+
+/// One step of a join plan.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    /// Match the trigger facts (the delta) against this literal's pattern.
+    Trigger {
+        /// The literal's predicate (`None` for a variable literal).
+        pred: Option<Pred>,
+        /// The pattern (for a variable literal, `Bind(v)`).
+        pat: MPat,
+        /// Premise slot of the matched fact (`None` for a negated literal).
+        slot: Option<u8>,
+    },
+    /// Join with a relation, through an index when some position is bound.
+    Scan {
+        /// The relation.
+        pred: Pred,
+        /// The pattern.
+        pat: MPat,
+        /// Index and key sources, or `None` for a full scan.
+        index: Option<(IndexId, Vec<KeySrc>)>,
+        /// Premise slot (the literal's rank among premise literals).
+        slot: u8,
+    },
+    /// A bound variable literal: its value must be a fact (variable, slot).
+    Holds(u16, u8),
+    /// `not atom` with every variable bound (wildcards allowed).
+    Neg {
+        /// The relation.
+        pred: Pred,
+        /// The pattern (checks only).
+        pat: MPat,
+        /// Index and key sources when the pattern has wildcards.
+        index: Option<(IndexId, Vec<KeySrc>)>,
+    },
+    /// A comparison between two evaluable sides.
+    Filter(CompareOp, Expr, Expr),
+    /// `pattern = expr`: evaluate `expr`, match the value against `pattern`.
+    Unify(MPat, Expr),
+    /// A term-inspection built-in; unbound argument patterns bind.
+    Builtin(Builtin, Vec<Arg>),
+}
+
+/// An argument of a built-in: evaluated when bound, matched when not.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Arg {
+    /// Bound: its value.
+    In(Expr),
+    /// Not bound yet: match the built-in's result against it.
+    Out(MPat),
+}
+
+/// A join plan: steps in order; at the end the heads are built.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Plan {
+    /// The steps.
+    pub steps: Vec<Step>,
+}
+
+/// How a trigger plan's first literal relates to the changed facts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TriggerKind {
+    /// A positive literal: new facts derive more, lost facts lose support.
+    Pos,
+    /// A negated literal: new facts remove support, lost facts add it.
+    Neg,
+    /// A variable literal (`G`): any fact.
+    Holds,
+}
+
+/// A trigger plan of one rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trigger {
+    /// Position of the triggering literal in the body.
+    pub literal: usize,
+    /// What kind of literal it is.
+    pub kind: TriggerKind,
+    /// The plan, starting with [`Step::Trigger`].
+    pub plan: Plan,
+}
+
+/// A compiled rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CRule {
+    /// Name for explanations and errors.
+    pub name: String,
+    /// Confidence of the step.
+    pub conf: Conf,
+    /// Where it is written.
+    pub span: Option<Span>,
+    /// Heads, as expressions over the body's variables.
+    pub heads: Vec<Expr>,
+    /// Head predicates.
+    pub head_preds: Vec<Pred>,
+    /// Plan evaluating the whole body.
+    pub full: Plan,
+    /// Semi-naive / update plans.
+    pub triggers: Vec<Trigger>,
+    /// Goal-directed plans, one per head, with that head's variables bound.
+    pub rederive: Vec<(MPat, Plan)>,
+    /// Number of variables.
+    pub nvars: usize,
+    /// Number of premises a derivation records (positive and variable
+    /// literals, in body order).
+    pub npremises: usize,
+    /// Stratum it is evaluated in.
+    pub stratum: usize,
+    /// The rule's text, for dumps and limit errors.
+    pub text: String,
+}
+
+/// The compiled program.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    /// Rules in source order.
+    pub rules: Vec<CRule>,
+    /// Rule ids per stratum, lowest first.
+    pub strata: Vec<Vec<usize>>,
+    /// Stratum of each predicate that is derived or used; others are 0.
+    pub pred_stratum: FxHashMap<Pred, usize>,
+    /// Every index some plan probes.
+    pub indexes: Vec<IndexSpec>,
+    /// Indexes per predicate.
+    pub indexes_of: FxHashMap<Pred, Vec<IndexId>>,
+    /// Trigger plans by the predicate of their literal: (rule, trigger).
+    pub pos_triggers: FxHashMap<Pred, Vec<(usize, usize)>>,
+    /// Negated-literal triggers by predicate.
+    pub neg_triggers: FxHashMap<Pred, Vec<(usize, usize)>>,
+    /// Variable-literal triggers (fire on any fact).
+    pub holds_triggers: Vec<(usize, usize)>,
+    /// Rules and heads that may derive a predicate: (rule, head).
+    pub producers: FxHashMap<Pred, Vec<(usize, usize)>>,
+    /// Rules whose heads are patterns matching anything (a variable head).
+    pub wild_producers: Vec<(usize, usize)>,
+    /// The `itk/2` predicate intentions-to-know go into.
+    pub itk: Pred,
+    /// The constant `self`.
+    pub self_term: TermId,
+}
+
+impl Compiled {
+    /// The stratum of a predicate.
+    pub fn stratum_of(&self, pred: Pred) -> usize {
+        self.pred_stratum.get(&pred).copied().unwrap_or(0)
+    }
+}
+
+/// Compiles a program: checks safety and stratification, orders joins and
+/// chooses indexes. Errors name the rule and point at it when it has a span.
+pub fn compile(store: &mut TermStore, program: &Program) -> Result<Compiled, Vec<Diagnostic>> {
+    let itk_sym = store.sym("itk");
+    let itk = Pred {
+        name: itk_sym,
+        arity: 2,
+    };
+    let self_term = store.constant("self");
+    let mut errors = Vec::new();
+    let mut ctx = IndexTable::default();
+    let mut rules = Vec::new();
+    for rule in &program.rules {
+        match compile_rule(store, rule, &mut ctx) {
+            Ok(r) => rules.push(r),
+            Err(d) => errors.push(d),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let (strata, pred_stratum) = stratify(store, &mut rules, itk, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut compiled = Compiled {
+        rules,
+        strata,
+        pred_stratum,
+        indexes: ctx.specs,
+        indexes_of: FxHashMap::default(),
+        pos_triggers: FxHashMap::default(),
+        neg_triggers: FxHashMap::default(),
+        holds_triggers: Vec::new(),
+        producers: FxHashMap::default(),
+        wild_producers: Vec::new(),
+        itk,
+        self_term,
+    };
+    for (i, spec) in compiled.indexes.iter().enumerate() {
+        compiled.indexes_of.entry(spec.pred).or_default().push(i);
+    }
+    for (r, rule) in compiled.rules.iter().enumerate() {
+        for (t, trig) in rule.triggers.iter().enumerate() {
+            let Some(Step::Trigger { pred, .. }) = trig.plan.steps.first() else {
+                continue;
+            };
+            match (trig.kind, pred) {
+                (TriggerKind::Pos, Some(p)) => compiled.pos_triggers.entry(*p).or_default(),
+                (TriggerKind::Neg, Some(p)) => compiled.neg_triggers.entry(*p).or_default(),
+                _ => &mut compiled.holds_triggers,
+            }
+            .push((r, t));
+        }
+        for (h, pred) in rule.head_preds.iter().enumerate() {
+            compiled.producers.entry(*pred).or_default().push((r, h));
+        }
+    }
+    let _ = &mut compiled.wild_producers;
+    Ok(compiled)
+}
+
+#[derive(Default)]
+struct IndexTable {
+    specs: Vec<IndexSpec>,
+    ids: FxHashMap<IndexSpec, IndexId>,
+}
+
+impl IndexTable {
+    fn id(&mut self, spec: IndexSpec) -> IndexId {
+        if let Some(&id) = self.ids.get(&spec) {
+            return id;
+        }
+        self.specs.push(spec.clone());
+        self.ids.insert(spec, self.specs.len() - 1);
+        self.specs.len() - 1
+    }
+}
+
+fn rule_error(rule: &super::program::Rule, message: String, help: &str) -> Diagnostic {
+    let d = Diagnostic::error("E0401", message).with_help(help.to_string());
+    match rule.span {
+        Some(span) => d.with_primary(span, "in this rule"),
+        None => d,
+    }
+}
+
+fn compile_rule(
+    store: &mut TermStore,
+    rule: &super::program::Rule,
+    table: &mut IndexTable,
+) -> Result<CRule, Diagnostic> {
+    let text = rule_text(store, rule);
+    let mut head_preds = Vec::new();
+    for head in &rule.heads {
+        match head.pred(store) {
+            Some(p) if Builtin::find(store.name(p.name), p.arity as usize).is_some() => {
+                return Err(rule_error(
+                    rule,
+                    format!(
+                        "rule `{}` derives `{}/{}`, which is a built-in",
+                        rule.name,
+                        store.name(p.name),
+                        p.arity
+                    ),
+                    "rename the predicate; built-ins cannot be derived",
+                ));
+            }
+            Some(p) if !head.has_arith() && !{
+                let mut w = false;
+                has_wild(head, &mut w);
+                w
+            } =>
+            {
+                head_preds.push(p)
+            }
+            _ => {
+                return Err(rule_error(
+                    rule,
+                    format!(
+                        "a head of rule `{}` is not an atom: {}",
+                        rule.name,
+                        pat_text(store, rule, head)
+                    ),
+                    "a head must be `name` or `name(args)` without arithmetic or `_`",
+                ));
+            }
+        }
+    }
+    if rule.heads.is_empty() {
+        return Err(rule_error(
+            rule,
+            format!("rule `{}` has no head", rule.name),
+            "write at least one atom after `=>`",
+        ));
+    }
+    let full = order(store, rule, &[], None, table)?;
+    let mut triggers = Vec::new();
+    for (i, lit) in rule.body.iter().enumerate() {
+        let kind = match lit {
+            BodyLit::Pos(_) => TriggerKind::Pos,
+            BodyLit::Neg(_) => TriggerKind::Neg,
+            BodyLit::Holds(_) => TriggerKind::Holds,
+            _ => continue,
+        };
+        let plan = order(store, rule, &[], Some(i), table)?;
+        triggers.push(Trigger {
+            literal: i,
+            kind,
+            plan: plan.0,
+        });
+    }
+    let mut rederive = Vec::new();
+    for head in &rule.heads {
+        let mut vars = Vec::new();
+        head.vars(&mut vars);
+        let mut bound = FxHashSet::default();
+        let hpat = to_mpat(head, &mut bound);
+        let plan = order(store, rule, &vars, None, table)?;
+        rederive.push((hpat, plan.0));
+    }
+    let bound: FxHashSet<u16> = full.1;
+    let heads = rule
+        .heads
+        .iter()
+        .map(|h| {
+            let mut vars = Vec::new();
+            h.vars(&mut vars);
+            match vars.iter().find(|v| !bound.contains(&v.0)) {
+                Some(v) => Err(rule_error(
+                    rule,
+                    format!(
+                        "variable `{}` in the head of rule `{}` is not bound by its body",
+                        var_name(rule, *v),
+                        rule.name
+                    ),
+                    "every head variable must appear in a positive body atom or be bound with `=`",
+                )),
+                None => Ok(to_expr(h)),
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(CRule {
+        name: rule.name.clone(),
+        conf: rule.conf,
+        span: rule.span,
+        heads,
+        head_preds,
+        full: full.0,
+        triggers,
+        rederive,
+        nvars: rule.var_names.len(),
+        npremises: rule
+            .body
+            .iter()
+            .filter(|l| matches!(l, BodyLit::Pos(_) | BodyLit::Holds(_)))
+            .count(),
+        stratum: 0,
+        text,
+    })
+}
+
+fn var_name(rule: &super::program::Rule, v: Var) -> &str {
+    rule.var_names
+        .get(v.0 as usize)
+        .map(String::as_str)
+        .unwrap_or("?")
+}
+
+/// Orders the body. `prebound` variables are bound before the first step;
+/// `first` forces a literal to be the trigger. Returns the plan and the
+/// variables bound at its end.
+fn order(
+    store: &TermStore,
+    rule: &super::program::Rule,
+    prebound: &[Var],
+    first: Option<usize>,
+    table: &mut IndexTable,
+) -> Result<(Plan, FxHashSet<u16>), Diagnostic> {
+    let mut bound: FxHashSet<u16> = prebound.iter().map(|v| v.0).collect();
+    let mut steps = Vec::new();
+    let mut slots = Vec::new();
+    let mut next = 0u8;
+    for lit in &rule.body {
+        if matches!(lit, BodyLit::Pos(_) | BodyLit::Holds(_)) {
+            slots.push(Some(next));
+            next = next.saturating_add(1);
+        } else {
+            slots.push(None);
+        }
+    }
+    let mut left: Vec<usize> = (0..rule.body.len()).collect();
+    if let Some(i) = first {
+        left.retain(|&j| j != i);
+        let step = match &rule.body[i] {
+            BodyLit::Pos(p) | BodyLit::Neg(p) => Step::Trigger {
+                pred: p.pred(store),
+                pat: to_mpat(p, &mut bound),
+                slot: slots[i],
+            },
+            BodyLit::Holds(v) => Step::Trigger {
+                pred: None,
+                pat: to_mpat(&Pat::Var(*v), &mut bound),
+                slot: slots[i],
+            },
+            _ => unreachable_literal(),
+        };
+        steps.push(step);
+        if matches!(rule.body[i], BodyLit::Neg(_)) {
+            // The negation must still hold in the new state: keep the check.
+            left.insert(0, i);
+        }
+    }
+    while !left.is_empty() {
+        if let Some(pos) = left
+            .iter()
+            .position(|&j| filter_ready(&rule.body[j], &bound))
+        {
+            let j = left.remove(pos);
+            steps.push(filter_step(store, &rule.body[j], slots[j], &mut bound, table));
+            continue;
+        }
+        let best = left
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| matches!(rule.body[**j], BodyLit::Pos(_)))
+            .max_by_key(|(k, j)| {
+                let BodyLit::Pos(p) = &rule.body[**j] else {
+                    return (0, 0, 0);
+                };
+                let mut leaves = Vec::new();
+                key_leaves(p, &bound, &mut Vec::new(), &mut leaves);
+                let bound_vars = leaves
+                    .iter()
+                    .filter(|(_, s)| matches!(s, KeySrc::Var(_)))
+                    .count();
+                (bound_vars, leaves.len(), usize::MAX - k)
+            })
+            .map(|(k, _)| k);
+        let Some(k) = best else {
+            let j = left[0];
+            return Err(unsafe_literal(store, rule, j, &bound));
+        };
+        let j = left.remove(k);
+        let BodyLit::Pos(p) = &rule.body[j] else {
+            continue;
+        };
+        let pred = p.pred(store).ok_or_else(|| {
+            rule_error(
+                rule,
+                format!("a body literal of rule `{}` is not an atom", rule.name),
+                "write `name(args)`, a comparison, or a variable bound to an atom",
+            )
+        })?;
+        if p.has_arith() {
+            return Err(rule_error(
+                rule,
+                format!(
+                    "arithmetic inside the atom `{}` of rule `{}`",
+                    pat_text(store, rule, p),
+                    rule.name
+                ),
+                "bind the value first: `N = M + 1, p(N)`",
+            ));
+        }
+        let index = index_for(pred, p, &bound, table);
+        steps.push(Step::Scan {
+            pred,
+            pat: to_mpat(p, &mut bound),
+            index,
+            slot: slots[j].unwrap_or(0),
+        });
+    }
+    Ok((Plan { steps }, bound))
+}
+
+fn unreachable_literal() -> Step {
+    Step::Holds(u16::MAX, 0)
+}
+
+fn unsafe_literal(
+    store: &TermStore,
+    rule: &super::program::Rule,
+    j: usize,
+    bound: &FxHashSet<u16>,
+) -> Diagnostic {
+    let mut vars = Vec::new();
+    lit_vars(&rule.body[j], &mut vars);
+    let unbound: Vec<&str> = vars
+        .iter()
+        .filter(|v| !bound.contains(&v.0))
+        .map(|v| var_name(rule, *v))
+        .collect();
+    rule_error(
+        rule,
+        format!(
+            "in rule `{}`, `{}` uses {} before any positive atom binds it",
+            rule.name,
+            lit_text(store, rule, &rule.body[j]),
+            unbound
+                .iter()
+                .map(|v| format!("`{v}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        "negations, comparisons, built-ins and variable literals need their variables bound by a positive atom",
+    )
+}
+
+fn lit_vars(lit: &BodyLit, out: &mut Vec<Var>) {
+    match lit {
+        BodyLit::Pos(p) | BodyLit::Neg(p) => p.vars(out),
+        BodyLit::Cmp(_, a, b) => {
+            a.vars(out);
+            b.vars(out);
+        }
+        BodyLit::Holds(v) => out.push(*v),
+        BodyLit::Builtin(_, args) => args.iter().for_each(|a| a.vars(out)),
+    }
+}
+
+fn all_bound(p: &Pat, bound: &FxHashSet<u16>) -> bool {
+    let mut vars = Vec::new();
+    p.vars(&mut vars);
+    vars.iter().all(|v| bound.contains(&v.0))
+}
+
+fn filter_ready(lit: &BodyLit, bound: &FxHashSet<u16>) -> bool {
+    match lit {
+        BodyLit::Pos(_) => false,
+        BodyLit::Neg(p) => all_bound(p, bound),
+        BodyLit::Holds(v) => bound.contains(&v.0),
+        BodyLit::Cmp(CompareOp::Eq, a, b) => {
+            (all_bound(a, bound) && (all_bound(b, bound) || !b.has_arith()))
+                || (all_bound(b, bound) && !a.has_arith())
+        }
+        BodyLit::Cmp(_, a, b) => all_bound(a, bound) && all_bound(b, bound),
+        BodyLit::Builtin(b, args) => {
+            let need: &[usize] = match b {
+                Builtin::Functor => &[0],
+                Builtin::Arg => &[0, 1],
+                _ => &[0],
+            };
+            need.iter().all(|&i| args.get(i).is_some_and(|a| all_bound(a, bound)))
+        }
+    }
+}
+
+fn filter_step(
+    store: &TermStore,
+    lit: &BodyLit,
+    slot: Option<u8>,
+    bound: &mut FxHashSet<u16>,
+    table: &mut IndexTable,
+) -> Step {
+    match lit {
+        BodyLit::Neg(p) => {
+            let pred = p.pred(store).unwrap_or(Pred {
+                name: Sym(u32::MAX),
+                arity: 0,
+            });
+            let mut wild = false;
+            has_wild(p, &mut wild);
+            let index = if wild {
+                index_for(pred, p, bound, table)
+            } else {
+                None
+            };
+            Step::Neg {
+                pred,
+                pat: to_mpat(p, bound),
+                index,
+            }
+        }
+        BodyLit::Holds(v) => Step::Holds(v.0, slot.unwrap_or(0)),
+        BodyLit::Cmp(op, a, b) => {
+            let (ab, bb) = (all_bound(a, bound), all_bound(b, bound));
+            if ab && bb {
+                Step::Filter(*op, to_expr(a), to_expr(b))
+            } else if ab {
+                Step::Unify(to_mpat(b, bound), to_expr(a))
+            } else {
+                Step::Unify(to_mpat(a, bound), to_expr(b))
+            }
+        }
+        BodyLit::Builtin(b, args) => {
+            let args = args
+                .iter()
+                .map(|a| {
+                    if all_bound(a, bound) {
+                        Arg::In(to_expr(a))
+                    } else {
+                        Arg::Out(to_mpat(a, bound))
+                    }
+                })
+                .collect();
+            Step::Builtin(*b, args)
+        }
+        BodyLit::Pos(_) => Step::Holds(u16::MAX, 0),
+    }
+}
+
+fn has_wild(p: &Pat, out: &mut bool) {
+    match p {
+        Pat::Wild => *out = true,
+        Pat::App(_, args) => args.iter().for_each(|a| has_wild(a, out)),
+        _ => {}
+    }
+}
+
+/// Bound leaves of a pattern with their paths: constants and variables
+/// already bound.
+fn key_leaves(p: &Pat, bound: &FxHashSet<u16>, path: &mut Path, out: &mut Vec<(Path, KeySrc)>) {
+    match p {
+        Pat::App(_, args) => {
+            for (i, a) in args.iter().enumerate() {
+                path.push(i as u8);
+                match a {
+                    Pat::Const(t) => out.push((path.clone(), KeySrc::Const(*t))),
+                    Pat::Var(v) if bound.contains(&v.0) => {
+                        out.push((path.clone(), KeySrc::Var(v.0)))
+                    }
+                    Pat::App(..) => key_leaves(a, bound, path, out),
+                    _ => {}
+                }
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn index_for(
+    pred: Pred,
+    p: &Pat,
+    bound: &FxHashSet<u16>,
+    table: &mut IndexTable,
+) -> Option<(IndexId, Vec<KeySrc>)> {
+    if pred.arity as usize > u8::MAX as usize {
+        return None;
+    }
+    let mut leaves = Vec::new();
+    key_leaves(p, bound, &mut Vec::new(), &mut leaves);
+    if leaves.is_empty() {
+        return None;
+    }
+    // Bound variables first (most selective), then constants; shallow first.
+    leaves.sort_by_key(|(path, src)| (matches!(src, KeySrc::Const(_)), path.len(), path.clone()));
+    leaves.truncate(MAX_KEY);
+    leaves.sort_by(|a, b| a.0.cmp(&b.0));
+    let (paths, srcs): (Vec<Path>, Vec<KeySrc>) = leaves.into_iter().unzip();
+    Some((table.id(IndexSpec { pred, paths }), srcs))
+}
+
+pub(crate) fn to_mpat(p: &Pat, bound: &mut FxHashSet<u16>) -> MPat {
+    match p {
+        Pat::Var(v) => {
+            if bound.insert(v.0) {
+                MPat::Bind(v.0)
+            } else {
+                MPat::Check(v.0)
+            }
+        }
+        Pat::Wild => MPat::Wild,
+        Pat::Const(t) => MPat::Const(*t),
+        Pat::App(f, args) => MPat::App(*f, args.iter().map(|a| to_mpat(a, bound)).collect()),
+        // Arithmetic patterns only reach here as `Unify` left sides, where
+        // the safety check keeps them out; treat as wildcard defensively.
+        Pat::Arith(..) | Pat::Neg(_) => MPat::Wild,
+    }
+}
+
+fn to_expr(p: &Pat) -> Expr {
+    match p {
+        Pat::Var(v) => Expr::Var(v.0),
+        Pat::Wild => Expr::Const(TermId(u32::MAX)),
+        Pat::Const(t) => Expr::Const(*t),
+        Pat::App(f, args) => Expr::App(*f, args.iter().map(to_expr).collect()),
+        Pat::Arith(op, a, b) => Expr::Arith(*op, Box::new(to_expr(a)), Box::new(to_expr(b))),
+        Pat::Neg(a) => Expr::Neg(Box::new(to_expr(a))),
+    }
+}
+
+/// Assigns strata: an SCC of the predicate graph containing a negative
+/// edge is an error; otherwise a predicate's stratum is the highest over
+/// its dependencies (+1 across a negation). Variable literals depend on
+/// every predicate; every head may be gated into `itk/2` (below-threshold
+/// conclusions), so `itk/2` depends on every head predicate.
+fn stratify(
+    store: &TermStore,
+    rules: &mut [CRule],
+    itk: Pred,
+    errors: &mut Vec<Diagnostic>,
+) -> (Vec<Vec<usize>>, FxHashMap<Pred, usize>) {
+    let mut graph: DiGraph<Pred, bool> = DiGraph::new();
+    let mut nodes: BTreeMap<Pred, NodeIndex> = BTreeMap::new();
+    fn node_in(
+        nodes: &mut BTreeMap<Pred, NodeIndex>,
+        g: &mut DiGraph<Pred, bool>,
+        p: Pred,
+    ) -> NodeIndex {
+        *nodes.entry(p).or_insert_with(|| g.add_node(p))
+    }
+    let itk_node = node_in(&mut nodes, &mut graph, itk);
+    let mut rule_edges: Vec<(usize, Vec<(Pred, bool)>)> = Vec::new();
+    let mut any_holds = false;
+    for (r, rule) in rules.iter().enumerate() {
+        let mut deps = Vec::new();
+        for step in rule.full.steps.iter() {
+            match step {
+                Step::Scan { pred, .. } => deps.push((*pred, false)),
+                Step::Neg { pred, .. } => deps.push((*pred, true)),
+                Step::Holds(..) => any_holds = true,
+                _ => {}
+            }
+        }
+        for h in &rule.head_preds {
+            node_in(&mut nodes, &mut graph, *h);
+        }
+        for (p, _) in &deps {
+            node_in(&mut nodes, &mut graph, *p);
+        }
+        rule_edges.push((r, deps));
+    }
+    let all: Vec<Pred> = nodes.keys().copied().collect();
+    for (r, deps) in &rule_edges {
+        let rule = &rules[*r];
+        let holds = rule.full.steps.iter().any(|s| matches!(s, Step::Holds(..)));
+        let mut deps = deps.clone();
+        if holds {
+            deps.extend(all.iter().map(|p| (*p, false)));
+        }
+        for (p, neg) in &deps {
+            let from = node_in(&mut nodes, &mut graph, *p);
+            for h in &rule.head_preds {
+                let to = node_in(&mut nodes, &mut graph, *h);
+                graph.add_edge(from, to, *neg);
+            }
+        }
+        // A head below the adoption threshold becomes `itk(self, head)`:
+        // `itk/2` sits at or above every head's stratum.
+        for h in &rule.head_preds {
+            let from = node_in(&mut nodes, &mut graph, *h);
+            if from != itk_node {
+                graph.add_edge(from, itk_node, false);
+            }
+        }
+    }
+    let _ = any_holds;
+    // tarjan_scc returns SCCs in reverse topological order.
+    let mut sccs = petgraph::algo::tarjan_scc(&graph);
+    sccs.reverse();
+    let mut scc_of: FxHashMap<NodeIndex, usize> = FxHashMap::default();
+    for (i, scc) in sccs.iter().enumerate() {
+        for &n in scc {
+            scc_of.insert(n, i);
+        }
+    }
+    let mut level = vec![0usize; sccs.len()];
+    for (i, scc) in sccs.iter().enumerate() {
+        for &n in scc {
+            for e in graph.edges_directed(n, petgraph::Direction::Incoming) {
+                use petgraph::visit::EdgeRef;
+                let from = scc_of[&e.source()];
+                let neg = *e.weight();
+                if from == i {
+                    if neg {
+                        let pred = graph[n];
+                        let culprit = rules.iter().find(|r| {
+                            r.head_preds.contains(&pred)
+                                && r.full.steps.iter().any(|s| matches!(s, Step::Neg { .. }))
+                        });
+                        let d = Diagnostic::error(
+                            "E0402",
+                            format!(
+                                "`{}/{}` depends on its own negation, so the rules cannot be stratified",
+                                store.name(pred.name),
+                                pred.arity
+                            ),
+                        )
+                        .with_help("break the cycle: a predicate must not be derived, directly or through other rules, from `not` of itself");
+                        let d = match culprit {
+                            Some(CRule { span: Some(s), name, .. }) => {
+                                d.with_primary(*s, format!("rule `{name}` closes the cycle"))
+                            }
+                            _ => d,
+                        };
+                        if !errors.iter().any(|x| x.message == d.message) {
+                            errors.push(d);
+                        }
+                    }
+                    continue;
+                }
+                level[i] = level[i].max(level[from] + usize::from(neg));
+            }
+        }
+    }
+    let mut pred_stratum = FxHashMap::default();
+    for (p, n) in &nodes {
+        pred_stratum.insert(*p, level[scc_of[n]]);
+    }
+    let top = level.iter().copied().max().unwrap_or(0);
+    let mut strata = vec![Vec::new(); top + 1];
+    for (r, rule) in rules.iter_mut().enumerate() {
+        let s = rule
+            .head_preds
+            .iter()
+            .map(|h| pred_stratum.get(h).copied().unwrap_or(0))
+            .max()
+            .unwrap_or(0);
+        rule.stratum = s;
+        strata[s].push(r);
+    }
+    (strata, pred_stratum)
+}
+
+fn pat_text(store: &TermStore, rule: &super::program::Rule, p: &Pat) -> String {
+    let mut s = String::new();
+    write_pat(store, rule, p, &mut s);
+    s
+}
+
+fn write_pat(store: &TermStore, rule: &super::program::Rule, p: &Pat, out: &mut String) {
+    match p {
+        Pat::Var(v) => out.push_str(var_name(rule, *v)),
+        Pat::Wild => out.push('_'),
+        Pat::Const(t) => out.push_str(&store.show(*t).to_string()),
+        Pat::App(f, args) => {
+            out.push_str(store.name(*f));
+            out.push('(');
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write_pat(store, rule, a, out);
+            }
+            out.push(')');
+        }
+        Pat::Arith(op, a, b) => {
+            write_pat(store, rule, a, out);
+            out.push_str(match op {
+                ArithOp::Add => " + ",
+                ArithOp::Sub => " - ",
+                ArithOp::Mul => " * ",
+                ArithOp::Div => " / ",
+                ArithOp::Mod => " mod ",
+            });
+            write_pat(store, rule, b, out);
+        }
+        Pat::Neg(a) => {
+            out.push('-');
+            write_pat(store, rule, a, out);
+        }
+    }
+}
+
+fn cmp_text(op: CompareOp) -> &'static str {
+    match op {
+        CompareOp::Eq => "=",
+        CompareOp::Ne => "!=",
+        CompareOp::Lt => "<",
+        CompareOp::Le => "<=",
+        CompareOp::Gt => ">",
+        CompareOp::Ge => ">=",
+    }
+}
+
+fn lit_text(store: &TermStore, rule: &super::program::Rule, lit: &BodyLit) -> String {
+    match lit {
+        BodyLit::Pos(p) => pat_text(store, rule, p),
+        BodyLit::Neg(p) => format!("not {}", pat_text(store, rule, p)),
+        BodyLit::Cmp(op, a, b) => format!(
+            "{} {} {}",
+            pat_text(store, rule, a),
+            cmp_text(*op),
+            pat_text(store, rule, b)
+        ),
+        BodyLit::Holds(v) => var_name(rule, *v).to_string(),
+        BodyLit::Builtin(b, args) => format!(
+            "{}({})",
+            b.name(),
+            args.iter()
+                .map(|a| pat_text(store, rule, a))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// The rule as KB text: `name [conf]: body => heads.`
+pub fn rule_text(store: &TermStore, rule: &super::program::Rule) -> String {
+    let body: Vec<String> = rule.body.iter().map(|l| lit_text(store, rule, l)).collect();
+    let heads: Vec<String> = rule.heads.iter().map(|h| pat_text(store, rule, h)).collect();
+    let conf = if rule.conf == Conf::ONE {
+        String::new()
+    } else {
+        format!(" {}", rule.conf)
+    };
+    format!(
+        "{}{}: {} => {}.",
+        rule.name,
+        conf,
+        body.join(", "),
+        heads.join(", ")
+    )
+}
+
+/// A stable text dump of the compiled program: strata, rules, plans and
+/// indexes. Variables print as `V0, V1…` in plans.
+pub struct Dump<'a> {
+    /// The store.
+    pub store: &'a TermStore,
+    /// The program.
+    pub compiled: &'a Compiled,
+}
+
+impl fmt::Display for Dump<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (store, c) = (self.store, self.compiled);
+        let pred = |p: &Pred| format!("{}/{}", store.name(p.name), p.arity);
+        for (s, rules) in c.strata.iter().enumerate() {
+            let mut preds: Vec<String> = c
+                .pred_stratum
+                .iter()
+                .filter(|(_, v)| **v == s)
+                .map(|(p, _)| pred(p))
+                .collect();
+            preds.sort();
+            writeln!(f, "stratum {s}: {}", preds.join(" "))?;
+            for &r in rules {
+                let rule = &c.rules[r];
+                writeln!(f, "  rule {}", rule.text)?;
+                writeln!(f, "    full: {}", PlanText(store, c, &rule.full))?;
+                for t in &rule.triggers {
+                    writeln!(
+                        f,
+                        "    on literal {} ({:?}): {}",
+                        t.literal,
+                        t.kind,
+                        PlanText(store, c, &t.plan)
+                    )?;
+                }
+                for (h, (_, plan)) in rule.rederive.iter().enumerate() {
+                    writeln!(f, "    rederive head {h}: {}", PlanText(store, c, plan))?;
+                }
+            }
+        }
+        writeln!(f, "indexes:")?;
+        for (i, spec) in c.indexes.iter().enumerate() {
+            let paths: Vec<String> = spec
+                .paths
+                .iter()
+                .map(|p| {
+                    format!(
+                        "[{}]",
+                        p.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(".")
+                    )
+                })
+                .collect();
+            writeln!(f, "  #{i} {} on {}", pred(&spec.pred), paths.join(" "))?;
+        }
+        Ok(())
+    }
+}
+
+struct PlanText<'a>(&'a TermStore, &'a Compiled, &'a Plan);
+
+impl fmt::Display for PlanText<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (store, _c, plan) = (self.0, self.1, self.2);
+        let steps: Vec<String> = plan
+            .steps
+            .iter()
+            .map(|s| match s {
+                Step::Trigger { pat, .. } => format!("Δ{}", mpat(store, pat)),
+                Step::Scan { pat, index, .. } => match index {
+                    Some((id, _)) => format!("{}@#{id}", mpat(store, pat)),
+                    None => format!("{}@scan", mpat(store, pat)),
+                },
+                Step::Holds(v, _) => format!("holds(V{v})"),
+                Step::Neg { pat, .. } => format!("not {}", mpat(store, pat)),
+                Step::Filter(op, a, b) => {
+                    format!("{} {} {}", expr(store, a), cmp_text(*op), expr(store, b))
+                }
+                Step::Unify(p, e) => format!("{} = {}", mpat(store, p), expr(store, e)),
+                Step::Builtin(b, args) => format!(
+                    "{}({})",
+                    b.name(),
+                    args.iter()
+                        .map(|a| match a {
+                            Arg::In(e) => expr(store, e),
+                            Arg::Out(p) => mpat(store, p),
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            })
+            .collect();
+        f.write_str(&steps.join(", "))
+    }
+}
+
+fn mpat(store: &TermStore, p: &MPat) -> String {
+    match p {
+        MPat::Bind(v) => format!("V{v}"),
+        MPat::Check(v) => format!("=V{v}"),
+        MPat::Wild => "_".into(),
+        MPat::Const(t) => store.show(*t).to_string(),
+        MPat::App(fun, args) => format!(
+            "{}({})",
+            store.name(*fun),
+            args.iter().map(|a| mpat(store, a)).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+fn expr(store: &TermStore, e: &Expr) -> String {
+    match e {
+        Expr::Var(v) => format!("V{v}"),
+        Expr::Const(t) if t.0 == u32::MAX => "_".into(),
+        Expr::Const(t) => store.show(*t).to_string(),
+        Expr::App(fun, args) => format!(
+            "{}({})",
+            store.name(*fun),
+            args.iter().map(|a| expr(store, a)).collect::<Vec<_>>().join(", ")
+        ),
+        Expr::Arith(op, a, b) => format!(
+            "({} {} {})",
+            expr(store, a),
+            match op {
+                ArithOp::Add => "+",
+                ArithOp::Sub => "-",
+                ArithOp::Mul => "*",
+                ArithOp::Div => "/",
+                ArithOp::Mod => "mod",
+            },
+            expr(store, b)
+        ),
+        Expr::Neg(a) => format!("-{}", expr(store, a)),
+    }
+}

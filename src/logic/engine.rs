@@ -1,0 +1,835 @@
+//! The engine: evaluation to a fixpoint, incremental updates with truth
+//! maintenance, and the delta each update reports.
+//!
+//! # Updates
+//!
+//! An update is a batch of asserts and retracts of base facts. Strata are
+//! processed lowest first; each one sees every change logged so far (base
+//! changes, changes of lower strata, `itk` facts gated by lower rules):
+//!
+//! 1. **Overdelete** (DRed). Every derivation that may have used a lost fact
+//!    (or, through `not`, may have been blocked by a new fact) is found with
+//!    the trigger plans in the [`View::Old`] view, and its head is marked.
+//!    Marking closes transitively over the stratum's rules. Marked facts
+//!    become invisible but stay stored until the update ends.
+//! 2. **Rederive.** Each marked fact of the stratum that is still a base
+//!    fact comes back; the others are tried goal-directed with the
+//!    rederive plans of the rules that could produce them.
+//! 3. **Insert.** New facts (and lost facts under `not`) fire the trigger
+//!    plans; semi-naive rounds continue until nothing changes, raising
+//!    confidences by max.
+//!
+//! At the end, facts still marked are removed. What changed (compared with
+//! the state before the update) is the [`Delta`]. If a limit is hit, the
+//! update is rolled back and the database is as it was before it.
+
+use super::compile::{Compiled, MPat, Step, TriggerKind};
+use super::conf::Conf;
+use super::db::{Db, Entry, Support};
+use super::eval::{Emission, Emissions, RunCfg, TermLimitHit, View, matches, run_plan};
+use super::limits::{LimitError, LimitKind, Limits};
+use super::term::{Pred, Term, TermId, TermStore};
+use crate::source::Span;
+use rustc_hash::{FxHashMap, FxHashSet};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Engine settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Adoption threshold: a derived conclusion whose belief is below it
+    /// becomes `itk(self, P)` instead of `P`. 0 adopts everything.
+    pub threshold: f64,
+    /// Size limits.
+    pub limits: Limits,
+}
+
+impl Default for Config {
+    fn default() -> Config {
+        Config {
+            threshold: 0.0,
+            limits: Limits::default(),
+        }
+    }
+}
+
+/// Where a base fact came from.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "origin", rename_all = "snake_case")]
+pub enum Origin {
+    /// A fact written in a KB or facts file.
+    Source {
+        /// Its span.
+        #[serde(skip)]
+        span: Span,
+    },
+    /// Asserted at run time by update number `seq` (counting from 1), with
+    /// a label from the caller (e.g. the utterance).
+    Update {
+        /// Update number.
+        seq: u64,
+        /// Caller's label.
+        label: String,
+    },
+}
+
+/// One asserted or retracted base fact.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Change {
+    /// Assert with a confidence (replacing an earlier assert's).
+    Assert(TermId, Conf, Origin),
+    /// Retract.
+    Retract(TermId),
+}
+
+/// What an update did: facts that became supported, lost all support, or
+/// changed confidence. Sorted by the standard term order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Delta {
+    /// Newly supported facts.
+    pub added: Vec<(TermId, Conf)>,
+    /// Facts that lost all support.
+    pub removed: Vec<(TermId, Conf)>,
+    /// Facts whose confidence changed: (fact, before, after).
+    pub changed: Vec<(TermId, Conf, Conf)>,
+}
+
+impl Delta {
+    /// Whether nothing changed.
+    pub fn is_empty(&self) -> bool {
+        self.added.is_empty() && self.removed.is_empty() && self.changed.is_empty()
+    }
+
+    /// Text for people and snapshots: `+ fact [c]`, `- fact [c]`,
+    /// `~ fact [a] -> [b]`.
+    pub fn show(&self, store: &TermStore) -> String {
+        let mut s = String::new();
+        for (f, c) in &self.added {
+            s.push_str(&format!("+ {} {c}\n", store.show(*f)));
+        }
+        for (f, c) in &self.removed {
+            s.push_str(&format!("- {} {c}\n", store.show(*f)));
+        }
+        for (f, a, b) in &self.changed {
+            s.push_str(&format!("~ {} {a} -> {b}\n", store.show(*f)));
+        }
+        s
+    }
+}
+
+/// The belief engine over one compiled program.
+#[derive(Clone, Debug)]
+pub struct Engine {
+    store: TermStore,
+    compiled: Compiled,
+    db: Db,
+    base: FxHashMap<TermId, (Conf, Origin)>,
+    config: Config,
+    seq: u64,
+}
+
+/// Per-update bookkeeping.
+#[derive(Default)]
+struct Tx {
+    /// Old entry of every fact touched (`None`: it was not stored).
+    journal: FxHashMap<TermId, Option<Entry>>,
+    /// Old base entry of every base fact changed.
+    base_journal: FxHashMap<TermId, Option<(Conf, Origin)>>,
+    /// Marked facts (invisible in the new view).
+    gone: FxHashSet<TermId>,
+    /// Facts inserted or raised, in order.
+    ins_log: Vec<TermId>,
+    /// Facts marked, in order.
+    del_log: Vec<TermId>,
+    /// Derivations per rule in the current round (for limit errors).
+    per_rule: FxHashMap<u32, usize>,
+}
+
+impl Engine {
+    /// Compiles `program` into an engine with no facts.
+    pub fn new(
+        mut store: TermStore,
+        program: &super::program::Program,
+        config: Config,
+    ) -> Result<Engine, Vec<crate::diag::Diagnostic>> {
+        let compiled = super::compile::compile(&mut store, program)?;
+        let db = Db::new(&compiled);
+        Ok(Engine {
+            store,
+            compiled,
+            db,
+            base: FxHashMap::default(),
+            config,
+            seq: 0,
+        })
+    }
+
+    /// The term store (to build and print terms).
+    pub fn store(&self) -> &TermStore {
+        &self.store
+    }
+
+    /// The term store, mutable, to build facts and patterns.
+    pub fn store_mut(&mut self) -> &mut TermStore {
+        &mut self.store
+    }
+
+    /// The compiled program.
+    pub fn compiled(&self) -> &Compiled {
+        &self.compiled
+    }
+
+    /// The settings.
+    pub fn config(&self) -> Config {
+        self.config
+    }
+
+    /// A stable dump of strata, rules, plans and indexes.
+    pub fn dump(&self) -> String {
+        super::compile::Dump {
+            store: &self.store,
+            compiled: &self.compiled,
+        }
+        .to_string()
+    }
+
+    /// Number of stored facts.
+    pub fn len(&self) -> usize {
+        self.db.len()
+    }
+
+    /// Whether no facts are stored.
+    pub fn is_empty(&self) -> bool {
+        self.db.is_empty()
+    }
+
+    /// The confidence of a fact, if it holds.
+    pub fn conf(&self, fact: TermId) -> Option<Conf> {
+        self.db.get(fact).map(|e| e.conf)
+    }
+
+    /// The stored entry of a fact.
+    pub fn entry(&self, fact: TermId) -> Option<&Entry> {
+        self.db.get(fact)
+    }
+
+    /// The base entry of a fact, if it is asserted.
+    pub fn base(&self, fact: TermId) -> Option<&(Conf, Origin)> {
+        self.base.get(&fact)
+    }
+
+    /// Every fact with its confidence, in the standard term order.
+    pub fn facts(&self) -> Vec<(TermId, Conf)> {
+        let mut all: Vec<(TermId, Conf)> = self.db.iter().map(|(f, e)| (f, e.conf)).collect();
+        all.sort_by(|a, b| self.store.compare(a.0, b.0));
+        all
+    }
+
+    /// Facts matching a pattern (compiled with its own variables), sorted.
+    pub fn query(&self, pattern: &super::program::Pat, nvars: usize) -> Vec<(TermId, Conf)> {
+        let mut bound = FxHashSet::default();
+        let pat = super::compile::to_mpat(pattern, &mut bound);
+        let mut frame = vec![TermId(u32::MAX); nvars.max(1)];
+        let candidates: Vec<TermId> = match pattern.pred(&self.store) {
+            Some(p) => self.db.relation(p).iter().copied().collect(),
+            None => self.db.iter().map(|(f, _)| f).collect(),
+        };
+        let mut out: Vec<(TermId, Conf)> = candidates
+            .into_iter()
+            .filter(|&f| matches(&self.store, &pat, f, &mut frame))
+            .filter_map(|f| self.conf(f).map(|c| (f, c)))
+            .collect();
+        out.sort_by(|a, b| self.store.compare(a.0, b.0));
+        out
+    }
+
+    /// Asserts one base fact and returns what became supported.
+    pub fn assert(&mut self, fact: TermId, conf: Conf, label: &str) -> Result<Delta, LimitError> {
+        let origin = Origin::Update {
+            seq: self.seq + 1,
+            label: label.to_string(),
+        };
+        self.update(vec![Change::Assert(fact, conf, origin)])
+    }
+
+    /// Retracts one base fact and returns what lost its support. Retracting
+    /// a fact that is not asserted changes nothing.
+    pub fn retract(&mut self, fact: TermId) -> Result<Delta, LimitError> {
+        self.update(vec![Change::Retract(fact)])
+    }
+
+    /// Loads base facts and evaluates every stratum from scratch (full
+    /// plans, then semi-naive rounds). Meant for an empty engine; on a
+    /// non-empty one it behaves like one batch update.
+    pub fn load(&mut self, facts: Vec<(TermId, Conf, Origin)>) -> Result<(), LimitError> {
+        if !self.db.is_empty() {
+            let changes = facts
+                .into_iter()
+                .map(|(f, c, o)| Change::Assert(f, c, o))
+                .collect();
+            return self.update(changes).map(|_| ());
+        }
+        let mut tx = Tx::default();
+        let result = self.load_in(&mut tx, facts);
+        if let Err(e) = result {
+            self.rollback(tx);
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    fn load_in(&mut self, tx: &mut Tx, facts: Vec<(TermId, Conf, Origin)>) -> Result<(), LimitError> {
+        for (f, c, o) in facts {
+            self.set_base(tx, f, Some((c, o)));
+            self.apply_base(tx, f)?;
+        }
+        for s in 0..self.compiled.strata.len() {
+            let rules = self.compiled.strata[s].clone();
+            let mut em = Emissions::default();
+            for &r in &rules {
+                let rule = &self.compiled.rules[r];
+                let mut frame = vec![TermId(u32::MAX); rule.nvars];
+                self.run(tx, r, None, &mut frame, &[], View::New, &mut em)?;
+            }
+            let cursor = tx.ins_log.len();
+            self.apply_all(tx, &em)?;
+            self.saturate(tx, s, cursor)?;
+        }
+        self.finish(tx);
+        Ok(())
+    }
+
+    /// Applies a batch of changes incrementally and returns the delta.
+    pub fn update(&mut self, changes: Vec<Change>) -> Result<Delta, LimitError> {
+        self.seq += 1;
+        let mut tx = Tx::default();
+        match self.update_in(&mut tx, changes) {
+            Ok(()) => {
+                let delta = self.delta(&tx);
+                self.finish(&mut tx);
+                Ok(delta)
+            }
+            Err(e) => {
+                self.rollback(tx);
+                Err(e)
+            }
+        }
+    }
+
+    fn update_in(&mut self, tx: &mut Tx, changes: Vec<Change>) -> Result<(), LimitError> {
+        for change in changes {
+            match change {
+                Change::Assert(f, c, o) => {
+                    let lowered = self.base.get(&f).is_some_and(|(old, _)| old.improves(c));
+                    self.set_base(tx, f, Some((c, o)));
+                    if lowered {
+                        self.mark(tx, f);
+                    } else {
+                        self.apply_base(tx, f)?;
+                    }
+                }
+                Change::Retract(f) => {
+                    if self.base.contains_key(&f) {
+                        self.set_base(tx, f, None);
+                        self.mark(tx, f);
+                    }
+                }
+            }
+        }
+        for s in 0..self.compiled.strata.len() {
+            self.overdelete(tx, s)?;
+            self.rederive(tx, s)?;
+            let cursor = self.insert_seeds(tx, s)?;
+            self.saturate(tx, s, cursor)?;
+        }
+        // Marked facts of predicates no rule derives (and no stratum
+        // covered) are base facts: bring back the ones still asserted.
+        let left: Vec<TermId> = tx.gone.iter().copied().collect();
+        for f in left {
+            if self.base.contains_key(&f) {
+                self.apply_base(tx, f)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn set_base(&mut self, tx: &mut Tx, f: TermId, value: Option<(Conf, Origin)>) {
+        let old = match &value {
+            Some(v) => self.base.insert(f, v.clone()),
+            None => self.base.remove(&f),
+        };
+        tx.base_journal.entry(f).or_insert(old);
+    }
+
+    fn apply_base(&mut self, tx: &mut Tx, f: TermId) -> Result<(), LimitError> {
+        let Some((conf, _)) = self.base.get(&f).cloned() else {
+            return Ok(());
+        };
+        let em = Emissions {
+            items: vec![Emission {
+                fact: f,
+                head: f,
+                conf,
+                rule: u32::MAX,
+                start: 0,
+            }],
+            premises: Vec::new(),
+        };
+        self.apply_all(tx, &em)
+    }
+
+    /// Marks a fact as lost in this update.
+    fn mark(&mut self, tx: &mut Tx, f: TermId) {
+        if self.db.get(f).is_none() || tx.gone.contains(&f) {
+            return;
+        }
+        self.journal(tx, f);
+        tx.gone.insert(f);
+        tx.del_log.push(f);
+    }
+
+    fn journal(&self, tx: &mut Tx, f: TermId) {
+        tx.journal
+            .entry(f)
+            .or_insert_with(|| self.db.get(f).cloned());
+    }
+
+    fn cfg<'a>(&self, gone: &'a FxHashSet<TermId>, view: View) -> RunCfg<'a> {
+        RunCfg {
+            gone,
+            view,
+            threshold: self.config.threshold,
+            itk: (self.compiled.itk.name, self.compiled.self_term),
+            max_depth: self.config.limits.max_depth,
+            max_size: self.config.limits.max_size,
+        }
+    }
+
+    /// Runs a rule's plan: `trigger` selects a trigger plan, `None` the full
+    /// plan.
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &mut self,
+        tx: &mut Tx,
+        r: usize,
+        trigger: Option<usize>,
+        frame: &mut [TermId],
+        facts: &[TermId],
+        view: View,
+        out: &mut Emissions,
+    ) -> Result<(), LimitError> {
+        let rule = &self.compiled.rules[r];
+        let plan = match trigger {
+            Some(t) => &rule.triggers[t].plan,
+            None => &rule.full,
+        };
+        let cfg = RunCfg {
+            gone: &tx.gone,
+            view,
+            threshold: self.config.threshold,
+            itk: (self.compiled.itk.name, self.compiled.self_term),
+            max_depth: self.config.limits.max_depth,
+            max_size: self.config.limits.max_size,
+        };
+        run_plan(
+            &mut self.store,
+            &self.db,
+            &cfg,
+            r as u32,
+            rule,
+            plan,
+            frame,
+            facts,
+            out,
+        )
+        .map_err(|hit| self.term_limit(hit))
+    }
+
+    fn term_limit(&self, hit: TermLimitHit) -> LimitError {
+        let shape = self.store.shape(hit.term);
+        let limits = self.config.limits;
+        let (kind, value, limit) = if shape.depth > limits.max_depth {
+            (LimitKind::TermDepth, shape.depth as usize, limits.max_depth as usize)
+        } else {
+            (LimitKind::TermSize, shape.size as usize, limits.max_size as usize)
+        };
+        let rule = &self.compiled.rules[hit.rule as usize];
+        let mut text = self.store.show(hit.term).to_string();
+        if text.len() > 120 {
+            text.truncate(117);
+            text.push_str("...");
+        }
+        LimitError {
+            kind,
+            limit,
+            value,
+            rule: Some(rule.text.clone()),
+            span: rule.span,
+            example: Some(text),
+        }
+    }
+
+    /// Groups facts by predicate, in predicate order.
+    fn by_pred(&self, facts: &[TermId]) -> BTreeMap<Pred, Vec<TermId>> {
+        let mut groups: BTreeMap<Pred, Vec<TermId>> = BTreeMap::new();
+        for &f in facts {
+            if let Some(p) = self.store.pred_of(f) {
+                groups.entry(p).or_default().push(f);
+            }
+        }
+        groups
+    }
+
+    /// Runs every trigger plan of stratum `s` of the given kinds on `facts`.
+    fn fire(
+        &mut self,
+        tx: &mut Tx,
+        s: usize,
+        facts: &[TermId],
+        kinds: &[TriggerKind],
+        view: View,
+        out: &mut Emissions,
+    ) -> Result<(), LimitError> {
+        if facts.is_empty() {
+            return Ok(());
+        }
+        for (pred, group) in self.by_pred(facts) {
+            let mut list: Vec<(usize, usize)> = Vec::new();
+            if kinds.contains(&TriggerKind::Pos) {
+                list.extend(self.compiled.pos_triggers.get(&pred).into_iter().flatten());
+            }
+            if kinds.contains(&TriggerKind::Neg) {
+                list.extend(self.compiled.neg_triggers.get(&pred).into_iter().flatten());
+            }
+            for (r, t) in list {
+                if self.compiled.rules[r].stratum != s {
+                    continue;
+                }
+                let mut frame = vec![TermId(u32::MAX); self.compiled.rules[r].nvars];
+                self.run(tx, r, Some(t), &mut frame, &group, view, out)?;
+            }
+        }
+        if kinds.contains(&TriggerKind::Holds) {
+            let holds = self.compiled.holds_triggers.clone();
+            for (r, t) in holds {
+                if self.compiled.rules[r].stratum != s {
+                    continue;
+                }
+                let mut frame = vec![TermId(u32::MAX); self.compiled.rules[r].nvars];
+                self.run(tx, r, Some(t), &mut frame, facts, view, out)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Phase 1: marks everything of stratum `s` (and gated `itk` facts above
+    /// it) that may have depended on a lost fact or on the absence of a new
+    /// one.
+    fn overdelete(&mut self, tx: &mut Tx, s: usize) -> Result<(), LimitError> {
+        let mut lost: Vec<TermId> = tx.del_log.clone();
+        let mut blocked: Vec<TermId> = tx.ins_log.clone();
+        let mut seen = lost.len();
+        loop {
+            let mut em = Emissions::default();
+            self.fire(
+                tx,
+                s,
+                &lost,
+                &[TriggerKind::Pos, TriggerKind::Holds],
+                View::Old,
+                &mut em,
+            )?;
+            self.fire(tx, s, &blocked, &[TriggerKind::Neg], View::Old, &mut em)?;
+            blocked.clear();
+            for e in &em.items {
+                self.mark(tx, e.head);
+                let itk = self.store.lookup(&Term::App(
+                    self.compiled.itk.name,
+                    vec![self.compiled.self_term, e.head].into(),
+                ));
+                if let Some(itk) = itk {
+                    self.mark(tx, itk);
+                }
+            }
+            if tx.del_log.len() == seen {
+                return Ok(());
+            }
+            lost = tx.del_log[seen..].to_vec();
+            seen = tx.del_log.len();
+        }
+    }
+
+    /// Phase 2: brings back marked facts of stratum `s` that are still
+    /// asserted or still derivable.
+    fn rederive(&mut self, tx: &mut Tx, s: usize) -> Result<(), LimitError> {
+        let mut marked: Vec<TermId> = tx
+            .gone
+            .iter()
+            .copied()
+            .filter(|&f| {
+                self.store
+                    .pred_of(f)
+                    .is_some_and(|p| self.compiled.stratum_of(p) == s)
+            })
+            .collect();
+        marked.sort();
+        let mut em = Emissions::default();
+        for &f in &marked {
+            if let Some((conf, _)) = self.base.get(&f) {
+                em.items.push(Emission {
+                    fact: f,
+                    head: f,
+                    conf: *conf,
+                    rule: u32::MAX,
+                    start: 0,
+                });
+            }
+            self.rederive_one(tx, f, &mut em)?;
+            if let Term::App(functor, args) = self.store.get(f) {
+                if *functor == self.compiled.itk.name
+                    && args.len() == 2
+                    && args[0] == self.compiled.self_term
+                {
+                    let inner = args[1];
+                    self.rederive_one(tx, inner, &mut em)?;
+                }
+            }
+        }
+        self.apply_all(tx, &em)
+    }
+
+    fn rederive_one(&mut self, tx: &mut Tx, f: TermId, em: &mut Emissions) -> Result<(), LimitError> {
+        let Some(pred) = self.store.pred_of(f) else {
+            return Ok(());
+        };
+        let producers = self.compiled.producers.get(&pred).cloned().unwrap_or_default();
+        for (r, h) in producers {
+            let rule = &self.compiled.rules[r];
+            let mut frame = vec![TermId(u32::MAX); rule.nvars];
+            let (hpat, plan) = &rule.rederive[h];
+            if !matches(&self.store, hpat, f, &mut frame) {
+                continue;
+            }
+            let plan = plan.clone();
+            let cfg = self.cfg(&tx.gone, View::New);
+            run_plan(
+                &mut self.store,
+                &self.db,
+                &cfg,
+                r as u32,
+                &self.compiled.rules[r],
+                &plan,
+                &mut frame,
+                &[],
+                em,
+            )
+            .map_err(|hit| self.term_limit(hit))?;
+        }
+        Ok(())
+    }
+
+    /// Phase 3 seeds: new facts through positive and variable literals, lost
+    /// facts through negated ones. Returns the log position the semi-naive
+    /// rounds continue from.
+    fn insert_seeds(&mut self, tx: &mut Tx, s: usize) -> Result<usize, LimitError> {
+        let new = tx.ins_log.clone();
+        let lost = tx.del_log.clone();
+        let mut em = Emissions::default();
+        self.fire(
+            tx,
+            s,
+            &new,
+            &[TriggerKind::Pos, TriggerKind::Holds],
+            View::New,
+            &mut em,
+        )?;
+        self.fire(tx, s, &lost, &[TriggerKind::Neg], View::New, &mut em)?;
+        let cursor = tx.ins_log.len();
+        self.apply_all(tx, &em)?;
+        Ok(cursor)
+    }
+
+    /// Semi-naive rounds in stratum `s` over facts logged from `cursor` on.
+    fn saturate(&mut self, tx: &mut Tx, s: usize, mut cursor: usize) -> Result<(), LimitError> {
+        let mut rounds = 0usize;
+        while cursor < tx.ins_log.len() {
+            rounds += 1;
+            if rounds > self.config.limits.max_iterations {
+                return Err(self.growth_error(tx, LimitKind::Iterations, rounds));
+            }
+            let delta = tx.ins_log[cursor..].to_vec();
+            cursor = tx.ins_log.len();
+            let mut em = Emissions::default();
+            self.fire(
+                tx,
+                s,
+                &delta,
+                &[TriggerKind::Pos, TriggerKind::Holds],
+                View::New,
+                &mut em,
+            )?;
+            self.apply_all(tx, &em)?;
+        }
+        Ok(())
+    }
+
+    fn growth_error(&self, tx: &Tx, kind: LimitKind, value: usize) -> LimitError {
+        let worst = tx
+            .per_rule
+            .iter()
+            .filter(|(r, _)| **r != u32::MAX)
+            .max_by_key(|(r, n)| (**n, std::cmp::Reverse(**r)))
+            .map(|(r, _)| &self.compiled.rules[*r as usize]);
+        let limit = match kind {
+            LimitKind::Facts => self.config.limits.max_facts,
+            _ => self.config.limits.max_iterations,
+        };
+        LimitError {
+            kind,
+            limit,
+            value,
+            rule: worst.map(|r| r.text.clone()),
+            span: worst.and_then(|r| r.span),
+            example: None,
+        }
+    }
+
+    /// Applies derivations: new facts are stored, marked facts revived,
+    /// raised confidences updated; each change is logged.
+    fn apply_all(&mut self, tx: &mut Tx, em: &Emissions) -> Result<(), LimitError> {
+        tx.per_rule.clear();
+        for e in &em.items {
+            *tx.per_rule.entry(e.rule).or_default() += 1;
+            let support = || match e.rule {
+                u32::MAX => Support::Base,
+                r => {
+                    let n = self.compiled.rules[r as usize].npremises;
+                    let start = e.start as usize;
+                    Support::Rule {
+                        rule: r,
+                        premises: em.premises[start..start + n].into(),
+                    }
+                }
+            };
+            let gone = tx.gone.contains(&e.fact);
+            match self.db.get(e.fact) {
+                Some(old) if !gone => {
+                    if e.conf.improves(old.conf) {
+                        let better = e.conf.lo > old.conf.lo;
+                        let entry = Entry {
+                            conf: old.conf.or(e.conf),
+                            support: if better { support() } else { old.support.clone() },
+                        };
+                        self.journal(tx, e.fact);
+                        if let Some(slot) = self.db.get_mut(e.fact) {
+                            *slot = entry;
+                        }
+                        tx.ins_log.push(e.fact);
+                    }
+                }
+                Some(_) => {
+                    tx.gone.remove(&e.fact);
+                    let entry = Entry {
+                        conf: e.conf,
+                        support: support(),
+                    };
+                    if let Some(slot) = self.db.get_mut(e.fact) {
+                        *slot = entry;
+                    }
+                    tx.ins_log.push(e.fact);
+                }
+                None => {
+                    if self.db.len() >= self.config.limits.max_facts {
+                        let value = self.db.len() + 1;
+                        return Err(self.growth_error(tx, LimitKind::Facts, value));
+                    }
+                    tx.journal.entry(e.fact).or_insert(None);
+                    let entry = Entry {
+                        conf: e.conf,
+                        support: support(),
+                    };
+                    self.db.insert(&self.store, e.fact, entry);
+                    tx.ins_log.push(e.fact);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Removes facts still marked.
+    fn finish(&mut self, tx: &mut Tx) {
+        let mut gone: Vec<TermId> = tx.gone.drain().collect();
+        gone.sort();
+        for f in gone {
+            self.db.remove(&self.store, f);
+        }
+    }
+
+    fn rollback(&mut self, tx: Tx) {
+        for (f, old) in tx.journal {
+            match old {
+                None => {
+                    self.db.remove(&self.store, f);
+                }
+                Some(entry) => {
+                    if let Some(slot) = self.db.get_mut(f) {
+                        *slot = entry;
+                    } else {
+                        self.db.insert(&self.store, f, entry);
+                    }
+                }
+            }
+        }
+        for (f, old) in tx.base_journal {
+            match old {
+                Some(v) => {
+                    self.base.insert(f, v);
+                }
+                None => {
+                    self.base.remove(&f);
+                }
+            }
+        }
+    }
+
+    /// The delta of an update: every touched fact, old state against new.
+    fn delta(&self, tx: &Tx) -> Delta {
+        let mut d = Delta::default();
+        for (&f, old) in &tx.journal {
+            let now = if tx.gone.contains(&f) {
+                None
+            } else {
+                self.db.get(f).map(|e| e.conf)
+            };
+            match (old.as_ref().map(|e| e.conf), now) {
+                (None, Some(c)) => d.added.push((f, c)),
+                (Some(c), None) => d.removed.push((f, c)),
+                (Some(a), Some(b)) if a != b => d.changed.push((f, a, b)),
+                _ => {}
+            }
+        }
+        let order = |a: &TermId, b: &TermId| self.store.compare(*a, *b);
+        d.added.sort_by(|a, b| order(&a.0, &b.0));
+        d.removed.sort_by(|a, b| order(&a.0, &b.0));
+        d.changed.sort_by(|a, b| order(&a.0, &b.0));
+        d
+    }
+
+    /// Facts a head pattern could match, for tools that need the pattern of
+    /// a compiled head (unused by evaluation).
+    pub fn head_pattern(&self, rule: usize, head: usize) -> Option<&MPat> {
+        self.compiled
+            .rules
+            .get(rule)
+            .and_then(|r| r.rederive.get(head))
+            .map(|(p, _)| p)
+    }
+
+    /// Whether a plan step list uses negation (for dumps and tests).
+    pub fn uses_negation(&self) -> bool {
+        self.compiled
+            .rules
+            .iter()
+            .any(|r| r.full.steps.iter().any(|s| matches!(s, Step::Neg { .. })))
+    }
+}

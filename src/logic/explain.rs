@@ -1,0 +1,126 @@
+//! Explanations: the derivation tree behind a fact, following each fact's
+//! best support (the derivation that gave it its belief) down to asserted
+//! facts, with rule names and where every rule and fact came from.
+
+use super::conf::Conf;
+use super::db::Support;
+use super::engine::{Engine, Origin};
+use super::term::TermId;
+use crate::source::Span;
+use rustc_hash::FxHashSet;
+use serde::Serialize;
+
+/// One node of a derivation tree.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Explanation {
+    /// The fact, as text.
+    pub fact: String,
+    /// Its confidence.
+    pub conf: Conf,
+    /// Why it holds.
+    #[serde(flatten)]
+    pub why: Why,
+}
+
+/// How a fact holds.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Why {
+    /// Asserted.
+    Asserted {
+        /// Where: `file:line` or `update N (label)`.
+        from: String,
+    },
+    /// Derived by a rule.
+    Derived {
+        /// Rule name.
+        rule: String,
+        /// Where the rule is written, when known.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        at: Option<String>,
+        /// The premises, each explained.
+        premises: Vec<Explanation>,
+    },
+    /// Already explained higher up this branch (support cycles cannot
+    /// arise under max-product, but the printer never loops).
+    Repeated,
+}
+
+/// The derivation tree of `fact`, or `None` when it does not hold.
+/// `locate` turns a span into `file:line` text.
+pub fn explain(engine: &Engine, fact: TermId, locate: &dyn Fn(Span) -> String) -> Option<Explanation> {
+    let mut path = FxHashSet::default();
+    node(engine, fact, locate, &mut path)
+}
+
+fn node(
+    engine: &Engine,
+    fact: TermId,
+    locate: &dyn Fn(Span) -> String,
+    path: &mut FxHashSet<TermId>,
+) -> Option<Explanation> {
+    let entry = engine.entry(fact)?;
+    let text = engine.store().show(fact).to_string();
+    if !path.insert(fact) {
+        return Some(Explanation {
+            fact: text,
+            conf: entry.conf,
+            why: Why::Repeated,
+        });
+    }
+    let why = match &entry.support {
+        Support::Base => Why::Asserted {
+            from: match engine.base(fact).map(|b| &b.1) {
+                Some(Origin::Source { span }) => locate(*span),
+                Some(Origin::Update { seq, label }) if label.is_empty() => format!("update {seq}"),
+                Some(Origin::Update { seq, label }) => format!("update {seq} ({label})"),
+                None => "an earlier update".to_string(),
+            },
+        },
+        Support::Rule { rule, premises } => {
+            let r = &engine.compiled().rules[*rule as usize];
+            Why::Derived {
+                rule: r.name.clone(),
+                at: r.span.map(locate),
+                premises: premises
+                    .iter()
+                    .filter_map(|p| node(engine, *p, locate, path))
+                    .collect(),
+            }
+        }
+    };
+    path.remove(&fact);
+    Some(Explanation {
+        fact: text,
+        conf: entry.conf,
+        why,
+    })
+}
+
+impl Explanation {
+    /// The tree as indented text, one fact per line.
+    pub fn to_text(&self) -> String {
+        let mut out = String::new();
+        self.write(0, &mut out);
+        out
+    }
+
+    fn write(&self, depth: usize, out: &mut String) {
+        let pad = "  ".repeat(depth);
+        match &self.why {
+            Why::Asserted { from } => {
+                out.push_str(&format!("{pad}{} {}  <- asserted at {from}\n", self.fact, self.conf));
+            }
+            Why::Derived { rule, at, premises } => {
+                let at = at.as_ref().map(|a| format!(" ({a})")).unwrap_or_default();
+                out.push_str(&format!("{pad}{} {}  <- rule `{rule}`{at}\n", self.fact, self.conf));
+                for p in premises {
+                    p.write(depth + 1, out);
+                }
+            }
+            Why::Repeated => {
+                out.push_str(&format!("{pad}{} {}  (see above)\n", self.fact, self.conf));
+            }
+        }
+    }
+}

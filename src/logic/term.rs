@@ -1,0 +1,346 @@
+//! Interned symbols and hash-consed ground terms.
+//!
+//! A term is a [`TermId`]: structurally equal terms get the same id, so
+//! equality is an integer compare and a nested belief such as
+//! `want(cmdrX, bel(self, goal(cmdrZ, have(cmdrZ, medkit), high)))` is one
+//! id whatever its depth. Depth and size are computed once, when a term is
+//! first built, so limits cost nothing to check.
+
+use rustc_hash::FxHashMap;
+use std::fmt;
+
+/// An interned name (functor, constant or string contents).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Sym(pub u32);
+
+/// A hash-consed ground term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TermId(pub u32);
+
+/// The shape of one ground term; arguments are ids of other terms.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Term {
+    /// A constant such as `cmdrZ`.
+    Sym(Sym),
+    /// An integer.
+    Int(i64),
+    /// A decimal number, stored by its bits so terms stay hashable.
+    Float(u64),
+    /// A string literal.
+    Str(Sym),
+    /// `f(t1, …, tn)` with n ≥ 1.
+    App(Sym, Box<[TermId]>),
+}
+
+/// Depth (a constant has depth 1) and size (number of nodes) of a term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TermShape {
+    /// Longest path from the root to a leaf, counting nodes.
+    pub depth: u32,
+    /// Number of nodes.
+    pub size: u32,
+}
+
+/// The table of symbols and terms. Ids are never freed: a retracted fact's
+/// term stays interned, which keeps ids stable for explanations and deltas.
+#[derive(Clone, Debug, Default)]
+pub struct TermStore {
+    names: Vec<String>,
+    name_ids: FxHashMap<String, Sym>,
+    terms: Vec<Term>,
+    shapes: Vec<TermShape>,
+    ids: FxHashMap<Term, TermId>,
+}
+
+impl TermStore {
+    /// An empty store.
+    pub fn new() -> TermStore {
+        TermStore::default()
+    }
+
+    /// The symbol for `name`, interning it on first use.
+    pub fn sym(&mut self, name: &str) -> Sym {
+        if let Some(&sym) = self.name_ids.get(name) {
+            return sym;
+        }
+        let sym = Sym(self.names.len() as u32);
+        self.names.push(name.to_string());
+        self.name_ids.insert(name.to_string(), sym);
+        sym
+    }
+
+    /// The symbol for `name` if it was ever interned.
+    pub fn find_sym(&self, name: &str) -> Option<Sym> {
+        self.name_ids.get(name).copied()
+    }
+
+    /// The text of a symbol.
+    pub fn name(&self, sym: Sym) -> &str {
+        &self.names[sym.0 as usize]
+    }
+
+    /// The id of `term`, interning it on first use.
+    pub fn intern(&mut self, term: Term) -> TermId {
+        if let Some(&id) = self.ids.get(&term) {
+            return id;
+        }
+        let shape = match &term {
+            Term::App(_, args) => {
+                let mut depth = 0;
+                let mut size = 1u32;
+                for &a in args.iter() {
+                    let s = self.shapes[a.0 as usize];
+                    depth = depth.max(s.depth);
+                    size = size.saturating_add(s.size);
+                }
+                TermShape {
+                    depth: depth + 1,
+                    size,
+                }
+            }
+            _ => TermShape { depth: 1, size: 1 },
+        };
+        let id = TermId(self.terms.len() as u32);
+        self.terms.push(term.clone());
+        self.shapes.push(shape);
+        self.ids.insert(term, id);
+        id
+    }
+
+    /// The id of `term` if it exists, without interning it.
+    pub fn lookup(&self, term: &Term) -> Option<TermId> {
+        self.ids.get(term).copied()
+    }
+
+    /// A constant.
+    pub fn constant(&mut self, name: &str) -> TermId {
+        let sym = self.sym(name);
+        self.intern(Term::Sym(sym))
+    }
+
+    /// An integer term.
+    pub fn int(&mut self, value: i64) -> TermId {
+        self.intern(Term::Int(value))
+    }
+
+    /// A decimal term.
+    pub fn float(&mut self, value: f64) -> TermId {
+        self.intern(Term::Float(value.to_bits()))
+    }
+
+    /// A string term.
+    pub fn string(&mut self, value: &str) -> TermId {
+        let sym = self.sym(value);
+        self.intern(Term::Str(sym))
+    }
+
+    /// `functor(args…)`; with no arguments, the constant `functor`.
+    pub fn app(&mut self, functor: &str, args: &[TermId]) -> TermId {
+        let sym = self.sym(functor);
+        self.app_sym(sym, args)
+    }
+
+    /// Like [`TermStore::app`] with an interned functor.
+    pub fn app_sym(&mut self, functor: Sym, args: &[TermId]) -> TermId {
+        if args.is_empty() {
+            self.intern(Term::Sym(functor))
+        } else {
+            self.intern(Term::App(functor, args.into()))
+        }
+    }
+
+    /// The shape of a term.
+    pub fn get(&self, id: TermId) -> &Term {
+        &self.terms[id.0 as usize]
+    }
+
+    /// Depth and size of a term.
+    pub fn shape(&self, id: TermId) -> TermShape {
+        self.shapes[id.0 as usize]
+    }
+
+    /// The arguments of a compound term (empty for anything else).
+    pub fn args(&self, id: TermId) -> &[TermId] {
+        match self.get(id) {
+            Term::App(_, args) => args,
+            _ => &[],
+        }
+    }
+
+    /// The predicate key of a term used as an atom: functor and arity, or
+    /// the constant itself with arity 0. Numbers and strings are not atoms.
+    pub fn pred_of(&self, id: TermId) -> Option<Pred> {
+        match self.get(id) {
+            Term::Sym(s) => Some(Pred { name: *s, arity: 0 }),
+            Term::App(f, args) => Some(Pred {
+                name: *f,
+                arity: args.len() as u32,
+            }),
+            _ => None,
+        }
+    }
+
+    /// The number a term denotes, if it is one.
+    pub fn number(&self, id: TermId) -> Option<Number> {
+        match self.get(id) {
+            Term::Int(i) => Some(Number::Int(*i)),
+            Term::Float(bits) => Some(Number::Float(f64::from_bits(*bits))),
+            _ => None,
+        }
+    }
+
+    /// A displayable view of a term.
+    pub fn show(&self, id: TermId) -> Show<'_> {
+        Show { store: self, id }
+    }
+
+    /// Total order on terms used for sorted output: numbers by value, then
+    /// symbols and strings by text, then compounds by functor, arity and
+    /// arguments. Independent of interning order, so output is stable.
+    pub fn compare(&self, a: TermId, b: TermId) -> std::cmp::Ordering {
+        use std::cmp::Ordering;
+        if a == b {
+            return Ordering::Equal;
+        }
+        let rank = |t: &Term| match t {
+            Term::Int(_) | Term::Float(_) => 0,
+            Term::Sym(_) => 1,
+            Term::Str(_) => 2,
+            Term::App(..) => 3,
+        };
+        let (ta, tb) = (self.get(a), self.get(b));
+        match (ta, tb) {
+            (Term::Sym(x), Term::Sym(y)) | (Term::Str(x), Term::Str(y)) => {
+                self.name(*x).cmp(self.name(*y))
+            }
+            (Term::App(f, xs), Term::App(g, ys)) => self
+                .name(*f)
+                .cmp(self.name(*g))
+                .then_with(|| xs.len().cmp(&ys.len()))
+                .then_with(|| {
+                    for (x, y) in xs.iter().zip(ys.iter()) {
+                        let o = self.compare(*x, *y);
+                        if o != Ordering::Equal {
+                            return o;
+                        }
+                    }
+                    Ordering::Equal
+                }),
+            _ => match (self.number(a), self.number(b)) {
+                (Some(x), Some(y)) => x.partial_cmp(&y).unwrap_or(Ordering::Equal),
+                _ => rank(ta).cmp(&rank(tb)),
+            },
+        }
+    }
+}
+
+/// A predicate: name and arity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Pred {
+    /// Functor.
+    pub name: Sym,
+    /// Number of arguments.
+    pub arity: u32,
+}
+
+/// A number for built-in arithmetic and comparison.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Number {
+    /// Exact integer.
+    Int(i64),
+    /// Decimal.
+    Float(f64),
+}
+
+impl Number {
+    /// As a float (integers convert exactly up to 2^53).
+    pub fn as_f64(self) -> f64 {
+        match self {
+            Number::Int(i) => i as f64,
+            Number::Float(f) => f,
+        }
+    }
+}
+
+impl PartialOrd for Number {
+    fn partial_cmp(&self, other: &Number) -> Option<std::cmp::Ordering> {
+        match (self, other) {
+            (Number::Int(a), Number::Int(b)) => Some(a.cmp(b)),
+            _ => self.as_f64().partial_cmp(&other.as_f64()),
+        }
+    }
+}
+
+/// A term with the store needed to print it.
+pub struct Show<'a> {
+    store: &'a TermStore,
+    id: TermId,
+}
+
+impl fmt::Display for Show<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write_term(self.store, self.id, f)
+    }
+}
+
+fn write_term(store: &TermStore, id: TermId, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    match store.get(id) {
+        Term::Sym(s) => f.write_str(store.name(*s)),
+        Term::Int(i) => write!(f, "{i}"),
+        Term::Float(bits) => write_float(f64::from_bits(*bits), f),
+        Term::Str(s) => write!(f, "{:?}", store.name(*s)),
+        Term::App(functor, args) => {
+            f.write_str(store.name(*functor))?;
+            f.write_str("(")?;
+            for (i, &a) in args.iter().enumerate() {
+                if i > 0 {
+                    f.write_str(", ")?;
+                }
+                write_term(store, a, f)?;
+            }
+            f.write_str(")")
+        }
+    }
+}
+
+/// Decimals always print with a point so they read back as decimals.
+pub(crate) fn write_float(value: f64, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    if value.fract() == 0.0 && value.is_finite() && value.abs() < 1e15 {
+        write!(f, "{value:.1}")
+    } else {
+        write!(f, "{value}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_terms_share_an_id_and_know_their_shape() {
+        let mut store = TermStore::new();
+        let z = store.constant("cmdrZ");
+        let mk = store.constant("medkit");
+        let have = store.app("have", &[z, mk]);
+        let have2 = store.app("have", &[z, mk]);
+        assert_eq!(have, have2);
+        let high = store.constant("high");
+        let goal = store.app("goal", &[z, have, high]);
+        assert_eq!(store.shape(goal), TermShape { depth: 3, size: 5 });
+        assert_eq!(store.show(goal).to_string(), "goal(cmdrZ, have(cmdrZ, medkit), high)");
+        assert_ne!(store.int(1), store.float(1.0));
+        assert_eq!(store.show(store.lookup(&Term::Float(2f64.to_bits())).unwrap_or(z)).to_string(), "cmdrZ");
+    }
+
+    #[test]
+    fn comparison_orders_numbers_by_value_and_names_by_text() {
+        let mut store = TermStore::new();
+        let b = store.constant("b");
+        let a = store.constant("a");
+        let ten = store.int(10);
+        let two = store.float(2.5);
+        assert!(store.compare(a, b).is_lt());
+        assert!(store.compare(two, ten).is_lt());
+        assert!(store.compare(ten, a).is_lt());
+    }
+}
