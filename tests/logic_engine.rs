@@ -159,7 +159,7 @@ fn transitive_closure_grows_and_shrinks_exactly() {
     let da = ground(e.store_mut(), "edge(d, a)");
     let d = e.assert(da, Conf::ONE, "").unwrap_or_default();
     assert_eq!(d.added.len(), 1 + 8, "{}", d.show(e.store()));
-    insta::assert_snapshot!(e.dump());
+    insta::assert_snapshot!("transitive_closure_dump", e.dump());
 }
 
 #[test]
