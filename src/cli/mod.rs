@@ -7,6 +7,8 @@ mod check;
 mod fmt;
 mod fs;
 mod output;
+mod query;
+mod why;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -38,6 +40,10 @@ enum Command {
     Check(check::Args),
     /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
     Fmt(fmt::Args),
+    /// Print every fact a knowledge base supports that matches a pattern, with its confidence.
+    Query(query::Args),
+    /// Explain how each fact matching a pattern is derived (rules, premises, origins).
+    Why(why::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -53,6 +59,8 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }
