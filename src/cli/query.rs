@@ -76,7 +76,13 @@ pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, 
             eprintln!("error: no such file: {}", f.display());
             return Err(EXIT_USAGE);
         }
-        load_into(&[f.clone()], parent(f), &mut sources, &mut diagnostics, &mut files);
+        load_into(
+            &[f.clone()],
+            parent(f),
+            &mut sources,
+            &mut diagnostics,
+            &mut files,
+        );
     }
     let mut store = TermStore::new();
     let asts: Vec<&crate::syntax::kb::ast::KbFile> = files.iter().collect();
@@ -87,7 +93,11 @@ pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, 
     let term = match reader.term() {
         Ok(t) => Some(t),
         Err(e) => {
-            let span = Span::new(pattern_id, e.offset, (e.offset + 1).min(pattern.len()).max(e.offset));
+            let span = Span::new(
+                pattern_id,
+                e.offset,
+                (e.offset + 1).min(pattern.len()).max(e.offset),
+            );
             diagnostics.push(
                 Diagnostic::error("E0420", "the pattern is not a term")
                     .with_primary(span, e.message)

@@ -45,5 +45,9 @@ pub fn run(args: Args) -> u8 {
             );
         }
     }
-    if trees.is_empty() { EXIT_ERRORS } else { EXIT_OK }
+    if trees.is_empty() {
+        EXIT_ERRORS
+    } else {
+        EXIT_OK
+    }
 }

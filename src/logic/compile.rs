@@ -223,7 +223,7 @@ pub struct Compiled {
     pub producers: FxHashMap<Pred, Vec<(usize, usize)>>,
     /// Rules whose heads are patterns matching anything (a variable head).
     pub wild_producers: Vec<(usize, usize)>,
-    /// The `itk/2` predicate intentions-to-know go into.
+    /// The `itk/2` predicate of intentions to know.
     pub itk: Pred,
     /// The constant `self`.
     pub self_term: TermId,
@@ -344,11 +344,13 @@ fn compile_rule(
                     "rename the predicate; built-ins cannot be derived",
                 ));
             }
-            Some(p) if !head.has_arith() && !{
-                let mut w = false;
-                has_wild(head, &mut w);
-                w
-            } =>
+            Some(p)
+                if !head.has_arith()
+                    && !{
+                        let mut w = false;
+                        has_wild(head, &mut w);
+                        w
+                    } =>
             {
                 head_preds.push(p)
             }
@@ -495,7 +497,13 @@ fn order(
             .position(|&j| filter_ready(&rule.body[j], &bound))
         {
             let j = left.remove(pos);
-            steps.push(filter_step(store, &rule.body[j], slots[j], &mut bound, table));
+            steps.push(filter_step(
+                store,
+                &rule.body[j],
+                slots[j],
+                &mut bound,
+                table,
+            ));
             continue;
         }
         let best = left
@@ -619,7 +627,8 @@ fn filter_ready(lit: &BodyLit, bound: &FxHashSet<u16>) -> bool {
                 Builtin::Arg => &[0, 1],
                 _ => &[0],
             };
-            need.iter().all(|&i| args.get(i).is_some_and(|a| all_bound(a, bound)))
+            need.iter()
+                .all(|&i| args.get(i).is_some_and(|a| all_bound(a, bound)))
         }
     }
 }
@@ -762,8 +771,7 @@ fn to_expr(p: &Pat) -> Expr {
 /// Assigns strata: an SCC of the predicate graph containing a negative
 /// edge is an error; otherwise a predicate's stratum is the highest over
 /// its dependencies (+1 across a negation). Variable literals depend on
-/// every predicate; every head may be gated into `itk/2` (below-threshold
-/// conclusions), so `itk/2` depends on every head predicate.
+/// every predicate.
 fn stratify(
     store: &TermStore,
     rules: &mut [CRule],
@@ -779,7 +787,7 @@ fn stratify(
     ) -> NodeIndex {
         *nodes.entry(p).or_insert_with(|| g.add_node(p))
     }
-    let itk_node = node_in(&mut nodes, &mut graph, itk);
+    node_in(&mut nodes, &mut graph, itk);
     let mut rule_edges: Vec<(usize, Vec<(Pred, bool)>)> = Vec::new();
     let mut any_holds = false;
     for (r, rule) in rules.iter().enumerate() {
@@ -803,24 +811,20 @@ fn stratify(
     let all: Vec<Pred> = nodes.keys().copied().collect();
     for (r, deps) in &rule_edges {
         let rule = &rules[*r];
-        let holds = rule.full.steps.iter().any(|s| matches!(s, Step::Holds(..)));
         let mut deps = deps.clone();
-        if holds {
-            deps.extend(all.iter().map(|p| (*p, false)));
+        for step in &rule.full.steps {
+            if let Step::Holds(v, _) = step {
+                match built_pred(&rule.full, *v) {
+                    Some(p) => deps.push((p, false)),
+                    None => deps.extend(all.iter().map(|p| (*p, false))),
+                }
+            }
         }
         for (p, neg) in &deps {
             let from = node_in(&mut nodes, &mut graph, *p);
             for h in &rule.head_preds {
                 let to = node_in(&mut nodes, &mut graph, *h);
                 graph.add_edge(from, to, *neg);
-            }
-        }
-        // A head below the adoption threshold becomes `itk(self, head)`:
-        // `itk/2` sits at or above every head's stratum.
-        for h in &rule.head_preds {
-            let from = node_in(&mut nodes, &mut graph, *h);
-            if from != itk_node {
-                graph.add_edge(from, itk_node, false);
             }
         }
     }
@@ -858,9 +862,11 @@ fn stratify(
                         )
                         .with_help("break the cycle: a predicate must not be derived, directly or through other rules, from `not` of itself");
                         let d = match culprit {
-                            Some(CRule { span: Some(s), name, .. }) => {
-                                d.with_primary(*s, format!("rule `{name}` closes the cycle"))
-                            }
+                            Some(CRule {
+                                span: Some(s),
+                                name,
+                                ..
+                            }) => d.with_primary(*s, format!("rule `{name}` closes the cycle")),
                             _ => d,
                         };
                         if !errors.iter().any(|x| x.message == d.message) {
@@ -890,6 +896,18 @@ fn stratify(
         strata[s].push(r);
     }
     (strata, pred_stratum)
+}
+
+/// The predicate of a variable literal whose variable is bound by
+/// `G = f(…)` in the plan, if so (then it depends on `f/n` only).
+fn built_pred(plan: &Plan, v: u16) -> Option<Pred> {
+    plan.steps.iter().find_map(|s| match s {
+        Step::Unify(MPat::Bind(w), Expr::App(f, args)) if *w == v => Some(Pred {
+            name: *f,
+            arity: args.len() as u32,
+        }),
+        _ => None,
+    })
 }
 
 fn pat_text(store: &TermStore, rule: &super::program::Rule, p: &Pat) -> String {
@@ -968,7 +986,11 @@ fn lit_text(store: &TermStore, rule: &super::program::Rule, lit: &BodyLit) -> St
 /// The rule as KB text: `name [conf]: body => heads.`
 pub fn rule_text(store: &TermStore, rule: &super::program::Rule) -> String {
     let body: Vec<String> = rule.body.iter().map(|l| lit_text(store, rule, l)).collect();
-    let heads: Vec<String> = rule.heads.iter().map(|h| pat_text(store, rule, h)).collect();
+    let heads: Vec<String> = rule
+        .heads
+        .iter()
+        .map(|h| pat_text(store, rule, h))
+        .collect();
     let conf = if rule.conf == Conf::ONE {
         String::new()
     } else {
@@ -1031,7 +1053,10 @@ impl fmt::Display for Dump<'_> {
                 .map(|p| {
                     format!(
                         "[{}]",
-                        p.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(".")
+                        p.iter()
+                            .map(|i| i.to_string())
+                            .collect::<Vec<_>>()
+                            .join(".")
                     )
                 })
                 .collect();
@@ -1087,7 +1112,10 @@ fn mpat(store: &TermStore, p: &MPat) -> String {
         MPat::App(fun, args) => format!(
             "{}({})",
             store.name(*fun),
-            args.iter().map(|a| mpat(store, a)).collect::<Vec<_>>().join(", ")
+            args.iter()
+                .map(|a| mpat(store, a))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }
@@ -1100,7 +1128,10 @@ fn expr(store: &TermStore, e: &Expr) -> String {
         Expr::App(fun, args) => format!(
             "{}({})",
             store.name(*fun),
-            args.iter().map(|a| expr(store, a)).collect::<Vec<_>>().join(", ")
+            args.iter()
+                .map(|a| expr(store, a))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         Expr::Arith(op, a, b) => format!(
             "({} {} {})",

@@ -29,8 +29,12 @@
 //! can ask when belief (`lo`) is low but plausibility is high.
 //!
 //! **Adoption.** A derived conclusion whose belief `lo` is below the
-//! engine's adoption threshold is not adopted: the engine derives
-//! `itk(self, P)` (an intention to know P) instead of `P`.
+//! engine's adoption threshold is not adopted: the engine reports
+//! `itk(self, P)` (an intention to know P: the robot will ask) instead of
+//! `P`. The decision is taken on the fixpoint's confidences, never on an
+//! intermediate one, so it does not depend on evaluation order; because
+//! confidences only shrink along derivations, consequences of an unadopted
+//! conclusion are unadopted too unless something else supports them.
 
 use serde::Serialize;
 use std::fmt;
@@ -55,7 +59,8 @@ impl Conf {
 
     /// An interval; `None` unless `0 ≤ lo ≤ hi ≤ 1`.
     pub fn interval(lo: f64, hi: f64) -> Option<Conf> {
-        (0.0..=1.0).contains(&lo)
+        (0.0..=1.0)
+            .contains(&lo)
             .then_some(())
             .filter(|_| (lo..=1.0).contains(&hi))
             .map(|_| Conf { lo, hi })

@@ -5,7 +5,7 @@
 //!
 //! An update is a batch of asserts and retracts of base facts. Strata are
 //! processed lowest first; each one sees every change logged so far (base
-//! changes, changes of lower strata, `itk` facts gated by lower rules):
+//! changes and changes of lower strata):
 //!
 //! 1. **Overdelete** (DRed). Every derivation that may have used a lost fact
 //!    (or, through `not`, may have been blocked by a new fact) is found with
@@ -37,8 +37,13 @@ use std::collections::BTreeMap;
 /// Engine settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
-    /// Adoption threshold: a derived conclusion whose belief is below it
-    /// becomes `itk(self, P)` instead of `P`. 0 adopts everything.
+    /// Adoption threshold: a derived fact `P` whose belief is below it is
+    /// not adopted: the outside view ([`Engine::facts`], [`Engine::query`],
+    /// [`Delta`]) shows the question `itk(self, P)` instead of `P`. Rules
+    /// still see `P` with its low belief; whatever they derive from it has
+    /// a belief at most as low, so it is not adopted either (unless another
+    /// derivation supports it). Asserted facts and `itk/2` facts are always
+    /// adopted. 0 adopts everything.
     pub threshold: f64,
     /// Size limits.
     pub limits: Limits,
@@ -218,28 +223,106 @@ impl Engine {
         self.base.get(&fact)
     }
 
-    /// Every fact with its confidence, in the standard term order.
+    /// Whether a stored fact with confidence `conf` is adopted: it is
+    /// asserted (`is_base`), it is an `itk/2` fact, or its belief reaches
+    /// the threshold.
+    fn adopted_with(&self, f: TermId, conf: Conf, is_base: bool) -> bool {
+        is_base
+            || conf.lo >= self.config.threshold
+            || self.store.pred_of(f) == Some(self.compiled.itk)
+    }
+
+    /// Whether a stored fact is adopted (see [`Config::threshold`]).
+    pub fn adopted(&self, f: TermId) -> bool {
+        self.db
+            .get(f)
+            .is_some_and(|e| self.adopted_with(f, e.conf, self.base.contains_key(&f)))
+    }
+
+    /// The question `itk(self, P)` for a fact `P`, if that term exists.
+    pub fn question_of(&self, p: TermId) -> Option<TermId> {
+        self.store.lookup(&Term::App(
+            self.compiled.itk.name,
+            vec![self.compiled.self_term, p].into(),
+        ))
+    }
+
+    /// For `itk(self, P)`, the fact `P`.
+    pub fn asked(&self, t: TermId) -> Option<TermId> {
+        match self.store.get(t) {
+            Term::App(f, args)
+                if *f == self.compiled.itk.name
+                    && args.len() == 2
+                    && args[0] == self.compiled.self_term =>
+            {
+                Some(args[1])
+            }
+            _ => None,
+        }
+    }
+
+    /// Every fact as the outside sees it, in the standard term order:
+    /// adopted facts with their confidence, and for each derived fact `P`
+    /// below the adoption threshold the question `itk(self, P)` with `P`'s
+    /// confidence.
     pub fn facts(&self) -> Vec<(TermId, Conf)> {
-        let mut all: Vec<(TermId, Conf)> = self.db.iter().map(|(f, e)| (f, e.conf)).collect();
+        let mut view: FxHashMap<TermId, Conf> = FxHashMap::default();
+        for (f, e) in self.db.iter() {
+            let t = if self.adopted_with(f, e.conf, self.base.contains_key(&f)) {
+                f
+            } else {
+                match self.question_of(f) {
+                    Some(q) => q,
+                    None => continue,
+                }
+            };
+            view.entry(t)
+                .and_modify(|c| *c = c.or(e.conf))
+                .or_insert(e.conf);
+        }
+        let mut all: Vec<(TermId, Conf)> = view.into_iter().collect();
         all.sort_by(|a, b| self.store.compare(a.0, b.0));
         all
     }
 
-    /// Facts matching a pattern (compiled with its own variables), sorted.
+    /// The outside view of one term: its confidence as an adopted fact,
+    /// or as the question about a fact below the threshold.
+    pub fn belief(&self, t: TermId) -> Option<Conf> {
+        let real = self.db.get(t).filter(|_| self.adopted(t)).map(|e| e.conf);
+        let view = self
+            .asked(t)
+            .and_then(|p| self.db.get(p).filter(|_| !self.adopted(p)))
+            .map(|e| e.conf);
+        match (real, view) {
+            (Some(a), Some(b)) => Some(a.or(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
+    /// Facts of the outside view ([`Engine::facts`]) matching a pattern
+    /// (with `nvars` variables of its own), sorted.
     pub fn query(&self, pattern: &super::program::Pat, nvars: usize) -> Vec<(TermId, Conf)> {
         let mut bound = FxHashSet::default();
         let pat = super::compile::to_mpat(pattern, &mut bound);
         let mut frame = vec![TermId(u32::MAX); nvars.max(1)];
-        let candidates: Vec<TermId> = match pattern.pred(&self.store) {
-            Some(p) => self.db.relation(p).iter().copied().collect(),
-            None => self.db.iter().map(|(f, _)| f).collect(),
+        let pred = pattern.pred(&self.store);
+        let mut out: Vec<(TermId, Conf)> = if pred.is_some() && pred != Some(self.compiled.itk) {
+            let mut v: Vec<(TermId, Conf)> = pred
+                .map(|p| self.db.relation(p))
+                .into_iter()
+                .flatten()
+                .filter(|&&f| self.adopted(f) && matches(&self.store, &pat, f, &mut frame))
+                .filter_map(|&f| self.belief(f).map(|c| (f, c)))
+                .collect();
+            v.sort_by(|a, b| self.store.compare(a.0, b.0));
+            v
+        } else {
+            self.facts()
+                .into_iter()
+                .filter(|(f, _)| matches(&self.store, &pat, *f, &mut frame))
+                .collect()
         };
-        let mut out: Vec<(TermId, Conf)> = candidates
-            .into_iter()
-            .filter(|&f| matches(&self.store, &pat, f, &mut frame))
-            .filter_map(|f| self.conf(f).map(|c| (f, c)))
-            .collect();
-        out.sort_by(|a, b| self.store.compare(a.0, b.0));
+        out.dedup_by_key(|x| x.0);
         out
     }
 
@@ -278,7 +361,11 @@ impl Engine {
         Ok(())
     }
 
-    fn load_in(&mut self, tx: &mut Tx, facts: Vec<(TermId, Conf, Origin)>) -> Result<(), LimitError> {
+    fn load_in(
+        &mut self,
+        tx: &mut Tx,
+        facts: Vec<(TermId, Conf, Origin)>,
+    ) -> Result<(), LimitError> {
         for (f, c, o) in facts {
             self.set_base(tx, f, Some((c, o)));
             self.apply_base(tx, f)?;
@@ -295,6 +382,7 @@ impl Engine {
             self.apply_all(tx, &em)?;
             self.saturate(tx, s, cursor)?;
         }
+        self.intern_questions(tx);
         self.finish(tx);
         Ok(())
     }
@@ -305,6 +393,7 @@ impl Engine {
         let mut tx = Tx::default();
         match self.update_in(&mut tx, changes) {
             Ok(()) => {
+                self.intern_questions(&tx);
                 let delta = self.delta(&tx);
                 self.finish(&mut tx);
                 Ok(delta)
@@ -368,7 +457,6 @@ impl Engine {
         let em = Emissions {
             items: vec![Emission {
                 fact: f,
-                head: f,
                 conf,
                 rule: u32::MAX,
                 start: 0,
@@ -398,8 +486,6 @@ impl Engine {
         RunCfg {
             gone,
             view,
-            threshold: self.config.threshold,
-            itk: (self.compiled.itk.name, self.compiled.self_term),
             max_depth: self.config.limits.max_depth,
             max_size: self.config.limits.max_size,
         }
@@ -426,8 +512,6 @@ impl Engine {
         let cfg = RunCfg {
             gone: &tx.gone,
             view,
-            threshold: self.config.threshold,
-            itk: (self.compiled.itk.name, self.compiled.self_term),
             max_depth: self.config.limits.max_depth,
             max_size: self.config.limits.max_size,
         };
@@ -449,9 +533,17 @@ impl Engine {
         let shape = self.store.shape(hit.term);
         let limits = self.config.limits;
         let (kind, value, limit) = if shape.depth > limits.max_depth {
-            (LimitKind::TermDepth, shape.depth as usize, limits.max_depth as usize)
+            (
+                LimitKind::TermDepth,
+                shape.depth as usize,
+                limits.max_depth as usize,
+            )
         } else {
-            (LimitKind::TermSize, shape.size as usize, limits.max_size as usize)
+            (
+                LimitKind::TermSize,
+                shape.size as usize,
+                limits.max_size as usize,
+            )
         };
         let rule = &self.compiled.rules[hit.rule as usize];
         let mut text = self.store.show(hit.term).to_string();
@@ -522,9 +614,8 @@ impl Engine {
         Ok(())
     }
 
-    /// Phase 1: marks everything of stratum `s` (and gated `itk` facts above
-    /// it) that may have depended on a lost fact or on the absence of a new
-    /// one.
+    /// Phase 1: marks everything of stratum `s` that may have depended on a
+    /// lost fact or on the absence of a new one.
     fn overdelete(&mut self, tx: &mut Tx, s: usize) -> Result<(), LimitError> {
         let mut lost: Vec<TermId> = tx.del_log.clone();
         let mut blocked: Vec<TermId> = tx.ins_log.clone();
@@ -542,14 +633,7 @@ impl Engine {
             self.fire(tx, s, &blocked, &[TriggerKind::Neg], View::Old, &mut em)?;
             blocked.clear();
             for e in &em.items {
-                self.mark(tx, e.head);
-                let itk = self.store.lookup(&Term::App(
-                    self.compiled.itk.name,
-                    vec![self.compiled.self_term, e.head].into(),
-                ));
-                if let Some(itk) = itk {
-                    self.mark(tx, itk);
-                }
+                self.mark(tx, e.fact);
             }
             if tx.del_log.len() == seen {
                 return Ok(());
@@ -578,31 +662,31 @@ impl Engine {
             if let Some((conf, _)) = self.base.get(&f) {
                 em.items.push(Emission {
                     fact: f,
-                    head: f,
                     conf: *conf,
                     rule: u32::MAX,
                     start: 0,
                 });
             }
             self.rederive_one(tx, f, &mut em)?;
-            if let Term::App(functor, args) = self.store.get(f) {
-                if *functor == self.compiled.itk.name
-                    && args.len() == 2
-                    && args[0] == self.compiled.self_term
-                {
-                    let inner = args[1];
-                    self.rederive_one(tx, inner, &mut em)?;
-                }
-            }
         }
         self.apply_all(tx, &em)
     }
 
-    fn rederive_one(&mut self, tx: &mut Tx, f: TermId, em: &mut Emissions) -> Result<(), LimitError> {
+    fn rederive_one(
+        &mut self,
+        tx: &mut Tx,
+        f: TermId,
+        em: &mut Emissions,
+    ) -> Result<(), LimitError> {
         let Some(pred) = self.store.pred_of(f) else {
             return Ok(());
         };
-        let producers = self.compiled.producers.get(&pred).cloned().unwrap_or_default();
+        let producers = self
+            .compiled
+            .producers
+            .get(&pred)
+            .cloned()
+            .unwrap_or_default();
         for (r, h) in producers {
             let rule = &self.compiled.rules[r];
             let mut frame = vec![TermId(u32::MAX); rule.nvars];
@@ -718,7 +802,11 @@ impl Engine {
                         let better = e.conf.lo > old.conf.lo;
                         let entry = Entry {
                             conf: old.conf.or(e.conf),
-                            support: if better { support() } else { old.support.clone() },
+                            support: if better {
+                                support()
+                            } else {
+                                old.support.clone()
+                            },
                         };
                         self.journal(tx, e.fact);
                         if let Some(slot) = self.db.get_mut(e.fact) {
@@ -754,6 +842,25 @@ impl Engine {
             }
         }
         Ok(())
+    }
+
+    /// Interns `itk(self, P)` for every touched fact below the threshold,
+    /// so the outside view can name its question.
+    fn intern_questions(&mut self, tx: &Tx) {
+        if self.config.threshold <= 0.0 {
+            return;
+        }
+        let mut below: Vec<TermId> = tx
+            .journal
+            .keys()
+            .copied()
+            .filter(|f| !tx.gone.contains(f) && self.db.get(*f).is_some() && !self.adopted(*f))
+            .collect();
+        below.sort();
+        let (itk, me) = (self.compiled.itk.name, self.compiled.self_term);
+        for f in below {
+            self.store.intern(Term::App(itk, vec![me, f].into()));
+        }
     }
 
     /// Removes facts still marked.
@@ -792,19 +899,22 @@ impl Engine {
         }
     }
 
-    /// The delta of an update: every touched fact, old state against new.
+    /// The delta of an update, on the outside view: every term a touched
+    /// fact contributes to (itself, or its question), old against new.
     fn delta(&self, tx: &Tx) -> Delta {
+        let mut terms: FxHashSet<TermId> = FxHashSet::default();
+        for &f in tx.journal.keys().chain(tx.base_journal.keys()) {
+            terms.insert(f);
+            if let Some(q) = self.question_of(f) {
+                terms.insert(q);
+            }
+        }
         let mut d = Delta::default();
-        for (&f, old) in &tx.journal {
-            let now = if tx.gone.contains(&f) {
-                None
-            } else {
-                self.db.get(f).map(|e| e.conf)
-            };
-            match (old.as_ref().map(|e| e.conf), now) {
-                (None, Some(c)) => d.added.push((f, c)),
-                (Some(c), None) => d.removed.push((f, c)),
-                (Some(a), Some(b)) if a != b => d.changed.push((f, a, b)),
+        for t in terms {
+            match (self.view_at(tx, t, true), self.view_at(tx, t, false)) {
+                (None, Some(c)) => d.added.push((t, c)),
+                (Some(c), None) => d.removed.push((t, c)),
+                (Some(a), Some(b)) if a != b => d.changed.push((t, a, b)),
                 _ => {}
             }
         }
@@ -813,6 +923,40 @@ impl Engine {
         d.removed.sort_by(|a, b| order(&a.0, &b.0));
         d.changed.sort_by(|a, b| order(&a.0, &b.0));
         d
+    }
+
+    /// A fact's confidence before (`old`) or after the update, if stored.
+    fn conf_at(&self, tx: &Tx, f: TermId, old: bool) -> Option<Conf> {
+        if old {
+            if let Some(entry) = tx.journal.get(&f) {
+                return entry.as_ref().map(|e| e.conf);
+            }
+        } else if tx.gone.contains(&f) {
+            return None;
+        }
+        self.db.get(f).map(|e| e.conf)
+    }
+
+    fn base_at(&self, tx: &Tx, f: TermId, old: bool) -> bool {
+        match tx.base_journal.get(&f) {
+            Some(before) if old => before.is_some(),
+            _ => self.base.contains_key(&f),
+        }
+    }
+
+    /// The outside-view confidence of term `t` before or after the update.
+    fn view_at(&self, tx: &Tx, t: TermId, old: bool) -> Option<Conf> {
+        let real = self
+            .conf_at(tx, t, old)
+            .filter(|c| self.adopted_with(t, *c, self.base_at(tx, t, old)));
+        let view = self.asked(t).and_then(|p| {
+            self.conf_at(tx, p, old)
+                .filter(|c| !self.adopted_with(p, *c, self.base_at(tx, p, old)))
+        });
+        match (real, view) {
+            (Some(a), Some(b)) => Some(a.or(b)),
+            (a, b) => a.or(b),
+        }
     }
 
     /// Facts a head pattern could match, for tools that need the pattern of

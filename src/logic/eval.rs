@@ -24,10 +24,8 @@ pub enum View {
 /// One derivation found by a plan.
 #[derive(Clone, Debug)]
 pub struct Emission {
-    /// The derived fact (after adoption gating).
+    /// The derived fact.
     pub fact: TermId,
-    /// The head before gating (equal to `fact` unless gated into `itk`).
-    pub head: TermId,
     /// Confidence of the derivation.
     pub conf: Conf,
     /// Rule index.
@@ -60,10 +58,6 @@ pub struct RunCfg<'a> {
     pub gone: &'a FxHashSet<TermId>,
     /// The view.
     pub view: View,
-    /// Adoption threshold on belief; below it heads become `itk(self, P)`.
-    pub threshold: f64,
-    /// `itk` functor and `self` for gating.
-    pub itk: (super::term::Sym, TermId),
     /// Term depth limit.
     pub max_depth: u32,
     /// Term size limit.
@@ -249,15 +243,8 @@ impl Join<'_, '_> {
                     term: head,
                 });
             }
-            let fact = if conf.lo < self.cfg.threshold {
-                let (itk, me) = self.cfg.itk;
-                self.store.intern(Term::App(itk, vec![me, head].into()))
-            } else {
-                head
-            };
             self.out.items.push(Emission {
-                fact,
-                head,
+                fact: head,
                 conf,
                 rule: self.rule_id,
                 start,
@@ -281,14 +268,19 @@ impl Join<'_, '_> {
                 Arg::Out(_) => None,
             });
         }
-        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i] {
+        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i]
+        {
             Arg::In(_) => vals[i] == Some(value),
             Arg::Out(p) => matches(store, p, value, frame),
         };
-        let Some(t) = vals.get(match b {
-            Builtin::Arg => 1,
-            _ => 0,
-        }).copied().flatten() else {
+        let Some(t) = vals
+            .get(match b {
+                Builtin::Arg => 1,
+                _ => 0,
+            })
+            .copied()
+            .flatten()
+        else {
             return false;
         };
         match b {
@@ -300,10 +292,12 @@ impl Join<'_, '_> {
                 let (name, arity) = match self.store.get(t).clone() {
                     Term::App(f, a) => (f, a.len()),
                     Term::Sym(s) => (s, 0),
-                    _ => return out(self.store, frame, 1, t) && {
-                        let zero = self.store.int(0);
-                        out(self.store, frame, 2, zero)
-                    },
+                    _ => {
+                        return out(self.store, frame, 1, t) && {
+                            let zero = self.store.int(0);
+                            out(self.store, frame, 2, zero)
+                        };
+                    }
                 };
                 let f = self.store.intern(Term::Sym(name));
                 let n = self.store.int(arity as i64);

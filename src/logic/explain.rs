@@ -41,6 +41,14 @@ pub enum Why {
         /// The premises, each explained.
         premises: Vec<Explanation>,
     },
+    /// A question: the conclusion was derived with a belief below the
+    /// adoption threshold, so the robot asks instead of adopting it.
+    BelowThreshold {
+        /// The threshold.
+        threshold: f64,
+        /// The conclusion, explained.
+        conclusion: Box<Explanation>,
+    },
     /// Already explained higher up this branch (support cycles cannot
     /// arise under max-product, but the printer never loops).
     Repeated,
@@ -48,7 +56,11 @@ pub enum Why {
 
 /// The derivation tree of `fact`, or `None` when it does not hold.
 /// `locate` turns a span into `file:line` text.
-pub fn explain(engine: &Engine, fact: TermId, locate: &dyn Fn(Span) -> String) -> Option<Explanation> {
+pub fn explain(
+    engine: &Engine,
+    fact: TermId,
+    locate: &dyn Fn(Span) -> String,
+) -> Option<Explanation> {
     let mut path = FxHashSet::default();
     node(engine, fact, locate, &mut path)
 }
@@ -59,8 +71,26 @@ fn node(
     locate: &dyn Fn(Span) -> String,
     path: &mut FxHashSet<TermId>,
 ) -> Option<Explanation> {
-    let entry = engine.entry(fact)?;
     let text = engine.store().show(fact).to_string();
+    let question = engine
+        .asked(fact)
+        .filter(|p| engine.entry(*p).is_some() && !engine.adopted(*p));
+    let real = engine.entry(fact).filter(|_| engine.adopted(fact));
+    let entry = match (real, question) {
+        (Some(e), _) => e,
+        (None, Some(p)) => {
+            let asked = node(engine, p, locate, path)?;
+            return Some(Explanation {
+                fact: text,
+                conf: asked.conf,
+                why: Why::BelowThreshold {
+                    threshold: engine.config().threshold,
+                    conclusion: Box::new(asked),
+                },
+            });
+        }
+        (None, None) => engine.entry(fact)?,
+    };
     if !path.insert(fact) {
         return Some(Explanation {
             fact: text,
@@ -109,14 +139,30 @@ impl Explanation {
         let pad = "  ".repeat(depth);
         match &self.why {
             Why::Asserted { from } => {
-                out.push_str(&format!("{pad}{} {}  <- asserted at {from}\n", self.fact, self.conf));
+                out.push_str(&format!(
+                    "{pad}{} {}  <- asserted at {from}\n",
+                    self.fact, self.conf
+                ));
             }
             Why::Derived { rule, at, premises } => {
                 let at = at.as_ref().map(|a| format!(" ({a})")).unwrap_or_default();
-                out.push_str(&format!("{pad}{} {}  <- rule `{rule}`{at}\n", self.fact, self.conf));
+                out.push_str(&format!(
+                    "{pad}{} {}  <- rule `{rule}`{at}\n",
+                    self.fact, self.conf
+                ));
                 for p in premises {
                     p.write(depth + 1, out);
                 }
+            }
+            Why::BelowThreshold {
+                threshold,
+                conclusion,
+            } => {
+                out.push_str(&format!(
+                    "{pad}{} {}  <- belief below the adoption threshold {threshold}\n",
+                    self.fact, self.conf
+                ));
+                conclusion.write(depth + 1, out);
             }
             Why::Repeated => {
                 out.push_str(&format!("{pad}{} {}  (see above)\n", self.fact, self.conf));

@@ -1,0 +1,235 @@
+//! Incremental updates agree with evaluation from scratch: random
+//! stratified programs (recursion, negation, nested terms, variable
+//! literals, confidences below the adoption threshold) and random sequences
+//! of asserts and retracts. After every update the engine's facts and
+//! confidences must equal those of a fresh engine loaded with the current
+//! base facts, and the reported delta must be exactly the difference.
+
+use cindy::logic::{
+    Change, Conf, Config, Engine, Origin, Program, Rule, RuleBuilder, TermId, TermStore, ground,
+};
+use cindy::syntax::kb::ast::CompareOp;
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+
+const CONSTS: [&str; 3] = ["a", "b", "c"];
+/// Predicates in stratification order: e0, e1, w are base-only; p0..p3 are
+/// derived (and may also be asserted).
+const PREDS: [&str; 6] = ["e0", "e1", "p0", "p1", "p2", "p3"];
+
+#[derive(Clone, Debug)]
+enum Shape {
+    Copy,
+    Swap,
+    Join,
+    Neg,
+    Nested,
+    Distinct,
+    Holds,
+}
+
+#[derive(Clone, Debug)]
+struct RuleSpec {
+    head: usize,
+    b1: usize,
+    b2: usize,
+    shape: Shape,
+    conf: f64,
+}
+
+fn rule_spec() -> impl Strategy<Value = RuleSpec> {
+    (
+        2usize..6,
+        0usize..6,
+        0usize..6,
+        prop_oneof![
+            Just(Shape::Copy),
+            Just(Shape::Swap),
+            Just(Shape::Join),
+            Just(Shape::Neg),
+            Just(Shape::Nested),
+            Just(Shape::Distinct),
+            Just(Shape::Holds),
+        ],
+        prop_oneof![Just(1.0), Just(0.9), Just(0.5)],
+    )
+        .prop_map(|(head, b1, b2, shape, conf)| {
+            // Positive body predicates at or below the head; negated ones
+            // strictly below: always stratifiable.
+            let b1 = b1.min(head);
+            let b2 = match shape {
+                Shape::Neg => b2.min(head - 1),
+                _ => b2.min(head),
+            };
+            RuleSpec {
+                head,
+                b1,
+                b2,
+                shape,
+                conf,
+            }
+        })
+}
+
+fn build(store: &mut TermStore, i: usize, s: &RuleSpec) -> Rule {
+    let h = PREDS[s.head];
+    let (p, q) = (PREDS[s.b1], PREDS[s.b2]);
+    let b = RuleBuilder::new(store, &format!("r{i}")).conf(Conf::point(s.conf));
+    match s.shape {
+        Shape::Copy => b.when(&format!("{p}(X, Y)")).then(&format!("{h}(X, Y)")),
+        Shape::Swap => b.when(&format!("{p}(X, Y)")).then(&format!("{h}(Y, X)")),
+        Shape::Join => b
+            .when(&format!("{p}(X, Z)"))
+            .when(&format!("{q}(Z, Y)"))
+            .then(&format!("{h}(X, Y)")),
+        Shape::Neg => b
+            .when(&format!("{p}(X, Y)"))
+            .unless(&format!("{q}(Y, _)"))
+            .then(&format!("{h}(X, Y)")),
+        Shape::Nested => b
+            .when("w(X, g(Y, Z))")
+            .when(&format!("{p}(Y, Z)"))
+            .then(&format!("{h}(X, Z)")),
+        Shape::Distinct => b
+            .when(&format!("{p}(X, Y)"))
+            .cmp("X", CompareOp::Ne, "Y")
+            .then(&format!("{h}(X, Y)"))
+            .then(&format!("{h}(Y, Y)")),
+        Shape::Holds => b
+            .when(&format!("{p}(X, Y)"))
+            .cmp("G", CompareOp::Eq, &format!("{q}(Y, X)"))
+            .when("G")
+            .then(&format!("{h}(X, X)")),
+    }
+    .build()
+}
+
+#[derive(Clone, Debug)]
+enum Op {
+    Assert(usize, usize, usize, bool),
+    /// Retract the n-th asserted fact (modulo their number), or a random
+    /// fact when none is asserted.
+    Retract(usize, usize, usize, usize),
+    Nested(usize, usize, usize),
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        4 => (0usize..6, 0usize..3, 0usize..3, any::<bool>()).prop_map(|(p, x, y, low)| Op::Assert(p, x, y, low)),
+        3 => (0usize..6, 0usize..3, 0usize..3, any::<usize>()).prop_map(|(p, x, y, n)| Op::Retract(p, x, y, n)),
+        1 => (0usize..3, 0usize..3, 0usize..3).prop_map(|(x, y, z)| Op::Nested(x, y, z)),
+    ]
+}
+
+fn config() -> Config {
+    Config {
+        threshold: 0.6,
+        ..Config::default()
+    }
+}
+
+fn snapshot(e: &Engine) -> BTreeMap<String, (i64, i64)> {
+    e.facts()
+        .into_iter()
+        .map(|(f, c)| {
+            (
+                e.store().show(f).to_string(),
+                ((c.lo * 1e9).round() as i64, (c.hi * 1e9).round() as i64),
+            )
+        })
+        .collect()
+}
+
+fn from_scratch(
+    rules: &[Rule],
+    store: &TermStore,
+    base: &BTreeMap<TermId, Conf>,
+) -> BTreeMap<String, (i64, i64)> {
+    let mut fresh = match Engine::new(
+        store.clone(),
+        &Program {
+            rules: rules.to_vec(),
+        },
+        config(),
+    ) {
+        Ok(e) => e,
+        Err(d) => panic!("{d:?}"),
+    };
+    let facts = base
+        .iter()
+        .map(|(f, c)| {
+            (
+                *f,
+                *c,
+                Origin::Update {
+                    seq: 0,
+                    label: String::new(),
+                },
+            )
+        })
+        .collect();
+    if let Err(e) = fresh.load(facts) {
+        panic!("{e}");
+    }
+    snapshot(&fresh)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #[test]
+    fn incremental_equals_from_scratch(
+        specs in prop::collection::vec(rule_spec(), 1..6),
+        ops in prop::collection::vec(op(), 1..24),
+    ) {
+        let mut store = TermStore::new();
+        let rules: Vec<Rule> = specs.iter().enumerate().map(|(i, s)| build(&mut store, i, s)).collect();
+        let mut engine = match Engine::new(store.clone(), &Program { rules: rules.clone() }, config()) {
+            Ok(e) => e,
+            Err(d) => panic!("{d:?}"),
+        };
+        let mut base: BTreeMap<TermId, Conf> = BTreeMap::new();
+        for op in ops {
+            let (fact, change) = match op {
+                Op::Assert(p, x, y, low) => {
+                    let f = ground(engine.store_mut(), &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y]));
+                    let c = if low { Conf::interval(0.7, 0.95).unwrap_or(Conf::ONE) } else { Conf::ONE };
+                    base.insert(f, c);
+                    (f, Change::Assert(f, c, Origin::Update { seq: 0, label: String::new() }))
+                }
+                Op::Retract(p, x, y, n) => {
+                    let f = match base.keys().nth(n % base.len().max(1)) {
+                        Some(f) if n % 4 != 0 => *f,
+                        _ => ground(engine.store_mut(), &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y])),
+                    };
+                    base.remove(&f);
+                    (f, Change::Retract(f))
+                }
+                Op::Nested(x, y, z) => {
+                    let f = ground(engine.store_mut(), &format!("w({}, g({}, {}))", CONSTS[x], CONSTS[y], CONSTS[z]));
+                    base.insert(f, Conf::ONE);
+                    (f, Change::Assert(f, Conf::ONE, Origin::Update { seq: 0, label: String::new() }))
+                }
+            };
+            let _ = fact;
+            let before = snapshot(&engine);
+            let delta = match engine.update(vec![change]) {
+                Ok(d) => d,
+                Err(e) => panic!("{e}"),
+            };
+            let after = snapshot(&engine);
+            let expected = from_scratch(&rules, engine.store(), &base);
+            prop_assert_eq!(&after, &expected);
+            // The delta is exactly the difference.
+            let added: Vec<String> = after.keys().filter(|k| !before.contains_key(*k)).cloned().collect();
+            let removed: Vec<String> = before.keys().filter(|k| !after.contains_key(*k)).cloned().collect();
+            let mut d_added: Vec<String> = delta.added.iter().map(|(f, _)| engine.store().show(*f).to_string()).collect();
+            let mut d_removed: Vec<String> = delta.removed.iter().map(|(f, _)| engine.store().show(*f).to_string()).collect();
+            d_added.sort();
+            d_removed.sort();
+            prop_assert_eq!(d_added, added);
+            prop_assert_eq!(d_removed, removed);
+            let changed = after.iter().filter(|(k, v)| before.get(*k).is_some_and(|b| b != *v)).count();
+            prop_assert_eq!(delta.changed.len(), changed);
+        }
+    }
+}
