@@ -9,6 +9,7 @@ use super::conf::Conf;
 use super::term::{Pred, Term, TermId, TermStore};
 use indexmap::IndexSet;
 use rustc_hash::{FxBuildHasher, FxHashMap};
+use std::cell::OnceCell;
 
 /// An ordered set of facts.
 pub type FactSet = IndexSet<TermId, FxBuildHasher>;
@@ -43,9 +44,13 @@ pub struct Entry {
 /// All facts with their relations and indexes.
 #[derive(Clone, Debug, Default)]
 pub struct Db {
-    entries: FxHashMap<TermId, Entry>,
+    /// Entries by term id (dense: a lookup is an index, not a hash).
+    entries: Vec<Option<Entry>>,
+    count: usize,
     relations: FxHashMap<Pred, FactSet>,
-    indexes: Vec<FxHashMap<Key, FactSet>>,
+    /// Built on first probe: an index no plan has used yet costs nothing
+    /// to maintain.
+    indexes: Vec<OnceCell<FxHashMap<Key, FactSet>>>,
     specs: Vec<IndexSpec>,
     indexes_of: FxHashMap<Pred, Vec<IndexId>>,
     empty: FactSet,
@@ -55,7 +60,7 @@ impl Db {
     /// An empty database with the indexes `compiled` needs.
     pub fn new(compiled: &Compiled) -> Db {
         Db {
-            indexes: vec![FxHashMap::default(); compiled.indexes.len()],
+            indexes: vec![OnceCell::new(); compiled.indexes.len()],
             specs: compiled.indexes.clone(),
             indexes_of: compiled.indexes_of.clone(),
             ..Db::default()
@@ -64,27 +69,30 @@ impl Db {
 
     /// Number of stored facts.
     pub fn len(&self) -> usize {
-        self.entries.len()
+        self.count
     }
 
     /// Whether there are no facts.
     pub fn is_empty(&self) -> bool {
-        self.entries.is_empty()
+        self.count == 0
     }
 
     /// The entry of a stored fact.
     pub fn get(&self, fact: TermId) -> Option<&Entry> {
-        self.entries.get(&fact)
+        self.entries.get(fact.0 as usize).and_then(Option::as_ref)
     }
 
     /// Mutable entry of a stored fact.
     pub fn get_mut(&mut self, fact: TermId) -> Option<&mut Entry> {
-        self.entries.get_mut(&fact)
+        self.entries.get_mut(fact.0 as usize).and_then(Option::as_mut)
     }
 
     /// Every stored fact with its entry (unordered).
     pub fn iter(&self) -> impl Iterator<Item = (TermId, &Entry)> {
-        self.entries.iter().map(|(k, v)| (*k, v))
+        self.entries
+            .iter()
+            .enumerate()
+            .filter_map(|(i, e)| e.as_ref().map(|e| (TermId(i as u32), e)))
     }
 
     /// The facts of one relation.
@@ -92,22 +100,41 @@ impl Db {
         self.relations.get(&pred).unwrap_or(&self.empty)
     }
 
-    /// The bucket of an index for a key.
-    pub fn bucket(&self, index: IndexId, key: &Key) -> &FactSet {
-        self.indexes[index].get(key).unwrap_or(&self.empty)
+    /// The bucket of an index for a key (building the index on first use).
+    pub fn bucket(&self, store: &TermStore, index: IndexId, key: &Key) -> &FactSet {
+        let built = self.indexes[index].get_or_init(|| {
+            let spec = &self.specs[index];
+            let mut map: FxHashMap<Key, FactSet> = FxHashMap::default();
+            for &fact in self.relation(spec.pred) {
+                if let Some(k) = key_of(store, fact, &spec.paths) {
+                    map.entry(k).or_default().insert(fact);
+                }
+            }
+            map
+        });
+        built.get(key).unwrap_or(&self.empty)
     }
 
     /// Stores a new fact (it must not be stored yet) and indexes it.
     pub fn insert(&mut self, store: &TermStore, fact: TermId, entry: Entry) {
-        self.entries.insert(fact, entry);
+        let i = fact.0 as usize;
+        if self.entries.len() <= i {
+            self.entries.resize((i + 1).next_power_of_two(), None);
+        }
+        if self.entries[i].replace(entry).is_none() {
+            self.count += 1;
+        }
         let Some(pred) = store.pred_of(fact) else {
             return;
         };
         self.relations.entry(pred).or_default().insert(fact);
         if let Some(ids) = self.indexes_of.get(&pred) {
             for &id in ids {
+                let Some(index) = self.indexes[id].get_mut() else {
+                    continue;
+                };
                 if let Some(key) = key_of(store, fact, &self.specs[id].paths) {
-                    self.indexes[id].entry(key).or_default().insert(fact);
+                    index.entry(key).or_default().insert(fact);
                 }
             }
         }
@@ -115,18 +142,22 @@ impl Db {
 
     /// Removes a stored fact from the entries, its relation and indexes.
     pub fn remove(&mut self, store: &TermStore, fact: TermId) -> Option<Entry> {
-        let entry = self.entries.remove(&fact)?;
+        let entry = self.entries.get_mut(fact.0 as usize)?.take()?;
+        self.count -= 1;
         if let Some(pred) = store.pred_of(fact) {
             if let Some(rel) = self.relations.get_mut(&pred) {
                 rel.swap_remove(&fact);
             }
             if let Some(ids) = self.indexes_of.get(&pred) {
                 for &id in ids {
+                    let Some(index) = self.indexes[id].get_mut() else {
+                        continue;
+                    };
                     if let Some(key) = key_of(store, fact, &self.specs[id].paths) {
-                        if let Some(bucket) = self.indexes[id].get_mut(&key) {
+                        if let Some(bucket) = index.get_mut(&key) {
                             bucket.swap_remove(&fact);
                             if bucket.is_empty() {
-                                self.indexes[id].remove(&key);
+                                index.remove(&key);
                             }
                         }
                     }

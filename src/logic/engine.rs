@@ -148,6 +148,9 @@ struct Tx {
     del_log: Vec<TermId>,
     /// Derivations per rule in the current round (for limit errors).
     per_rule: FxHashMap<u32, usize>,
+    /// Loading into an empty engine: new facts are not journaled (rolling
+    /// back means emptying the database).
+    loading: bool,
 }
 
 impl Engine {
@@ -206,6 +209,13 @@ impl Engine {
     /// Whether no facts are stored.
     pub fn is_empty(&self) -> bool {
         self.db.is_empty()
+    }
+
+    /// Number of stored facts of predicate `name/arity` (adopted or not).
+    pub fn count(&self, name: &str, arity: u32) -> usize {
+        self.store
+            .find_sym(name)
+            .map_or(0, |s| self.db.relation(Pred { name: s, arity }).len())
     }
 
     /// The confidence of a fact, if it holds.
@@ -352,9 +362,13 @@ impl Engine {
                 .collect();
             return self.update(changes).map(|_| ());
         }
-        let mut tx = Tx::default();
+        let mut tx = Tx {
+            loading: true,
+            ..Tx::default()
+        };
         let result = self.load_in(&mut tx, facts);
         if let Err(e) = result {
+            self.db = Db::new(&self.compiled);
             self.rollback(tx);
             return Err(e);
         }
@@ -831,7 +845,9 @@ impl Engine {
                         let value = self.db.len() + 1;
                         return Err(self.growth_error(tx, LimitKind::Facts, value));
                     }
-                    tx.journal.entry(e.fact).or_insert(None);
+                    if !tx.loading {
+                        tx.journal.entry(e.fact).or_insert(None);
+                    }
                     let entry = Entry {
                         conf: e.conf,
                         support: support(),
@@ -850,10 +866,13 @@ impl Engine {
         if self.config.threshold <= 0.0 {
             return;
         }
-        let mut below: Vec<TermId> = tx
-            .journal
-            .keys()
-            .copied()
+        let touched: Vec<TermId> = if tx.loading {
+            self.db.iter().map(|(f, _)| f).collect()
+        } else {
+            tx.journal.keys().copied().collect()
+        };
+        let mut below: Vec<TermId> = touched
+            .into_iter()
             .filter(|f| !tx.gone.contains(f) && self.db.get(*f).is_some() && !self.adopted(*f))
             .collect();
         below.sort();

@@ -103,6 +103,11 @@ struct Join<'a, 'b> {
 }
 
 impl Join<'_, '_> {
+    /// Visibility of a fact found in a relation or index (always stored).
+    fn visible_stored(&self, fact: TermId) -> bool {
+        self.cfg.view == View::Old || self.cfg.gone.is_empty() || !self.cfg.gone.contains(&fact)
+    }
+
     fn visible(&self, fact: TermId) -> bool {
         match self.db.get(fact) {
             None => false,
@@ -158,11 +163,11 @@ impl Join<'_, '_> {
             } => {
                 let db = self.db;
                 let facts = match index {
-                    Some((id, srcs)) => db.bucket(*id, &key(srcs, frame)),
+                    Some((id, srcs)) => db.bucket(self.store, *id, &key(srcs, frame)),
                     None => db.relation(*pred),
                 };
                 for &fact in facts {
-                    if !self.visible(fact) || !matches(self.store, pat, fact, frame) {
+                    if !self.visible_stored(fact) || !matches(self.store, pat, fact, frame) {
                         continue;
                     }
                     self.premises[*slot as usize] = fact;
@@ -221,12 +226,12 @@ impl Join<'_, '_> {
             }
         }
         let facts = match index {
-            Some((id, srcs)) => self.db.bucket(*id, &key(srcs, frame)),
+            Some((id, srcs)) => self.db.bucket(self.store, *id, &key(srcs, frame)),
             None => self.db.relation(pred),
         };
         facts
             .iter()
-            .any(|&f| self.visible(f) && matches(self.store, pat, f, frame))
+            .any(|&f| self.visible_stored(f) && matches(self.store, pat, f, frame))
     }
 
     fn emit(&mut self, frame: &mut [TermId], conf: Conf) -> Result<(), TermLimitHit> {
@@ -381,11 +386,18 @@ pub fn eval(store: &mut TermStore, e: &Expr, frame: &[TermId]) -> Option<TermId>
         Expr::Var(v) => Some(frame[*v as usize]),
         Expr::Const(t) => Some(*t),
         Expr::App(f, args) => {
+            let mut small = [TermId(0); 8];
+            if args.len() <= small.len() {
+                for (slot, a) in small.iter_mut().zip(args.iter()) {
+                    *slot = eval(store, a, frame)?;
+                }
+                return Some(store.intern_app(*f, &small[..args.len()]));
+            }
             let mut ids = Vec::with_capacity(args.len());
             for a in args.iter() {
                 ids.push(eval(store, a, frame)?);
             }
-            Some(store.intern(Term::App(*f, ids.into())))
+            Some(store.intern_app(*f, &ids))
         }
         Expr::Arith(op, a, b) => {
             let x = eval(store, a, frame).and_then(|t| store.number(t))?;

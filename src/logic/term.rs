@@ -6,8 +6,9 @@
 //! id whatever its depth. Depth and size are computed once, when a term is
 //! first built, so limits cost nothing to check.
 
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHasher};
 use std::fmt;
+use std::hash::{Hash, Hasher};
 
 /// An interned name (functor, constant or string contents).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -49,7 +50,29 @@ pub struct TermStore {
     name_ids: FxHashMap<String, Sym>,
     terms: Vec<Term>,
     shapes: Vec<TermShape>,
-    ids: FxHashMap<Term, TermId>,
+    /// Ids by the hash of their term: each term is stored once, in `terms`.
+    ids: hashbrown::HashTable<TermId>,
+}
+
+fn hash_term(term: &Term) -> u64 {
+    match term {
+        Term::App(f, args) => hash_app(*f, args),
+        other => {
+            let mut h = FxHasher::default();
+            other.hash(&mut h);
+            h.finish()
+        }
+    }
+}
+
+fn hash_app(f: Sym, args: &[TermId]) -> u64 {
+    let mut h = FxHasher::default();
+    h.write_u32(u32::MAX);
+    h.write_u32(f.0);
+    for a in args {
+        h.write_u32(a.0);
+    }
+    h.finish()
 }
 
 impl TermStore {
@@ -81,7 +104,11 @@ impl TermStore {
 
     /// The id of `term`, interning it on first use.
     pub fn intern(&mut self, term: Term) -> TermId {
-        if let Some(&id) = self.ids.get(&term) {
+        let hash = hash_term(&term);
+        if let Some(&id) = self
+            .ids
+            .find(hash, |id| self.terms[id.0 as usize] == term)
+        {
             return id;
         }
         let shape = match &term {
@@ -101,15 +128,36 @@ impl TermStore {
             _ => TermShape { depth: 1, size: 1 },
         };
         let id = TermId(self.terms.len() as u32);
-        self.terms.push(term.clone());
+        self.terms.push(term);
         self.shapes.push(shape);
-        self.ids.insert(term, id);
+        let terms = &self.terms;
+        self.ids
+            .insert_unique(hash, id, |id| hash_term(&terms[id.0 as usize]));
         id
+    }
+
+    /// The id of `f(args)`, interning it on first use; allocates only for
+    /// a new term.
+    pub fn intern_app(&mut self, f: Sym, args: &[TermId]) -> TermId {
+        if args.is_empty() {
+            return self.intern(Term::Sym(f));
+        }
+        let hash = hash_app(f, args);
+        let found = self.ids.find(hash, |id| match &self.terms[id.0 as usize] {
+            Term::App(g, a) => *g == f && a[..] == *args,
+            _ => false,
+        });
+        match found {
+            Some(&id) => id,
+            None => self.intern(Term::App(f, args.into())),
+        }
     }
 
     /// The id of `term` if it exists, without interning it.
     pub fn lookup(&self, term: &Term) -> Option<TermId> {
-        self.ids.get(term).copied()
+        self.ids
+            .find(hash_term(term), |id| self.terms[id.0 as usize] == *term)
+            .copied()
     }
 
     /// A constant.
@@ -142,11 +190,7 @@ impl TermStore {
 
     /// Like [`TermStore::app`] with an interned functor.
     pub fn app_sym(&mut self, functor: Sym, args: &[TermId]) -> TermId {
-        if args.is_empty() {
-            self.intern(Term::Sym(functor))
-        } else {
-            self.intern(Term::App(functor, args.into()))
-        }
+        self.intern_app(functor, args)
     }
 
     /// The shape of a term.

@@ -1,0 +1,546 @@
+//! Belief-engine benchmarks against peers, in one run.
+//!
+//! Run with `benches/logic_peers.sh` (installs the peers, then runs
+//! `cargo bench --bench logic_bench`). Workloads:
+//!
+//! * (a) transitive closure of a 2,000-node chain and of a random graph
+//!   (1,000 nodes, 10,000 edges);
+//! * (b) same generation on a complete binary tree (see benches/README.md
+//!   for the size and why);
+//! * (c) 100,000 `want(A, bel(self, goal(G, have(G, X), U)))` updates
+//!   pushed one by one through the shipped KB's rules, then 10,000
+//!   retractions; and the median latency of one assert / retract in a KB
+//!   of 1,000,000 facts.
+//!
+//! Every figure is the median of `LOGIC_BENCH_REPEAT` runs (default 3).
+//! Peers: crepe (compiled Rust Datalog, in process), clingo, SWI-Prolog
+//! with tabling and CLIPS (external processes, skipped with a note when
+//! not installed). External timings include process start and parsing
+//! their input files; ours include building the facts in memory. Each
+//! peer's answer count is checked against ours.
+
+use cindy::logic::{Conf, Config, Engine, Limits, Origin, Program, RuleBuilder, TermId, TermStore};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+mod peers {
+    use crepe::crepe;
+
+    crepe! {
+        @input
+        pub struct Edge(pub u32, pub u32);
+        @output
+        pub struct Path(pub u32, pub u32);
+        Path(x, y) <- Edge(x, y);
+        Path(x, z) <- Path(x, y), Edge(y, z);
+    }
+
+    pub mod sg {
+        use crepe::crepe;
+        crepe! {
+            @input
+            pub struct Par(pub u32, pub u32);
+            @input
+            pub struct Node(pub u32);
+            @output
+            pub struct Sg(pub u32, pub u32);
+            Sg(x, x) <- Node(x);
+            Sg(x, y) <- Par(x, xp), Sg(xp, yp), Par(y, yp);
+        }
+    }
+}
+
+fn repeat() -> usize {
+    std::env::var("LOGIC_BENCH_REPEAT")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3)
+}
+
+fn median(mut xs: Vec<Duration>) -> Duration {
+    xs.sort();
+    xs[xs.len() / 2]
+}
+
+/// Deterministic pseudo-random numbers (no dependency, same graph every run).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self, n: u32) -> u32 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 33) % n as u64) as u32
+    }
+}
+
+fn chain(n: u32) -> Vec<(u32, u32)> {
+    (0..n - 1).map(|i| (i, i + 1)).collect()
+}
+
+fn random_graph(nodes: u32, edges: usize) -> Vec<(u32, u32)> {
+    let mut rng = Lcg(42);
+    let mut set = std::collections::BTreeSet::new();
+    while set.len() < edges {
+        set.insert((rng.next(nodes), rng.next(nodes)));
+    }
+    set.into_iter().collect()
+}
+
+/// Complete binary tree of the given depth: `(child, parent)` pairs and the
+/// node count.
+fn tree(depth: u32) -> (Vec<(u32, u32)>, u32) {
+    let n = (1u32 << (depth + 1)) - 1;
+    ((1..n).map(|c| (c, (c - 1) / 2)).collect(), n)
+}
+
+fn ours_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
+    let mut store = TermStore::new();
+    let rules = vec![
+        RuleBuilder::new(&mut store, "base").when("edge(X, Y)").then("path(X, Y)").build(),
+        RuleBuilder::new(&mut store, "step")
+            .when("path(X, Y)")
+            .when("edge(Y, Z)")
+            .then("path(X, Z)")
+            .build(),
+    ];
+    let start = Instant::now();
+    let mut e = new_engine(store, rules);
+    let facts = edges
+        .iter()
+        .map(|&(a, b)| {
+            let s = e.store_mut();
+            let (x, y) = (s.int(a as i64), s.int(b as i64));
+            (s.app("edge", &[x, y]), Conf::ONE, origin())
+        })
+        .collect();
+    load(&mut e, facts);
+    let t = start.elapsed();
+    (t, e.count("path", 2))
+}
+
+fn ours_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
+    let mut store = TermStore::new();
+    let rules = vec![
+        RuleBuilder::new(&mut store, "self").when("node(X)").then("sg(X, X)").build(),
+        RuleBuilder::new(&mut store, "up_down")
+            .when("par(X, Xp)")
+            .when("sg(Xp, Yp)")
+            .when("par(Y, Yp)")
+            .then("sg(X, Y)")
+            .build(),
+    ];
+    let start = Instant::now();
+    let mut e = new_engine(store, rules);
+    let mut facts = Vec::new();
+    for &(c, p) in par {
+        let s = e.store_mut();
+        let (x, y) = (s.int(c as i64), s.int(p as i64));
+        facts.push((s.app("par", &[x, y]), Conf::ONE, origin()));
+    }
+    for i in 0..nodes {
+        let s = e.store_mut();
+        let x = s.int(i as i64);
+        facts.push((s.app("node", &[x]), Conf::ONE, origin()));
+    }
+    load(&mut e, facts);
+    let t = start.elapsed();
+    (t, e.count("sg", 2))
+}
+
+fn origin() -> Origin {
+    Origin::Update {
+        seq: 0,
+        label: String::new(),
+    }
+}
+
+fn new_engine(store: TermStore, rules: Vec<cindy::logic::Rule>) -> Engine {
+    let config = Config {
+        limits: Limits {
+            max_facts: 50_000_000,
+            ..Limits::default()
+        },
+        ..Config::default()
+    };
+    match Engine::new(store, &Program { rules }, config) {
+        Ok(e) => e,
+        Err(d) => panic!("{d:?}"),
+    }
+}
+
+fn load(e: &mut Engine, facts: Vec<(TermId, Conf, Origin)>) {
+    if let Err(err) = e.load(facts) {
+        panic!("{err}");
+    }
+}
+
+fn crepe_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
+    let start = Instant::now();
+    let mut rt = peers::Crepe::new();
+    rt.extend(edges.iter().map(|&(a, b)| peers::Edge(a, b)));
+    let (paths,) = rt.run();
+    (start.elapsed(), paths.len())
+}
+
+fn crepe_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
+    let start = Instant::now();
+    let mut rt = peers::sg::Crepe::new();
+    rt.extend(par.iter().map(|&(a, b)| peers::sg::Par(a, b)));
+    rt.extend((0..nodes).map(peers::sg::Node));
+    let (sg,) = rt.run();
+    (start.elapsed(), sg.len())
+}
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("command -v {tool}"))
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Runs an external command, returning its wall time and stdout.
+fn run(cmd: &mut Command) -> Option<(Duration, String)> {
+    let start = Instant::now();
+    let out = cmd.output().ok()?;
+    let t = start.elapsed();
+    // clingo exits with 10/20/30 (satisfiable/unsatisfiable/optimum).
+    let ok = matches!(out.status.code(), Some(0 | 10 | 20 | 30));
+    if !ok {
+        eprintln!(
+            "peer failed: {:?}: {}",
+            cmd,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return None;
+    }
+    Some((t, String::from_utf8_lossy(&out.stdout).into_owned()))
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    if let Err(e) = std::fs::write(&path, text) {
+        panic!("cannot write {}: {e}", path.display());
+    }
+    path
+}
+
+fn facts_text(rel: &str, pairs: &[(u32, u32)]) -> String {
+    let mut s = String::new();
+    for (a, b) in pairs {
+        let _ = writeln!(s, "{rel}({a},{b}).");
+    }
+    s
+}
+
+/// clingo: the answer count from `#count`.
+fn clingo(dir: &Path, name: &str, program: &str, data: &str) -> Option<(Duration, usize)> {
+    let file = write(dir, &format!("{name}.lp"), &format!("{data}{program}"));
+    let (t, out) = run(Command::new("clingo").arg(&file).arg("--outf=0").arg("-V0"))?;
+    let n = out
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("n(").and_then(|r| r.strip_suffix(')')).and_then(|r| r.parse().ok()))?;
+    Some((t, n))
+}
+
+/// SWI-Prolog with tabling: prints the answer count.
+fn swipl(dir: &Path, name: &str, program: &str, data: &str, goal: &str) -> Option<(Duration, usize)> {
+    let file = write(dir, &format!("{name}.pl"), &format!("{program}{data}"));
+    let (t, out) = run(
+        Command::new("swipl")
+            .arg("-q")
+            .arg("-g")
+            .arg(goal)
+            .arg("-t")
+            .arg("halt")
+            .arg(&file),
+    )?;
+    Some((t, out.trim().parse().ok()?))
+}
+
+struct Row {
+    workload: String,
+    answers: usize,
+    ours: Duration,
+    peers: Vec<(String, Option<(Duration, usize)>)>,
+}
+
+fn measure<F: FnMut() -> Option<(Duration, usize)>>(mut f: F) -> Option<(Duration, usize)> {
+    let mut times = Vec::new();
+    let mut n = 0;
+    for _ in 0..repeat() {
+        let (t, k) = f()?;
+        times.push(t);
+        n = k;
+    }
+    Some((median(times), n))
+}
+
+fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
+    let tc_lp = "path(X,Y) :- edge(X,Y).\npath(X,Z) :- path(X,Y), edge(Y,Z).\nn(N) :- N = #count { X,Y : path(X,Y) }.\n#show n/1.\n";
+    let tc_pl = ":- table path/2.\npath(X,Y) :- edge(X,Y).\npath(X,Z) :- path(X,Y), edge(Y,Z).\n";
+    for (name, edges) in [
+        ("tc chain 2000", chain(2000)),
+        ("tc random 1000/10000", random_graph(1000, 10_000)),
+    ] {
+        let file = name.replace([' ', '/'], "_");
+        let data = facts_text("edge", &edges);
+        let Some((ours, answers)) = measure(|| Some(ours_tc(&edges))) else {
+            continue;
+        };
+        let mut peers = vec![("crepe".to_string(), measure(|| Some(crepe_tc(&edges))))];
+        if have("clingo") {
+            peers.push(("clingo".into(), measure(|| clingo(dir, &file, tc_lp, &data))));
+        }
+        if have("swipl") {
+            let goal = "aggregate_all(count, path(_,_), N), write(N), nl";
+            peers.push(("swipl".into(), measure(|| swipl(dir, &file, tc_pl, &data, goal))));
+        }
+        rows.push(Row {
+            workload: name.into(),
+            answers,
+            ours,
+            peers,
+        });
+    }
+    let depth = tree_depth();
+    let (par, nodes) = tree(depth);
+    let mut data = facts_text("par", &par);
+    for i in 0..nodes {
+        let _ = writeln!(data, "node({i}).");
+    }
+    let sg_lp = "sg(X,X) :- node(X).\nsg(X,Y) :- par(X,Xp), sg(Xp,Yp), par(Y,Yp).\nn(N) :- N = #count { X,Y : sg(X,Y) }.\n#show n/1.\n";
+    let sg_pl = ":- table sg/2.\nsg(X,X) :- node(X).\nsg(X,Y) :- par(X,Xp), sg(Xp,Yp), par(Y,Yp).\n";
+    let name = format!("sg tree {nodes} nodes");
+    if let Some((ours, answers)) = measure(|| Some(ours_sg(&par, nodes))) {
+        let mut peers = vec![("crepe".to_string(), measure(|| Some(crepe_sg(&par, nodes))))];
+        if have("clingo") {
+            peers.push(("clingo".into(), measure(|| clingo(dir, "sg", sg_lp, &data))));
+        }
+        if have("swipl") {
+            let goal = "aggregate_all(count, sg(_,_), N), write(N), nl";
+            peers.push(("swipl".into(), measure(|| swipl(dir, "sg", sg_pl, &data, goal))));
+        }
+        rows.push(Row {
+            workload: name,
+            answers,
+            ours,
+            peers,
+        });
+    }
+}
+
+fn tree_depth() -> u32 {
+    std::env::var("LOGIC_BENCH_TREE_DEPTH")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10)
+}
+
+/// The shipped KB's belief rules and facts (pragmatic rules are the
+/// dialogue stage's and are skipped).
+fn robot_engine() -> (Engine, usize) {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("kb");
+    let mut sources = cindy::source::Sources::new();
+    let options = cindy::syntax::kb::LoadOptions::with_root(&root);
+    let loader = cindy::cli::DiskLoader;
+    let (kb, diags) = cindy::syntax::kb::load(&[root.join("robot.kb")], &loader, &mut sources, &options);
+    if diags.iter().any(|d| d.is_error()) {
+        panic!("kb/robot.kb does not load: {diags:?}");
+    }
+    let mut store = TermStore::new();
+    let files: Vec<&cindy::syntax::kb::ast::KbFile> = kb.files.iter().map(|f| &f.ast).collect();
+    let (lowered, diags) = cindy::logic::lower(&mut store, &files);
+    if diags.iter().any(|d| d.is_error()) {
+        panic!("kb/robot.kb does not lower: {diags:?}");
+    }
+    let nrules = lowered.program.rules.len();
+    let config = Config {
+        threshold: 0.9,
+        limits: Limits {
+            max_facts: 50_000_000,
+            ..Limits::default()
+        },
+    };
+    let mut e = match Engine::new(store, &lowered.program, config) {
+        Ok(e) => e,
+        Err(d) => panic!("{d:?}"),
+    };
+    load(&mut e, lowered.facts);
+    (e, nrules)
+}
+
+/// Utterance-derived updates, alternating `want(A, bel(self, goal(G,
+/// have(G, X), U)))` (a commander states a need) and `goal(self, have(G,
+/// X), U)` (the robot's "Yes" to the question deference raised), `count`
+/// distinct ones; plus the facts that make the rules fire (commanders,
+/// objects that should be in rooms).
+fn belief_updates(e: &mut Engine, count: usize) -> Vec<TermId> {
+    let s = e.store_mut();
+    let mut setup = Vec::new();
+    let people = 100u32;
+    let objects = (count as u32 / (people * 2 * 3)).max(1) + 1;
+    for h in 0..people {
+        let hp = s.constant(&format!("h{h}"));
+        setup.push(s.app("commander", &[hp]));
+    }
+    for o in 0..objects {
+        let ob = s.constant(&format!("o{o}"));
+        let room = s.constant(&format!("room{}", o % 50));
+        let at = s.app("at", &[ob, room]);
+        setup.push(s.app("should", &[at]));
+        setup.push(s.app("room", &[room]));
+    }
+    let speakers: Vec<TermId> = ["cmdrX", "cmdrZ", "h1"].iter().map(|n| s.constant(n)).collect();
+    let urgency = [s.constant("normal"), s.constant("high")];
+    let me = s.constant("self");
+    let mut wants = Vec::with_capacity(count);
+    let mut i = 0u32;
+    while wants.len() < count {
+        let g = s.constant(&format!("h{}", i % people));
+        let x = s.constant(&format!("o{}", (i / people) % objects));
+        let u = urgency[((i / (people * objects)) % 2) as usize];
+        let a = speakers[((i / (people * objects * 2)) % 3) as usize];
+        let have = s.app("have", &[g, x]);
+        if i % 2 == 0 {
+            let goal = s.app("goal", &[g, have, u]);
+            let bel = s.app("bel", &[me, goal]);
+            wants.push(s.app("want", &[a, bel]));
+        } else {
+            // "Yes": the robot adopts the goal it asked about.
+            wants.push(s.app("goal", &[me, have, u]));
+        }
+        i += 1;
+    }
+    let facts = setup.into_iter().map(|f| (f, Conf::ONE, origin())).collect();
+    if let Err(err) = e.load(facts) {
+        panic!("{err}");
+    }
+    wants
+}
+
+fn belief_workload(out: &mut String) {
+    let mut pushes = Vec::new();
+    let mut retracts = Vec::new();
+    let mut final_facts = 0;
+    let mut nrules = 0;
+    for _ in 0..repeat() {
+        let (mut e, n) = robot_engine();
+        nrules = n;
+        let wants = belief_updates(&mut e, 100_000);
+        let start = Instant::now();
+        for (i, w) in wants.iter().enumerate() {
+            if let Err(err) = e.assert(*w, Conf::ONE, &format!("utterance {i}")) {
+                panic!("{err}");
+            }
+        }
+        pushes.push(start.elapsed());
+        let start = Instant::now();
+        for w in wants.iter().step_by(10) {
+            if let Err(err) = e.retract(*w) {
+                panic!("{err}");
+            }
+        }
+        retracts.push(start.elapsed());
+        final_facts = e.len();
+    }
+    let (p, r) = (median(pushes), median(retracts));
+    let _ = writeln!(
+        out,
+        "| (c) 100,000 asserts one by one ({nrules} rules of kb/robot.kb) | {:.3} s | {:.1} µs per update |",
+        p.as_secs_f64(),
+        p.as_secs_f64() * 1e6 / 100_000.0
+    );
+    let _ = writeln!(
+        out,
+        "| (c) then 10,000 retracts one by one | {:.3} s | {:.1} µs per update ({final_facts} facts left) |",
+        r.as_secs_f64(),
+        r.as_secs_f64() * 1e6 / 10_000.0
+    );
+}
+
+/// Median latency of single asserts and retracts in a KB of 1,000,000+
+/// facts.
+fn latency(out: &mut String) {
+    let (mut e, _) = robot_engine();
+    // A want derives bel and itk; a goal derives deliver and three owqg
+    // facts: about four facts per update.
+    let wants = belief_updates(&mut e, 1_200_000);
+    let (train, probe) = wants.split_at(wants.len() - 2_000);
+    for chunk in train.chunks(50_000) {
+        if e.len() >= 1_000_000 {
+            break;
+        }
+        let facts = chunk.iter().map(|w| (*w, Conf::ONE, origin())).collect();
+        if let Err(err) = e.load(facts) {
+            panic!("{err}");
+        }
+    }
+    let size = e.len();
+    let mut asserts = Vec::new();
+    let mut retracts = Vec::new();
+    for w in probe {
+        let start = Instant::now();
+        let _ = e.assert(*w, Conf::ONE, "probe");
+        asserts.push(start.elapsed());
+        let start = Instant::now();
+        let _ = e.retract(*w);
+        retracts.push(start.elapsed());
+    }
+    let _ = writeln!(
+        out,
+        "| latency in a KB of {size} facts | assert median {:.1} µs | retract median {:.1} µs |",
+        median(asserts).as_secs_f64() * 1e6,
+        median(retracts).as_secs_f64() * 1e6
+    );
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; ignore arguments.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/logic-bench");
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        panic!("cannot create {}: {e}", dir.display());
+    }
+    let only = std::env::var("LOGIC_BENCH_ONLY").unwrap_or_default();
+    if only == "profile" {
+        let (t, n) = ours_tc(&chain(2000));
+        println!("tc chain: {n} answers in {:.3} s", t.as_secs_f64());
+        return;
+    }
+    let mut report = String::new();
+    let _ = writeln!(report, "repeats per figure: {} (median)\n", repeat());
+    if only.is_empty() || only == "graphs" {
+        let mut rows = Vec::new();
+        graph_rows(&dir, &mut rows);
+        let _ = writeln!(report, "| workload | answers | cindy | peer | peer time | peer / cindy |");
+        let _ = writeln!(report, "|---|---|---|---|---|---|");
+        for row in &rows {
+            for (peer, result) in &row.peers {
+                let (t, ratio, check) = match result {
+                    Some((t, n)) => (
+                        format!("{:.3} s", t.as_secs_f64()),
+                        format!("{:.2}", t.as_secs_f64() / row.ours.as_secs_f64()),
+                        if *n == row.answers { "" } else { " (answer count differs!)" },
+                    ),
+                    None => ("failed".into(), "-".into(), ""),
+                };
+                let _ = writeln!(
+                    report,
+                    "| {} | {} | {:.3} s | {peer} | {t}{check} | {ratio} |",
+                    row.workload,
+                    row.answers,
+                    row.ours.as_secs_f64()
+                );
+            }
+        }
+        report.push('\n');
+    }
+    if only.is_empty() || only == "beliefs" {
+        let _ = writeln!(report, "| belief workload | total | per update |");
+        let _ = writeln!(report, "|---|---|---|");
+        belief_workload(&mut report);
+        latency(&mut report);
+    }
+    print!("{report}");
+}
