@@ -69,7 +69,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self, n: u32) -> u32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 33) % n as u64) as u32
     }
 }
@@ -97,7 +100,10 @@ fn tree(depth: u32) -> (Vec<(u32, u32)>, u32) {
 fn ours_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
     let mut store = TermStore::new();
     let rules = vec![
-        RuleBuilder::new(&mut store, "base").when("edge(X, Y)").then("path(X, Y)").build(),
+        RuleBuilder::new(&mut store, "base")
+            .when("edge(X, Y)")
+            .then("path(X, Y)")
+            .build(),
         RuleBuilder::new(&mut store, "step")
             .when("path(X, Y)")
             .when("edge(Y, Z)")
@@ -122,7 +128,10 @@ fn ours_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
 fn ours_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
     let mut store = TermStore::new();
     let rules = vec![
-        RuleBuilder::new(&mut store, "self").when("node(X)").then("sg(X, X)").build(),
+        RuleBuilder::new(&mut store, "self")
+            .when("node(X)")
+            .then("sg(X, X)")
+            .build(),
         RuleBuilder::new(&mut store, "up_down")
             .when("par(X, Xp)")
             .when("sg(Xp, Yp)")
@@ -238,24 +247,30 @@ fn facts_text(rel: &str, pairs: &[(u32, u32)]) -> String {
 fn clingo(dir: &Path, name: &str, program: &str, data: &str) -> Option<(Duration, usize)> {
     let file = write(dir, &format!("{name}.lp"), &format!("{data}{program}"));
     let (t, out) = run(Command::new("clingo").arg(&file).arg("--outf=0").arg("-V0"))?;
-    let n = out
-        .split_whitespace()
-        .find_map(|w| w.strip_prefix("n(").and_then(|r| r.strip_suffix(')')).and_then(|r| r.parse().ok()))?;
+    let n = out.split_whitespace().find_map(|w| {
+        w.strip_prefix("n(")
+            .and_then(|r| r.strip_suffix(')'))
+            .and_then(|r| r.parse().ok())
+    })?;
     Some((t, n))
 }
 
 /// SWI-Prolog with tabling: prints the answer count.
-fn swipl(dir: &Path, name: &str, program: &str, data: &str, goal: &str) -> Option<(Duration, usize)> {
+fn swipl(
+    dir: &Path,
+    name: &str,
+    program: &str,
+    data: &str,
+    goal: &str,
+) -> Option<(Duration, usize)> {
     let file = write(dir, &format!("{name}.pl"), &format!("{program}{data}"));
-    let (t, out) = run(
-        Command::new("swipl")
-            .arg("-q")
-            .arg("-g")
-            .arg(goal)
-            .arg("-t")
-            .arg("halt")
-            .arg(&file),
-    )?;
+    let (t, out) = run(Command::new("swipl")
+        .arg("-q")
+        .arg("-g")
+        .arg(goal)
+        .arg("-t")
+        .arg("halt")
+        .arg(&file))?;
     Some((t, out.trim().parse().ok()?))
 }
 
@@ -291,11 +306,17 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
         };
         let mut peers = vec![("crepe".to_string(), measure(|| Some(crepe_tc(&edges))))];
         if have("clingo") {
-            peers.push(("clingo".into(), measure(|| clingo(dir, &file, tc_lp, &data))));
+            peers.push((
+                "clingo".into(),
+                measure(|| clingo(dir, &file, tc_lp, &data)),
+            ));
         }
         if have("swipl") {
             let goal = "aggregate_all(count, path(_,_), N), write(N), nl";
-            peers.push(("swipl".into(), measure(|| swipl(dir, &file, tc_pl, &data, goal))));
+            peers.push((
+                "swipl".into(),
+                measure(|| swipl(dir, &file, tc_pl, &data, goal)),
+            ));
         }
         rows.push(Row {
             workload: name.into(),
@@ -311,7 +332,8 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
         let _ = writeln!(data, "node({i}).");
     }
     let sg_lp = "sg(X,X) :- node(X).\nsg(X,Y) :- par(X,Xp), sg(Xp,Yp), par(Y,Yp).\nn(N) :- N = #count { X,Y : sg(X,Y) }.\n#show n/1.\n";
-    let sg_pl = ":- table sg/2.\nsg(X,X) :- node(X).\nsg(X,Y) :- par(X,Xp), sg(Xp,Yp), par(Y,Yp).\n";
+    let sg_pl =
+        ":- table sg/2.\nsg(X,X) :- node(X).\nsg(X,Y) :- par(X,Xp), sg(Xp,Yp), par(Y,Yp).\n";
     let name = format!("sg tree {nodes} nodes");
     if let Some((ours, answers)) = measure(|| Some(ours_sg(&par, nodes))) {
         let mut peers = vec![("crepe".to_string(), measure(|| Some(crepe_sg(&par, nodes))))];
@@ -320,7 +342,10 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
         }
         if have("swipl") {
             let goal = "aggregate_all(count, sg(_,_), N), write(N), nl";
-            peers.push(("swipl".into(), measure(|| swipl(dir, "sg", sg_pl, &data, goal))));
+            peers.push((
+                "swipl".into(),
+                measure(|| swipl(dir, "sg", sg_pl, &data, goal)),
+            ));
         }
         rows.push(Row {
             workload: name,
@@ -345,7 +370,8 @@ fn robot_engine() -> (Engine, usize) {
     let mut sources = cindy::source::Sources::new();
     let options = cindy::syntax::kb::LoadOptions::with_root(&root);
     let loader = cindy::cli::DiskLoader;
-    let (kb, diags) = cindy::syntax::kb::load(&[root.join("robot.kb")], &loader, &mut sources, &options);
+    let (kb, diags) =
+        cindy::syntax::kb::load(&[root.join("robot.kb")], &loader, &mut sources, &options);
     if diags.iter().any(|d| d.is_error()) {
         panic!("kb/robot.kb does not load: {diags:?}");
     }
@@ -392,7 +418,10 @@ fn belief_updates(e: &mut Engine, count: usize) -> Vec<TermId> {
         setup.push(s.app("should", &[at]));
         setup.push(s.app("room", &[room]));
     }
-    let speakers: Vec<TermId> = ["cmdrX", "cmdrZ", "h1"].iter().map(|n| s.constant(n)).collect();
+    let speakers: Vec<TermId> = ["cmdrX", "cmdrZ", "h1"]
+        .iter()
+        .map(|n| s.constant(n))
+        .collect();
     let urgency = [s.constant("normal"), s.constant("high")];
     let me = s.constant("self");
     let mut wants = Vec::with_capacity(count);
@@ -413,7 +442,10 @@ fn belief_updates(e: &mut Engine, count: usize) -> Vec<TermId> {
         }
         i += 1;
     }
-    let facts = setup.into_iter().map(|f| (f, Conf::ONE, origin())).collect();
+    let facts = setup
+        .into_iter()
+        .map(|f| (f, Conf::ONE, origin()))
+        .collect();
     if let Err(err) = e.load(facts) {
         panic!("{err}");
     }
@@ -513,7 +545,10 @@ fn main() {
     if only.is_empty() || only == "graphs" {
         let mut rows = Vec::new();
         graph_rows(&dir, &mut rows);
-        let _ = writeln!(report, "| workload | answers | cindy | peer | peer time | peer / cindy |");
+        let _ = writeln!(
+            report,
+            "| workload | answers | cindy | peer | peer time | peer / cindy |"
+        );
         let _ = writeln!(report, "|---|---|---|---|---|---|");
         for row in &rows {
             for (peer, result) in &row.peers {
@@ -521,7 +556,11 @@ fn main() {
                     Some((t, n)) => (
                         format!("{:.3} s", t.as_secs_f64()),
                         format!("{:.2}", t.as_secs_f64() / row.ours.as_secs_f64()),
-                        if *n == row.answers { "" } else { " (answer count differs!)" },
+                        if *n == row.answers {
+                            ""
+                        } else {
+                            " (answer count differs!)"
+                        },
                     ),
                     None => ("failed".into(), "-".into(), ""),
                 };

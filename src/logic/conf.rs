@@ -39,8 +39,9 @@
 use serde::Serialize;
 use std::fmt;
 
-/// A confidence interval `[lo, hi]`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// A confidence interval `[lo, hi]`. Serialised as `{"lo", "hi"}` rounded
+/// to 6 decimals, like its text form.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conf {
     /// Belief.
     pub lo: f64,
@@ -91,6 +92,16 @@ impl Conf {
     /// Whether this is a point confidence.
     pub fn is_point(self) -> bool {
         self.lo == self.hi
+    }
+}
+
+impl Serialize for Conf {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("Conf", 2)?;
+        s.serialize_field("lo", &round(self.lo))?;
+        s.serialize_field("hi", &round(self.hi))?;
+        s.end()
     }
 }
 

@@ -84,7 +84,9 @@ impl Db {
 
     /// Mutable entry of a stored fact.
     pub fn get_mut(&mut self, fact: TermId) -> Option<&mut Entry> {
-        self.entries.get_mut(fact.0 as usize).and_then(Option::as_mut)
+        self.entries
+            .get_mut(fact.0 as usize)
+            .and_then(Option::as_mut)
     }
 
     /// Every stored fact with its entry (unordered).

@@ -105,10 +105,7 @@ impl TermStore {
     /// The id of `term`, interning it on first use.
     pub fn intern(&mut self, term: Term) -> TermId {
         let hash = hash_term(&term);
-        if let Some(&id) = self
-            .ids
-            .find(hash, |id| self.terms[id.0 as usize] == term)
-        {
+        if let Some(&id) = self.ids.find(hash, |id| self.terms[id.0 as usize] == term) {
             return id;
         }
         let shape = match &term {
