@@ -432,7 +432,7 @@ fn belief_updates(e: &mut Engine, count: usize) -> Vec<TermId> {
         let u = urgency[((i / (people * objects)) % 2) as usize];
         let a = speakers[((i / (people * objects * 2)) % 3) as usize];
         let have = s.app("have", &[g, x]);
-        if i % 2 == 0 {
+        if i.is_multiple_of(2) {
             let goal = s.app("goal", &[g, have, u]);
             let bel = s.app("bel", &[me, goal]);
             wants.push(s.app("want", &[a, bel]));

@@ -77,7 +77,7 @@ pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, 
             return Err(EXIT_USAGE);
         }
         load_into(
-            &[f.clone()],
+            std::slice::from_ref(f),
             parent(f),
             &mut sources,
             &mut diagnostics,

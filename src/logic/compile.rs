@@ -698,8 +698,8 @@ fn has_wild(p: &Pat, out: &mut bool) {
 /// Bound leaves of a pattern with their paths: constants and variables
 /// already bound.
 fn key_leaves(p: &Pat, bound: &FxHashSet<u16>, path: &mut Path, out: &mut Vec<(Path, KeySrc)>) {
-    match p {
-        Pat::App(_, args) => {
+    if let Pat::App(_, args) = p {
+        {
             for (i, a) in args.iter().enumerate() {
                 path.push(i as u8);
                 match a {
@@ -713,7 +713,6 @@ fn key_leaves(p: &Pat, bound: &FxHashSet<u16>, path: &mut Path, out: &mut Vec<(P
                 path.pop();
             }
         }
-        _ => {}
     }
 }
 

@@ -155,12 +155,12 @@ impl Db {
                     let Some(index) = self.indexes[id].get_mut() else {
                         continue;
                     };
-                    if let Some(key) = key_of(store, fact, &self.specs[id].paths) {
-                        if let Some(bucket) = index.get_mut(&key) {
-                            bucket.swap_remove(&fact);
-                            if bucket.is_empty() {
-                                index.remove(&key);
-                            }
+                    if let Some(key) = key_of(store, fact, &self.specs[id].paths)
+                        && let Some(bucket) = index.get_mut(&key)
+                    {
+                        bucket.swap_remove(&fact);
+                        if bucket.is_empty() {
+                            index.remove(&key);
                         }
                     }
                 }

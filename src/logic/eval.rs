@@ -220,10 +220,10 @@ impl Join<'_, '_> {
         index: &Option<(usize, Vec<KeySrc>)>,
         frame: &mut [TermId],
     ) -> bool {
-        if index.is_none() {
-            if let Some(t) = ground(self.store, pat, frame) {
-                return self.visible(t);
-            }
+        if index.is_none()
+            && let Some(t) = ground(self.store, pat, frame)
+        {
+            return self.visible(t);
         }
         let facts = match index {
             Some((id, srcs)) => self.db.bucket(self.store, *id, &key(srcs, frame)),

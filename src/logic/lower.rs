@@ -100,15 +100,15 @@ pub fn lower_pattern(store: &mut TermStore, term: &ast::Term) -> (Pat, Vec<Strin
 fn atom(b: &mut RuleBuilder<'_>, a: &ast::Atom) -> Result<Pat, Diagnostic> {
     let mut args = Vec::new();
     for t in &a.args {
-        if let TermKind::Arith { .. } | TermKind::Neg(_) = t.kind {
-            if !is_ground_number(t) {
-                return Err(Diagnostic::error(
-                    "E0405",
-                    format!("arithmetic inside the atom `{}`", a.predicate.name),
-                )
-                .with_primary(t.span, "computed here")
-                .with_help("bind the value with `=` first: `N = M + 1, p(N)`"));
-            }
+        if let TermKind::Arith { .. } | TermKind::Neg(_) = t.kind
+            && !is_ground_number(t)
+        {
+            return Err(Diagnostic::error(
+                "E0405",
+                format!("arithmetic inside the atom `{}`", a.predicate.name),
+            )
+            .with_primary(t.span, "computed here")
+            .with_help("bind the value with `=` first: `N = M + 1, p(N)`"));
         }
         args.push(b.from_ast(t));
     }

@@ -258,7 +258,14 @@ impl<'a> RuleBuilder<'a> {
                 let (l, r) = (self.from_ast(lhs), self.from_ast(rhs));
                 Pat::Arith(*op, Box::new(l), Box::new(r))
             }
-            TermKind::Neg(a) => Pat::Neg(Box::new(self.from_ast(a))),
+            TermKind::Neg(a) => match a.kind {
+                TermKind::Integer(i) => match i.checked_neg() {
+                    Some(n) => self.int(n),
+                    None => Pat::Neg(Box::new(self.from_ast(a))),
+                },
+                TermKind::Decimal(d) => Pat::Const(self.store.float(-d)),
+                _ => Pat::Neg(Box::new(self.from_ast(a))),
+            },
             TermKind::Set(items) => {
                 let args = items.iter().map(|a| self.from_ast(a)).collect();
                 self.app("set", args)
