@@ -48,9 +48,7 @@ fn facts_rules_and_builtins_lower_and_run() {
 
 #[test]
 fn what_the_engine_cannot_run_is_diagnosed() {
-    insta::assert_snapshot!(lower_text(
-        "p(X).\nq(a) [1.5].\nr: s(X) => t(X + 1).\n"
-    ));
+    insta::assert_snapshot!(lower_text("p(X).\nq(a) [1.5].\nr: s(X) => t(X + 1).\n"));
 }
 
 #[test]

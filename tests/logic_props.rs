@@ -1,7 +1,7 @@
 //! Incremental updates agree with evaluation from scratch: random
 //! stratified programs (recursion, negation, nested terms, variable
 //! literals, confidences below the adoption threshold) and random sequences
-//! of asserts and retracts. After every update the engine's facts and
+//! of asserts and retracts, applied one by one or in small batches. After every update the engine's facts and
 //! confidences must equal those of a fresh engine loaded with the current
 //! base facts, and the reported delta must be exactly the difference.
 
@@ -179,7 +179,7 @@ proptest! {
     #[test]
     fn incremental_equals_from_scratch(
         specs in prop::collection::vec(rule_spec(), 1..6),
-        ops in prop::collection::vec(op(), 1..24),
+        ops in prop::collection::vec((op(), prop::bool::weighted(0.3)), 1..24),
     ) {
         let mut store = TermStore::new();
         let rules: Vec<Rule> = specs.iter().enumerate().map(|(i, s)| build(&mut store, i, s)).collect();
@@ -188,7 +188,9 @@ proptest! {
             Err(d) => panic!("{d:?}"),
         };
         let mut base: BTreeMap<TermId, Conf> = BTreeMap::new();
-        for op in ops {
+        let mut pending = Vec::new();
+        let last = ops.len() - 1;
+        for (i, (op, join_next)) in ops.into_iter().enumerate() {
             let (fact, change) = match op {
                 Op::Assert(p, x, y, low) => {
                     let f = ground(engine.store_mut(), &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y]));
@@ -211,8 +213,12 @@ proptest! {
                 }
             };
             let _ = fact;
+            pending.push(change);
+            if join_next && i < last {
+                continue;
+            }
             let before = snapshot(&engine);
-            let delta = match engine.update(vec![change]) {
+            let delta = match engine.update(std::mem::take(&mut pending)) {
                 Ok(d) => d,
                 Err(e) => panic!("{e}"),
             };
