@@ -221,8 +221,6 @@ pub struct Compiled {
     pub holds_triggers: Vec<(usize, usize)>,
     /// Rules and heads that may derive a predicate: (rule, head).
     pub producers: FxHashMap<Pred, Vec<(usize, usize)>>,
-    /// Rules whose heads are patterns matching anything (a variable head).
-    pub wild_producers: Vec<(usize, usize)>,
     /// The `itk/2` predicate of intentions to know.
     pub itk: Pred,
     /// The constant `self`.
@@ -271,7 +269,6 @@ pub fn compile(store: &mut TermStore, program: &Program) -> Result<Compiled, Vec
         neg_triggers: FxHashMap::default(),
         holds_triggers: Vec::new(),
         producers: FxHashMap::default(),
-        wild_producers: Vec::new(),
         itk,
         self_term,
     };
@@ -294,7 +291,6 @@ pub fn compile(store: &mut TermStore, program: &Program) -> Result<Compiled, Vec
             compiled.producers.entry(*pred).or_default().push((r, h));
         }
     }
-    let _ = &mut compiled.wild_producers;
     Ok(compiled)
 }
 
@@ -788,14 +784,12 @@ fn stratify(
     }
     node_in(&mut nodes, &mut graph, itk);
     let mut rule_edges: Vec<(usize, Vec<(Pred, bool)>)> = Vec::new();
-    let mut any_holds = false;
     for (r, rule) in rules.iter().enumerate() {
         let mut deps = Vec::new();
         for step in rule.full.steps.iter() {
             match step {
                 Step::Scan { pred, .. } => deps.push((*pred, false)),
                 Step::Neg { pred, .. } => deps.push((*pred, true)),
-                Step::Holds(..) => any_holds = true,
                 _ => {}
             }
         }
@@ -827,7 +821,6 @@ fn stratify(
             }
         }
     }
-    let _ = any_holds;
     // tarjan_scc returns SCCs in reverse topological order.
     let mut sccs = petgraph::algo::tarjan_scc(&graph);
     sccs.reverse();

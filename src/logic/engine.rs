@@ -23,7 +23,7 @@
 //! the state before the update) is the [`Delta`]. If a limit is hit, the
 //! update is rolled back and the database is as it was before it.
 
-use super::compile::{Compiled, MPat, Step, TriggerKind};
+use super::compile::{Compiled, TriggerKind};
 use super::conf::Conf;
 use super::db::{Db, Entry, Support};
 use super::eval::{Emission, Emissions, RunCfg, TermLimitHit, View, matches, run_plan};
@@ -976,23 +976,5 @@ impl Engine {
             (Some(a), Some(b)) => Some(a.or(b)),
             (a, b) => a.or(b),
         }
-    }
-
-    /// Facts a head pattern could match, for tools that need the pattern of
-    /// a compiled head (unused by evaluation).
-    pub fn head_pattern(&self, rule: usize, head: usize) -> Option<&MPat> {
-        self.compiled
-            .rules
-            .get(rule)
-            .and_then(|r| r.rederive.get(head))
-            .map(|(p, _)| p)
-    }
-
-    /// Whether a plan step list uses negation (for dumps and tests).
-    pub fn uses_negation(&self) -> bool {
-        self.compiled
-            .rules
-            .iter()
-            .any(|r| r.full.steps.iter().any(|s| matches!(s, Step::Neg { .. })))
     }
 }

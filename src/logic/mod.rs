@@ -20,7 +20,11 @@
 //! delta.added / delta.removed / delta.changed        // (fact, conf) sorted by term order
 //! let delta = engine.retract(f)?;                    // truth maintenance
 //! let delta = engine.update(vec![Change::Assert(..), Change::Retract(..)])?;  // batch
-//! engine.conf(fact); engine.query(&pattern, nvars); logic::explain(&engine, fact, &locate);
+//! engine.facts();          // the outside view: adopted facts + itk(self, P) questions, sorted
+//! engine.belief(term);      // a term's confidence in that view; engine.conf(fact): internal
+//! engine.query(&pattern, nvars); engine.count("path", 2);
+//! logic::explain(&engine, fact, &locate);           // derivation tree (text or JSON)
+//! engine.dump();            // strata, rules, join plans, indexes
 //! ```
 //!
 //! * Facts are ground terms ([`TermId`]); an atom `p(a, f(b))` is the term
