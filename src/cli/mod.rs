@@ -8,6 +8,8 @@ mod fmt;
 mod fs;
 mod output;
 mod sim;
+mod query;
+mod why;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -41,6 +43,10 @@ enum Command {
     Fmt(fmt::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
+    /// Print every fact a knowledge base supports that matches a pattern, with its confidence.
+    Query(query::Args),
+    /// Explain how each fact matching a pattern is derived (rules, premises, origins).
+    Why(why::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -57,6 +63,8 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Sim(args) => sim::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }
