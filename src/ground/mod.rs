@@ -1,1 +1,22 @@
 //! Grounding a typed planning task by relaxed reachability.
+//!
+//! The output, [`GroundTask`], is what the planner searches and the
+//! validator checks: facts and changing numeric fluents are dense ids,
+//! static predicates and functions are compiled away (durations and costs
+//! folded to numbers where they are static), and only actions reachable in
+//! the delete-relaxation survive.
+//!
+//! Public API:
+//! - [`GroundTask`] and its parts ([`GroundAction`], [`Snap`], [`Condition`],
+//!   [`Effect`], [`SoftGoal`], [`TimedLiteral`], [`Metric`]); `Display` is the
+//!   stable dump that `cindy ground` prints.
+
+mod dump;
+pub mod expr;
+mod task;
+
+pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
+pub use task::{
+    ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
+    GroundAction, GroundTask, Metric, MetricExpr, SoftGoal, Snap, TimedLiteral,
+};

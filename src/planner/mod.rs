@@ -1,2 +1,300 @@
 //! The grounded temporal planner: search, heuristics, partial satisfaction,
-//! open-world goals, replanning and plan validation.
+//! deadlines, anytime improvement and plan validation.
+//!
+//! Public API (what the CLI and the open-world replanner use):
+//! - [`plan`]`(task, &PlanConfig) -> PlanOutcome`: plans with explicit
+//!   [`Limits`]; the outcome carries the best plan (if any), every
+//!   improvement found on the way, why the planner stopped
+//!   ([`StopReason`]), the soft goals it skipped and why, the reasons a
+//!   task is unsolvable, and [`SearchStats`].
+//! - [`plan_with`]: the same, calling back on each improvement (the CLI
+//!   prints them as they come).
+//! - [`validate`]`(task, steps) -> Result<Valuation, Invalid>`: PDDL 2.1
+//!   plan validation, naming the failing happening and the reason.
+//!
+//! How it plans: forward search over temporal states ([`state`]) with a
+//! relaxed-plan heuristic ([`heuristic`]) in a lazy greedy best-first search
+//! with preferred operators ([`search`]). Soft goals are chosen before
+//! search by their reward against the relaxed cost of reaching them
+//! ([`psp`]); the chosen ones become goals of the search, and anytime mode
+//! then tries to add the skipped ones and to shorten the makespan under a
+//! bound, keeping each better plan.
+
+mod facts;
+pub mod heuristic;
+pub mod limits;
+mod mutex;
+pub mod plan;
+pub mod psp;
+pub mod search;
+pub mod state;
+pub mod validate;
+
+pub use limits::{Limits, StopReason};
+pub use plan::{Plan, PlanStep};
+pub use psp::{SkipReason, SkippedGoal};
+pub use search::SearchStats;
+pub use validate::{Invalid, Valuation, validate};
+
+use crate::ground::{Condition, GroundTask};
+use heuristic::Relaxed;
+use state::{Dynamics, Step};
+use std::time::{Duration, Instant};
+
+/// How to plan.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanConfig {
+    /// Budgets.
+    pub limits: Limits,
+    /// Keep improving after the first plan until a limit is hit.
+    pub anytime: bool,
+}
+
+/// A plan with its value.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FoundPlan {
+    /// The plan.
+    pub plan: Plan,
+    /// Makespan, cost, net benefit, metric, violated soft goals (computed by
+    /// the validator).
+    pub value: Valuation,
+    /// Time from the start of planning.
+    pub seconds: f64,
+}
+
+/// Everything a planning call produced.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PlanOutcome {
+    /// The best plan found, if any.
+    pub best: Option<FoundPlan>,
+    /// Each improvement, in order (the last equals `best`).
+    pub improvements: Vec<FoundPlan>,
+    /// Why the planner stopped.
+    pub stop: StopReason,
+    /// Why the task is unsolvable, when relaxed reachability proves it
+    /// (e.g. `goal (at p1 b) is unreachable`).
+    pub unsolvable_reasons: Vec<String>,
+    /// Soft goals the planner decided not to pursue, and why.
+    pub skipped: Vec<SkippedGoal>,
+    /// Search counters over all searches.
+    pub stats: SearchStats,
+    /// Total time spent.
+    pub seconds: f64,
+}
+
+/// Plans for `task` (see the module docs).
+pub fn plan(task: &GroundTask, config: &PlanConfig) -> PlanOutcome {
+    plan_with(task, config, &mut |_| {})
+}
+
+struct Driver<'t> {
+    dynamics: Dynamics<'t>,
+    relaxed: Relaxed,
+    started: Instant,
+    deadline: Option<Instant>,
+    limits: Limits,
+    stats: SearchStats,
+    best: Option<FoundPlan>,
+    improvements: Vec<FoundPlan>,
+}
+
+impl Driver<'_> {
+    fn remaining(&self) -> Option<Duration> {
+        self.deadline
+            .map(|d| d.saturating_duration_since(Instant::now()))
+    }
+
+    /// Runs one search for `goal` with a share of the remaining time.
+    fn run(
+        &mut self,
+        goal: &Condition,
+        bound: Option<f64>,
+        share: f64,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> StopReason {
+        let deadline = match self.remaining() {
+            Some(r) => Some(Instant::now() + r.mul_f64(share.clamp(0.0, 1.0))),
+            None => None,
+        };
+        let nodes = self
+            .limits
+            .nodes
+            .map(|n| n.saturating_sub(self.stats.expanded));
+        let query = search::Query {
+            goal,
+            makespan_bound: bound,
+            deadline,
+            memory_bytes: self.limits.memory_bytes,
+            nodes,
+        };
+        let mut stats = SearchStats::default();
+        let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
+        self.stats.absorb(&stats);
+        if let Some(found) = found {
+            self.offer(&found.steps, on_improve);
+        }
+        if stop == StopReason::TimeLimit && self.remaining().is_some_and(|r| !r.is_zero()) {
+            // Only this search's share ran out.
+            return StopReason::Exhausted;
+        }
+        stop
+    }
+
+    /// Turns steps into a plan, validates it, and keeps it if better.
+    fn offer(&mut self, steps: &[Step], on_improve: &mut dyn FnMut(&FoundPlan)) -> bool {
+        let plan = to_plan(self.dynamics.task, steps);
+        let value = match validate(self.dynamics.task, &plan.steps) {
+            Ok(v) => v,
+            Err(_) => return false,
+        };
+        let better = match &self.best {
+            None => true,
+            Some(b) => better(self.dynamics.task, &value, &b.value),
+        };
+        if better {
+            let found = FoundPlan {
+                plan,
+                value,
+                seconds: self.started.elapsed().as_secs_f64(),
+            };
+            on_improve(&found);
+            self.improvements.push(found.clone());
+            self.best = Some(found);
+        }
+        better
+    }
+}
+
+/// Whether plan value `a` beats `b`: higher net benefit when there are soft
+/// goals or a metric, then shorter makespan.
+fn better(task: &GroundTask, a: &Valuation, b: &Valuation) -> bool {
+    const TOL: f64 = 1e-6;
+    if !task.soft_goals.is_empty() || task.metric.is_some() {
+        if a.net_benefit > b.net_benefit + TOL {
+            return true;
+        }
+        if a.net_benefit < b.net_benefit - TOL {
+            return false;
+        }
+    }
+    a.makespan < b.makespan - TOL
+}
+
+/// Converts search steps into plan steps (artificial actions dropped).
+fn to_plan(task: &GroundTask, steps: &[Step]) -> Plan {
+    let mut out = Vec::new();
+    for s in steps {
+        if let Step::Start {
+            action,
+            time,
+            duration,
+        } = s
+        {
+            let a = task.action(*action);
+            if a.artificial {
+                continue;
+            }
+            out.push(PlanStep {
+                time: *time,
+                name: a.name.clone(),
+                duration: a.duration.as_ref().map(|_| *duration),
+                action: Some(*action),
+            });
+        }
+    }
+    Plan { steps: out }
+}
+
+/// Like [`plan`], calling `on_improve` with every better plan as soon as it
+/// is found.
+pub fn plan_with(
+    task: &GroundTask,
+    config: &PlanConfig,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> PlanOutcome {
+    let started = Instant::now();
+    let mut driver = Driver {
+        dynamics: Dynamics::new(task),
+        relaxed: Relaxed::new(task),
+        started,
+        deadline: config.limits.time.map(|t| started + t),
+        limits: config.limits.clone(),
+        stats: SearchStats::default(),
+        best: None,
+        improvements: Vec::new(),
+    };
+    let init = driver.dynamics.initial();
+    let mut hard: Vec<_> = task.goal.pos.clone();
+    hard.extend(task.goal_deadlines.iter().map(|d| d.fact));
+    let unreachable = driver.relaxed.unreachable(task, &init, &hard);
+    let outcome = |driver: Driver<'_>, stop, reasons, skipped| PlanOutcome {
+        best: driver.best,
+        improvements: driver.improvements,
+        stop,
+        unsolvable_reasons: reasons,
+        skipped,
+        stats: driver.stats,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    if !unreachable.is_empty() {
+        let reasons = unreachable
+            .iter()
+            .map(|f| {
+                format!(
+                    "goal {} is unreachable: no sequence of actions can make it true, even \
+                     ignoring deletes",
+                    task.fact_name(*f)
+                )
+            })
+            .collect();
+        return outcome(driver, StopReason::Unsolvable, reasons, Vec::new());
+    }
+    let selection = psp::select(task, &driver.relaxed, &init);
+    let stop = if task.soft_goals.is_empty() {
+        plan_hard(&mut driver, config.anytime, on_improve)
+    } else {
+        psp::plan_soft(&mut driver, &selection, config.anytime, on_improve)
+    };
+    let skipped = psp::skipped_in(task, &selection, driver.best.as_ref());
+    outcome(driver, stop, Vec::new(), skipped)
+}
+
+/// Plans for the hard goals; in anytime mode, then searches again under a
+/// shrinking makespan bound.
+fn plan_hard(
+    driver: &mut Driver<'_>,
+    anytime: bool,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> StopReason {
+    let goal = driver.dynamics.task.goal.clone();
+    let first = driver.run(&goal, None, 1.0, on_improve);
+    if driver.best.is_none() || !anytime {
+        return first;
+    }
+    improve_makespan(driver, &goal, on_improve)
+}
+
+/// Searches for plans shorter than the best one until none exists or a
+/// limit is hit.
+fn improve_makespan(
+    driver: &mut Driver<'_>,
+    goal: &Condition,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> StopReason {
+    if !driver.dynamics.task.is_temporal() {
+        return StopReason::Solved;
+    }
+    loop {
+        let Some(bound) = driver.best.as_ref().map(|b| b.value.makespan) else {
+            return StopReason::Exhausted;
+        };
+        let before = driver.improvements.len();
+        let stop = driver.run(goal, Some(bound), 1.0, on_improve);
+        if stop.is_limit() {
+            return stop;
+        }
+        if driver.improvements.len() == before {
+            return StopReason::Exhausted;
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! The stable text dump of a [`GroundTask`] (what `cindy ground` prints and
+//! tests snapshot).
+
+use super::expr::{Named, fmt_num};
+use super::task::{Condition, Effect, GroundTask, Snap};
+use std::fmt::{self, Write};
+
+impl GroundTask {
+    fn condition_text(&self, c: &Condition) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        parts.extend(c.pos.iter().map(|f| self.fact_name(*f).to_string()));
+        parts.extend(c.neg.iter().map(|f| format!("(not {})", self.fact_name(*f))));
+        parts.extend(c.num.iter().map(|n| {
+            Named {
+                value: n,
+                fluents: &self.fluents,
+            }
+            .to_string()
+        }));
+        parts.join(" ")
+    }
+
+    fn effect_text(&self, e: &Effect) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        parts.extend(e.del.iter().map(|f| format!("(not {})", self.fact_name(*f))));
+        parts.extend(e.add.iter().map(|f| self.fact_name(*f).to_string()));
+        parts.extend(e.num.iter().map(|n| {
+            Named {
+                value: n,
+                fluents: &self.fluents,
+            }
+            .to_string()
+        }));
+        parts.join(" ")
+    }
+
+    fn write_condition(&self, out: &mut String, label: &str, c: &Condition) {
+        if !c.is_empty() {
+            let _ = writeln!(out, "    {label}: {}", self.condition_text(c));
+        }
+    }
+
+    fn write_snap(&self, out: &mut String, when: &str, s: &Snap) {
+        let label = |what: &str| format!("{when} {what}").trim_start().to_string();
+        self.write_condition(out, &label("condition"), &s.pre);
+        if !s.eff.is_empty() {
+            let _ = writeln!(out, "    {}: {}", label("effect"), self.effect_text(&s.eff));
+        }
+        for ce in &s.cond_eff {
+            let _ = writeln!(
+                out,
+                "    {}: when {} then {}",
+                label("conditional effect"),
+                self.condition_text(&ce.when),
+                self.effect_text(&ce.effect)
+            );
+        }
+    }
+
+    /// The dump as a string (also available through `Display`).
+    pub fn dump(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "ground task {} / {}", self.domain, self.problem);
+        let _ = writeln!(
+            out,
+            "facts {}, fluents {}, actions {}, timed literals {}, soft goals {}",
+            self.facts.len(),
+            self.fluents.len(),
+            self.actions.len(),
+            self.timed_literals.len(),
+            self.soft_goals.len()
+        );
+        out.push_str("init:\n");
+        for f in &self.init {
+            let _ = writeln!(out, "  {}", self.fact_name(*f));
+        }
+        for (i, v) in self.init_values.iter().enumerate() {
+            let _ = writeln!(out, "  (= {} {})", self.fluents[i], fmt_num(*v));
+        }
+        for til in &self.timed_literals {
+            let fact = self.fact_name(til.fact);
+            if til.value {
+                let _ = writeln!(out, "  (at {} {fact})", fmt_num(til.time));
+            } else {
+                let _ = writeln!(out, "  (at {} (not {fact}))", fmt_num(til.time));
+            }
+        }
+        out.push_str("goal:\n");
+        self.write_condition(&mut out, "hard", &self.goal);
+        for d in &self.goal_deadlines {
+            let _ = writeln!(
+                out,
+                "    deadline {}: {}",
+                fmt_num(d.deadline),
+                self.fact_name(d.fact)
+            );
+        }
+        for g in &self.soft_goals {
+            let deadline = g
+                .deadline
+                .map(|d| format!(" by {}", fmt_num(d)))
+                .unwrap_or_default();
+            self.write_condition(
+                &mut out,
+                &format!("soft {} [{}]{deadline}", g.name, fmt_num(g.reward)),
+                &g.condition,
+            );
+        }
+        if let Some(m) = &self.metric {
+            let sense = if m.minimize { "minimize" } else { "maximize" };
+            let _ = writeln!(out, "metric: {sense} {}", m.expr);
+        }
+        out.push_str("actions:\n");
+        for a in &self.actions {
+            let tag = if a.artificial { " (artificial)" } else { "" };
+            match &a.duration {
+                Some(d) => {
+                    let show = |e: &Option<super::expr::NumExpr>| {
+                        e.as_ref().map_or("-".to_string(), |e| {
+                            Named {
+                                value: e,
+                                fluents: &self.fluents,
+                            }
+                            .to_string()
+                        })
+                    };
+                    let dur = if d.min == d.max {
+                        show(&d.min)
+                    } else {
+                        format!("[{}, {}]", show(&d.min), show(&d.max))
+                    };
+                    let _ = writeln!(out, "  ({}) duration {dur}{tag}", a.name);
+                    self.write_snap(&mut out, "at start", &a.start);
+                    self.write_condition(&mut out, "over all", &a.over_all);
+                    self.write_snap(&mut out, "at end", &a.end);
+                }
+                None => {
+                    let _ = writeln!(out, "  ({}){tag}", a.name);
+                    self.write_snap(&mut out, "", &a.start);
+                }
+            }
+            if a.cost != 0.0 {
+                let _ = writeln!(out, "    cost: {}", fmt_num(a.cost));
+            }
+        }
+        out
+    }
+}
+
+impl fmt::Display for GroundTask {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.dump())
+    }
+}

@@ -1,0 +1,415 @@
+//! The ground task: facts and numeric fluents as dense ids, ground durative
+//! and instantaneous actions with at-start / over-all / at-end parts, timed
+//! initial literals, hard goals, soft goals with rewards, and the metric.
+//!
+//! This is the only form the planner and the validator see. It is built by
+//! the grounder from the typed task model, or by hand in tests; it knows
+//! nothing of PDDL syntax.
+
+use super::expr::{NumCond, NumEffect, NumExpr};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// Index of a ground fact (a ground atom that can change, or an artificial
+/// fact the grounder introduced).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FactId(pub u32);
+
+/// Index of a numeric fluent that changes during planning.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FluentId(pub u32);
+
+/// Index of a ground action.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ActionId(pub u32);
+
+/// A conjunction of fact literals and numeric comparisons: the one condition
+/// shape the search evaluates (the grounder splits disjunctions).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Condition {
+    /// Facts that must hold.
+    pub pos: Vec<FactId>,
+    /// Facts that must not hold.
+    pub neg: Vec<FactId>,
+    /// Numeric comparisons that must hold.
+    pub num: Vec<NumCond>,
+}
+
+impl Condition {
+    /// Whether the condition is trivially true.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty() && self.neg.is_empty() && self.num.is_empty()
+    }
+
+    /// Sorts and deduplicates the literal lists, so dumps are stable.
+    pub fn normalize(&mut self) {
+        self.pos.sort();
+        self.pos.dedup();
+        self.neg.sort();
+        self.neg.dedup();
+    }
+
+    /// Whether the condition holds for a fact membership test and fluent
+    /// values.
+    pub fn holds(&self, has: impl Fn(FactId) -> bool, values: &[f64], duration: f64) -> bool {
+        self.pos.iter().all(|&f| has(f))
+            && self.neg.iter().all(|&f| !has(f))
+            && self.num.iter().all(|c| c.holds(values, duration))
+    }
+}
+
+/// An effect that fires only when its condition holds (in the state before
+/// the happening).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ConditionalEffect {
+    /// When the effect fires.
+    pub when: Condition,
+    /// The effect.
+    pub effect: Effect,
+}
+
+/// What one happening changes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Effect {
+    /// Facts made true.
+    pub add: Vec<FactId>,
+    /// Facts made false (applied before `add`).
+    pub del: Vec<FactId>,
+    /// Numeric updates, all evaluated in the state before the happening.
+    pub num: Vec<NumEffect>,
+}
+
+impl Effect {
+    /// Whether the effect changes nothing.
+    pub fn is_empty(&self) -> bool {
+        self.add.is_empty() && self.del.is_empty() && self.num.is_empty()
+    }
+
+    /// Sorts and deduplicates the literal lists.
+    pub fn normalize(&mut self) {
+        self.add.sort();
+        self.add.dedup();
+        self.del.sort();
+        self.del.dedup();
+    }
+}
+
+/// One instant of an action: the condition checked just before it and the
+/// effects it has (unconditional and conditional).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Snap {
+    /// Checked in the state just before the happening.
+    pub pre: Condition,
+    /// Unconditional effects.
+    pub eff: Effect,
+    /// Conditional effects (`when`).
+    pub cond_eff: Vec<ConditionalEffect>,
+}
+
+/// How long a durative action takes: bounds evaluated in the state where it
+/// starts. `min == max` for the common `(= ?duration …)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DurationBounds {
+    /// Lower bound (inclusive), if any.
+    pub min: Option<NumExpr>,
+    /// Upper bound (inclusive), if any.
+    pub max: Option<NumExpr>,
+}
+
+impl DurationBounds {
+    /// A fixed duration.
+    pub fn fixed(value: f64) -> DurationBounds {
+        DurationBounds {
+            min: Some(NumExpr::Const(value)),
+            max: Some(NumExpr::Const(value)),
+        }
+    }
+
+    /// The duration the planner chooses in a state: the lower bound when
+    /// there is one (short actions keep makespans short), else the upper
+    /// bound, else one time unit. `None` when the bounds are undefined or
+    /// contradictory.
+    pub fn choose(&self, values: &[f64]) -> Option<f64> {
+        let lo = self.min.as_ref().map(|e| e.eval(values, 0.0));
+        let hi = self.max.as_ref().map(|e| e.eval(values, 0.0));
+        let chosen = match (lo, hi) {
+            (Some(l), Some(h)) if l.is_finite() && h.is_finite() && l <= h + 1e-9 => l.max(0.0),
+            (Some(l), None) if l.is_finite() => l.max(0.0),
+            (None, Some(h)) if h.is_finite() && h >= 0.0 => h.min(1.0),
+            (None, None) => 1.0,
+            _ => return None,
+        };
+        Some(chosen)
+    }
+
+    /// Whether `d` satisfies the bounds (with tolerance `tol`).
+    pub fn admits(&self, values: &[f64], d: f64, tol: f64) -> bool {
+        let lo_ok = self
+            .min
+            .as_ref()
+            .is_none_or(|e| e.eval(values, 0.0).is_finite() && d >= e.eval(values, 0.0) - tol);
+        let hi_ok = self
+            .max
+            .as_ref()
+            .is_none_or(|e| e.eval(values, 0.0).is_finite() && d <= e.eval(values, 0.0) + tol);
+        lo_ok && hi_ok
+    }
+}
+
+/// A ground action. Instantaneous actions use only `start`; durative ones
+/// have all three parts and a duration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundAction {
+    /// The action's name and arguments, e.g. `move cindy r1 h1`.
+    pub name: String,
+    /// `Some` for durative actions.
+    pub duration: Option<DurationBounds>,
+    /// At start (or the whole action, when instantaneous).
+    pub start: Snap,
+    /// Must hold over the open interval between start and end.
+    pub over_all: Condition,
+    /// At end.
+    pub end: Snap,
+    /// Estimated cost in the metric (static part of the metric's increase),
+    /// used by partial-satisfaction goal selection.
+    pub cost: f64,
+    /// Introduced by the grounder (e.g. to reach a disjunctive goal); never
+    /// printed in plans.
+    pub artificial: bool,
+}
+
+impl GroundAction {
+    /// Whether the action is durative.
+    pub fn is_durative(&self) -> bool {
+        self.duration.is_some()
+    }
+}
+
+/// A literal that becomes true or false at a fixed time (PDDL 2.2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedLiteral {
+    /// When.
+    pub time: f64,
+    /// Which fact.
+    pub fact: FactId,
+    /// Made true (`true`) or false.
+    pub value: bool,
+}
+
+/// A goal that may be skipped, worth `reward` when reached (paper §5.1:
+/// `(:goal (found ?mk ?r) [100] - soft)`; PDDL3 preferences with their
+/// `is-violated` weight).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SoftGoal {
+    /// The preference name, or a generated one.
+    pub name: String,
+    /// What must hold at the end of the plan.
+    pub condition: Condition,
+    /// Net-benefit gain when it holds.
+    pub reward: f64,
+    /// The goal counts only if reached by this time.
+    pub deadline: Option<f64>,
+}
+
+/// A hard goal literal with an optional deadline (reached by then and kept
+/// to the end of the plan).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GoalDeadline {
+    /// The fact.
+    pub fact: FactId,
+    /// Latest time at which it must first hold.
+    pub deadline: f64,
+}
+
+/// Terms of the plan metric.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MetricExpr {
+    /// A number.
+    Const(f64),
+    /// A changing fluent's final value.
+    Fluent(FluentId),
+    /// The makespan.
+    TotalTime,
+    /// 1 when soft goal `i` is not reached, else 0.
+    Violated(usize),
+    /// Sum.
+    Add(Box<MetricExpr>, Box<MetricExpr>),
+    /// Difference.
+    Sub(Box<MetricExpr>, Box<MetricExpr>),
+    /// Product.
+    Mul(Box<MetricExpr>, Box<MetricExpr>),
+    /// Quotient.
+    Div(Box<MetricExpr>, Box<MetricExpr>),
+}
+
+impl MetricExpr {
+    /// Evaluates the metric for final fluent values, a makespan and which
+    /// soft goals are violated.
+    pub fn eval(&self, values: &[f64], makespan: f64, violated: &[bool]) -> f64 {
+        match self {
+            MetricExpr::Const(c) => *c,
+            MetricExpr::Fluent(f) => values.get(f.0 as usize).copied().unwrap_or(f64::NAN),
+            MetricExpr::TotalTime => makespan,
+            MetricExpr::Violated(i) => {
+                if violated.get(*i).copied().unwrap_or(false) {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            MetricExpr::Add(a, b) => {
+                a.eval(values, makespan, violated) + b.eval(values, makespan, violated)
+            }
+            MetricExpr::Sub(a, b) => {
+                a.eval(values, makespan, violated) - b.eval(values, makespan, violated)
+            }
+            MetricExpr::Mul(a, b) => {
+                a.eval(values, makespan, violated) * b.eval(values, makespan, violated)
+            }
+            MetricExpr::Div(a, b) => {
+                a.eval(values, makespan, violated) / b.eval(values, makespan, violated)
+            }
+        }
+    }
+}
+
+impl fmt::Display for MetricExpr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MetricExpr::Const(c) => write!(f, "{}", super::expr::fmt_num(*c)),
+            MetricExpr::Fluent(id) => write!(f, "f{}", id.0),
+            MetricExpr::TotalTime => f.write_str("(total-time)"),
+            MetricExpr::Violated(i) => write!(f, "(is-violated #{i})"),
+            MetricExpr::Add(a, b) => write!(f, "(+ {a} {b})"),
+            MetricExpr::Sub(a, b) => write!(f, "(- {a} {b})"),
+            MetricExpr::Mul(a, b) => write!(f, "(* {a} {b})"),
+            MetricExpr::Div(a, b) => write!(f, "(/ {a} {b})"),
+        }
+    }
+}
+
+/// What the plan should optimise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    /// `true` for `minimize`.
+    pub minimize: bool,
+    /// The expression.
+    pub expr: MetricExpr,
+}
+
+/// A fully ground planning task.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GroundTask {
+    /// The domain's name.
+    pub domain: String,
+    /// The problem's name.
+    pub problem: String,
+    /// Fact names, `(at cindy r1)`, indexed by [`FactId`].
+    pub facts: Vec<String>,
+    /// Fluent names, `(fuel plane1)`, indexed by [`FluentId`].
+    pub fluents: Vec<String>,
+    /// Facts true initially.
+    pub init: Vec<FactId>,
+    /// Initial fluent values (NaN = undefined).
+    pub init_values: Vec<f64>,
+    /// The actions, indexed by [`ActionId`].
+    pub actions: Vec<GroundAction>,
+    /// Timed initial literals, sorted by time.
+    pub timed_literals: Vec<TimedLiteral>,
+    /// What must hold at the end.
+    pub goal: Condition,
+    /// Deadlines on some hard goal facts.
+    pub goal_deadlines: Vec<GoalDeadline>,
+    /// Goals worth a reward.
+    pub soft_goals: Vec<SoftGoal>,
+    /// The metric, if the problem has one.
+    pub metric: Option<Metric>,
+}
+
+impl GroundTask {
+    /// A name → fact index, for looking facts up by name.
+    pub fn fact_index(&self) -> BTreeMap<&str, FactId> {
+        self.facts
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.as_str(), FactId(i as u32)))
+            .collect()
+    }
+
+    /// A name → action index (names as in plans, without parentheses,
+    /// lower case).
+    pub fn action_index(&self) -> BTreeMap<String, ActionId> {
+        self.actions
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| !a.artificial)
+            .map(|(i, a)| (a.name.to_lowercase(), ActionId(i as u32)))
+            .collect()
+    }
+
+    /// Whether any action is durative (else plans are sequential).
+    pub fn is_temporal(&self) -> bool {
+        self.actions.iter().any(GroundAction::is_durative)
+    }
+
+    /// The action with id `id`.
+    pub fn action(&self, id: ActionId) -> &GroundAction {
+        &self.actions[id.0 as usize]
+    }
+
+    /// The metric expressed as "lower is better" (negated for `maximize`).
+    pub fn metric_to_minimize(&self, values: &[f64], makespan: f64, violated: &[bool]) -> f64 {
+        match &self.metric {
+            None => {
+                if self.is_temporal() {
+                    makespan
+                } else {
+                    0.0
+                }
+            }
+            Some(m) => {
+                let v = m.expr.eval(values, makespan, violated);
+                if m.minimize { v } else { -v }
+            }
+        }
+    }
+
+    /// The net benefit of an outcome: rewards of the reached soft goals
+    /// minus the cost part of the metric. Equal to `Σ rewards − metric`
+    /// (metric made "lower is better"), so maximising it is exactly
+    /// optimising the metric.
+    pub fn net_benefit(&self, values: &[f64], makespan: f64, violated: &[bool]) -> f64 {
+        let total: f64 = self.soft_goals.iter().map(|g| g.reward).sum();
+        match &self.metric {
+            Some(_) => total - self.metric_to_minimize(values, makespan, violated),
+            None => self
+                .soft_goals
+                .iter()
+                .zip(violated)
+                .filter(|(_, v)| !**v)
+                .map(|(g, _)| g.reward)
+                .sum(),
+        }
+    }
+
+    /// The action-cost part of the metric: the metric with every soft goal
+    /// reached (and without the makespan when the metric is only time).
+    pub fn cost(&self, values: &[f64], makespan: f64) -> f64 {
+        let none = vec![false; self.soft_goals.len()];
+        match &self.metric {
+            None => 0.0,
+            Some(m) if m.expr == MetricExpr::TotalTime => 0.0,
+            Some(_) => self.metric_to_minimize(values, makespan, &none),
+        }
+    }
+
+    /// The printed name of a fact.
+    pub fn fact_name(&self, f: FactId) -> &str {
+        self.facts.get(f.0 as usize).map_or("?", String::as_str)
+    }
+
+    /// The printed name of a fluent.
+    pub fn fluent_name(&self, f: FluentId) -> &str {
+        self.fluents.get(f.0 as usize).map_or("?", String::as_str)
+    }
+}

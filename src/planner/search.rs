@@ -1,0 +1,383 @@
+//! Greedy best-first search with lazy evaluation and preferred operators
+//! (the configuration of Fast Downward's `lazy_greedy` with FF helpful
+//! actions, over temporal states).
+//!
+//! Successors are queued under their parent's heuristic value and evaluated
+//! only when popped (lazy evaluation pays because most generated states are
+//! never expanded). Successors reached by a helpful action also go into a
+//! preferred queue, which is taken from more often, and gets a boost each
+//! time the search makes progress. An optional makespan bound prunes states
+//! that cannot beat a plan already found (anytime improvement).
+
+use super::heuristic::{CostModel, Relaxed};
+use super::limits::StopReason;
+use super::state::{Dynamics, EPSILON, State, Step};
+use crate::ground::{ActionId, Condition, FactId};
+use rustc_hash::FxHashSet;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// Counters of one or more searches.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SearchStats {
+    /// States popped and evaluated.
+    pub expanded: u64,
+    /// Successors queued.
+    pub generated: u64,
+    /// Heuristic evaluations.
+    pub evaluated: u64,
+    /// States found to be dead ends (relaxed-unreachable goals).
+    pub dead_ends: u64,
+    /// Searches run (one per goal set or makespan bound).
+    pub searches: u64,
+}
+
+impl SearchStats {
+    /// Adds another search's counters.
+    pub fn absorb(&mut self, o: &SearchStats) {
+        self.expanded += o.expanded;
+        self.generated += o.generated;
+        self.evaluated += o.evaluated;
+        self.dead_ends += o.dead_ends;
+        self.searches += o.searches;
+    }
+}
+
+/// What one search is asked to do.
+pub struct Query<'a> {
+    /// The goal (hard goals plus the soft goals chosen for this search).
+    pub goal: &'a Condition,
+    /// Only plans with a makespan below this are wanted.
+    pub makespan_bound: Option<f64>,
+    /// When to stop.
+    pub deadline: Option<Instant>,
+    /// Byte budget for stored states.
+    pub memory_bytes: Option<usize>,
+    /// Node budget for this search.
+    pub nodes: Option<u64>,
+}
+
+/// The result of one search.
+pub struct Found {
+    /// The steps of the plan, in order.
+    pub steps: Vec<Step>,
+    /// The final state.
+    pub last: State,
+}
+
+struct Node {
+    state: State,
+    parent: u32,
+    step: Step,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Op {
+    Start(ActionId),
+    Advance,
+}
+
+type Queue = BinaryHeap<Reverse<(u64, u64, u32, Op)>>;
+
+/// Runs one lazy greedy best-first search.
+pub fn search(
+    dynamics: &Dynamics<'_>,
+    relaxed: &Relaxed,
+    query: &Query<'_>,
+    stats: &mut SearchStats,
+) -> (Option<Found>, StopReason) {
+    let task = dynamics.task;
+    stats.searches += 1;
+    let mut goal_facts: Vec<FactId> = query.goal.pos.clone();
+    goal_facts.extend(task.goal_deadlines.iter().map(|d| d.fact));
+    goal_facts.sort();
+    goal_facts.dedup();
+    let root = dynamics.initial();
+    let Some(h0) = relaxed.evaluate(task, &root, &goal_facts, CostModel::Unit) else {
+        return (None, StopReason::Exhausted);
+    };
+    stats.evaluated += 1;
+    if dynamics.is_goal(&root, query.goal) {
+        return (
+            Some(Found {
+                steps: Vec::new(),
+                last: root,
+            }),
+            StopReason::Solved,
+        );
+    }
+    let keyer = Keyer::new(dynamics);
+    let mut closed: FxHashSet<Box<[u64]>> = FxHashSet::default();
+    closed.insert(keyer.key(&root));
+    let mut nodes = vec![Node {
+        state: root,
+        parent: u32::MAX,
+        step: Step::Advance,
+    }];
+    let mut regular: Queue = BinaryHeap::new();
+    let mut preferred: Queue = BinaryHeap::new();
+    let mut counter = 0u64;
+    let mut best_h = h0.value;
+    let mut boost = 1000i64;
+    push_successors(
+        dynamics,
+        0,
+        &nodes[0].state,
+        h0.value,
+        &h0.helpful,
+        h0.needs_pending_end,
+        &mut regular,
+        &mut preferred,
+        &mut counter,
+        stats,
+    );
+    let node_bytes = std::mem::size_of::<Node>()
+        + nodes[0].state.facts.bytes() * 2
+        + nodes[0].state.values.len() * 8
+        + 64;
+    let mut turn = 0u64;
+    loop {
+        turn += 1;
+        if turn % 64 == 0 {
+            if query.deadline.is_some_and(|d| Instant::now() >= d) {
+                return (None, StopReason::TimeLimit);
+            }
+            if query
+                .memory_bytes
+                .is_some_and(|m| nodes.len() * node_bytes + regular.len() * 32 > m)
+            {
+                return (None, StopReason::MemoryLimit);
+            }
+        }
+        if query.nodes.is_some_and(|n| stats.expanded >= n) {
+            return (None, StopReason::NodeLimit);
+        }
+        let use_pref = !preferred.is_empty() && (boost > 0 || turn % 2 == 0 || regular.is_empty());
+        let entry = if use_pref {
+            boost -= 1;
+            preferred.pop()
+        } else {
+            regular.pop()
+        };
+        let Some(Reverse((_, _, parent, op))) = entry else {
+            return (None, StopReason::Exhausted);
+        };
+        let parent_state = &nodes[parent as usize].state;
+        let child = match op {
+            Op::Start(a) => dynamics.start(parent_state, a),
+            Op::Advance => dynamics.advance(parent_state),
+        };
+        let Some((state, step)) = child else {
+            continue;
+        };
+        if let Some(bound) = query.makespan_bound {
+            let eventual = state
+                .running
+                .last()
+                .map_or(state.makespan, |r| r.end().max(state.makespan));
+            if eventual >= bound - EPSILON / 2.0 {
+                continue;
+            }
+        }
+        if !closed.insert(keyer.key(&state)) {
+            continue;
+        }
+        stats.expanded += 1;
+        let id = nodes.len() as u32;
+        if dynamics.is_goal(&state, query.goal) {
+            nodes.push(Node {
+                state,
+                parent,
+                step,
+            });
+            return (Some(extract(nodes, id)), StopReason::Solved);
+        }
+        stats.evaluated += 1;
+        let Some(est) = relaxed.evaluate(task, &state, &goal_facts, CostModel::Unit) else {
+            stats.dead_ends += 1;
+            continue;
+        };
+        if est.value < best_h {
+            best_h = est.value;
+            boost += 1000;
+        }
+        push_successors(
+            dynamics,
+            id,
+            &state,
+            est.value,
+            &est.helpful,
+            est.needs_pending_end,
+            &mut regular,
+            &mut preferred,
+            &mut counter,
+            stats,
+        );
+        nodes.push(Node {
+            state,
+            parent,
+            step,
+        });
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn push_successors(
+    dynamics: &Dynamics<'_>,
+    id: u32,
+    state: &State,
+    h: f64,
+    helpful: &[ActionId],
+    needs_end: bool,
+    regular: &mut Queue,
+    preferred: &mut Queue,
+    counter: &mut u64,
+    stats: &mut SearchStats,
+) {
+    let key = (h * 1000.0).round().max(0.0) as u64;
+    let task = dynamics.task;
+    for (i, a) in task.actions.iter().enumerate() {
+        if !a.start.pre.pos.iter().all(|f| state.facts.contains(*f))
+            || a.start.pre.neg.iter().any(|f| state.facts.contains(*f))
+        {
+            continue;
+        }
+        let aid = ActionId(i as u32);
+        *counter += 1;
+        stats.generated += 1;
+        let entry = Reverse((key, *counter, id, Op::Start(aid)));
+        if helpful.binary_search(&aid).is_ok() {
+            preferred.push(entry);
+        }
+        regular.push(entry);
+    }
+    if dynamics.next_event(state).is_some() {
+        *counter += 1;
+        stats.generated += 1;
+        let entry = Reverse((key, *counter, id, Op::Advance));
+        if needs_end || helpful.is_empty() {
+            preferred.push(entry);
+        }
+        regular.push(entry);
+    }
+}
+
+fn extract(nodes: Vec<Node>, mut id: u32) -> Found {
+    let mut steps = Vec::new();
+    let mut last = None;
+    let mut nodes: Vec<Option<Node>> = nodes.into_iter().map(Some).collect();
+    while id != u32::MAX {
+        let Some(node) = nodes[id as usize].take() else {
+            break;
+        };
+        if last.is_none() {
+            last = Some(node.state.clone());
+        }
+        if node.parent != u32::MAX {
+            steps.push(node.step);
+        }
+        id = node.parent;
+    }
+    steps.reverse();
+    Found {
+        steps,
+        last: last.unwrap_or_else(|| unreachable_state()),
+    }
+}
+
+fn unreachable_state() -> State {
+    State {
+        facts: super::facts::FactSet::new(0),
+        values: Vec::new(),
+        now: 0.0,
+        running: Vec::new(),
+        next_literal: 0,
+        makespan: 0.0,
+        lost_soft: Vec::new(),
+    }
+}
+
+/// Builds duplicate-detection keys: facts, the values of fluents that
+/// conditions read (pure cost counters are left out, so cheaper and dearer
+/// ways to the same situation are one state), running actions with their
+/// remaining times, and absolute time only when timed literals or
+/// deadlines make it matter.
+struct Keyer {
+    key_fluents: Vec<usize>,
+    absolute_time: bool,
+}
+
+impl Keyer {
+    fn new(dynamics: &Dynamics<'_>) -> Keyer {
+        let task = dynamics.task;
+        let mut read = vec![false; task.fluents.len()];
+        let mut mark = |e: &crate::ground::NumExpr| {
+            e.for_each_fluent(&mut |f| {
+                if let Some(r) = read.get_mut(f.0 as usize) {
+                    *r = true;
+                }
+            })
+        };
+        let mut conds: Vec<&Condition> = vec![&task.goal];
+        for a in &task.actions {
+            conds.extend([&a.start.pre, &a.over_all, &a.end.pre]);
+            for ce in a.start.cond_eff.iter().chain(&a.end.cond_eff) {
+                conds.push(&ce.when);
+            }
+            if let Some(d) = &a.duration {
+                d.min.iter().chain(&d.max).for_each(&mut mark);
+            }
+        }
+        conds.extend(task.soft_goals.iter().map(|g| &g.condition));
+        for c in conds {
+            for n in &c.num {
+                mark(&n.lhs);
+                mark(&n.rhs);
+            }
+        }
+        // A fluent whose updates read a condition-relevant fluent is itself
+        // relevant only if read; updates reading fluents make those fluents
+        // relevant too (they decide future values of read fluents).
+        for a in &task.actions {
+            for e in a.start.eff.num.iter().chain(&a.end.eff.num) {
+                if read[e.fluent.0 as usize] {
+                    let mut extra = Vec::new();
+                    e.expr.for_each_fluent(&mut |f| extra.push(f));
+                    for f in extra {
+                        read[f.0 as usize] = true;
+                    }
+                }
+            }
+        }
+        Keyer {
+            key_fluents: (0..read.len()).filter(|&i| read[i]).collect(),
+            absolute_time: !task.timed_literals.is_empty()
+                || !task.goal_deadlines.is_empty()
+                || task.soft_goals.iter().any(|g| g.deadline.is_some()),
+        }
+    }
+
+    fn key(&self, s: &State) -> Box<[u64]> {
+        let mut k: Vec<u64> = Vec::with_capacity(s.facts.words().len() + 4);
+        k.extend_from_slice(s.facts.words());
+        for &f in &self.key_fluents {
+            k.push(s.values[f].to_bits());
+        }
+        k.push(s.running.len() as u64);
+        for r in &s.running {
+            k.push(r.action.0 as u64);
+            k.push(((r.end() - s.now) * 1e6).round() as i64 as u64);
+        }
+        k.push(s.next_literal as u64);
+        if self.absolute_time {
+            k.push((s.now * 1e6).round() as i64 as u64);
+        }
+        for (i, l) in s.lost_soft.iter().enumerate() {
+            if *l {
+                k.push(1 << 40 | i as u64);
+            }
+        }
+        k.into_boxed_slice()
+    }
+}

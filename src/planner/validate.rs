@@ -1,0 +1,468 @@
+//! The plan validator, with PDDL 2.1 semantics.
+//!
+//! A plan becomes a list of happenings (action starts and ends, instantaneous
+//! actions, timed initial literals) sorted by time. Happenings at the same
+//! time point form one step: none may be mutex with another, all conditions
+//! are checked in the state before the step, and all effects are computed
+//! from that state. Mutex happenings at different times must be at least ε
+//! apart. Over-all conditions are checked in every state strictly inside
+//! an action's interval, durations against their constraints in the state
+//! where the action starts, deadlines against the states they span, and the
+//! goal in the final state. The first failure is reported with the
+//! happening, its time and the reason.
+//!
+//! The validator is written independently of the search's successor
+//! function, so the two check each other.
+
+use super::mutex::{Touch, mutex};
+use super::plan::{PlanStep, fmt_time};
+use super::state::{EPSILON, SAME_TIME};
+use crate::ground::{ActionId, Condition, Effect, GroundTask, Snap};
+use std::fmt;
+
+/// Numeric tolerance for durations, like VAL's `-t 0.001`.
+pub const DURATION_TOLERANCE: f64 = 0.001;
+
+/// What a valid plan achieves.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Valuation {
+    /// Time of the last action happening.
+    pub makespan: f64,
+    /// The cost part of the metric.
+    pub cost: f64,
+    /// Rewards of reached soft goals minus cost.
+    pub net_benefit: f64,
+    /// The metric value, when the problem has a metric.
+    pub metric: Option<f64>,
+    /// Soft goals not reached, by name.
+    pub violated: Vec<String>,
+}
+
+/// Why a plan is invalid.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Invalid {
+    /// The plan step concerned (0-based, in the plan's order), if any.
+    pub step: Option<usize>,
+    /// The time of the failing happening.
+    pub time: f64,
+    /// What happened there, e.g. `end of (move cindy r1 h1)`.
+    pub happening: String,
+    /// What is wrong.
+    pub reason: String,
+}
+
+impl fmt::Display for Invalid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "at time {}: {}: {}",
+            fmt_time(self.time),
+            self.happening,
+            self.reason
+        )
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    Start,
+    End,
+    Instant,
+    Literal(usize),
+}
+
+#[derive(Clone, Debug)]
+struct Happening {
+    time: f64,
+    kind: Kind,
+    step: usize,
+    action: Option<ActionId>,
+    duration: f64,
+}
+
+struct Checker<'t> {
+    task: &'t GroundTask,
+    facts: Vec<bool>,
+    values: Vec<f64>,
+    /// Soft goals whose deadline passed while they did not hold.
+    lost_soft: Vec<bool>,
+}
+
+impl Checker<'_> {
+    fn describe(&self, h: &Happening, steps: &[PlanStep]) -> String {
+        match h.kind {
+            Kind::Start => format!("start of ({})", steps[h.step].name),
+            Kind::End => format!("end of ({})", steps[h.step].name),
+            Kind::Instant => format!("({})", steps[h.step].name),
+            Kind::Literal(i) => {
+                let t = &self.task.timed_literals[i];
+                let fact = self.task.fact_name(t.fact);
+                if t.value {
+                    format!("timed literal {fact}")
+                } else {
+                    format!("timed literal (not {fact})")
+                }
+            }
+        }
+    }
+
+    /// Why `c` fails in the current state, or `None` when it holds.
+    fn failure(&self, c: &Condition, duration: f64) -> Option<String> {
+        if let Some(f) = c.pos.iter().find(|f| !self.facts[f.0 as usize]) {
+            return Some(format!("{} does not hold", self.task.fact_name(*f)));
+        }
+        if let Some(f) = c.neg.iter().find(|f| self.facts[f.0 as usize]) {
+            return Some(format!(
+                "{} holds but must not",
+                self.task.fact_name(*f)
+            ));
+        }
+        if let Some(n) = c.num.iter().find(|n| !n.holds(&self.values, duration)) {
+            let text = crate::ground::expr::Named {
+                value: n,
+                fluents: &self.task.fluents,
+            };
+            return Some(format!(
+                "{text} is false (left side {}, right side {})",
+                crate::ground::expr::fmt_num(n.lhs.eval(&self.values, duration)),
+                crate::ground::expr::fmt_num(n.rhs.eval(&self.values, duration))
+            ));
+        }
+        None
+    }
+
+    fn snap_of(&self, h: &Happening) -> Option<&Snap> {
+        let a = self.task.action(h.action?);
+        match h.kind {
+            Kind::Start | Kind::Instant => Some(&a.start),
+            Kind::End => Some(&a.end),
+            Kind::Literal(_) => None,
+        }
+    }
+
+    fn touch_of(&self, h: &Happening) -> Touch {
+        match h.kind {
+            Kind::Literal(i) => {
+                let t = &self.task.timed_literals[i];
+                Touch::of_literal(t.fact, t.value)
+            }
+            _ => self.snap_of(h).map(Touch::of_snap).unwrap_or_default(),
+        }
+    }
+}
+
+/// Checks `steps` against `task`. Step names are matched to ground actions
+/// case-insensitively; a name that is not a ground action is reported (the
+/// grounder keeps every action whose static conditions hold and that is
+/// reachable, so such an action can never be applied).
+pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Invalid> {
+    let index = task.action_index();
+    let mut happenings = Vec::new();
+    let mut ids = Vec::with_capacity(steps.len());
+    for (i, s) in steps.iter().enumerate() {
+        let key = normalize_name(&s.name);
+        let Some(&id) = s.action.as_ref().or_else(|| index.get(&key)) else {
+            return Err(Invalid {
+                step: Some(i),
+                time: s.time,
+                happening: format!("({})", s.name),
+                reason: "no such applicable ground action: the action is undefined, its static \
+                         conditions are false, or it is unreachable from the initial state"
+                    .into(),
+            });
+        };
+        ids.push(id);
+        let act = task.action(id);
+        if !s.time.is_finite() || s.time < -SAME_TIME {
+            return Err(Invalid {
+                step: Some(i),
+                time: s.time,
+                happening: format!("({})", s.name),
+                reason: "start times must be non-negative numbers".into(),
+            });
+        }
+        match (&act.duration, s.duration) {
+            (Some(_), Some(d)) => {
+                happenings.push(Happening {
+                    time: s.time,
+                    kind: Kind::Start,
+                    step: i,
+                    action: Some(id),
+                    duration: d,
+                });
+                happenings.push(Happening {
+                    time: s.time + d,
+                    kind: Kind::End,
+                    step: i,
+                    action: Some(id),
+                    duration: d,
+                });
+            }
+            (Some(_), None) => {
+                return Err(Invalid {
+                    step: Some(i),
+                    time: s.time,
+                    happening: format!("({})", s.name),
+                    reason: "a durative action needs a duration `[d]`".into(),
+                });
+            }
+            (None, _) => happenings.push(Happening {
+                time: s.time,
+                kind: Kind::Instant,
+                step: i,
+                action: Some(id),
+                duration: 0.0,
+            }),
+        }
+    }
+    for (i, t) in task.timed_literals.iter().enumerate() {
+        happenings.push(Happening {
+            time: t.time,
+            kind: Kind::Literal(i),
+            step: usize::MAX,
+            action: None,
+            duration: 0.0,
+        });
+    }
+    happenings.sort_by(|a, b| a.time.total_cmp(&b.time));
+    let mut checker = Checker {
+        task,
+        facts: vec![false; task.facts.len()],
+        values: task.init_values.clone(),
+        lost_soft: vec![false; task.soft_goals.len()],
+    };
+    for f in &task.init {
+        checker.facts[f.0 as usize] = true;
+    }
+    run(&mut checker, &happenings, steps)?;
+    finish(&checker, &happenings)
+}
+
+fn normalize_name(name: &str) -> String {
+    name.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .to_lowercase()
+}
+
+fn run(c: &mut Checker<'_>, hs: &[Happening], steps: &[PlanStep]) -> Result<(), Invalid> {
+    let fail = |c: &Checker<'_>, h: &Happening, reason: String| Invalid {
+        step: (h.step != usize::MAX).then_some(h.step),
+        time: h.time,
+        happening: c.describe(h, steps),
+        reason,
+    };
+    let touches: Vec<Touch> = hs.iter().map(|h| c.touch_of(h)).collect();
+    let mut i = 0;
+    while i < hs.len() {
+        let t = hs[i].time;
+        let mut j = i;
+        while j < hs.len() && hs[j].time - t <= SAME_TIME {
+            j += 1;
+        }
+        // ε-separation from earlier happenings that interfere.
+        for a in i..j {
+            for b in (0..i).rev() {
+                if t - hs[b].time >= EPSILON - SAME_TIME {
+                    break;
+                }
+                if mutex(&touches[a], &touches[b]) {
+                    return Err(fail(
+                        c,
+                        &hs[a],
+                        format!(
+                            "it interferes with {} at {}, only {} earlier; mutex happenings must \
+                             be at least ε = {} apart",
+                            c.describe(&hs[b], steps),
+                            fmt_time(hs[b].time),
+                            fmt_time(t - hs[b].time),
+                            fmt_time(EPSILON)
+                        ),
+                    ));
+                }
+            }
+            for b in i..a {
+                if mutex(&touches[a], &touches[b]) {
+                    return Err(fail(
+                        c,
+                        &hs[a],
+                        format!(
+                            "it is simultaneous with {} and they interfere (mutex)",
+                            c.describe(&hs[b], steps)
+                        ),
+                    ));
+                }
+            }
+        }
+        // Deadlines on the state that held until now.
+        for d in &c.task.goal_deadlines {
+            if t > d.deadline + SAME_TIME && !c.facts[d.fact.0 as usize] {
+                return Err(fail(
+                    c,
+                    &hs[i],
+                    format!(
+                        "goal {} has deadline {} and does not hold after it",
+                        c.task.fact_name(d.fact),
+                        fmt_time(d.deadline)
+                    ),
+                ));
+            }
+        }
+        for (k, g) in c.task.soft_goals.iter().enumerate() {
+            if g.deadline.is_some_and(|dl| t > dl + SAME_TIME) && c.failure(&g.condition, 0.0).is_some()
+            {
+                c.lost_soft[k] = true;
+            }
+        }
+        check_group(c, &hs[i..j]).map_err(|(k, reason)| fail(c, &hs[i + k], reason))?;
+        apply_group(c, &hs[i..j]);
+        // Invariants of every action running across the state just reached.
+        for h in hs.iter().filter(|h| h.kind == Kind::Start) {
+            let end = h.time + h.duration;
+            if h.time <= t + SAME_TIME && end > t + SAME_TIME {
+                let act = c.task.action(h.action.unwrap_or(ActionId(0)));
+                if let Some(why) = c.failure(&act.over_all, h.duration) {
+                    let at = &hs[(i..j).last().unwrap_or(i)];
+                    return Err(Invalid {
+                        step: Some(h.step),
+                        time: t,
+                        happening: format!("over all of ({})", steps[h.step].name),
+                        reason: format!(
+                            "its invariant breaks after {}: {why}",
+                            c.describe(at, steps)
+                        ),
+                    });
+                }
+            }
+        }
+        i = j;
+    }
+    Ok(())
+}
+
+fn check_group(c: &Checker<'_>, group: &[Happening]) -> Result<(), (usize, String)> {
+    for (k, h) in group.iter().enumerate() {
+        let Some(id) = h.action else { continue };
+        let act = c.task.action(id);
+        if h.kind == Kind::Start
+            && let Some(bounds) = &act.duration
+            && !bounds.admits(&c.values, h.duration, DURATION_TOLERANCE)
+        {
+            return Err((
+                k,
+                format!(
+                    "duration {} violates the action's duration constraint",
+                    fmt_time(h.duration)
+                ),
+            ));
+        }
+        if h.kind == Kind::Start && h.duration <= 0.0 {
+            return Err((k, "a durative action needs a positive duration".into()));
+        }
+        if let Some(snap) = c.snap_of(h)
+            && let Some(why) = c.failure(&snap.pre, h.duration)
+        {
+            return Err((k, format!("its condition fails: {why}")));
+        }
+    }
+    Ok(())
+}
+
+fn apply_group(c: &mut Checker<'_>, group: &[Happening]) {
+    let mut adds = Vec::new();
+    let mut dels = Vec::new();
+    let mut nums = Vec::new();
+    let facts = c.facts.clone();
+    let values = c.values.clone();
+    let mut take = |e: &Effect, d: f64| {
+        dels.extend(e.del.iter().copied());
+        adds.extend(e.add.iter().copied());
+        for n in &e.num {
+            nums.push((n.fluent, n.apply(&values, d)));
+        }
+    };
+    for h in group {
+        if let Kind::Literal(i) = h.kind {
+            let t = &c.task.timed_literals[i];
+            let lit = Effect {
+                add: if t.value { vec![t.fact] } else { Vec::new() },
+                del: if t.value { Vec::new() } else { vec![t.fact] },
+                num: Vec::new(),
+            };
+            take(&lit, 0.0);
+            continue;
+        }
+        let Some(snap) = c.snap_of(h) else { continue };
+        take(&snap.eff, h.duration);
+        for ce in &snap.cond_eff {
+            if ce.when.holds(|f| facts[f.0 as usize], &values, h.duration) {
+                take(&ce.effect, h.duration);
+            }
+        }
+    }
+    for f in dels {
+        c.facts[f.0 as usize] = false;
+    }
+    for f in adds {
+        c.facts[f.0 as usize] = true;
+    }
+    for (f, v) in nums {
+        c.values[f.0 as usize] = v;
+    }
+}
+
+fn finish(c: &Checker<'_>, hs: &[Happening]) -> Result<Valuation, Invalid> {
+    let makespan = hs
+        .iter()
+        .filter(|h| h.action.is_some())
+        .map(|h| h.time)
+        .fold(0.0, f64::max);
+    if let Some(why) = c.failure(&c.task.goal, 0.0) {
+        return Err(Invalid {
+            step: None,
+            time: makespan,
+            happening: "the goal".into(),
+            reason: format!("not reached at the end of the plan: {why}"),
+        });
+    }
+    for d in &c.task.goal_deadlines {
+        if !c.facts[d.fact.0 as usize] {
+            return Err(Invalid {
+                step: None,
+                time: makespan,
+                happening: "the goal".into(),
+                reason: format!("{} does not hold at the end", c.task.fact_name(d.fact)),
+            });
+        }
+    }
+    let values = &c.values[..];
+    let violated: Vec<bool> = c
+        .task
+        .soft_goals
+        .iter()
+        .enumerate()
+        .map(|(k, g)| {
+            c.lost_soft[k]
+                || c.failure(&g.condition, 0.0).is_some()
+                || g.deadline.is_some_and(|d| makespan > d + SAME_TIME)
+        })
+        .collect();
+    Ok(Valuation {
+        makespan,
+        cost: c.task.cost(values, makespan),
+        net_benefit: c.task.net_benefit(values, makespan, &violated),
+        metric: c
+            .task
+            .metric
+            .as_ref()
+            .map(|m| m.expr.eval(values, makespan, &violated)),
+        violated: c
+            .task
+            .soft_goals
+            .iter()
+            .zip(&violated)
+            .filter(|(_, v)| **v)
+            .map(|(g, _)| g.name.clone())
+            .collect(),
+    })
+}
