@@ -16,10 +16,12 @@
 pub mod cli;
 pub mod diag;
 pub mod dialogue;
+pub mod executive;
 pub mod ground;
 pub mod lint;
 pub mod logic;
 pub mod nl;
+pub mod owq;
 pub mod pddl;
 pub mod planner;
 pub mod sim;

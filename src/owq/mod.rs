@@ -1,0 +1,67 @@
+//! Open-world planning: OWQGs, runtime objects, closure conditions, problem
+//! updates and replanning (paper §5.2.2).
+//!
+//! Pipeline, in the order the executive uses it:
+//! 1. [`OpenProblem`] holds the problem as it stands; [`OpenProblem::add_owqg`]
+//!    compiles an OWQG into instances, each with a system-generated runtime
+//!    object (`medkit!1`), its sense facts and its goals.
+//! 2. [`Grounder::ground`] turns the problem into the planner's
+//!    [`crate::ground::GroundTask`], reusing cached schema instances.
+//! 3. [`replan`] plans with [`crate::planner::plan`] and [`cut_after_sensing`]
+//!    keeps the plan only up to the first closing sensing action.
+//! 4. [`apply_observations`] applies the world's answer: closed instances
+//!    leave, sensed objects enter with goals from the OWQG templates, and an
+//!    existential OWQG drops its other instances once it found its object.
+//!
+//! Public API: [`OpenProblem`] (update methods `add_object`, `remove_object`,
+//! `add_fact`, `remove_fact`, `set_value`, `add_goal`, `remove_goal`,
+//! `set_reward`, `set_deadline`, `advance_to`, `add_owqg`), [`Grounder`],
+//! [`replan`], [`apply_observations`], [`Domain`].
+
+pub mod cut;
+pub mod domain;
+pub mod from_map;
+pub mod ground;
+pub mod problem;
+pub mod sense;
+
+pub use cut::{Cut, cut_after_sensing};
+pub use from_map::problem_from_map;
+pub use domain::{Domain, DurationSpec, Literal, Part, Schema};
+pub use ground::{AtomAction, Excluded, GroundStats, Grounded, Grounder};
+pub use problem::{
+    Binding, Goal, GoalId, GoalSource, GoalTemplate, Instance, InstanceId, InstanceState, Object,
+    OpenProblem, Origin, Owqg, Quantifier, Template, Term,
+};
+pub use sense::{SenseReport, apply_observations};
+
+use crate::planner::{self, PlanConfig, PlanOutcome};
+
+/// One planning round on the problem as it stands.
+#[derive(Clone, Debug)]
+pub struct Replan {
+    /// The grounded problem the plan was made for.
+    pub grounded: Grounded,
+    /// What the planner returned.
+    pub outcome: PlanOutcome,
+    /// The best plan cut after its first closing sensing action (empty when
+    /// the planner found none).
+    pub cut: Cut,
+}
+
+/// Grounds `problem`, plans, and cuts the plan after sensing.
+pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfig) -> Replan {
+    let grounded = grounder.ground(problem);
+    let outcome = planner::plan(&grounded.task, config);
+    let plan = outcome
+        .best
+        .as_ref()
+        .map(|b| b.plan.clone())
+        .unwrap_or_default();
+    let cut = cut_after_sensing(&grounded, &plan);
+    Replan {
+        grounded,
+        outcome,
+        cut,
+    }
+}
