@@ -67,3 +67,73 @@ fn s1_medkit_in_the_current_room_is_found_and_delivered() {
     let text = run.to_string();
     insta::assert_snapshot!(text);
 }
+
+fn statuses(run: &Execution) -> Vec<String> {
+    run.goals.values().map(|g| g.to_string()).collect()
+}
+
+#[test]
+fn s1_medkit_absent_is_reported_and_the_robot_stops() {
+    let owqg = medkit_owqg(Quantifier::Forall, &[], "r1", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let (run, problem) = run("s1-faulted", vec![owqg]);
+    assert!(!problem.objects.contains_key("medkit!1"), "the runtime object left");
+    assert!(matches!(run.goals.values().next().map(|g| &g.status), Some(GoalStatus::Failed { .. })));
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s3_every_room_is_searched_and_each_find_rewarded() {
+    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![soft("found", &["?mk", "?r"], 100.0)]);
+    let (run, problem) = run("s3", vec![owqg]);
+    for mk in ["mk1", "mk2"] {
+        assert!(problem.objects.contains_key(mk), "{mk} was sensed");
+    }
+    let achieved = run.goals.values().filter(|g| matches!(g.status, GoalStatus::Achieved { .. })).count();
+    assert_eq!(achieved, 2, "{}", statuses(&run).join("\n"));
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s3_with_a_small_reward_skips_rooms_that_do_not_pay() {
+    let g = soft("found", &["?mk", "?r"], 12.0);
+    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![g]);
+    let (run, _) = run("s3", vec![owqg]);
+    let skipped = run.goals.values().filter(|g| matches!(g.status, GoalStatus::Skipped { .. })).count();
+    assert!(skipped > 0, "{run}");
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s3_faulted_replans_after_failed_sensing_and_a_relocated_medkit() {
+    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![soft("found", &["?mk", "?r"], 100.0)]);
+    let (run, problem) = run("s3-faulted", vec![owqg]);
+    assert!(problem.objects.contains_key("mk2"), "mk2 was found in r6\n{run}");
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s4_existential_drops_the_other_rooms_once_the_medkit_is_found() {
+    let owqg = medkit_owqg(Quantifier::Exists, &[("r", "room")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let (run, problem) = run("s4", vec![owqg]);
+    let open = problem.instances.values().filter(|i| i.state == cindy::owq::InstanceState::Open).count();
+    assert_eq!(open, 0, "{problem}");
+    assert!(run.goals.values().any(|g| g.atom.to_string() == "(has cmdrZ mk1)" && matches!(g.status, GoalStatus::Achieved { .. })), "{run}");
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s4_endroom_approximation_still_works() {
+    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "endroom")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let (run, _) = run("s4", vec![owqg]);
+    let first = run.rounds[0].replan.cut.sensing.as_ref().map(|s| s.name.clone());
+    assert_eq!(first.as_deref(), Some("lookfor cindy medkit!1 r4"));
+    insta::assert_snapshot!(run.to_string());
+}
+
+#[test]
+fn s4_faulted_finds_the_medkit_elsewhere_and_follows_the_commander() {
+    let owqg = medkit_owqg(Quantifier::Exists, &[("r", "room")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let (run, _) = run("s4-faulted", vec![owqg]);
+    assert!(run.goals.values().any(|g| matches!(&g.status, GoalStatus::Skipped { cause: cindy::executive::SkipCause::Superseded(_) })), "{run}");
+    insta::assert_snapshot!(run.to_string());
+}

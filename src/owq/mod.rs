@@ -50,7 +50,67 @@ pub struct Replan {
 }
 
 /// Grounds `problem`, plans, and cuts the plan after sensing.
+///
+/// Existential OWQGs are valued once: an existential OWQG with several open
+/// instances stands for one object, so its goals are kept on one instance
+/// at a time, each candidate is planned, and the best net benefit wins (one
+/// OWQG after the other, each choice fixed before the next). Without this,
+/// the planner would count the reward of "the one medkit" once per room.
 pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfig) -> Replan {
+    let groups = existential_groups(problem);
+    if groups.is_empty() {
+        return plan_once(grounder, problem, config);
+    }
+    let mut fixed = problem.clone();
+    let mut chosen = None;
+    for group in groups {
+        let mut best: Option<(f64, OpenProblem, Replan)> = None;
+        for &keep in &group {
+            let mut candidate = fixed.clone();
+            suppress_goals(&mut candidate, &group, keep);
+            let round = plan_once(grounder, &candidate, config);
+            let value = round
+                .outcome
+                .best
+                .as_ref()
+                .map_or(f64::NEG_INFINITY, |b| b.value.net_benefit);
+            if best.as_ref().is_none_or(|(v, _, _)| value > *v + 1e-9) {
+                best = Some((value, candidate, round));
+            }
+        }
+        if let Some((_, candidate, round)) = best {
+            fixed = candidate;
+            chosen = Some(round);
+        }
+    }
+    chosen.unwrap_or_else(|| plan_once(grounder, problem, config))
+}
+
+/// Open instances of each existential OWQG that has more than one.
+fn existential_groups(problem: &OpenProblem) -> Vec<Vec<InstanceId>> {
+    (0..problem.owqgs.len())
+        .filter(|k| problem.owqgs[*k].quantifier == Quantifier::Exists)
+        .map(|k| {
+            problem
+                .instances
+                .iter()
+                .filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open)
+                .map(|(id, _)| *id)
+                .collect::<Vec<_>>()
+        })
+        .filter(|g| g.len() > 1)
+        .collect()
+}
+
+/// Removes the goals of every instance of `group` but `keep`.
+fn suppress_goals(problem: &mut OpenProblem, group: &[InstanceId], keep: InstanceId) {
+    problem.goals.retain(|_, g| match g.source {
+        GoalSource::Owqg { instance } => instance == keep || !group.contains(&instance),
+        GoalSource::Given => true,
+    });
+}
+
+fn plan_once(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfig) -> Replan {
     let grounded = grounder.ground(problem);
     let outcome = planner::plan(&grounded.task, config);
     let plan = outcome
