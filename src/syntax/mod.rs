@@ -6,4 +6,5 @@
 //! [`crate::diag::Diagnostic`]s that speak the author's language.
 
 pub mod kb;
+pub mod pddl;
 pub mod plan;
