@@ -107,6 +107,7 @@ impl Builder {
         self.task.soft_goals.push(SoftGoal {
             name: name.to_string(),
             condition,
+            alternatives: Vec::new(),
             reward,
             deadline: None,
         });

@@ -5,7 +5,10 @@
 
 mod check;
 mod fs;
+mod ground;
 mod output;
+mod plan;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +38,12 @@ struct Cli {
 enum Command {
     /// Check knowledge bases (.kb) and planning files (.pddl) for mistakes.
     Check(check::Args),
+    /// Ground a planning task by relaxed reachability and print it.
+    Ground(ground::Args),
+    /// Plan: print a temporal plan in the IPC format.
+    Plan(plan::Args),
+    /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
+    Validate(validate::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -49,6 +58,9 @@ pub fn main() -> ExitCode {
     };
     let status = match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Ground(args) => ground::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Validate(args) => validate::run(args),
     };
     ExitCode::from(status)
 }

@@ -147,6 +147,134 @@ impl GroundTask {
     }
 }
 
+impl GroundTask {
+    fn condition_json(&self, c: &Condition) -> serde_json::Value {
+        let names = |fs: &[super::task::FactId]| -> Vec<String> {
+            fs.iter().map(|f| self.fact_name(*f).to_string()).collect()
+        };
+        let num: Vec<String> = c
+            .num
+            .iter()
+            .map(|n| {
+                Named {
+                    value: n,
+                    fluents: &self.fluents,
+                }
+                .to_string()
+            })
+            .collect();
+        serde_json::json!({ "pos": names(&c.pos), "neg": names(&c.neg), "num": num })
+    }
+
+    fn snap_json(&self, s: &Snap) -> serde_json::Value {
+        let names = |fs: &[super::task::FactId]| -> Vec<String> {
+            fs.iter().map(|f| self.fact_name(*f).to_string()).collect()
+        };
+        let num: Vec<String> = s
+            .eff
+            .num
+            .iter()
+            .map(|n| {
+                Named {
+                    value: n,
+                    fluents: &self.fluents,
+                }
+                .to_string()
+            })
+            .collect();
+        let conditional: Vec<serde_json::Value> = s
+            .cond_eff
+            .iter()
+            .map(|ce| {
+                serde_json::json!({
+                    "when": self.condition_json(&ce.when),
+                    "then": self.effect_text(&ce.effect),
+                })
+            })
+            .collect();
+        serde_json::json!({
+            "condition": self.condition_json(&s.pre),
+            "add": names(&s.eff.add),
+            "delete": names(&s.eff.del),
+            "numeric": num,
+            "conditional": conditional,
+        })
+    }
+
+    /// The ground task as JSON (for scripts; same content as the dump).
+    pub fn to_json(&self) -> serde_json::Value {
+        let show = |e: &Option<super::expr::NumExpr>| {
+            e.as_ref().map(|e| {
+                Named {
+                    value: e,
+                    fluents: &self.fluents,
+                }
+                .to_string()
+            })
+        };
+        let actions: Vec<serde_json::Value> = self
+            .actions
+            .iter()
+            .map(|a| {
+                let mut v = serde_json::json!({
+                    "name": a.name,
+                    "artificial": a.artificial,
+                    "cost": a.cost,
+                });
+                if let Some(obj) = v.as_object_mut() {
+                    match &a.duration {
+                        Some(d) => {
+                            obj.insert(
+                                "duration".into(),
+                                serde_json::json!({ "min": show(&d.min), "max": show(&d.max) }),
+                            );
+                            obj.insert("at_start".into(), self.snap_json(&a.start));
+                            obj.insert("over_all".into(), self.condition_json(&a.over_all));
+                            obj.insert("at_end".into(), self.snap_json(&a.end));
+                        }
+                        None => {
+                            obj.insert("effect".into(), self.snap_json(&a.start));
+                        }
+                    }
+                }
+                v
+            })
+            .collect();
+        let init: Vec<&str> = self.init.iter().map(|f| self.fact_name(*f)).collect();
+        let values: Vec<serde_json::Value> = self
+            .init_values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| serde_json::json!({ "fluent": self.fluents[i], "value": fmt_num(*v) }))
+            .collect();
+        let soft: Vec<serde_json::Value> = self
+            .soft_goals
+            .iter()
+            .map(|g| {
+                serde_json::json!({
+                    "name": g.name,
+                    "reward": g.reward,
+                    "deadline": g.deadline,
+                    "condition": self.condition_json(&g.condition),
+                })
+            })
+            .collect();
+        serde_json::json!({
+            "domain": self.domain,
+            "problem": self.problem,
+            "facts": self.facts,
+            "fluents": self.fluents,
+            "init": init,
+            "init_values": values,
+            "goal": self.condition_json(&self.goal),
+            "soft_goals": soft,
+            "metric": self.metric.as_ref().map(|m| format!(
+                "{} {}", if m.minimize { "minimize" } else { "maximize" }, m.expr)),
+            "actions": actions,
+        })
+    }
+}
+
 impl fmt::Display for GroundTask {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.dump())

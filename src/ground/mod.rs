@@ -10,10 +10,17 @@
 //! - [`GroundTask`] and its parts ([`GroundAction`], [`Snap`], [`Condition`],
 //!   [`Effect`], [`SoftGoal`], [`TimedLiteral`], [`Metric`]); `Display` is the
 //!   stable dump that `cindy ground` prints.
+//! - [`ground`]`(task: &pddl::Task, &GroundOptions) -> Result<(GroundTask,
+//!   GroundStats, Vec<Diagnostic>), Diagnostic>`: relaxed-reachability
+//!   grounding with counts and phase times; warnings for ignored parts.
 
 mod dump;
 pub mod expr;
+pub mod grounder;
+mod relevance;
 mod task;
+
+pub use grounder::{GroundOptions, GroundStats, ground};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use task::{

@@ -203,12 +203,27 @@ pub struct TimedLiteral {
 pub struct SoftGoal {
     /// The preference name, or a generated one.
     pub name: String,
-    /// What must hold at the end of the plan.
+    /// What must hold at the end of the plan, as the search sees it (for a
+    /// disjunctive goal: the artificial fact its achievers add).
     pub condition: Condition,
+    /// The exact goal as alternatives (any one suffices); empty when
+    /// `condition` is exact.
+    pub alternatives: Vec<Condition>,
     /// Net-benefit gain when it holds.
     pub reward: f64,
     /// The goal counts only if reached by this time.
     pub deadline: Option<f64>,
+}
+
+impl SoftGoal {
+    /// Whether the goal holds (exactly, by its alternatives when it has them).
+    pub fn holds(&self, has: impl Fn(FactId) -> bool + Copy, values: &[f64]) -> bool {
+        if self.alternatives.is_empty() {
+            self.condition.holds(has, values, 0.0)
+        } else {
+            self.alternatives.iter().any(|c| c.holds(has, values, 0.0))
+        }
+    }
 }
 
 /// A hard goal literal with an optional deadline (reached by then and kept
@@ -316,8 +331,15 @@ pub struct GroundTask {
     pub actions: Vec<GroundAction>,
     /// Timed initial literals, sorted by time.
     pub timed_literals: Vec<TimedLiteral>,
-    /// What must hold at the end.
+    /// What must hold at the end, as the search sees it (disjunctive parts
+    /// replaced by artificial facts).
     pub goal: Condition,
+    /// Disjunctive parts of the hard goal, exactly: each entry must have one
+    /// alternative that holds.
+    pub goal_disjunctions: Vec<Vec<Condition>>,
+    /// Facts the grounder introduced (made true only by artificial actions);
+    /// the validator ignores them and checks the exact goals instead.
+    pub artificial_facts: Vec<FactId>,
     /// Deadlines on some hard goal facts.
     pub goal_deadlines: Vec<GoalDeadline>,
     /// Goals worth a reward.
@@ -337,14 +359,19 @@ impl GroundTask {
     }
 
     /// A name → action index (names as in plans, without parentheses,
-    /// lower case).
-    pub fn action_index(&self) -> BTreeMap<String, ActionId> {
-        self.actions
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| !a.artificial)
-            .map(|(i, a)| (a.name.to_lowercase(), ActionId(i as u32)))
-            .collect()
+    /// lower case). A name has several actions when the grounder split a
+    /// disjunctive precondition.
+    pub fn action_index(&self) -> BTreeMap<String, Vec<ActionId>> {
+        let mut index: BTreeMap<String, Vec<ActionId>> = BTreeMap::new();
+        for (i, a) in self.actions.iter().enumerate() {
+            if !a.artificial {
+                index
+                    .entry(a.name.to_lowercase())
+                    .or_default()
+                    .push(ActionId(i as u32));
+            }
+        }
+        index
     }
 
     /// Whether any action is durative (else plans are sequential).
@@ -375,31 +402,32 @@ impl GroundTask {
     }
 
     /// The net benefit of an outcome: rewards of the reached soft goals
-    /// minus the cost part of the metric. Equal to `Σ rewards − metric`
-    /// (metric made "lower is better"), so maximising it is exactly
-    /// optimising the metric.
+    /// minus the action-cost part of the metric ([`GroundTask::cost`]).
     pub fn net_benefit(&self, values: &[f64], makespan: f64, violated: &[bool]) -> f64 {
-        let total: f64 = self.soft_goals.iter().map(|g| g.reward).sum();
-        match &self.metric {
-            Some(_) => total - self.metric_to_minimize(values, makespan, violated),
-            None => self
-                .soft_goals
-                .iter()
-                .zip(violated)
-                .filter(|(_, v)| !**v)
-                .map(|(g, _)| g.reward)
-                .sum(),
-        }
+        let rewards: f64 = self
+            .soft_goals
+            .iter()
+            .zip(violated)
+            .filter(|(_, v)| !**v)
+            .map(|(g, _)| g.reward)
+            .sum();
+        rewards - self.cost(values, makespan)
     }
 
-    /// The action-cost part of the metric: the metric with every soft goal
-    /// reached (and without the makespan when the metric is only time).
+    /// The action-cost part of the metric: the metric ("lower is better")
+    /// with every soft goal reached, minus its value for the empty plan, so
+    /// a plan of no actions costs 0 and a metric of only `(total-time)`
+    /// costs nothing.
     pub fn cost(&self, values: &[f64], makespan: f64) -> f64 {
         let none = vec![false; self.soft_goals.len()];
         match &self.metric {
             None => 0.0,
             Some(m) if m.expr == MetricExpr::TotalTime => 0.0,
-            Some(_) => self.metric_to_minimize(values, makespan, &none),
+            Some(_) => {
+                let empty = self.metric_to_minimize(&self.init_values, 0.0, &none);
+                let v = self.metric_to_minimize(values, makespan, &none);
+                if empty.is_finite() { v - empty } else { v }
+            }
         }
     }
 

@@ -165,15 +165,21 @@ impl Driver<'_> {
     }
 }
 
-/// Whether plan value `a` beats `b`: higher net benefit when there are soft
-/// goals or a metric, then shorter makespan.
+/// Whether plan value `a` beats `b`: a better metric when the problem has
+/// one, else a higher net benefit when it has soft goals, then a shorter
+/// makespan.
 fn better(task: &GroundTask, a: &Valuation, b: &Valuation) -> bool {
     const TOL: f64 = 1e-6;
-    if !task.soft_goals.is_empty() || task.metric.is_some() {
-        if a.net_benefit > b.net_benefit + TOL {
+    let primary = |v: &Valuation| match (&task.metric, v.metric) {
+        (Some(m), Some(x)) if x.is_finite() => Some(if m.minimize { x } else { -x }),
+        _ if !task.soft_goals.is_empty() => Some(-v.net_benefit),
+        _ => None,
+    };
+    if let (Some(pa), Some(pb)) = (primary(a), primary(b)) {
+        if pa < pb - TOL {
             return true;
         }
-        if a.net_benefit < b.net_benefit - TOL {
+        if pa > pb + TOL {
             return false;
         }
     }

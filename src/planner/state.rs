@@ -188,7 +188,7 @@ impl<'t> Dynamics<'t> {
             if let Some(dl) = g.deadline
                 && h > dl + SAME_TIME
                 && !s.lost_soft[i]
-                && !self.holds(s, &g.condition, 0.0)
+                && !g.holds(|f| s.facts.contains(f), &s.values)
             {
                 s.lost_soft[i] = true;
             }
@@ -355,7 +355,7 @@ impl<'t> Dynamics<'t> {
             .enumerate()
             .map(|(i, g)| {
                 s.lost_soft[i]
-                    || !self.holds(s, &g.condition, 0.0)
+                    || !g.holds(|f| s.facts.contains(f), &s.values)
                     || g.deadline.is_some_and(|d| s.makespan > d + SAME_TIME)
             })
             .collect()

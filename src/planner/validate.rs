@@ -158,10 +158,14 @@ impl Checker<'_> {
 pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Invalid> {
     let index = task.action_index();
     let mut happenings = Vec::new();
-    let mut ids = Vec::with_capacity(steps.len());
+    let mut candidates = Vec::with_capacity(steps.len());
     for (i, s) in steps.iter().enumerate() {
         let key = normalize_name(&s.name);
-        let Some(&id) = s.action.as_ref().or_else(|| index.get(&key)) else {
+        let found = match s.action {
+            Some(id) => Some(vec![id]),
+            None => index.get(&key).cloned(),
+        };
+        let Some(ids) = found else {
             return Err(Invalid {
                 step: Some(i),
                 time: s.time,
@@ -171,7 +175,8 @@ pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Inva
                     .into(),
             });
         };
-        ids.push(id);
+        let id = ids[0];
+        candidates.push(ids);
         let act = task.action(id);
         if !s.time.is_finite() || s.time < -SAME_TIME {
             return Err(Invalid {
@@ -234,7 +239,7 @@ pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Inva
     for f in &task.init {
         checker.facts[f.0 as usize] = true;
     }
-    run(&mut checker, &happenings, steps)?;
+    run(&mut checker, &mut happenings, &candidates, steps)?;
     finish(&checker, &happenings)
 }
 
@@ -245,7 +250,12 @@ fn normalize_name(name: &str) -> String {
         .to_lowercase()
 }
 
-fn run(c: &mut Checker<'_>, hs: &[Happening], steps: &[PlanStep]) -> Result<(), Invalid> {
+fn run(
+    c: &mut Checker<'_>,
+    hs: &mut [Happening],
+    candidates: &[Vec<ActionId>],
+    steps: &[PlanStep],
+) -> Result<(), Invalid> {
     let fail = |c: &Checker<'_>, h: &Happening, reason: String| Invalid {
         step: (h.step != usize::MAX).then_some(h.step),
         time: h.time,
@@ -309,11 +319,13 @@ fn run(c: &mut Checker<'_>, hs: &[Happening], steps: &[PlanStep]) -> Result<(), 
             }
         }
         for (k, g) in c.task.soft_goals.iter().enumerate() {
-            if g.deadline.is_some_and(|dl| t > dl + SAME_TIME) && c.failure(&g.condition, 0.0).is_some()
+            if g.deadline.is_some_and(|dl| t > dl + SAME_TIME)
+                && !g.holds(|f| c.facts[f.0 as usize], &c.values)
             {
                 c.lost_soft[k] = true;
             }
         }
+        choose_variants(c, hs, i..j, candidates);
         check_group(c, &hs[i..j]).map_err(|(k, reason)| fail(c, &hs[i + k], reason))?;
         apply_group(c, &hs[i..j]);
         // Invariants of every action running across the state just reached.
@@ -338,6 +350,36 @@ fn run(c: &mut Checker<'_>, hs: &[Happening], steps: &[PlanStep]) -> Result<(), 
         i = j;
     }
     Ok(())
+}
+
+/// For steps whose name has several ground variants (a split disjunctive
+/// precondition), picks the first variant applicable at its start, for the
+/// start and the end alike.
+fn choose_variants(
+    c: &Checker<'_>,
+    hs: &mut [Happening],
+    group: std::ops::Range<usize>,
+    candidates: &[Vec<ActionId>],
+) {
+    for k in group {
+        let h = &hs[k];
+        if !matches!(h.kind, Kind::Start | Kind::Instant) || candidates[h.step].len() < 2 {
+            continue;
+        }
+        let (step, d) = (h.step, h.duration);
+        let pick = candidates[step].iter().copied().find(|&id| {
+            let a = c.task.action(id);
+            c.failure(&a.start.pre, d).is_none()
+                && a.duration
+                    .as_ref()
+                    .is_none_or(|b| b.admits(&c.values, d, DURATION_TOLERANCE))
+        });
+        if let Some(id) = pick {
+            for h in hs.iter_mut().filter(|h| h.step == step) {
+                h.action = Some(id);
+            }
+        }
+    }
 }
 
 fn check_group(c: &Checker<'_>, group: &[Happening]) -> Result<(), (usize, String)> {
@@ -417,13 +459,33 @@ fn finish(c: &Checker<'_>, hs: &[Happening]) -> Result<Valuation, Invalid> {
         .filter(|h| h.action.is_some())
         .map(|h| h.time)
         .fold(0.0, f64::max);
-    if let Some(why) = c.failure(&c.task.goal, 0.0) {
+    let mut goal = c.task.goal.clone();
+    goal.pos.retain(|f| !c.task.artificial_facts.contains(f));
+    if let Some(why) = c.failure(&goal, 0.0) {
         return Err(Invalid {
             step: None,
             time: makespan,
             happening: "the goal".into(),
             reason: format!("not reached at the end of the plan: {why}"),
         });
+    }
+    for alternatives in &c.task.goal_disjunctions {
+        if let Some(why) = alternatives
+            .iter()
+            .map(|a| c.failure(a, 0.0))
+            .try_fold(String::new(), |_, w| w.ok_or(()))
+            .ok()
+        {
+            return Err(Invalid {
+                step: None,
+                time: makespan,
+                happening: "the goal".into(),
+                reason: format!(
+                    "no alternative of a disjunctive goal holds at the end of the plan (the \
+                     last one fails: {why})"
+                ),
+            });
+        }
     }
     for d in &c.task.goal_deadlines {
         if !c.facts[d.fact.0 as usize] {
@@ -443,7 +505,7 @@ fn finish(c: &Checker<'_>, hs: &[Happening]) -> Result<Valuation, Invalid> {
         .enumerate()
         .map(|(k, g)| {
             c.lost_soft[k]
-                || c.failure(&g.condition, 0.0).is_some()
+                || !g.holds(|f| c.facts[f.0 as usize], &c.values)
                 || g.deadline.is_some_and(|d| makespan > d + SAME_TIME)
         })
         .collect();

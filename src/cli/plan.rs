@@ -1,0 +1,156 @@
+//! `cindy plan DOMAIN PROBLEM [--timeout S] [--memory MB] [--nodes N]
+//! [--anytime] [--output FILE] [--format json]` — plan and print the plan in
+//! the IPC format, followed by a comment line with its value and the search
+//! statistics.
+
+use super::ground::load_and_ground;
+use super::output::Format;
+use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
+use crate::ground::expr::fmt_num;
+use crate::planner::{self, FoundPlan, Limits, PlanConfig, PlanOutcome, plan::fmt_time};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Arguments of `cindy plan`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The domain file.
+    domain: PathBuf,
+    /// The problem file.
+    problem: PathBuf,
+    /// Time limit in seconds (wall clock, including grounding).
+    #[arg(long, default_value_t = 60.0)]
+    timeout: f64,
+    /// Memory limit for search states, in MB.
+    #[arg(long, default_value_t = 4096)]
+    memory: usize,
+    /// Limit on expanded search nodes.
+    #[arg(long)]
+    nodes: Option<u64>,
+    /// Keep improving the plan until the time limit, printing each
+    /// improvement.
+    #[arg(long)]
+    anytime: bool,
+    /// Also write the best plan (IPC format only) to this file.
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    format: Format,
+}
+
+/// The comment line after a plan: value, search statistics, time.
+fn summary(found: &FoundPlan, outcome_stats: &planner::SearchStats) -> String {
+    let v = &found.value;
+    let metric = v
+        .metric
+        .map(|m| format!(", metric {}", fmt_num(m)))
+        .unwrap_or_default();
+    format!(
+        "; makespan {}, cost {}, net benefit {}{metric}; {} expanded, {} generated, {} evaluated, \
+         {} dead ends, {} searches; found after {:.3} s",
+        fmt_time(v.makespan),
+        fmt_num(v.cost),
+        fmt_num(v.net_benefit),
+        outcome_stats.expanded,
+        outcome_stats.generated,
+        outcome_stats.evaluated,
+        outcome_stats.dead_ends,
+        outcome_stats.searches,
+        found.seconds
+    )
+}
+
+fn print_human_end(outcome: &PlanOutcome) {
+    for s in &outcome.skipped {
+        println!(
+            "; soft goal {} [{}] skipped: {}",
+            s.name,
+            fmt_num(s.reward),
+            s.reason
+        );
+    }
+    for r in &outcome.unsolvable_reasons {
+        println!("; unsolvable: {r}");
+    }
+    match &outcome.best {
+        Some(_) => println!(
+            "; stopped: {} after {:.3} s ({} plan(s) found)",
+            outcome.stop,
+            outcome.seconds,
+            outcome.improvements.len()
+        ),
+        None => println!(
+            "; no plan found: {} after {:.3} s; {} expanded, {} evaluated",
+            outcome.stop, outcome.seconds, outcome.stats.expanded, outcome.stats.evaluated
+        ),
+    }
+}
+
+/// Runs `cindy plan`.
+pub fn run(args: Args) -> u8 {
+    if !(args.timeout > 0.0 && args.timeout.is_finite()) {
+        eprintln!("error: --timeout must be a positive number of seconds");
+        return EXIT_USAGE;
+    }
+    let started = std::time::Instant::now();
+    let loaded = match load_and_ground(&args.domain, &args.problem, args.format) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    let left = Duration::from_secs_f64(args.timeout).saturating_sub(started.elapsed());
+    let config = PlanConfig {
+        limits: Limits {
+            time: Some(left),
+            memory_bytes: Some(args.memory.saturating_mul(1 << 20)),
+            nodes: args.nodes,
+        },
+        anytime: args.anytime,
+    };
+    let human = args.format == Format::Human;
+    let mut count = 0usize;
+    let mut stats_so_far = planner::SearchStats::default();
+    let outcome = planner::plan_with(&loaded.task, &config, &mut |found| {
+        count += 1;
+        if human && args.anytime {
+            print!("{}", found.plan);
+            stats_so_far.searches = count as u64;
+            println!("; plan {count}: makespan {}, net benefit {}, found after {:.3} s",
+                fmt_time(found.value.makespan), fmt_num(found.value.net_benefit), found.seconds);
+        }
+    });
+    if let (Some(path), Some(best)) = (&args.output, &outcome.best)
+        && let Err(e) = std::fs::write(path, best.plan.to_string())
+    {
+        eprintln!("error: cannot write {}: {e}", path.display());
+        return EXIT_USAGE;
+    }
+    match args.format {
+        Format::Human => {
+            if let Some(best) = &outcome.best {
+                if args.anytime {
+                    println!("; best plan:");
+                }
+                print!("{}", best.plan);
+                println!("{}", summary(best, &outcome.stats));
+            }
+            print_human_end(&outcome);
+        }
+        Format::Json => {
+            let json = serde_json::json!({
+                "outcome": outcome,
+                "grounding": loaded.stats,
+            });
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json).unwrap_or_else(|_| "{}".into())
+            );
+        }
+    }
+    let _ = &loaded.sources;
+    if outcome.best.is_some() {
+        EXIT_OK
+    } else {
+        EXIT_ERRORS
+    }
+}

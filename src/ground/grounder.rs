@@ -1,0 +1,1350 @@
+//! The grounder: typed task → [`GroundTask`] by relaxed reachability.
+//!
+//! Phases (each timed in [`GroundStats`]):
+//! 1. *Static analysis*: predicates and functions no effect (and no timed
+//!    literal) changes are static; their values come from `:init` and are
+//!    compiled away.
+//! 2. *Reachability*: a fixpoint over the delete relaxation. Each schema's
+//!    bindings are enumerated by joining its positive conjunctive
+//!    preconditions against the atoms reached so far (most-bound atom
+//!    first), then its full precondition is checked relaxed (fluent atoms
+//!    true iff reached, negated fluent atoms always possible, static atoms
+//!    and numbers exact). A schema is re-run only when a predicate it joins
+//!    on gained atoms. Only the bindings reached this way become actions.
+//! 3. *Instantiation*: conditions are simplified (static parts folded) and
+//!    split into disjunctive normal form, effects are instantiated over
+//!    their `forall` variables, durations and costs folded to numbers where
+//!    static.
+//! 4. *Goals and metric*: hard goals, deadlines, reward goals, PDDL3
+//!    preferences (one soft goal per `forall` binding) and the metric.
+
+use super::expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
+use super::task::{
+    Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
+    GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
+};
+use crate::diag::Diagnostic;
+use crate::pddl::{
+    self, Action, ActionBody, AssignOp, Atom, BinOp, CompareOp, EffectKind, Expr, GroundAtom,
+    GroundFluent, ObjectId, Task, Term, TimedEvent,
+};
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::time::Instant;
+
+/// Diagnostic codes of the grounder (range E0900–E0919, W0900–W0919).
+pub mod codes {
+    /// The task uses a feature the grounder does not support.
+    pub const E_UNSUPPORTED: &str = "E0900";
+    /// Grounding would exceed the action limit.
+    pub const E_TOO_LARGE: &str = "E0901";
+    /// A part of the task was ignored (warning).
+    pub const W_IGNORED: &str = "W0900";
+}
+
+/// Limits of the grounder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GroundOptions {
+    /// Stop with an error beyond this many ground actions.
+    pub max_actions: usize,
+    /// Stop with an error when a condition's DNF has more alternatives.
+    pub max_alternatives: usize,
+}
+
+impl Default for GroundOptions {
+    fn default() -> GroundOptions {
+        GroundOptions {
+            max_actions: 2_000_000,
+            max_alternatives: 256,
+        }
+    }
+}
+
+/// Counts and phase times of one grounding.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct GroundStats {
+    /// Action schemas in the domain.
+    pub schemas: usize,
+    /// Ground actions instantiated from reachable bindings.
+    pub instantiated: usize,
+    /// Ground actions kept (after removing no-ops and actions irrelevant
+    /// to every goal).
+    pub actions: usize,
+    /// Ground facts (changing atoms, plus artificial ones).
+    pub facts: usize,
+    /// Changing numeric fluents.
+    pub fluents: usize,
+    /// Atoms reached by the relaxed fixpoint (static atoms excluded).
+    pub reachable_atoms: usize,
+    /// Predicates compiled away as static.
+    pub static_predicates: Vec<String>,
+    /// Functions compiled away as static.
+    pub static_functions: Vec<String>,
+    /// Fixpoint rounds.
+    pub rounds: usize,
+    /// Phase name and seconds, in order.
+    pub phases: Vec<(String, f64)>,
+}
+
+/// A simplified ground formula (negation normal form).
+#[derive(Clone, Debug, PartialEq)]
+enum Gf {
+    True,
+    False,
+    Lit(FactId, bool),
+    Num(NumCond),
+    And(Vec<Gf>),
+    Or(Vec<Gf>),
+}
+
+fn and(parts: Vec<Gf>) -> Gf {
+    let mut out = Vec::new();
+    for p in parts {
+        match p {
+            Gf::True => {}
+            Gf::False => return Gf::False,
+            Gf::And(inner) => out.extend(inner),
+            other => out.push(other),
+        }
+    }
+    match out.len() {
+        0 => Gf::True,
+        1 => out.pop().unwrap_or(Gf::True),
+        _ => Gf::And(out),
+    }
+}
+
+fn or(parts: Vec<Gf>) -> Gf {
+    let mut out = Vec::new();
+    for p in parts {
+        match p {
+            Gf::False => {}
+            Gf::True => return Gf::True,
+            Gf::Or(inner) => out.extend(inner),
+            other => out.push(other),
+        }
+    }
+    match out.len() {
+        0 => Gf::False,
+        1 => out.pop().unwrap_or(Gf::False),
+        _ => Gf::Or(out),
+    }
+}
+
+/// How fluent atoms are read while grounding a formula.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Reachability: a fluent atom holds iff reached; its negation may hold.
+    Relaxed,
+    /// Instantiation: fluent atoms become facts (unreached ones are false).
+    Exact,
+    /// Goals: every fluent atom becomes a fact, reached or not, so an
+    /// unreachable goal is reported by name.
+    Goal,
+}
+
+struct Grounder<'t> {
+    task: &'t Task,
+    options: GroundOptions,
+    static_pred: Vec<bool>,
+    static_func: Vec<bool>,
+    static_atoms: FxHashSet<GroundAtom>,
+    reached: FxHashSet<GroundAtom>,
+    by_pred: Vec<Vec<Vec<ObjectId>>>,
+    facts: FxHashMap<GroundAtom, FactId>,
+    fact_names: Vec<String>,
+    fluents: FxHashMap<GroundFluent, FluentId>,
+    fluent_keys: Vec<GroundFluent>,
+    static_values: FxHashMap<GroundFluent, f64>,
+    out: GroundTask,
+    warnings: Vec<Diagnostic>,
+}
+
+/// Grounds `task`. Returns the ground task, its statistics and warnings,
+/// or an error diagnostic when the task uses something the grounder does
+/// not support or is too large.
+pub fn ground(
+    task: &Task,
+    options: &GroundOptions,
+) -> Result<(GroundTask, GroundStats, Vec<Diagnostic>), Diagnostic> {
+    let started = Instant::now();
+    let mut stats = GroundStats {
+        schemas: task.actions.len(),
+        ..GroundStats::default()
+    };
+    if !task.axioms.is_empty() {
+        return Err(Diagnostic::error(
+            codes::E_UNSUPPORTED,
+            "derived predicates (`:derived`) are not supported by the grounder",
+        )
+        .with_help("compile the axioms into actions or preconditions"));
+    }
+    let mut g = Grounder::new(task, *options);
+    stats.static_predicates = (0..task.predicates.len())
+        .filter(|&p| g.static_pred[p])
+        .map(|p| task.predicates[p].name.clone())
+        .collect();
+    stats.static_functions = (0..task.functions.len())
+        .filter(|&f| g.static_func[f])
+        .map(|f| task.functions[f].name.clone())
+        .collect();
+    let mut phase = Instant::now();
+    let mut lap = |name: &str, stats: &mut GroundStats| {
+        stats
+            .phases
+            .push((name.to_string(), phase.elapsed().as_secs_f64()));
+        phase = Instant::now();
+    };
+    lap("static analysis", &mut stats);
+    let bindings = g.reach(&mut stats)?;
+    stats.reachable_atoms = g.reached.len();
+    lap("reachability", &mut stats);
+    g.instantiate(&bindings)?;
+    lap("instantiation", &mut stats);
+    g.init_and_goals();
+    g.metric();
+    g.set_costs();
+    lap("goals and metric", &mut stats);
+
+    let Grounder {
+        mut out,
+        fact_names,
+        fluent_keys,
+        warnings,
+        ..
+    } = g;
+    out.facts = fact_names;
+    out.fluents = fluent_keys
+        .iter()
+        .map(|k| show_fluent(task, k))
+        .collect();
+    stats.instantiated = out.actions.len();
+    super::relevance::simplify(&mut out);
+    lap("relevance", &mut stats);
+    stats.actions = out.actions.len();
+    stats.facts = out.facts.len();
+    stats.fluents = out.fluents.len();
+    stats
+        .phases
+        .push(("total".into(), started.elapsed().as_secs_f64()));
+    Ok((out, stats, warnings))
+}
+
+fn show_atom(task: &Task, a: &GroundAtom) -> String {
+    let mut s = format!("({}", task.predicate(a.predicate).name);
+    for o in &a.args {
+        s.push(' ');
+        s.push_str(&task.object(*o).name);
+    }
+    s.push(')');
+    s
+}
+
+fn show_fluent(task: &Task, f: &GroundFluent) -> String {
+    let mut s = format!("({}", task.function(f.function).name);
+    for o in &f.args {
+        s.push(' ');
+        s.push_str(&task.object(*o).name);
+    }
+    s.push(')');
+    s
+}
+
+fn effects_of(a: &Action) -> Vec<&pddl::Effect> {
+    match &a.body {
+        ActionBody::Instant { effects, .. } => effects.iter().collect(),
+        ActionBody::Durative(d) => d.start_effects.iter().chain(&d.end_effects).collect(),
+    }
+}
+
+/// Positive atoms in the top-level conjunction of `c`.
+fn conjunct_atoms<'c>(c: &'c pddl::Condition, out: &mut Vec<&'c Atom>) {
+    match c {
+        pddl::Condition::Atom(a) => out.push(a),
+        pddl::Condition::And(parts) => parts.iter().for_each(|p| conjunct_atoms(p, out)),
+        pddl::Condition::Timed(_, inner) => conjunct_atoms(inner, out),
+        _ => {}
+    }
+}
+
+type Binding = Vec<Option<ObjectId>>;
+
+impl<'t> Grounder<'t> {
+    fn new(task: &'t Task, options: GroundOptions) -> Grounder<'t> {
+        let mut static_pred = vec![true; task.predicates.len()];
+        let mut static_func = vec![true; task.functions.len()];
+        for a in &task.actions {
+            for e in effects_of(a) {
+                match &e.kind {
+                    EffectKind::Add(at) | EffectKind::Delete(at) => {
+                        static_pred[at.predicate.index()] = false
+                    }
+                    EffectKind::Numeric { fluent, .. } => {
+                        static_func[fluent.function.index()] = false
+                    }
+                }
+            }
+        }
+        for t in &task.init.timed {
+            match &t.event {
+                TimedEvent::Add(a) | TimedEvent::Delete(a) => {
+                    static_pred[a.predicate.index()] = false
+                }
+                TimedEvent::Assign(f, _) => static_func[f.function.index()] = false,
+            }
+        }
+        let mut static_atoms = FxHashSet::default();
+        let mut reached = FxHashSet::default();
+        let mut by_pred = vec![Vec::new(); task.predicates.len()];
+        for f in &task.init.facts {
+            if static_pred[f.predicate.index()] {
+                static_atoms.insert(f.clone());
+            } else if reached.insert(f.clone()) {
+                by_pred[f.predicate.index()].push(f.args.clone());
+            }
+        }
+        // Static atoms join like reached ones.
+        for f in &task.init.facts {
+            if static_pred[f.predicate.index()] {
+                by_pred[f.predicate.index()].push(f.args.clone());
+            }
+        }
+        for t in &task.init.timed {
+            if let TimedEvent::Add(a) = &t.event
+                && reached.insert(a.clone())
+            {
+                by_pred[a.predicate.index()].push(a.args.clone());
+            }
+        }
+        let static_values = task
+            .init
+            .values
+            .iter()
+            .filter(|(k, _)| static_func[k.function.index()])
+            .map(|(k, v)| (k.clone(), *v))
+            .collect();
+        Grounder {
+            task,
+            options,
+            static_pred,
+            static_func,
+            static_atoms,
+            reached,
+            by_pred,
+            facts: FxHashMap::default(),
+            fact_names: Vec::new(),
+            fluents: FxHashMap::default(),
+            fluent_keys: Vec::new(),
+            static_values,
+            out: GroundTask {
+                domain: task.domain_name.clone(),
+                problem: task.problem_name.clone(),
+                ..GroundTask::default()
+            },
+            warnings: Vec::new(),
+        }
+    }
+
+    fn fact(&mut self, a: GroundAtom) -> FactId {
+        if let Some(&id) = self.facts.get(&a) {
+            return id;
+        }
+        let id = FactId(self.fact_names.len() as u32);
+        self.fact_names.push(show_atom(self.task, &a));
+        self.facts.insert(a, id);
+        id
+    }
+
+    fn artificial_fact(&mut self, name: String) -> FactId {
+        let id = FactId(self.fact_names.len() as u32);
+        self.fact_names.push(name);
+        self.out.artificial_facts.push(id);
+        id
+    }
+
+    fn fluent(&mut self, f: GroundFluent) -> FluentId {
+        if let Some(&id) = self.fluents.get(&f) {
+            return id;
+        }
+        let id = FluentId(self.fluent_keys.len() as u32);
+        self.fluent_keys.push(f.clone());
+        self.fluents.insert(f, id);
+        id
+    }
+
+    fn resolve(t: &Term, b: &Binding) -> Option<ObjectId> {
+        match t {
+            Term::Object(o) => Some(*o),
+            Term::Var(v) => b.get(v.index()).copied().flatten(),
+        }
+    }
+
+    fn ground_atom(a: &Atom, b: &Binding) -> Option<GroundAtom> {
+        let args = a
+            .args
+            .iter()
+            .map(|t| Self::resolve(t, b))
+            .collect::<Option<Vec<_>>>()?;
+        Some(GroundAtom {
+            predicate: a.predicate,
+            args,
+        })
+    }
+
+    // ----- formulas -------------------------------------------------------
+
+    fn cond(
+        &mut self,
+        c: &pddl::Condition,
+        vars: &[pddl::Variable],
+        b: &mut Binding,
+        mode: Mode,
+        positive: bool,
+    ) -> Gf {
+        use pddl::Condition as C;
+        match c {
+            C::True => {
+                if positive {
+                    Gf::True
+                } else {
+                    Gf::False
+                }
+            }
+            C::Atom(a) => {
+                let Some(g) = Self::ground_atom(a, b) else {
+                    return Gf::False;
+                };
+                if self.static_pred[a.predicate.index()] {
+                    let holds = self.static_atoms.contains(&g);
+                    if mode == Mode::Goal && positive && !holds {
+                        let f = self.fact(g);
+                        return Gf::Lit(f, positive);
+                    }
+                    return if holds == positive { Gf::True } else { Gf::False };
+                }
+                let reached = self.reached.contains(&g);
+                match mode {
+                    Mode::Relaxed => {
+                        if !positive || reached {
+                            Gf::True
+                        } else {
+                            Gf::False
+                        }
+                    }
+                    Mode::Exact if !reached => {
+                        if positive {
+                            Gf::False
+                        } else {
+                            Gf::True
+                        }
+                    }
+                    _ => Gf::Lit(self.fact(g), positive),
+                }
+            }
+            C::Equal(x, y) => {
+                let eq = Self::resolve(x, b) == Self::resolve(y, b);
+                if eq == positive { Gf::True } else { Gf::False }
+            }
+            C::Not(inner) => self.cond(inner, vars, b, mode, !positive),
+            C::And(parts) | C::Or(parts) => {
+                let is_and = matches!(c, C::And(_)) == positive;
+                let g: Vec<Gf> = parts
+                    .iter()
+                    .map(|p| self.cond(p, vars, b, mode, positive))
+                    .collect();
+                if is_and { and(g) } else { or(g) }
+            }
+            C::Imply(x, y) => {
+                // x → y  ≡  ¬x ∨ y
+                let nx = self.cond(x, vars, b, mode, !positive);
+                let py = self.cond(y, vars, b, mode, positive);
+                if positive { or(vec![nx, py]) } else { and(vec![nx, py]) }
+            }
+            C::Forall(qs, inner) | C::Exists(qs, inner) => {
+                let is_and = matches!(c, C::Forall(..)) == positive;
+                let mut parts = Vec::new();
+                self.for_each_binding(qs, vars, b, &mut |g, b| {
+                    parts.push(g.cond(inner, vars, b, mode, positive));
+                });
+                if is_and { and(parts) } else { or(parts) }
+            }
+            C::Compare(op, x, y) => {
+                let (x, y) = (self.expr(x, b), self.expr(y, b));
+                let cmp = compare(*op);
+                let cond = NumCond {
+                    cmp,
+                    lhs: x,
+                    rhs: y,
+                };
+                let result = match (cond.lhs.as_const(), cond.rhs.as_const()) {
+                    (Some(l), Some(r)) => {
+                        if cmp.test(l, r) == positive {
+                            Gf::True
+                        } else {
+                            Gf::False
+                        }
+                    }
+                    _ if positive => Gf::Num(cond),
+                    _ => negate_num(cond),
+                };
+                if mode == Mode::Relaxed && matches!(result, Gf::Num(_) | Gf::Or(_)) {
+                    Gf::True
+                } else {
+                    result
+                }
+            }
+            C::Preference(_, _) => Gf::True,
+            C::Timed(_, inner) => self.cond(inner, vars, b, mode, positive),
+        }
+    }
+
+    fn for_each_binding(
+        &mut self,
+        qs: &[pddl::VarId],
+        vars: &[pddl::Variable],
+        b: &mut Binding,
+        f: &mut dyn FnMut(&mut Self, &mut Binding),
+    ) {
+        let Some((first, rest)) = qs.split_first() else {
+            f(self, b);
+            return;
+        };
+        let types = vars.get(first.index()).map(|v| v.types.clone()).unwrap_or_default();
+        for o in self.task.objects_of(&types) {
+            if b.len() <= first.index() {
+                b.resize(first.index() + 1, None);
+            }
+            let old = b[first.index()];
+            b[first.index()] = Some(o);
+            self.for_each_binding(rest, vars, b, f);
+            b[first.index()] = old;
+        }
+    }
+
+    fn expr(&mut self, e: &Expr, b: &Binding) -> NumExpr {
+        let bin = |g: &mut Self, op: BinOp, x: &Expr, y: &Expr| {
+            let (x, y) = (Box::new(g.expr(x, b)), Box::new(g.expr(y, b)));
+            match op {
+                BinOp::Add => NumExpr::Add(x, y),
+                BinOp::Sub => NumExpr::Sub(x, y),
+                BinOp::Mul => NumExpr::Mul(x, y),
+                BinOp::Div => NumExpr::Div(x, y),
+            }
+        };
+        let e = match e {
+            Expr::Number(n) => NumExpr::Const(*n),
+            Expr::Fluent(r) => {
+                let Some(args) = r
+                    .args
+                    .iter()
+                    .map(|t| Self::resolve(t, b))
+                    .collect::<Option<Vec<_>>>()
+                else {
+                    return NumExpr::Const(f64::NAN);
+                };
+                let key = GroundFluent {
+                    function: r.function,
+                    args,
+                };
+                if self.static_func[r.function.index()] {
+                    NumExpr::Const(self.static_values.get(&key).copied().unwrap_or(f64::NAN))
+                } else {
+                    NumExpr::Fluent(self.fluent(key))
+                }
+            }
+            Expr::Duration => NumExpr::Duration,
+            Expr::TotalTime | Expr::IsViolated(_) => NumExpr::Const(f64::NAN),
+            Expr::Neg(x) => NumExpr::Neg(Box::new(self.expr(x, b))),
+            Expr::Op(op, x, y) => bin(self, *op, x, y),
+        };
+        e.simplify()
+    }
+
+    fn dnf(&self, g: Gf) -> Result<Vec<Condition>, Diagnostic> {
+        let mut out = vec![Condition::default()];
+        match g {
+            Gf::False => return Ok(Vec::new()),
+            Gf::True => {}
+            Gf::Lit(f, true) => out[0].pos.push(f),
+            Gf::Lit(f, false) => out[0].neg.push(f),
+            Gf::Num(n) => out[0].num.push(n),
+            Gf::And(parts) => {
+                for p in parts {
+                    let alts = self.dnf(p)?;
+                    let mut next = Vec::new();
+                    for base in &out {
+                        for a in &alts {
+                            let mut c = base.clone();
+                            c.pos.extend(&a.pos);
+                            c.neg.extend(&a.neg);
+                            c.num.extend(a.num.iter().cloned());
+                            next.push(c);
+                        }
+                    }
+                    if next.len() > self.options.max_alternatives {
+                        return Err(self.too_many_alternatives());
+                    }
+                    out = next;
+                }
+            }
+            Gf::Or(parts) => {
+                out.clear();
+                for p in parts {
+                    out.extend(self.dnf(p)?);
+                }
+                if out.len() > self.options.max_alternatives {
+                    return Err(self.too_many_alternatives());
+                }
+            }
+        }
+        // A condition needing a fact and its negation never holds.
+        out.retain_mut(|c| {
+            c.normalize();
+            !c.pos.iter().any(|f| c.neg.binary_search(f).is_ok())
+        });
+        Ok(out)
+    }
+
+    fn too_many_alternatives(&self) -> Diagnostic {
+        Diagnostic::error(
+            codes::E_TOO_LARGE,
+            format!(
+                "a condition has more than {} alternatives in disjunctive normal form",
+                self.options.max_alternatives
+            ),
+        )
+        .with_help("simplify the disjunctions or existential quantifiers of the condition")
+    }
+
+    // ----- reachability ---------------------------------------------------
+
+    fn join_atoms(a: &Action) -> Vec<&Atom> {
+        let mut atoms = Vec::new();
+        match &a.body {
+            ActionBody::Instant { precondition, .. } => conjunct_atoms(precondition, &mut atoms),
+            ActionBody::Durative(d) => {
+                conjunct_atoms(&d.at_start, &mut atoms);
+                let own: Vec<&Atom> = d
+                    .start_effects
+                    .iter()
+                    .filter_map(|e| match &e.kind {
+                        EffectKind::Add(at) if e.forall.is_empty() => Some(at),
+                        _ => None,
+                    })
+                    .collect();
+                let mut later = Vec::new();
+                conjunct_atoms(&d.over_all, &mut later);
+                conjunct_atoms(&d.at_end, &mut later);
+                atoms.extend(later.into_iter().filter(|at| !own.contains(at)));
+            }
+        }
+        atoms
+    }
+
+    fn relaxed_applicable(&mut self, a: &Action, b: &mut Binding) -> bool {
+        let conds: Vec<&pddl::Condition> = match &a.body {
+            ActionBody::Instant { precondition, .. } => vec![precondition],
+            ActionBody::Durative(d) => vec![&d.at_start, &d.over_all, &d.at_end],
+        };
+        // Over-all and at-end atoms the action's own start adds hold.
+        let mut extra = Vec::new();
+        if let ActionBody::Durative(d) = &a.body {
+            for e in &d.start_effects {
+                if let (EffectKind::Add(at), true) = (&e.kind, e.forall.is_empty())
+                    && let Some(g) = Self::ground_atom(at, b)
+                    && self.reached.insert(g.clone())
+                {
+                    extra.push(g);
+                }
+            }
+        }
+        let ok = conds
+            .iter()
+            .all(|c| self.cond(c, &a.vars, b, Mode::Relaxed, true) != Gf::False);
+        for g in extra {
+            self.reached.remove(&g);
+        }
+        ok
+    }
+
+    fn add_reached(&mut self, g: GroundAtom, changed: &mut [bool]) {
+        if !self.static_pred[g.predicate.index()] && self.reached.insert(g.clone()) {
+            changed[g.predicate.index()] = true;
+            self.by_pred[g.predicate.index()].push(g.args);
+        }
+    }
+
+    fn reach(&mut self, stats: &mut GroundStats) -> Result<Vec<(usize, Vec<ObjectId>)>, Diagnostic> {
+        let task = self.task;
+        let mut seen: FxHashSet<(usize, Vec<ObjectId>)> = FxHashSet::default();
+        let mut order = Vec::new();
+        let mut dirty = vec![true; task.actions.len()];
+        let join_preds: Vec<Vec<usize>> = task
+            .actions
+            .iter()
+            .map(|a| Self::join_atoms(a).iter().map(|at| at.predicate.index()).collect())
+            .collect();
+        // Schemas whose conditions mention no predicate at all are only
+        // dirty once; others when a predicate they read changes.
+        let reads: Vec<Vec<usize>> = task
+            .actions
+            .iter()
+            .map(|a| {
+                let mut p = Vec::new();
+                let conds: Vec<&pddl::Condition> = match &a.body {
+                    ActionBody::Instant { precondition, .. } => vec![precondition],
+                    ActionBody::Durative(d) => vec![&d.at_start, &d.over_all, &d.at_end],
+                };
+                for c in conds {
+                    predicates_in(c, &mut p);
+                }
+                p
+            })
+            .collect();
+        loop {
+            stats.rounds += 1;
+            let mut changed = vec![false; task.predicates.len()];
+            let mut any = false;
+            for (ai, a) in task.actions.iter().enumerate() {
+                if !dirty[ai] {
+                    continue;
+                }
+                dirty[ai] = false;
+                let atoms = Self::join_atoms(a);
+                let mut found = Vec::new();
+                let mut b: Binding = vec![None; a.vars.len()];
+                self.join(a, &atoms, &mut vec![false; atoms.len()], &mut b, &mut found);
+                for args in found {
+                    if seen.contains(&(ai, args.clone())) {
+                        continue;
+                    }
+                    let mut b: Binding = vec![None; a.vars.len()];
+                    for (k, p) in a.params.iter().enumerate() {
+                        b[p.index()] = Some(args[k]);
+                    }
+                    if !self.relaxed_applicable(a, &mut b) {
+                        continue;
+                    }
+                    seen.insert((ai, args.clone()));
+                    order.push((ai, args));
+                    if order.len() > self.options.max_actions {
+                        return Err(Diagnostic::error(
+                            codes::E_TOO_LARGE,
+                            format!(
+                                "grounding exceeds {} actions",
+                                self.options.max_actions
+                            ),
+                        )
+                        .with_help("the problem is too large for this machine's grounder limit"));
+                    }
+                    any = true;
+                    for e in effects_of(a) {
+                        if let EffectKind::Add(at) = &e.kind {
+                            let mut eb = b.clone();
+                            let forall = e.forall.clone();
+                            let vars = &a.vars;
+                            let mut adds = Vec::new();
+                            self.for_each_binding(&forall, vars, &mut eb, &mut |_, eb| {
+                                if let Some(g) = Self::ground_atom(at, eb) {
+                                    adds.push(g);
+                                }
+                            });
+                            for g in adds {
+                                self.add_reached(g, &mut changed);
+                            }
+                        }
+                    }
+                }
+            }
+            for (ai, preds) in reads.iter().enumerate() {
+                if preds.iter().chain(&join_preds[ai]).any(|p| changed[*p]) {
+                    dirty[ai] = true;
+                }
+            }
+            if !any || !dirty.iter().any(|d| *d) {
+                break;
+            }
+        }
+        Ok(order)
+    }
+
+    /// Enumerates parameter bindings that satisfy the join atoms against
+    /// reached (and static) atoms, then fills unbound parameters by type.
+    fn join(
+        &self,
+        a: &Action,
+        atoms: &[&Atom],
+        used: &mut [bool],
+        b: &mut Binding,
+        out: &mut Vec<Vec<ObjectId>>,
+    ) {
+        // Pick the unused atom with the most bound arguments, then the
+        // smallest extension.
+        let mut best: Option<(usize, usize, usize)> = None;
+        for (i, at) in atoms.iter().enumerate() {
+            if used[i] {
+                continue;
+            }
+            let bound = at
+                .args
+                .iter()
+                .filter(|t| Self::resolve(t, b).is_some())
+                .count();
+            let size = self.by_pred[at.predicate.index()].len();
+            let better = match best {
+                None => true,
+                Some((_, bb, bs)) => bound > bb || (bound == bb && size < bs),
+            };
+            if better {
+                best = Some((i, bound, size));
+            }
+        }
+        let Some((i, _, _)) = best else {
+            self.fill_params(a, 0, b, out);
+            return;
+        };
+        used[i] = true;
+        let at = atoms[i];
+        for tuple in &self.by_pred[at.predicate.index()] {
+            let mut newly = Vec::new();
+            let mut ok = true;
+            for (t, &o) in at.args.iter().zip(tuple) {
+                match t {
+                    Term::Object(x) => {
+                        if *x != o {
+                            ok = false;
+                            break;
+                        }
+                    }
+                    Term::Var(v) => match b[v.index()] {
+                        Some(x) if x != o => {
+                            ok = false;
+                            break;
+                        }
+                        Some(_) => {}
+                        None => {
+                            if !self.task.object_has_type(o, &a.vars[v.index()].types) {
+                                ok = false;
+                                break;
+                            }
+                            b[v.index()] = Some(o);
+                            newly.push(v.index());
+                        }
+                    },
+                }
+            }
+            if ok {
+                self.join(a, atoms, used, b, out);
+            }
+            for v in newly {
+                b[v] = None;
+            }
+        }
+        used[i] = false;
+    }
+
+    fn fill_params(&self, a: &Action, k: usize, b: &mut Binding, out: &mut Vec<Vec<ObjectId>>) {
+        if k == a.params.len() {
+            out.push(a.params.iter().filter_map(|p| b[p.index()]).collect());
+            return;
+        }
+        let p = a.params[k].index();
+        if b[p].is_some() {
+            self.fill_params(a, k + 1, b, out);
+            return;
+        }
+        for o in self.task.objects_of(&a.vars[p].types) {
+            b[p] = Some(o);
+            self.fill_params(a, k + 1, b, out);
+        }
+        b[p] = None;
+    }
+
+    // ----- instantiation --------------------------------------------------
+
+    fn instantiate(&mut self, bindings: &[(usize, Vec<ObjectId>)]) -> Result<(), Diagnostic> {
+        let task = self.task;
+        for (ai, args) in bindings {
+            let a = &task.actions[*ai];
+            let mut b: Binding = vec![None; a.vars.len()];
+            for (k, p) in a.params.iter().enumerate() {
+                b[p.index()] = Some(args[k]);
+            }
+            let mut name = a.name.clone();
+            for o in args {
+                name.push(' ');
+                name.push_str(&task.object(*o).name);
+            }
+            match &a.body {
+                ActionBody::Instant {
+                    precondition,
+                    effects,
+                } => {
+                    let g = self.cond(precondition, &a.vars, &mut b, Mode::Exact, true);
+                    let pres = self.dnf(g)?;
+                    if pres.is_empty() {
+                        continue;
+                    }
+                    let (eff, cond_eff) = self.effects(effects, a, &mut b)?;
+                    for pre in pres {
+                        self.out.actions.push(GroundAction {
+                            name: name.clone(),
+                            duration: None,
+                            start: Snap {
+                                pre,
+                                eff: eff.clone(),
+                                cond_eff: cond_eff.clone(),
+                            },
+                            over_all: Condition::default(),
+                            end: Snap::default(),
+                            cost: 0.0,
+                            artificial: false,
+                        });
+                    }
+                }
+                ActionBody::Durative(d) => {
+                    let gs = self.cond(&d.at_start, &a.vars, &mut b, Mode::Exact, true);
+                    let go = self.cond(&d.over_all, &a.vars, &mut b, Mode::Exact, true);
+                    let ge = self.cond(&d.at_end, &a.vars, &mut b, Mode::Exact, true);
+                    let (s, o, e) = (self.dnf(gs)?, self.dnf(go)?, self.dnf(ge)?);
+                    if s.is_empty() || o.is_empty() || e.is_empty() {
+                        continue;
+                    }
+                    let duration = self.duration(&d.duration, &b);
+                    let (start_eff, start_cond) = self.effects(&d.start_effects, a, &mut b)?;
+                    let (end_eff, end_cond) = self.effects(&d.end_effects, a, &mut b)?;
+                    for sp in &s {
+                        for op in &o {
+                            for ep in &e {
+                                self.out.actions.push(GroundAction {
+                                    name: name.clone(),
+                                    duration: Some(duration.clone()),
+                                    start: Snap {
+                                        pre: sp.clone(),
+                                        eff: start_eff.clone(),
+                                        cond_eff: start_cond.clone(),
+                                    },
+                                    over_all: op.clone(),
+                                    end: Snap {
+                                        pre: ep.clone(),
+                                        eff: end_eff.clone(),
+                                        cond_eff: end_cond.clone(),
+                                    },
+                                    cost: 0.0,
+                                    artificial: false,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            if self.out.actions.len() > self.options.max_actions {
+                return Err(Diagnostic::error(
+                    codes::E_TOO_LARGE,
+                    format!("grounding exceeds {} actions", self.options.max_actions),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn duration(&mut self, constraints: &[pddl::DurationConstraint], b: &Binding) -> DurationBounds {
+        let mut bounds = DurationBounds {
+            min: None,
+            max: None,
+        };
+        for c in constraints {
+            let v = self.expr(&c.value, b);
+            match c.op {
+                CompareOp::Eq => {
+                    bounds.min = Some(v.clone());
+                    bounds.max = Some(v);
+                }
+                CompareOp::Ge | CompareOp::Gt => bounds.min = Some(v),
+                CompareOp::Le | CompareOp::Lt => bounds.max = Some(v),
+            }
+        }
+        bounds
+    }
+
+    fn effects(
+        &mut self,
+        effects: &[pddl::Effect],
+        a: &Action,
+        b: &mut Binding,
+    ) -> Result<(Effect, Vec<ConditionalEffect>), Diagnostic> {
+        let mut eff = Effect::default();
+        let mut conditional: Vec<ConditionalEffect> = Vec::new();
+        for e in effects {
+            let forall = e.forall.clone();
+            let mut instances: Vec<(Gf, Effect)> = Vec::new();
+            self.for_each_binding(&forall, &a.vars, b, &mut |g, b| {
+                let when = g.cond(&e.condition, &a.vars, b, Mode::Exact, true);
+                if when == Gf::False {
+                    return;
+                }
+                let mut one = Effect::default();
+                match &e.kind {
+                    EffectKind::Add(at) => {
+                        if let Some(ga) = Self::ground_atom(at, b) {
+                            one.add.push(g.fact(ga));
+                        }
+                    }
+                    EffectKind::Delete(at) => {
+                        if let Some(ga) = Self::ground_atom(at, b)
+                            && g.reached.contains(&ga)
+                        {
+                            one.del.push(g.fact(ga));
+                        }
+                    }
+                    EffectKind::Numeric { op, fluent, value } => {
+                        let Some(args) = fluent
+                            .args
+                            .iter()
+                            .map(|t| Self::resolve(t, b))
+                            .collect::<Option<Vec<_>>>()
+                        else {
+                            return;
+                        };
+                        let id = g.fluent(GroundFluent {
+                            function: fluent.function,
+                            args,
+                        });
+                        let expr = g.expr(value, b);
+                        one.num.push(NumEffect {
+                            fluent: id,
+                            op: update(*op),
+                            expr,
+                        });
+                    }
+                }
+                if !one.is_empty() {
+                    instances.push((when, one));
+                }
+            });
+            for (when, one) in instances {
+                if when == Gf::True {
+                    eff.add.extend(one.add);
+                    eff.del.extend(one.del);
+                    eff.num.extend(one.num);
+                    continue;
+                }
+                let alts = self.dnf(when)?;
+                let numeric = !one.num.is_empty();
+                for (k, w) in alts.into_iter().enumerate() {
+                    if numeric && k > 0 {
+                        // Two alternatives holding at once would apply a
+                        // numeric update twice: keep the first only.
+                        self.warn_once(
+                            "a numeric conditional effect with a disjunctive condition uses only \
+                             its first alternative",
+                        );
+                        break;
+                    }
+                    conditional.push(ConditionalEffect {
+                        when: w,
+                        effect: one.clone(),
+                    });
+                }
+            }
+        }
+        eff.normalize();
+        Ok((eff, conditional))
+    }
+
+    fn warn_once(&mut self, message: &str) {
+        if !self.warnings.iter().any(|w| w.message == message) {
+            self.warnings
+                .push(Diagnostic::warning(codes::W_IGNORED, message.to_string()));
+        }
+    }
+
+    // ----- init, goals, metric --------------------------------------------
+
+    fn init_and_goals(&mut self) {
+        let task = self.task;
+        let mut init = Vec::new();
+        for f in &task.init.facts {
+            if !self.static_pred[f.predicate.index()] {
+                init.push(self.fact(f.clone()));
+            }
+        }
+        init.sort();
+        self.out.init = init;
+        for t in &task.init.timed {
+            match &t.event {
+                TimedEvent::Add(a) => {
+                    let fact = self.fact(a.clone());
+                    self.out.timed_literals.push(TimedLiteral {
+                        time: t.time,
+                        fact,
+                        value: true,
+                    });
+                }
+                TimedEvent::Delete(a) => {
+                    let fact = self.fact(a.clone());
+                    self.out.timed_literals.push(TimedLiteral {
+                        time: t.time,
+                        fact,
+                        value: false,
+                    });
+                }
+                TimedEvent::Assign(..) => self.warn_once(
+                    "numeric timed initial literals are not supported and were ignored",
+                ),
+            }
+        }
+        self.out
+            .timed_literals
+            .sort_by(|a, b| a.time.total_cmp(&b.time));
+        let vars = task.goals.vars.clone();
+        let mut goal = Condition::default();
+        for (k, item) in task.goals.items.iter().enumerate() {
+            let mut b: Binding = vec![None; vars.len()];
+            let g = self.cond(&item.condition, &vars, &mut b, Mode::Goal, true);
+            let alts = self.dnf(g).unwrap_or_default();
+            match item.reward {
+                None => {
+                    if alts.len() == 1 {
+                        if let Some(d) = item.deadline {
+                            for f in &alts[0].pos {
+                                self.out.goal_deadlines.push(GoalDeadline {
+                                    fact: *f,
+                                    deadline: d,
+                                });
+                            }
+                        }
+                        merge(&mut goal, &alts[0]);
+                    } else {
+                        let fact = self.disjunction(&format!("goal-{k}"), &alts);
+                        goal.pos.push(fact);
+                        self.out.goal_disjunctions.push(alts);
+                    }
+                }
+                Some(reward) => {
+                    let name = format!("goal-{k}");
+                    self.soft(name, alts, reward, item.deadline);
+                }
+            }
+        }
+        for p in &task.goals.preferences {
+            let reward = task.preference_costs.get(&p.name).copied().unwrap_or(0.0);
+            let forall = p.forall.clone();
+            let mut b: Binding = vec![None; vars.len()];
+            let mut instances = Vec::new();
+            self.for_each_binding(&forall, &vars, &mut b, &mut |g, b| {
+                instances.push(g.cond(&p.condition, &vars, b, Mode::Goal, true));
+            });
+            for gf in instances {
+                let alts = self.dnf(gf).unwrap_or_default();
+                self.soft(p.name.clone(), alts, reward, None);
+            }
+        }
+        goal.normalize();
+        self.out.goal = goal;
+        self.out.init_values = self
+            .fluent_keys
+            .iter()
+            .map(|k| task.init.values.get(k).copied().unwrap_or(f64::NAN))
+            .collect();
+    }
+
+    /// An artificial fact made true by one artificial action per
+    /// alternative (how the search reaches a disjunctive goal).
+    fn disjunction(&mut self, name: &str, alts: &[Condition]) -> FactId {
+        let fact = self.artificial_fact(format!("({name}-reached)"));
+        for (k, alt) in alts.iter().enumerate() {
+            self.out.actions.push(GroundAction {
+                name: format!("reach-{name}-{k}"),
+                duration: None,
+                start: Snap {
+                    pre: alt.clone(),
+                    eff: Effect {
+                        add: vec![fact],
+                        ..Effect::default()
+                    },
+                    cond_eff: Vec::new(),
+                },
+                over_all: Condition::default(),
+                end: Snap::default(),
+                cost: 0.0,
+                artificial: true,
+            });
+        }
+        fact
+    }
+
+    fn soft(&mut self, name: String, alts: Vec<Condition>, reward: f64, deadline: Option<f64>) {
+        let index = self.out.soft_goals.len();
+        let (condition, alternatives) = match alts.len() {
+            1 => (alts.into_iter().next().unwrap_or_default(), Vec::new()),
+            0 => {
+                let never = self.artificial_fact(format!("({name}-{index}-impossible)"));
+                (
+                    Condition {
+                        pos: vec![never],
+                        ..Condition::default()
+                    },
+                    Vec::new(),
+                )
+            }
+            _ => {
+                let fact = self.disjunction(&format!("{name}-{index}"), &alts);
+                (
+                    Condition {
+                        pos: vec![fact],
+                        ..Condition::default()
+                    },
+                    alts,
+                )
+            }
+        };
+        self.out.soft_goals.push(SoftGoal {
+            name,
+            condition,
+            alternatives,
+            reward,
+            deadline,
+        });
+    }
+
+    fn metric(&mut self) {
+        let Some(m) = &self.task.metric else { return };
+        let expr = self.metric_expr(&m.expr);
+        self.out.metric = Some(Metric {
+            minimize: !m.maximize,
+            expr,
+        });
+    }
+
+    fn metric_expr(&mut self, e: &Expr) -> MetricExpr {
+        let bx = Box::new;
+        match e {
+            Expr::Number(n) => MetricExpr::Const(*n),
+            Expr::TotalTime => MetricExpr::TotalTime,
+            Expr::Duration => MetricExpr::Const(0.0),
+            Expr::IsViolated(name) => {
+                let ids: Vec<usize> = (0..self.out.soft_goals.len())
+                    .filter(|&i| self.out.soft_goals[i].name.eq_ignore_ascii_case(name))
+                    .collect();
+                ids.into_iter()
+                    .map(MetricExpr::Violated)
+                    .reduce(|a, b| MetricExpr::Add(bx(a), bx(b)))
+                    .unwrap_or(MetricExpr::Const(0.0))
+            }
+            Expr::Fluent(_) => match self.expr(e, &Vec::new()) {
+                NumExpr::Fluent(f) => MetricExpr::Fluent(f),
+                NumExpr::Const(c) => MetricExpr::Const(if c.is_nan() { 0.0 } else { c }),
+                _ => MetricExpr::Const(0.0),
+            },
+            Expr::Neg(x) => MetricExpr::Sub(bx(MetricExpr::Const(0.0)), bx(self.metric_expr(x))),
+            Expr::Op(op, x, y) => {
+                let (x, y) = (bx(self.metric_expr(x)), bx(self.metric_expr(y)));
+                match op {
+                    BinOp::Add => MetricExpr::Add(x, y),
+                    BinOp::Sub => MetricExpr::Sub(x, y),
+                    BinOp::Mul => MetricExpr::Mul(x, y),
+                    BinOp::Div => MetricExpr::Div(x, y),
+                }
+            }
+        }
+    }
+
+    /// Sets each action's cost: how much its constant fluent updates raise
+    /// the metric (made "lower is better"), by the metric's linear
+    /// coefficients.
+    fn set_costs(&mut self) {
+        let Some(m) = &self.out.metric else { return };
+        let sign = if m.minimize { 1.0 } else { -1.0 };
+        let coeffs: Vec<f64> = (0..self.fluent_keys.len())
+            .map(|f| sign * linear_coefficient(&m.expr, FluentId(f as u32)))
+            .collect();
+        for a in &mut self.out.actions {
+            let mut cost = 0.0;
+            for e in a.start.eff.num.iter().chain(&a.end.eff.num) {
+                let c = coeffs.get(e.fluent.0 as usize).copied().unwrap_or(0.0);
+                if let Some(k) = e.expr.as_const() {
+                    match e.op {
+                        UpdateOp::Increase => cost += c * k,
+                        UpdateOp::Decrease => cost -= c * k,
+                        _ => {}
+                    }
+                }
+            }
+            a.cost = cost;
+        }
+    }
+}
+
+fn merge(into: &mut Condition, c: &Condition) {
+    into.pos.extend(&c.pos);
+    into.neg.extend(&c.neg);
+    into.num.extend(c.num.iter().cloned());
+}
+
+fn predicates_in(c: &pddl::Condition, out: &mut Vec<usize>) {
+    use pddl::Condition as C;
+    match c {
+        C::Atom(a) => out.push(a.predicate.index()),
+        C::Not(x) | C::Forall(_, x) | C::Exists(_, x) | C::Preference(_, x) | C::Timed(_, x) => {
+            predicates_in(x, out)
+        }
+        C::And(xs) | C::Or(xs) => xs.iter().for_each(|x| predicates_in(x, out)),
+        C::Imply(x, y) => {
+            predicates_in(x, out);
+            predicates_in(y, out);
+        }
+        C::True | C::Equal(..) | C::Compare(..) => {}
+    }
+}
+
+fn linear_coefficient(e: &MetricExpr, f: FluentId) -> f64 {
+    match e {
+        MetricExpr::Fluent(g) if *g == f => 1.0,
+        MetricExpr::Add(a, b) => linear_coefficient(a, f) + linear_coefficient(b, f),
+        MetricExpr::Sub(a, b) => linear_coefficient(a, f) - linear_coefficient(b, f),
+        MetricExpr::Mul(a, b) => match (a.as_ref(), b.as_ref()) {
+            (MetricExpr::Const(c), x) | (x, MetricExpr::Const(c)) => c * linear_coefficient(x, f),
+            _ => 0.0,
+        },
+        MetricExpr::Div(a, b) => match b.as_ref() {
+            MetricExpr::Const(c) if *c != 0.0 => linear_coefficient(a, f) / c,
+            _ => 0.0,
+        },
+        _ => 0.0,
+    }
+}
+
+fn compare(op: CompareOp) -> Cmp {
+    match op {
+        CompareOp::Eq => Cmp::Eq,
+        CompareOp::Lt => Cmp::Lt,
+        CompareOp::Le => Cmp::Le,
+        CompareOp::Gt => Cmp::Gt,
+        CompareOp::Ge => Cmp::Ge,
+    }
+}
+
+fn negate_num(c: NumCond) -> Gf {
+    let flip = |cmp| NumCond {
+        cmp,
+        lhs: c.lhs.clone(),
+        rhs: c.rhs.clone(),
+    };
+    match c.cmp {
+        Cmp::Lt => Gf::Num(flip(Cmp::Ge)),
+        Cmp::Le => Gf::Num(flip(Cmp::Gt)),
+        Cmp::Gt => Gf::Num(flip(Cmp::Le)),
+        Cmp::Ge => Gf::Num(flip(Cmp::Lt)),
+        Cmp::Eq => or(vec![Gf::Num(flip(Cmp::Lt)), Gf::Num(flip(Cmp::Gt))]),
+    }
+}
+
+fn update(op: AssignOp) -> UpdateOp {
+    match op {
+        AssignOp::Assign => UpdateOp::Assign,
+        AssignOp::Increase => UpdateOp::Increase,
+        AssignOp::Decrease => UpdateOp::Decrease,
+        AssignOp::ScaleUp => UpdateOp::ScaleUp,
+        AssignOp::ScaleDown => UpdateOp::ScaleDown,
+    }
+}
