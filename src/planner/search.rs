@@ -364,10 +364,23 @@ impl Keyer {
         for &f in &self.key_fluents {
             k.push(s.values[f].to_bits());
         }
-        k.push(s.running.len() as u64);
-        for r in &s.running {
-            k.push(r.action.0 as u64);
-            k.push(((r.end() - s.now) * 1e6).round() as i64 as u64);
+        // Running actions as a set with remaining times rounded to 0.01:
+        // starting A then B or B then A (ε apart) is one state.
+        let mut running: Vec<(u64, u64)> = s
+            .running
+            .iter()
+            .map(|r| {
+                (
+                    r.action.0 as u64,
+                    ((r.end() - s.now) * 100.0).round() as i64 as u64,
+                )
+            })
+            .collect();
+        running.sort_unstable();
+        k.push(running.len() as u64);
+        for (a, t) in running {
+            k.push(a);
+            k.push(t);
         }
         k.push(s.next_literal as u64);
         if self.absolute_time {

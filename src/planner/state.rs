@@ -14,7 +14,7 @@
 
 use super::facts::FactSet;
 use super::mutex::{Touch, mutex};
-use crate::ground::{ActionId, Condition, ConditionalEffect, Effect, GroundTask, Snap};
+use crate::ground::{ActionId, Condition, ConditionalEffect, Effect, FactId, GroundTask, Snap};
 
 /// The separation between happenings that interfere (PDDL 2.1 ε).
 pub const EPSILON: f64 = 0.001;
@@ -76,12 +76,56 @@ pub enum Step {
     Advance,
 }
 
+fn ever_added(task: &GroundTask) -> Vec<bool> {
+    let mut added = vec![false; task.facts.len()];
+    for a in &task.actions {
+        for snap in [&a.start, &a.end] {
+            let effects = std::iter::once(&snap.eff).chain(snap.cond_eff.iter().map(|c| &c.effect));
+            for e in effects {
+                for f in &e.add {
+                    added[f.0 as usize] = true;
+                }
+            }
+        }
+    }
+    for t in &task.timed_literals {
+        if t.value {
+            added[t.fact.0 as usize] = true;
+        }
+    }
+    added
+}
+
+fn achievers(task: &GroundTask) -> Vec<Vec<ActionId>> {
+    let mut by_fact = vec![Vec::new(); task.facts.len()];
+    for (i, a) in task.actions.iter().enumerate() {
+        for snap in [&a.start, &a.end] {
+            let effects = std::iter::once(&snap.eff).chain(snap.cond_eff.iter().map(|c| &c.effect));
+            for e in effects {
+                for f in &e.add {
+                    by_fact[f.0 as usize].push(ActionId(i as u32));
+                }
+            }
+        }
+    }
+    for v in &mut by_fact {
+        v.sort();
+        v.dedup();
+    }
+    by_fact
+}
+
 /// The precomputed facts about a task the successor function needs.
 pub struct Dynamics<'t> {
     /// The task.
     pub task: &'t GroundTask,
     end_touch: Vec<Touch>,
     literal_touch: Vec<Touch>,
+    /// Whether some action or timed literal can add each fact (facts never
+    /// added, once false, stay false).
+    ever_added: Vec<bool>,
+    /// Actions adding each fact (at start or end, conditionally or not).
+    achievers: Vec<Vec<ActionId>>,
     /// Whether sequential (classical) steps are 1 time unit apart.
     pub sequential: bool,
 }
@@ -99,7 +143,56 @@ impl<'t> Dynamics<'t> {
                 .map(|t| Touch::of_literal(t.fact, t.value))
                 .collect(),
             sequential: !task.is_temporal(),
+            ever_added: ever_added(task),
+            achievers: achievers(task),
         }
+    }
+
+    /// Whether `f`, false (or about to be deleted), could be made true again
+    /// by some action that is not provably dead in `s` (an action is dead
+    /// when it needs a fact that is false and that nothing ever adds).
+    fn re_addable(&self, s: &State, f: FactId) -> bool {
+        self.achievers[f.0 as usize].iter().any(|&a| {
+            let act = self.task.action(a);
+            act.start
+                .pre
+                .pos
+                .iter()
+                .all(|p| s.facts.contains(*p) || self.ever_added[p.0 as usize])
+        }) || self.task.timed_literals[s.next_literal..]
+            .iter()
+            .any(|t| t.value && t.fact == f)
+    }
+
+    /// Whether an action starting now and ending at `end` is doomed: a
+    /// pending event before its end deletes a fact its invariant or end
+    /// condition needs, or its own end deletes a fact a running action's
+    /// invariant needs before that action ends, and nothing could re-add
+    /// the fact.
+    fn doomed(&self, s: &State, a: ActionId, end: f64) -> bool {
+        let act = self.task.action(a);
+        let needs = |f: &FactId| act.over_all.pos.contains(f) || act.end.pre.pos.contains(f);
+        for r in &s.running {
+            let other = self.task.action(r.action);
+            if r.end() < end - SAME_TIME {
+                if other.end.eff.del.iter().any(|f| needs(f) && !self.re_addable(s, *f)) {
+                    return true;
+                }
+            } else if r.end() > end + SAME_TIME
+                && act
+                    .end
+                    .eff
+                    .del
+                    .iter()
+                    .any(|f| other.over_all.pos.contains(f) && !self.re_addable(s, *f))
+            {
+                return true;
+            }
+        }
+        self.task.timed_literals[s.next_literal..]
+            .iter()
+            .take_while(|t| t.time < end - SAME_TIME)
+            .any(|t| !t.value && needs(&t.fact) && !self.re_addable(s, t.fact))
     }
 
     /// The initial state.
@@ -228,7 +321,7 @@ impl<'t> Dynamics<'t> {
                 return None;
             }
             let end = h + duration;
-            if !self.end_fits(s, a, end) {
+            if !self.end_fits(s, a, end) || self.doomed(s, a, end) {
                 return None;
             }
             let r = Running {
