@@ -5,8 +5,11 @@
 
 mod check;
 mod fs;
+mod ground;
 mod output;
 mod sim;
+mod plan;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -38,6 +41,12 @@ enum Command {
     Check(check::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
+    /// Ground a planning task by relaxed reachability and print it.
+    Ground(ground::Args),
+    /// Plan: print a temporal plan in the IPC format.
+    Plan(plan::Args),
+    /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
+    Validate(validate::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -53,6 +62,9 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Sim(args) => sim::run(args),
+        Command::Ground(args) => ground::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Validate(args) => validate::run(args),
     };
     ExitCode::from(status)
 }
