@@ -11,17 +11,28 @@ use cindy::sim::{SimConfig, Simulator, load_map};
 use cindy::source::SourceId;
 
 fn map(name: &str) -> cindy::sim::MapModel {
-    let path = format!("{}/domains/usar/maps/{name}.map", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/domains/usar/maps/{name}.map",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(&path).unwrap();
     let (model, diags) = load_map(&text, SourceId(0));
     assert!(diags.is_empty(), "{diags:?}");
     model.unwrap()
 }
 
-fn medkit_owqg(quantifier: Quantifier, over: &[(&str, &str)], closure_room: &str, goals: Vec<GoalTemplate>) -> Owqg {
+fn medkit_owqg(
+    quantifier: Quantifier,
+    over: &[(&str, &str)],
+    closure_room: &str,
+    goals: Vec<GoalTemplate>,
+) -> Owqg {
     Owqg {
         quantifier,
-        over: over.iter().map(|(v, t)| (v.to_string(), t.to_string())).collect(),
+        over: over
+            .iter()
+            .map(|(v, t)| (v.to_string(), t.to_string()))
+            .collect(),
         sense: ("mk".into(), "medkit".into()),
         closure: Template::parse("lookedfor", &["?mk", closure_room]),
         facts: vec![
@@ -45,13 +56,22 @@ fn soft(predicate: &str, args: &[&str], reward: f64) -> GoalTemplate {
 fn run(map_name: &str, owqgs: Vec<Owqg>) -> (Execution, OpenProblem) {
     let model = map(map_name);
     let domain = Domain::usar();
-    let mut problem = problem_from_map(map_name, &domain, &export(&model, &Knowledge::of_map(&model)));
+    let mut problem = problem_from_map(
+        map_name,
+        &domain,
+        &export(&model, &Knowledge::of_map(&model)),
+    );
     for o in owqgs {
         problem.add_owqg(o);
     }
     let mut grounder = Grounder::new(domain);
     let mut world = Simulator::new(model, SimConfig { seed: 0 });
-    let run = execute(&mut world, &mut grounder, &mut problem, &ExecConfig::default());
+    let run = execute(
+        &mut world,
+        &mut grounder,
+        &mut problem,
+        &ExecConfig::default(),
+    );
     for (k, round) in run.rounds.iter().enumerate() {
         if let Err(e) = validate_round(round) {
             panic!("round {} prefix is invalid: {e}\n{run}", k + 1);
@@ -62,7 +82,12 @@ fn run(map_name: &str, owqgs: Vec<Owqg>) -> (Execution, OpenProblem) {
 
 #[test]
 fn s1_medkit_in_the_current_room_is_found_and_delivered() {
-    let owqg = medkit_owqg(Quantifier::Forall, &[], "r1", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Forall,
+        &[],
+        "r1",
+        vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
+    );
     let (run, _) = run("s1", vec![owqg]);
     let text = run.to_string();
     insta::assert_snapshot!(text);
@@ -74,21 +99,41 @@ fn statuses(run: &Execution) -> Vec<String> {
 
 #[test]
 fn s1_medkit_absent_is_reported_and_the_robot_stops() {
-    let owqg = medkit_owqg(Quantifier::Forall, &[], "r1", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Forall,
+        &[],
+        "r1",
+        vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
+    );
     let (run, problem) = run("s1-faulted", vec![owqg]);
-    assert!(!problem.objects.contains_key("medkit!1"), "the runtime object left");
-    assert!(matches!(run.goals.values().next().map(|g| &g.status), Some(GoalStatus::Failed { .. })));
+    assert!(
+        !problem.objects.contains_key("medkit!1"),
+        "the runtime object left"
+    );
+    assert!(matches!(
+        run.goals.values().next().map(|g| &g.status),
+        Some(GoalStatus::Failed { .. })
+    ));
     insta::assert_snapshot!(run.to_string());
 }
 
 #[test]
 fn s3_every_room_is_searched_and_each_find_rewarded() {
-    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![soft("found", &["?mk", "?r"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Forall,
+        &[("r", "room")],
+        "?r",
+        vec![soft("found", &["?mk", "?r"], 100.0)],
+    );
     let (run, problem) = run("s3", vec![owqg]);
     for mk in ["mk1", "mk2"] {
         assert!(problem.objects.contains_key(mk), "{mk} was sensed");
     }
-    let achieved = run.goals.values().filter(|g| matches!(g.status, GoalStatus::Achieved { .. })).count();
+    let achieved = run
+        .goals
+        .values()
+        .filter(|g| matches!(g.status, GoalStatus::Achieved { .. }))
+        .count();
     assert_eq!(achieved, 2, "{}", statuses(&run).join("\n"));
     insta::assert_snapshot!(run.to_string());
 }
@@ -98,42 +143,92 @@ fn s3_with_a_small_reward_skips_rooms_that_do_not_pay() {
     let g = soft("found", &["?mk", "?r"], 12.0);
     let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![g]);
     let (run, _) = run("s3", vec![owqg]);
-    let skipped = run.goals.values().filter(|g| matches!(g.status, GoalStatus::Skipped { .. })).count();
+    let skipped = run
+        .goals
+        .values()
+        .filter(|g| matches!(g.status, GoalStatus::Skipped { .. }))
+        .count();
     assert!(skipped > 0, "{run}");
     insta::assert_snapshot!(run.to_string());
 }
 
 #[test]
 fn s3_faulted_replans_after_failed_sensing_and_a_relocated_medkit() {
-    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "room")], "?r", vec![soft("found", &["?mk", "?r"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Forall,
+        &[("r", "room")],
+        "?r",
+        vec![soft("found", &["?mk", "?r"], 100.0)],
+    );
     let (run, problem) = run("s3-faulted", vec![owqg]);
-    assert!(problem.objects.contains_key("mk2"), "mk2 was found in r6\n{run}");
+    assert!(
+        problem.objects.contains_key("mk2"),
+        "mk2 was found in r6\n{run}"
+    );
     insta::assert_snapshot!(run.to_string());
 }
 
 #[test]
 fn s4_existential_drops_the_other_rooms_once_the_medkit_is_found() {
-    let owqg = medkit_owqg(Quantifier::Exists, &[("r", "room")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Exists,
+        &[("r", "room")],
+        "?r",
+        vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
+    );
     let (run, problem) = run("s4", vec![owqg]);
-    let open = problem.instances.values().filter(|i| i.state == cindy::owq::InstanceState::Open).count();
+    let open = problem
+        .instances
+        .values()
+        .filter(|i| i.state == cindy::owq::InstanceState::Open)
+        .count();
     assert_eq!(open, 0, "{problem}");
-    assert!(run.goals.values().any(|g| g.atom.to_string() == "(has cmdrZ mk1)" && matches!(g.status, GoalStatus::Achieved { .. })), "{run}");
+    assert!(
+        run.goals
+            .values()
+            .any(|g| g.atom.to_string() == "(has cmdrZ mk1)"
+                && matches!(g.status, GoalStatus::Achieved { .. })),
+        "{run}"
+    );
     insta::assert_snapshot!(run.to_string());
 }
 
 #[test]
 fn s4_endroom_approximation_still_works() {
-    let owqg = medkit_owqg(Quantifier::Forall, &[("r", "endroom")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Forall,
+        &[("r", "endroom")],
+        "?r",
+        vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
+    );
     let (run, _) = run("s4", vec![owqg]);
-    let first = run.rounds[0].replan.cut.sensing.as_ref().map(|s| s.name.clone());
+    let first = run.rounds[0]
+        .replan
+        .cut
+        .sensing
+        .as_ref()
+        .map(|s| s.name.clone());
     assert_eq!(first.as_deref(), Some("lookfor cindy medkit!1 r4"));
     insta::assert_snapshot!(run.to_string());
 }
 
 #[test]
 fn s4_faulted_finds_the_medkit_elsewhere_and_follows_the_commander() {
-    let owqg = medkit_owqg(Quantifier::Exists, &[("r", "room")], "?r", vec![soft("has", &["cmdrZ", "?mk"], 100.0)]);
+    let owqg = medkit_owqg(
+        Quantifier::Exists,
+        &[("r", "room")],
+        "?r",
+        vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
+    );
     let (run, _) = run("s4-faulted", vec![owqg]);
-    assert!(run.goals.values().any(|g| matches!(&g.status, GoalStatus::Skipped { cause: cindy::executive::SkipCause::Superseded(_) })), "{run}");
+    assert!(
+        run.goals.values().any(|g| matches!(
+            &g.status,
+            GoalStatus::Skipped {
+                cause: cindy::executive::SkipCause::Superseded(_)
+            }
+        )),
+        "{run}"
+    );
     insta::assert_snapshot!(run.to_string());
 }

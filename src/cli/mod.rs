@@ -4,11 +4,12 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod execute;
 mod fs;
 mod ground;
 mod output;
-mod sim;
 mod plan;
+mod sim;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -39,6 +40,8 @@ struct Cli {
 enum Command {
     /// Check knowledge bases (.kb) and planning files (.pddl) for mistakes.
     Check(check::Args),
+    /// Run the executive against a scripted observation file.
+    Execute(execute::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
     /// Ground a planning task by relaxed reachability and print it.
@@ -61,6 +64,7 @@ pub fn main() -> ExitCode {
     };
     let status = match cli.command {
         Command::Check(args) => check::run(args),
+        Command::Execute(args) => execute::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Ground(args) => ground::run(args),
         Command::Plan(args) => plan::run(args),

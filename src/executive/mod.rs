@@ -14,6 +14,7 @@
 //! ends when the planner has nothing left to do, the world rejects a
 //! command, or the round limit is hit; [`Execution`] says which.
 
+pub mod observed;
 mod status;
 mod timeline;
 

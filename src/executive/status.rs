@@ -1,9 +1,7 @@
 //! Goal status bookkeeping: achieved, pursuing, skipped (with the reason),
 //! failed, or replaced by goals on a real object.
 
-use crate::owq::{
-    Excluded, GoalId, GoalSource, InstanceState, OpenProblem, Replan, SenseReport,
-};
+use crate::owq::{Excluded, GoalId, GoalSource, InstanceState, OpenProblem, Replan, SenseReport};
 use crate::planner::psp::SkipReason;
 use crate::world::{Atom, Time};
 use std::collections::BTreeMap;
@@ -141,7 +139,12 @@ impl Statuses {
             let by: Vec<GoalId> = problem
                 .goals
                 .iter()
-                .filter(|(_, g)| g.source == GoalSource::Owqg { instance: *instance })
+                .filter(|(_, g)| {
+                    g.source
+                        == GoalSource::Owqg {
+                            instance: *instance,
+                        }
+                })
                 .map(|(id, _)| *id)
                 .collect();
             let closure = problem

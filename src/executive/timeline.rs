@@ -197,7 +197,11 @@ impl fmt::Display for Event {
             } => {
                 write!(f, "[{at}] plan {round} ({reason})")?;
                 if let Some(nb) = net_benefit {
-                    write!(f, ", net benefit {}", fmt_time(if nb.abs() < 5e-4 { 0.0 } else { *nb }))?;
+                    write!(
+                        f,
+                        ", net benefit {}",
+                        fmt_time(if nb.abs() < 5e-4 { 0.0 } else { *nb })
+                    )?;
                 }
                 if let Some(s) = sensing {
                     write!(f, ", cut after {s} ({cut} steps dropped)")?;

@@ -237,7 +237,11 @@ impl fmt::Display for Domain {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "domain {}", self.name)?;
         for s in &self.schemas {
-            let ps: Vec<String> = s.params.iter().map(|(v, t)| format!("?{v} - {t}")).collect();
+            let ps: Vec<String> = s
+                .params
+                .iter()
+                .map(|(v, t)| format!("?{v} - {t}"))
+                .collect();
             writeln!(f, "  {} ({})", s.name, ps.join(" "))?;
         }
         Ok(())

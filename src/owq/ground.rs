@@ -202,11 +202,19 @@ impl Grounder {
             .map(|l| l.template.predicate.as_str())
             .filter(|p| self.statics.contains(*p))
             .collect();
-        for a in problem.facts.iter().filter(|a| reads.contains(a.predicate.as_str())) {
+        for a in problem
+            .facts
+            .iter()
+            .filter(|a| reads.contains(a.predicate.as_str()))
+        {
             a.hash(&mut h);
         }
         if let DurationSpec::Function(f) = &schema.duration {
-            for (a, v) in problem.values.iter().filter(|(a, _)| a.predicate == f.predicate) {
+            for (a, v) in problem
+                .values
+                .iter()
+                .filter(|(a, _)| a.predicate == f.predicate)
+            {
                 a.hash(&mut h);
                 v.to_bits().hash(&mut h);
             }
@@ -373,7 +381,14 @@ impl Grounder {
         let mut names: BTreeSet<Atom> = BTreeSet::new();
         for a in &actions {
             for p in [&a.start, &a.over_all, &a.end] {
-                names.extend(p.pos.iter().chain(&p.neg).chain(&p.add).chain(&p.del).cloned());
+                names.extend(
+                    p.pos
+                        .iter()
+                        .chain(&p.neg)
+                        .chain(&p.add)
+                        .chain(&p.del)
+                        .cloned(),
+                );
             }
         }
         names.extend(
@@ -472,6 +487,7 @@ impl Grounder {
                             neg: Vec::new(),
                             num: Vec::new(),
                         },
+                        alternatives: Vec::new(),
                         reward,
                         deadline: relative,
                     });

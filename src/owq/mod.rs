@@ -22,13 +22,15 @@ pub mod cut;
 pub mod domain;
 pub mod from_map;
 pub mod ground;
+pub mod lower;
 pub mod problem;
 pub mod sense;
 
 pub use cut::{Cut, cut_after_sensing};
-pub use from_map::problem_from_map;
 pub use domain::{Domain, DurationSpec, Literal, Part, Schema};
+pub use from_map::problem_from_map;
 pub use ground::{AtomAction, Excluded, GroundStats, Grounded, Grounder};
+pub use lower::from_task;
 pub use problem::{
     Binding, Goal, GoalId, GoalSource, GoalTemplate, Instance, InstanceId, InstanceState, Object,
     OpenProblem, Origin, Owqg, Quantifier, Template, Term,

@@ -320,7 +320,9 @@ impl OpenProblem {
         let quantified: Vec<InstanceId> = self
             .instances
             .iter()
-            .filter(|(_, i)| i.state == InstanceState::Open && i.binding.values().any(|v| v == name))
+            .filter(|(_, i)| {
+                i.state == InstanceState::Open && i.binding.values().any(|v| v == name)
+            })
             .map(|(id, _)| *id)
             .collect();
         for id in quantified {
@@ -363,7 +365,10 @@ impl OpenProblem {
 
     /// Changes a goal's absolute deadline. False if unknown.
     pub fn set_deadline(&mut self, id: GoalId, deadline: Option<f64>) -> bool {
-        self.goals.get_mut(&id).map(|g| g.deadline = deadline).is_some()
+        self.goals
+            .get_mut(&id)
+            .map(|g| g.deadline = deadline)
+            .is_some()
     }
 
     /// Moves the clock forward to `time` (never backwards).
@@ -385,7 +390,8 @@ impl OpenProblem {
     pub fn existential_satisfied(&self, owqg: usize) -> bool {
         self.owqgs[owqg].quantifier == Quantifier::Exists
             && self.instances.values().any(|i| {
-                i.owqg == owqg && matches!(&i.state, InstanceState::Closed { found } if !found.is_empty())
+                i.owqg == owqg
+                    && matches!(&i.state, InstanceState::Closed { found } if !found.is_empty())
             })
     }
 
@@ -569,7 +575,9 @@ impl fmt::Display for OpenProblem {
             let binding: Vec<String> = i.binding.iter().map(|(k, v)| format!("?{k}={v}")).collect();
             let state = match &i.state {
                 InstanceState::Open => "open".to_string(),
-                InstanceState::Closed { found } if found.is_empty() => "closed, nothing found".into(),
+                InstanceState::Closed { found } if found.is_empty() => {
+                    "closed, nothing found".into()
+                }
                 InstanceState::Closed { found } => format!("closed, found {}", found.join(" ")),
                 InstanceState::Dropped { reason } => format!("dropped: {reason}"),
             };

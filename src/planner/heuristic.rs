@@ -193,7 +193,11 @@ impl Relaxed {
                 }
             }
         }
-        let fire = |o: usize, c: f64, cost: &mut Vec<f64>, support: &mut Vec<u32>, heap: &mut BinaryHeap<_>| {
+        let fire = |o: usize,
+                    c: f64,
+                    cost: &mut Vec<f64>,
+                    support: &mut Vec<u32>,
+                    heap: &mut BinaryHeap<_>| {
             let total = c + self.op_cost(task, o, model);
             for &f in &self.ops[o].add {
                 if total < cost[f as usize] {
@@ -208,11 +212,7 @@ impl Relaxed {
                 fire(o, 0.0, &mut cost, &mut support, &mut heap);
             }
         }
-        let mut goals_left = goal.map(|g| {
-            g.iter()
-                .filter(|f| cost[f.0 as usize] != 0.0)
-                .count()
-        });
+        let mut goals_left = goal.map(|g| g.iter().filter(|f| cost[f.0 as usize] != 0.0).count());
         let mut done = vec![false; self.n_facts];
         while let Some(Reverse((Cost(c), f))) = heap.pop() {
             let fi = f as usize;

@@ -175,7 +175,13 @@ impl<'t> Dynamics<'t> {
         for r in &s.running {
             let other = self.task.action(r.action);
             if r.end() < end - SAME_TIME {
-                if other.end.eff.del.iter().any(|f| needs(f) && !self.re_addable(s, *f)) {
+                if other
+                    .end
+                    .eff
+                    .del
+                    .iter()
+                    .any(|f| needs(f) && !self.re_addable(s, *f))
+                {
                     return true;
                 }
             } else if r.end() > end + SAME_TIME
@@ -258,11 +264,7 @@ impl<'t> Dynamics<'t> {
     /// The time of the next pending event (action end or timed literal).
     pub fn next_event(&self, s: &State) -> Option<f64> {
         let end = s.running.first().map(Running::end);
-        let til = self
-            .task
-            .timed_literals
-            .get(s.next_literal)
-            .map(|t| t.time);
+        let til = self.task.timed_literals.get(s.next_literal).map(|t| t.time);
         match (end, til) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
@@ -362,14 +364,16 @@ impl<'t> Dynamics<'t> {
         for r in &s.running {
             let e = r.end();
             if (e - end).abs() < EPSILON - SAME_TIME {
-                if (e - end).abs() > SAME_TIME
-                    || mutex(mine, &self.end_touch[r.action.0 as usize])
+                if (e - end).abs() > SAME_TIME || mutex(mine, &self.end_touch[r.action.0 as usize])
                 {
                     return false;
                 }
             }
         }
-        for (i, t) in self.task.timed_literals[s.next_literal..].iter().enumerate() {
+        for (i, t) in self.task.timed_literals[s.next_literal..]
+            .iter()
+            .enumerate()
+        {
             if (t.time - end).abs() < EPSILON - SAME_TIME
                 && ((t.time - end).abs() > SAME_TIME
                     || mutex(mine, &self.literal_touch[s.next_literal + i]))

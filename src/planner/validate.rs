@@ -112,10 +112,7 @@ impl Checker<'_> {
             return Some(format!("{} does not hold", self.task.fact_name(*f)));
         }
         if let Some(f) = c.neg.iter().find(|f| self.facts[f.0 as usize]) {
-            return Some(format!(
-                "{} holds but must not",
-                self.task.fact_name(*f)
-            ));
+            return Some(format!("{} holds but must not", self.task.fact_name(*f)));
         }
         if let Some(n) = c.num.iter().find(|n| !n.holds(&self.values, duration)) {
             let text = crate::ground::expr::Named {
