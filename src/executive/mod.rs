@@ -78,6 +78,7 @@ pub fn execute(
     config: &ExecConfig,
 ) -> Execution {
     let mut run = Run {
+        last_closed: Vec::new(),
         events: Vec::new(),
         rounds: Vec::new(),
         statuses: Statuses::default(),
@@ -130,6 +131,8 @@ pub fn execute(
 }
 
 struct Run {
+    /// Instances closed by the last update, with what was found.
+    last_closed: Vec<(crate::owq::InstanceId, String, Vec<String>)>,
     events: Vec<Event>,
     rounds: Vec<Round>,
     statuses: Statuses,
@@ -188,7 +191,12 @@ impl Run {
                 }
                 Outcome::Succeeded => {
                     apply_expected(problem, action);
-                    if let Some(reason) = self.absorb(problem, result.end, &result.observations) {
+                    let reason = self.absorb(problem, result.end, &result.observations);
+                    if action.sensing {
+                        credit_finds(problem, action, &self.last_closed);
+                        self.statuses.observe_problem(problem, result.end);
+                    }
+                    if let Some(reason) = reason {
                         return Ok(reason);
                     }
                 }
@@ -205,6 +213,7 @@ impl Run {
         observations: &[Observation],
     ) -> Option<ReplanReason> {
         let report = apply_observations(problem, observations);
+        self.last_closed = report.closed.clone();
         self.statuses.observe_report(problem, &report);
         self.statuses.observe_problem(problem, at);
         if !report.is_news() {
@@ -235,6 +244,43 @@ fn apply_expected(problem: &mut OpenProblem, action: &crate::owq::AtomAction) {
         for a in &part.add {
             problem.add_fact(a.clone());
         }
+    }
+}
+
+/// A sensing action that found a real object for a runtime one did, for
+/// that object, what it optimistically promised for the runtime object
+/// (`(found medkit!1 r1)` becomes `(found mk1 r1)`); the closure itself
+/// stays with the runtime object.
+fn credit_finds(
+    problem: &mut OpenProblem,
+    action: &crate::owq::AtomAction,
+    closed: &[(crate::owq::InstanceId, String, Vec<String>)],
+) {
+    let closure_predicates: Vec<&str> = problem
+        .owqgs
+        .iter()
+        .map(|o| o.closure.predicate.as_str())
+        .collect();
+    let mut credited = Vec::new();
+    for (_, runtime, found) in closed {
+        for atom in action.start.add.iter().chain(&action.end.add) {
+            if !atom.args.contains(runtime) || closure_predicates.contains(&atom.predicate.as_str())
+            {
+                continue;
+            }
+            for real in found {
+                let mut a = atom.clone();
+                for x in &mut a.args {
+                    if x == runtime {
+                        *x = real.clone();
+                    }
+                }
+                credited.push(a);
+            }
+        }
+    }
+    for a in credited {
+        problem.add_fact(a);
     }
 }
 

@@ -1,0 +1,79 @@
+//! `cindy execute` on the USAR problems (domains/usar/problems) against the
+//! observation files of tests/fixtures/execute: `<problem>--<case>.obs` runs
+//! `<problem>.pddl`. Each timeline is snapshotted; the command itself
+//! validates every plan prefix and exits non-zero if one is invalid.
+
+use std::path::Path;
+use std::process::Command;
+
+fn cindy(args: &[&str]) -> (String, String, i32) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cindy"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        out.status.code().unwrap_or(-1),
+    )
+}
+
+#[test]
+fn every_observation_fixture_runs_to_a_valid_timeline() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/execute");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "obs"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 8);
+    for f in files {
+        let name = f.file_stem().unwrap().to_string_lossy().into_owned();
+        let problem = name.split("--").next().unwrap();
+        let obs = format!("tests/fixtures/execute/{name}.obs");
+        let pddl = format!("domains/usar/problems/{problem}.pddl");
+        let (out, err, code) = cindy(&[
+            "execute",
+            "domains/usar/domain.pddl",
+            &pddl,
+            "--observations",
+            &obs,
+        ]);
+        assert_eq!(code, 0, "{name}: {err}\n{out}");
+        assert!(!out.contains("; invalid"), "{name}\n{out}");
+        insta::assert_snapshot!(name, out);
+    }
+}
+
+#[test]
+fn json_timeline_has_events_goals_and_stop() {
+    let (out, _, code) = cindy(&[
+        "execute",
+        "domains/usar/domain.pddl",
+        "domains/usar/problems/s1.pddl",
+        "--observations",
+        "tests/fixtures/execute/s1--found.obs",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["stop"]["cause"], "nothing-to-do");
+    assert_eq!(v["goals"]["g1"]["status"]["status"], "achieved");
+    assert!(v["events"].as_array().unwrap().len() > 5);
+}
+
+#[test]
+fn malformed_observation_files_are_diagnosed_with_positions() {
+    let (out, err, code) = cindy(&[
+        "execute",
+        "domains/usar/domain.pddl",
+        "domains/usar/problems/s1.pddl",
+        "--observations",
+        "tests/fixtures/execute/err/bad.obs",
+    ]);
+    assert_eq!(code, 1, "{out}");
+    insta::assert_snapshot!(err);
+}
