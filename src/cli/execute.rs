@@ -151,3 +151,82 @@ fn durations(
         None => 0.0,
     })
 }
+
+/// `cindy plan` on a problem with `:open` blocks: compiles the OWQGs into
+/// runtime objects, plans, and prints the plan with the point where
+/// execution stops for sensing. `None` when the problem has no `:open`
+/// block (or does not load: `cindy plan` reports that itself).
+pub(super) fn plan_open_world(
+    domain: &std::path::Path,
+    problem: &std::path::Path,
+    format: Format,
+    timeout: f64,
+) -> Option<u8> {
+    let mut sources = Sources::new();
+    let d = read_source(&mut sources, domain).ok()?;
+    let p = read_source(&mut sources, problem).ok()?;
+    let (task, _) = crate::pddl::load(
+        &sources.get(d).text.clone(),
+        d,
+        &sources.get(p).text.clone(),
+        p,
+    );
+    let task = task.filter(|t| !t.open.is_empty())?;
+    let (domain, problem) = match from_task(&task) {
+        Ok(x) => x,
+        Err(errors) => {
+            print_diagnostics(&errors, &sources, format);
+            return Some(EXIT_ERRORS);
+        }
+    };
+    let config = PlanConfig {
+        limits: Limits {
+            time: Some(Duration::from_secs_f64(timeout.max(0.001))),
+            ..Limits::default()
+        },
+        anytime: false,
+    };
+    let mut grounder = Grounder::new(domain);
+    let round = crate::owq::replan(&mut grounder, &problem, &config);
+    match format {
+        Format::Json => {
+            let value = serde_json::json!({
+                "outcome": round.outcome,
+                "prefix": round.cut.prefix,
+                "sensing": round.cut.sensing.as_ref().map(|s| s.name.clone()),
+                "runtime_objects": problem.instances.values().map(|i| i.runtime.clone()).collect::<Vec<_>>(),
+            });
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&value).unwrap_or_default()
+            );
+        }
+        Format::Human => {
+            for i in problem.instances.values() {
+                println!("; runtime object {} (system generated)", i.runtime);
+            }
+            if let Some(best) = &round.outcome.best {
+                print!("{}", best.plan);
+                println!(
+                    "; makespan {}, net benefit {}",
+                    crate::planner::plan::fmt_time(best.value.makespan),
+                    crate::ground::expr::fmt_num(best.value.net_benefit)
+                );
+            }
+            if let Some(s) = &round.cut.sensing {
+                println!(
+                    "; execute up to and including {s}: {} step(s), then replan on what it senses",
+                    round.cut.prefix.steps.len()
+                );
+            }
+            for s in &round.outcome.skipped {
+                println!("; soft goal {} skipped: {}", s.name, s.reason);
+            }
+        }
+    }
+    Some(if round.outcome.best.is_some() {
+        EXIT_OK
+    } else {
+        EXIT_ERRORS
+    })
+}

@@ -93,6 +93,11 @@ pub fn run(args: Args) -> u8 {
         eprintln!("error: --timeout must be a positive number of seconds");
         return EXIT_USAGE;
     }
+    if let Some(code) =
+        super::execute::plan_open_world(&args.domain, &args.problem, args.format, args.timeout)
+    {
+        return code;
+    }
     let started = std::time::Instant::now();
     let loaded = match load_and_ground(&args.domain, &args.problem, args.format) {
         Ok(l) => l,

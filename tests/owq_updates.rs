@@ -1,0 +1,172 @@
+//! The problem-update API and OWQG compilation, at the level of the
+//! problem dump: runtime objects for known and later-discovered objects,
+//! closure, existential drop, and the goal changes the executive relies on.
+
+use cindy::owq::*;
+use cindy::world::{Atom, Observation};
+
+fn usar() -> OpenProblem {
+    let mut p = OpenProblem::new("t");
+    for (t, parent) in Domain::usar().types {
+        p.add_type(&t, &parent);
+    }
+    p.add_object("cindy", "robot", Origin::Known);
+    p.add_object("h", "hallway", Origin::Known);
+    for r in ["r1", "r2"] {
+        p.add_object(r, "room", Origin::Known);
+        for (a, b) in [("h", r), (r, "h")] {
+            p.add_fact(Atom::new("connected", &[a, b]));
+            p.set_value(Atom::new("distance", &[a, b]), 3.0);
+        }
+    }
+    p.add_fact(Atom::new("at", &["cindy", "h"]));
+    p.add_fact(Atom::new("handempty", &["cindy"]));
+    p
+}
+
+fn owqg(q: Quantifier) -> Owqg {
+    Owqg {
+        quantifier: q,
+        over: vec![("r".into(), "room".into())],
+        sense: ("mk".into(), "medkit".into()),
+        closure: Template::parse("lookedfor", &["?mk", "?r"]),
+        facts: vec![Template::parse("hascolor", &["?mk", "white"])],
+        goals: vec![GoalTemplate {
+            template: Template::parse("found", &["?mk", "?r"]),
+            reward: Some(100.0),
+            deadline: None,
+        }],
+    }
+}
+
+fn found(mk: &str, room: &str, runtime: &str) -> Vec<Observation> {
+    vec![
+        Observation::NewObject {
+            name: mk.into(),
+            type_name: "medkit".into(),
+        },
+        Observation::Holds {
+            atom: Atom::new("at", &[mk, room]),
+        },
+        Observation::Holds {
+            atom: Atom::new("hascolor", &[mk, "white"]),
+        },
+        Observation::Holds {
+            atom: Atom::new("lookedfor", &[runtime, room]),
+        },
+    ]
+}
+
+#[test]
+fn forall_owqg_makes_runtime_objects_and_new_rooms_get_theirs() {
+    let mut p = usar();
+    let made = p.add_owqg(owqg(Quantifier::Forall));
+    assert_eq!(made.len(), 2);
+    let later = p.add_object("r3", "endroom", Origin::Sensed);
+    assert_eq!(
+        later.len(),
+        1,
+        "a room discovered later gets a runtime object"
+    );
+    insta::assert_snapshot!(p.to_string());
+}
+
+#[test]
+fn closure_replaces_the_runtime_object_by_what_was_sensed() {
+    let mut p = usar();
+    p.add_owqg(owqg(Quantifier::Forall));
+    let report = apply_observations(&mut p, &found("mk1", "r1", "medkit!1"));
+    assert_eq!(report.closed.len(), 1);
+    assert!(!p.objects.contains_key("medkit!1"));
+    assert!(
+        p.goals
+            .values()
+            .any(|g| g.atom == Atom::new("found", &["mk1", "r1"]))
+    );
+    assert!(
+        p.objects.contains_key("medkit!2"),
+        "the other room stays open"
+    );
+    insta::assert_snapshot!(format!("{report}\n{p}"));
+}
+
+#[test]
+fn a_sensed_object_that_does_not_match_the_description_is_not_the_medkit() {
+    let mut p = usar();
+    p.add_owqg(owqg(Quantifier::Forall));
+    let obs = vec![
+        Observation::NewObject {
+            name: "x".into(),
+            type_name: "medkit".into(),
+        },
+        Observation::Holds {
+            atom: Atom::new("at", &["x", "r1"]),
+        },
+        Observation::Holds {
+            atom: Atom::new("hascolor", &["x", "red"]),
+        },
+        Observation::Holds {
+            atom: Atom::new("lookedfor", &["medkit!1", "r1"]),
+        },
+    ];
+    let report = apply_observations(&mut p, &obs);
+    assert_eq!(report.closed[0].2, Vec::<String>::new());
+}
+
+#[test]
+fn existential_owqg_drops_the_other_instances_once_found() {
+    let mut p = usar();
+    p.add_owqg(owqg(Quantifier::Exists));
+    let report = apply_observations(&mut p, &found("mk1", "r2", "medkit!2"));
+    assert_eq!(report.dropped.len(), 1);
+    assert!(!p.objects.contains_key("medkit!1"));
+    assert!(
+        p.add_object("r9", "room", Origin::Sensed).is_empty(),
+        "satisfied: no new instances"
+    );
+}
+
+#[test]
+fn goal_updates_change_the_ground_task() {
+    let mut p = usar();
+    let g = p.add_goal(Goal {
+        atom: Atom::new("at", &["cindy", "r1"]),
+        reward: Some(10.0),
+        deadline: None,
+        source: GoalSource::Given,
+    });
+    let mut grounder = Grounder::new(Domain::usar());
+    assert_eq!(grounder.ground(&p).task.soft_goals.len(), 1);
+    p.set_reward(g, None);
+    let t = grounder.ground(&p);
+    assert_eq!((t.task.soft_goals.len(), t.hard.len()), (0, 1));
+    p.set_deadline(g, Some(5.0));
+    p.advance_to(6.0);
+    assert_eq!(
+        grounder.ground(&p).excluded.get(&g),
+        Some(&Excluded::DeadlinePassed)
+    );
+    p.remove_goal(g);
+    assert!(grounder.ground(&p).hard.is_empty());
+}
+
+#[test]
+fn regrounding_after_a_dynamic_update_reuses_every_schema() {
+    let mut p = usar();
+    p.add_owqg(owqg(Quantifier::Forall));
+    let mut grounder = Grounder::new(Domain::usar());
+    let first = grounder.ground(&p);
+    assert_eq!(first.stats.schemas_reused, 0);
+    p.remove_fact(&Atom::new("at", &["cindy", "h"]));
+    p.add_fact(Atom::new("at", &["cindy", "r1"]));
+    assert_eq!(grounder.ground(&p).stats.schemas_grounded, 0);
+    apply_observations(&mut p, &found("mk1", "r1", "medkit!1"));
+    let after = grounder.ground(&p);
+    assert_eq!(
+        after.stats.schemas_grounded, 3,
+        "move is reused; item schemas are not"
+    );
+    let removed = p.remove_object("r2");
+    let _ = removed;
+    assert!(!p.objects.contains_key("medkit!2"), "{p}");
+}
