@@ -171,11 +171,12 @@ impl ObservedWorld {
     fn due(&mut self, until: Time) -> Vec<Observation> {
         let mut out = Vec::new();
         for r in &mut self.rules {
-            if let Trigger::At(t) = r.trigger {
-                if !r.fired && Time::from_seconds(t) <= until {
-                    r.fired = true;
-                    out.extend(r.observations.iter().cloned());
-                }
+            if let Trigger::At(t) = r.trigger
+                && !r.fired
+                && Time::from_seconds(t) <= until
+            {
+                r.fired = true;
+                out.extend(r.observations.iter().cloned());
             }
         }
         out

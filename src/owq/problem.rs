@@ -491,7 +491,7 @@ impl OpenProblem {
             return;
         };
         self.objects.remove(&runtime);
-        let mentions = |a: &Atom| a.args.iter().any(|x| *x == runtime);
+        let mentions = |a: &Atom| a.args.contains(&runtime);
         self.facts.retain(|a| !mentions(a));
         self.values.retain(|a, _| !mentions(a));
         self.goals.retain(|_, g| !mentions(&g.atom));

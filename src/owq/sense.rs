@@ -9,9 +9,7 @@
 //! instantiated from the OWQG's templates. An existential OWQG that finds
 //! its object drops its other open instances.
 
-use super::problem::{
-    Binding, GoalId, InstanceId, InstanceState, OpenProblem, Origin, Quantifier, Term,
-};
+use super::problem::{Binding, GoalId, InstanceId, InstanceState, OpenProblem, Origin, Quantifier};
 use crate::world::{Atom, Observation};
 use std::collections::BTreeSet;
 use std::fmt;
@@ -202,6 +200,5 @@ fn matches_owqg(
         seen.iter()
             .any(|a| a.args.iter().any(|x| x == candidate) && a.args.iter().any(|x| x == p))
     });
-    let _ = Term::Var(String::new());
     described && placed
 }

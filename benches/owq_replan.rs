@@ -1,0 +1,100 @@
+//! Open-world replanning cost (issue 6).
+//!
+//! A hallway with `n` rooms off it (distances 2–11 s), the robot in the
+//! hallway, and 10 OWQGs, each "there should be a medkit in room k" for ten
+//! rooms spread over the map, each worth 100 when found. Measured:
+//! - `ground/cold/n`: grounding the problem with an empty cache;
+//! - `replan/after-one-observation/n`: after the robot sensed one room and
+//!   found nothing (the closure closes, the runtime object and its goal
+//!   leave), grounding (with the cache of the previous round) plus
+//!   planning plus cutting.
+//!
+//! Run: `cargo bench --bench owq_replan`. Figures go in benches/README.md.
+
+use cindy::owq::{
+    Domain, GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template,
+    apply_observations, replan,
+};
+use cindy::planner::PlanConfig;
+use cindy::world::{Atom, Observation};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::time::Duration;
+
+fn problem(rooms: usize) -> OpenProblem {
+    let mut p = OpenProblem::new(&format!("hall-{rooms}"));
+    for (t, parent) in Domain::usar().types {
+        p.add_type(&t, &parent);
+    }
+    p.add_object("cindy", "robot", Origin::Known);
+    p.add_object("hall", "hallway", Origin::Known);
+    for k in 0..rooms {
+        let r = format!("room{k}");
+        p.add_object(&r, "room", Origin::Known);
+        for (a, b) in [("hall", r.as_str()), (r.as_str(), "hall")] {
+            p.add_fact(Atom::new("connected", &[a, b]));
+            p.set_value(Atom::new("distance", &[a, b]), 2.0 + (k % 10) as f64);
+        }
+    }
+    p.add_fact(Atom::new("at", &["cindy", "hall"]));
+    p.add_fact(Atom::new("handempty", &["cindy"]));
+    for j in 0..10 {
+        let room = format!("room{}", j * rooms / 10);
+        p.add_owqg(Owqg {
+            quantifier: Quantifier::Forall,
+            over: Vec::new(),
+            sense: ("mk".into(), "medkit".into()),
+            closure: Template::parse("lookedfor", &["?mk", &room]),
+            facts: vec![Template::parse("hascolor", &["?mk", "white"])],
+            goals: vec![GoalTemplate {
+                template: Template::parse("found", &["?mk", &room]),
+                reward: Some(100.0),
+                deadline: None,
+            }],
+        });
+    }
+    p
+}
+
+/// The problem after the first round's sensing action found nothing.
+fn after_one_observation(rooms: usize) -> (Grounder, OpenProblem) {
+    let mut p = problem(rooms);
+    let mut grounder = Grounder::new(Domain::usar());
+    let first = replan(&mut grounder, &p, &PlanConfig::default());
+    let sensing = first.cut.sensing.expect("the first plan senses");
+    let args: Vec<&str> = sensing.name.split_whitespace().collect();
+    p.remove_fact(&Atom::new("at", &["cindy", "hall"]));
+    p.add_fact(Atom::new("at", &["cindy", args[3]]));
+    p.add_fact(Atom::new("lookedfor", &[args[2], args[3]]));
+    apply_observations(
+        &mut p,
+        &[Observation::Holds {
+            atom: Atom::new("lookedfor", &[args[2], args[3]]),
+        }],
+    );
+    (grounder, p)
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("owq");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for rooms in [10, 50, 100, 1000] {
+        let p = problem(rooms);
+        g.bench_function(format!("ground/cold/{rooms}"), |b| {
+            b.iter(|| Grounder::new(Domain::usar()).ground(&p))
+        });
+        let (grounder, p) = after_one_observation(rooms);
+        g.bench_function(format!("replan/after-one-observation/{rooms}"), |b| {
+            b.iter_batched(
+                || grounder.clone(),
+                |mut gr| replan(&mut gr, &p, &PlanConfig::default()),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
