@@ -31,6 +31,9 @@ pub struct Args {
     /// improvement.
     #[arg(long)]
     anytime: bool,
+    /// Evaluate successors eagerly (when generated) instead of lazily.
+    #[arg(long)]
+    eager: bool,
     /// Also write the best plan (IPC format only) to this file.
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -106,6 +109,11 @@ pub fn run(args: Args) -> u8 {
             nodes: args.nodes,
         },
         anytime: args.anytime,
+        evaluation: if args.eager {
+            planner::search::Evaluation::Eager
+        } else {
+            planner::search::Evaluation::Lazy
+        },
     };
     let human = args.format == Format::Human;
     let mut count = 0usize;

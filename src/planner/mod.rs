@@ -26,6 +26,7 @@ pub mod limits;
 mod mutex;
 pub mod plan;
 pub mod psp;
+pub mod schedule;
 pub mod search;
 pub mod state;
 pub mod validate;
@@ -41,6 +42,10 @@ use heuristic::Relaxed;
 use state::{Dynamics, Step};
 use std::time::{Duration, Instant};
 
+/// Expansions the first (concurrent) search gets before the sequential
+/// fallback runs.
+const FIRST_PHASE_NODES: u64 = 30_000;
+
 /// How to plan.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanConfig {
@@ -48,6 +53,8 @@ pub struct PlanConfig {
     pub limits: Limits,
     /// Keep improving after the first plan until a limit is hit.
     pub anytime: bool,
+    /// Lazy or eager evaluation of successors.
+    pub evaluation: search::Evaluation,
 }
 
 /// A plan with its value.
@@ -93,6 +100,7 @@ struct Driver<'t> {
     started: Instant,
     deadline: Option<Instant>,
     limits: Limits,
+    evaluation: search::Evaluation,
     stats: SearchStats,
     best: Option<FoundPlan>,
     improvements: Vec<FoundPlan>,
@@ -104,7 +112,11 @@ impl Driver<'_> {
             .map(|d| d.saturating_duration_since(Instant::now()))
     }
 
-    /// Runs one search for `goal` with a share of the remaining time.
+    /// Searches for `goal` with a share of the remaining time: a
+    /// concurrent search first; if it finds nothing in 30% of the share, a
+    /// sequential one (much smaller space; its plan is compressed by the
+    /// scheduler) for half of what is left; then concurrent again. Bounded
+    /// (anytime) searches are concurrent only.
     fn run(
         &mut self,
         goal: &Condition,
@@ -112,15 +124,64 @@ impl Driver<'_> {
         share: f64,
         on_improve: &mut dyn FnMut(&FoundPlan),
     ) -> StopReason {
-        let deadline = match self.remaining() {
-            Some(r) => Some(Instant::now() + r.mul_f64(share.clamp(0.0, 1.0))),
-            None => None,
+        let Some(left) = self.remaining() else {
+            return self.run_one(goal, bound, None, true, on_improve).0;
         };
+        let end = Instant::now() + left.mul_f64(share.clamp(0.0, 1.0));
+        if bound.is_some() || !self.dynamics.task.is_temporal() {
+            return self.run_one(goal, bound, Some(end), true, on_improve).0;
+        }
+        let part = |f: f64| {
+            let now = Instant::now();
+            now + end.saturating_duration_since(now).mul_f64(f)
+        };
+        let (stop, found) =
+            self.run_one_capped(goal, Some(part(0.3)), FIRST_PHASE_NODES, on_improve);
+        if found || stop.is_limit() && stop != StopReason::TimeLimit {
+            return stop;
+        }
+        let (stop, found) = self.run_one(goal, None, Some(part(0.5)), false, on_improve);
+        if found || stop.is_limit() && stop != StopReason::TimeLimit {
+            return stop;
+        }
+        self.run_one(goal, None, Some(end), true, on_improve).0
+    }
+
+    /// A concurrent search that also stops after `cap` expansions.
+    fn run_one_capped(
+        &mut self,
+        goal: &Condition,
+        deadline: Option<Instant>,
+        cap: u64,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> (StopReason, bool) {
+        let saved = self.limits.nodes;
+        let cap = self.stats.expanded.saturating_add(cap);
+        self.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
+        let (stop, found) = self.run_one(goal, None, deadline, true, on_improve);
+        self.limits.nodes = saved;
+        let own_cap = stop == StopReason::NodeLimit
+            && saved.is_none_or(|n| self.stats.expanded < n);
+        (if own_cap { StopReason::Exhausted } else { stop }, found)
+    }
+
+    /// Runs one search until `deadline`; returns why it stopped and whether
+    /// it found a plan.
+    fn run_one(
+        &mut self,
+        goal: &Condition,
+        bound: Option<f64>,
+        deadline: Option<Instant>,
+        concurrent: bool,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> (StopReason, bool) {
         let nodes = self
             .limits
             .nodes
             .map(|n| n.saturating_sub(self.stats.expanded));
         let query = search::Query {
+            evaluation: self.evaluation,
+            concurrent,
             goal,
             makespan_bound: bound,
             deadline,
@@ -130,22 +191,26 @@ impl Driver<'_> {
         let mut stats = SearchStats::default();
         let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
         self.stats.absorb(&stats);
+        let got = found.is_some();
         if let Some(found) = found {
             self.offer(&found.steps, on_improve);
         }
         if stop == StopReason::TimeLimit && self.remaining().is_some_and(|r| !r.is_zero()) {
             // Only this search's share ran out.
-            return StopReason::Exhausted;
+            return (StopReason::Exhausted, got);
         }
-        stop
+        (stop, got)
     }
 
     /// Turns steps into a plan, validates it, and keeps it if better.
     fn offer(&mut self, steps: &[Step], on_improve: &mut dyn FnMut(&FoundPlan)) -> bool {
         let plan = to_plan(self.dynamics.task, steps);
-        let value = match validate(self.dynamics.task, &plan.steps) {
-            Ok(v) => v,
-            Err(_) => return false,
+        let Ok(value) = validate(self.dynamics.task, &plan.steps) else {
+            return false;
+        };
+        let (plan, value) = match schedule::compress(self.dynamics.task, &plan) {
+            Some((p, v)) if v.makespan < value.makespan - 1e-9 && !better(self.dynamics.task, &value, &v) => (p, v),
+            _ => (plan, value),
         };
         let better = match &self.best {
             None => true,
@@ -225,6 +290,7 @@ pub fn plan_with(
         started,
         deadline: config.limits.time.map(|t| started + t),
         limits: config.limits.clone(),
+        evaluation: config.evaluation,
         stats: SearchStats::default(),
         best: None,
         improvements: Vec::new(),

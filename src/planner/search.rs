@@ -44,8 +44,25 @@ impl SearchStats {
     }
 }
 
+/// How states are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Evaluation {
+    /// Successors are queued under the parent's value and evaluated when
+    /// popped (fast when most successors are never expanded).
+    #[default]
+    Lazy,
+    /// Every successor is evaluated when generated (better ordering among
+    /// siblings, more evaluations).
+    Eager,
+}
+
 /// What one search is asked to do.
 pub struct Query<'a> {
+    /// Lazy or eager evaluation.
+    pub evaluation: Evaluation,
+    /// Whether actions may start while others run (else plans are
+    /// sequential and complete only without required concurrency).
+    pub concurrent: bool,
     /// The goal (hard goals plus the soft goals chosen for this search).
     pub goal: &'a Condition,
     /// Only plans with a makespan below this are wanted.
@@ -110,6 +127,9 @@ pub fn search(
     let keyer = Keyer::new(dynamics);
     let mut closed: FxHashSet<Box<[u64]>> = FxHashSet::default();
     closed.insert(keyer.key(&root));
+    if query.evaluation == Evaluation::Eager {
+        return eager(dynamics, relaxed, query, stats, &goal_facts, root, h0, keyer, closed);
+    }
     let mut nodes = vec![Node {
         state: root,
         parent: u32::MAX,
@@ -165,20 +185,14 @@ pub fn search(
         };
         let parent_state = &nodes[parent as usize].state;
         let child = match op {
-            Op::Start(a) => dynamics.start(parent_state, a),
+            Op::Start(a) => dynamics.start(parent_state, a, query.concurrent),
             Op::Advance => dynamics.advance(parent_state),
         };
         let Some((state, step)) = child else {
             continue;
         };
-        if let Some(bound) = query.makespan_bound {
-            let eventual = state
-                .running
-                .last()
-                .map_or(state.makespan, |r| r.end().max(state.makespan));
-            if eventual >= bound - EPSILON / 2.0 {
-                continue;
-            }
+        if over_bound(query, &state) {
+            continue;
         }
         if !closed.insert(keyer.key(&state)) {
             continue;
@@ -222,6 +236,128 @@ pub fn search(
     }
 }
 
+fn over_bound(query: &Query<'_>, state: &State) -> bool {
+    query.makespan_bound.is_some_and(|bound| {
+        let eventual = state
+            .running
+            .last()
+            .map_or(state.makespan, |r| r.end().max(state.makespan));
+        eventual >= bound - EPSILON / 2.0
+    })
+}
+
+/// Eager greedy best-first search with preferred operators: each successor
+/// is evaluated when generated.
+#[allow(clippy::too_many_arguments)]
+fn eager(
+    dynamics: &Dynamics<'_>,
+    relaxed: &Relaxed,
+    query: &Query<'_>,
+    stats: &mut SearchStats,
+    goal_facts: &[FactId],
+    root: State,
+    h0: super::heuristic::Estimate,
+    keyer: Keyer,
+    mut closed: FxHashSet<Box<[u64]>>,
+) -> (Option<Found>, StopReason) {
+    let task = dynamics.task;
+    let mut nodes = vec![Node {
+        state: root,
+        parent: u32::MAX,
+        step: Step::Advance,
+    }];
+    let mut helpful_of = vec![(h0.helpful, h0.needs_pending_end)];
+    type Q = BinaryHeap<Reverse<(u64, u64, u32)>>;
+    let (mut regular, mut preferred): (Q, Q) = (BinaryHeap::new(), BinaryHeap::new());
+    regular.push(Reverse((0, 0, 0)));
+    let mut counter = 0u64;
+    let mut best_h = h0.value;
+    let mut boost = 0i64;
+    let node_bytes = std::mem::size_of::<Node>()
+        + nodes[0].state.facts.bytes() * 2
+        + nodes[0].state.values.len() * 8
+        + 64;
+    let mut turn = 0u64;
+    loop {
+        turn += 1;
+        if turn % 64 == 0 {
+            if query.deadline.is_some_and(|d| Instant::now() >= d) {
+                return (None, StopReason::TimeLimit);
+            }
+            if query.memory_bytes.is_some_and(|m| nodes.len() * node_bytes > m) {
+                return (None, StopReason::MemoryLimit);
+            }
+        }
+        if query.nodes.is_some_and(|n| stats.expanded >= n) {
+            return (None, StopReason::NodeLimit);
+        }
+        let use_pref = !preferred.is_empty() && (boost > 0 || turn % 2 == 0 || regular.is_empty());
+        let entry = if use_pref {
+            boost -= 1;
+            preferred.pop()
+        } else {
+            regular.pop()
+        };
+        let Some(Reverse((_, _, id))) = entry else {
+            return (None, StopReason::Exhausted);
+        };
+        stats.expanded += 1;
+        let (helpful, needs_end) = std::mem::take(&mut helpful_of[id as usize]);
+        let parent = nodes[id as usize].state.clone();
+        let mut ops: Vec<Op> = (0..task.actions.len())
+            .map(|i| ActionId(i as u32))
+            .filter(|&a| dynamics.may_start(&parent, a))
+            .map(Op::Start)
+            .collect();
+        ops.push(Op::Advance);
+        for op in ops {
+            let child = match op {
+                Op::Start(a) => dynamics.start(&parent, a, query.concurrent),
+                Op::Advance => dynamics.advance(&parent),
+            };
+            let Some((state, step)) = child else { continue };
+            stats.generated += 1;
+            if over_bound(query, &state) || !closed.insert(keyer.key(&state)) {
+                continue;
+            }
+            let child_id = nodes.len() as u32;
+            if dynamics.is_goal(&state, query.goal) {
+                nodes.push(Node {
+                    state,
+                    parent: id,
+                    step,
+                });
+                return (Some(extract(nodes, child_id)), StopReason::Solved);
+            }
+            stats.evaluated += 1;
+            let Some(est) = relaxed.evaluate(task, &state, goal_facts, CostModel::Unit) else {
+                stats.dead_ends += 1;
+                continue;
+            };
+            if est.value < best_h {
+                best_h = est.value;
+                boost += 1000;
+            }
+            counter += 1;
+            let key = (est.value * 1000.0).round().max(0.0) as u64;
+            let is_pref = match op {
+                Op::Start(a) => helpful.binary_search(&a).is_ok(),
+                Op::Advance => needs_end || helpful.is_empty(),
+            };
+            if is_pref {
+                preferred.push(Reverse((key, counter, child_id)));
+            }
+            regular.push(Reverse((key, counter, child_id)));
+            nodes.push(Node {
+                state,
+                parent: id,
+                step,
+            });
+            helpful_of.push((est.helpful, est.needs_pending_end));
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn push_successors(
     dynamics: &Dynamics<'_>,
@@ -237,13 +373,11 @@ fn push_successors(
 ) {
     let key = (h * 1000.0).round().max(0.0) as u64;
     let task = dynamics.task;
-    for (i, a) in task.actions.iter().enumerate() {
-        if !a.start.pre.pos.iter().all(|f| state.facts.contains(*f))
-            || a.start.pre.neg.iter().any(|f| state.facts.contains(*f))
-        {
+    for i in 0..task.actions.len() {
+        let aid = ActionId(i as u32);
+        if !dynamics.may_start(state, aid) {
             continue;
         }
-        let aid = ActionId(i as u32);
         *counter += 1;
         stats.generated += 1;
         let entry = Reverse((key, *counter, id, Op::Start(aid)));

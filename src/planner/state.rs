@@ -126,6 +126,10 @@ pub struct Dynamics<'t> {
     ever_added: Vec<bool>,
     /// Actions adding each fact (at start or end, conditionally or not).
     achievers: Vec<Vec<ActionId>>,
+    /// Per action, the facts that must hold (and must not hold) for it to
+    /// start now: its at-start condition plus the part of its invariant its
+    /// own start does not establish.
+    start_needs: Vec<(Vec<FactId>, Vec<FactId>)>,
     /// Whether sequential (classical) steps are 1 time unit apart.
     pub sequential: bool,
 }
@@ -145,7 +149,25 @@ impl<'t> Dynamics<'t> {
             sequential: !task.is_temporal(),
             ever_added: ever_added(task),
             achievers: achievers(task),
+            start_needs: task
+                .actions
+                .iter()
+                .map(|a| {
+                    let mut pos = a.start.pre.pos.clone();
+                    pos.extend(a.over_all.pos.iter().filter(|f| !a.start.eff.add.contains(f)));
+                    let mut neg = a.start.pre.neg.clone();
+                    neg.extend(a.over_all.neg.iter().filter(|f| !a.start.eff.del.contains(f)));
+                    (pos, neg)
+                })
+                .collect(),
         }
+    }
+
+    /// Whether `a` may start in `s` as far as facts go (a cheap filter
+    /// before [`Dynamics::start`]).
+    pub fn may_start(&self, s: &State, a: ActionId) -> bool {
+        let (pos, neg) = &self.start_needs[a.0 as usize];
+        pos.iter().all(|f| s.facts.contains(*f)) && !neg.iter().any(|f| s.facts.contains(*f))
     }
 
     /// Whether `f`, false (or about to be deleted), could be made true again
@@ -291,9 +313,14 @@ impl<'t> Dynamics<'t> {
 
     /// Starts `a` in `s`, or `None` when it is not applicable now (its
     /// condition fails, its duration is undefined, it would break an
-    /// invariant, or its end would collide with another event).
-    pub fn start(&self, s: &State, a: ActionId) -> Option<(State, Step)> {
+    /// invariant, or its end would collide with another event). Without
+    /// `concurrent`, an action starts only when no other one runs (plans
+    /// are sequences; the scheduler compresses them afterwards).
+    pub fn start(&self, s: &State, a: ActionId, concurrent: bool) -> Option<(State, Step)> {
         let act = self.task.action(a);
+        if !concurrent && !s.running.is_empty() && !act.artificial {
+            return None;
+        }
         let h = s.now;
         if let Some(next) = self.next_event(s)
             && next < h + EPSILON - SAME_TIME
