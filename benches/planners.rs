@@ -1,1 +1,550 @@
-fn main() {}
+//! Benchmark: cindy's planner against peer planners on the IPC benchmarks,
+//! and cindy's grounder against Fast Downward's translator.
+//!
+//! ```sh
+//! bash /work/shared/tools/peers/setup.sh      # once: peers, VAL (venv in /tmp/peers-venv)
+//! cargo bench --bench planners -- --track temporal --problems p01,p02,p03,p04,p05 \
+//!     --engines cindy,kairos --timeout 60 --memory 4096
+//! cargo bench --bench planners -- --grounding            # classical track, vs FD translator
+//! ```
+//!
+//! Every plan of every engine is checked by VAL (`validate.sh`, `Validate -t
+//! 0.001`) and by `cindy validate`; a plan counts as solved only when VAL
+//! accepts it, and the two validators' verdicts are compared. Runs go one
+//! at a time (the machine is shared) under `timeout`, with `ulimit -v` for
+//! the native binaries. Results: `OUT/results.tsv` (one row per run) and
+//! `OUT/summary.md` (the tables, also printed).
+
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+const PEERS: &str = "/work/shared/tools/peers";
+const BENCH: &str = "/work/shared/benchmarks/ipc";
+
+struct Opts {
+    track: String,
+    problems: Vec<String>,
+    domains: Option<Vec<String>>,
+    engines: Vec<String>,
+    timeout: f64,
+    memory_mb: u64,
+    out: PathBuf,
+    grounding: bool,
+    venv: PathBuf,
+}
+
+fn parse_opts() -> Opts {
+    let mut o = Opts {
+        track: "temporal".into(),
+        problems: ["p01", "p02", "p03", "p04", "p05"].map(String::from).to_vec(),
+        domains: None,
+        engines: vec!["cindy".into(), "kairos".into()],
+        timeout: 60.0,
+        memory_mb: 4096,
+        out: PathBuf::from("/tmp/cindy-bench"),
+        grounding: false,
+        venv: PathBuf::from(std::env::var("PEERS_VENV").unwrap_or("/tmp/peers-venv".into())),
+    };
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let list = |s: &str| s.split(',').map(String::from).collect::<Vec<_>>();
+    let mut i = 0;
+    while i < args.len() {
+        let v = args.get(i + 1).cloned().unwrap_or_default();
+        match args[i].as_str() {
+            "--track" => o.track = v,
+            "--problems" => o.problems = list(&v),
+            "--domains" => o.domains = Some(list(&v)),
+            "--engines" => o.engines = list(&v),
+            "--timeout" => o.timeout = v.parse().unwrap_or(60.0),
+            "--memory" => o.memory_mb = v.parse().unwrap_or(4096),
+            "--out" => o.out = PathBuf::from(v),
+            "--grounding" => {
+                o.grounding = true;
+                i += 1;
+                continue;
+            }
+            other => {
+                eprintln!("unknown option {other}");
+                std::process::exit(2);
+            }
+        }
+        i += 2;
+    }
+    o
+}
+
+#[derive(Clone, Debug)]
+struct Run {
+    engine: String,
+    domain: String,
+    problem: String,
+    /// A plan came out.
+    plan: bool,
+    /// VAL's verdict.
+    val: Option<bool>,
+    /// cindy validate's verdict.
+    cindy_val: Option<bool>,
+    seconds: f64,
+    /// VAL's metric value.
+    value: Option<f64>,
+    makespan: Option<f64>,
+    note: String,
+}
+
+impl Run {
+    fn solved(&self) -> bool {
+        self.val == Some(true)
+    }
+}
+
+fn cindy_bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_cindy"))
+}
+
+/// Problem files of a track: (domain name, problem name, domain file, problem file).
+fn problems(o: &Opts, track: &str) -> Vec<(String, String, PathBuf, PathBuf)> {
+    let mut out = Vec::new();
+    let dir = Path::new(BENCH).join(track);
+    let mut domains: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map(|r| r.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.is_dir()).collect())
+        .unwrap_or_default();
+    domains.sort();
+    for d in domains {
+        let name = d.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+        if o.domains.as_ref().is_some_and(|ds| !ds.contains(&name)) {
+            continue;
+        }
+        for p in &o.problems {
+            let pf = d.join(format!("{p}.pddl"));
+            if !pf.exists() {
+                continue;
+            }
+            let own = d.join(format!("domain-{p}.pddl"));
+            let df = if own.exists() { own } else { d.join("domain.pddl") };
+            out.push((name.clone(), p.clone(), df, pf));
+        }
+    }
+    out
+}
+
+/// Runs a shell command with a wall-clock limit; returns (exit code, stdout, seconds).
+fn sh(cmd: &str, limit: f64) -> (i32, String, f64) {
+    let started = Instant::now();
+    let full = format!("timeout -k 5 {} bash -c {}", limit.ceil() as u64, shell_quote(cmd));
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(full)
+        .stdin(Stdio::null())
+        .stderr(Stdio::null())
+        .output();
+    let secs = started.elapsed().as_secs_f64();
+    match out {
+        Ok(o) => (
+            o.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&o.stdout).to_string(),
+            secs,
+        ),
+        Err(_) => (-1, String::new(), secs),
+    }
+}
+
+fn shell_quote(s: &str) -> String {
+    format!("'{}'", s.replace('\'', "'\\''"))
+}
+
+fn plan_makespan(text: &str) -> Option<f64> {
+    let mut m: Option<f64> = None;
+    for line in text.lines() {
+        let line = line.trim();
+        let Some((t, rest)) = line.split_once(':') else { continue };
+        let Ok(t) = t.trim().parse::<f64>() else { continue };
+        let d = rest
+            .split_once('[')
+            .and_then(|(_, r)| r.split_once(']'))
+            .and_then(|(d, _)| d.trim().parse::<f64>().ok())
+            .unwrap_or(0.0);
+        m = Some(m.map_or(t + d, |x: f64| x.max(t + d)));
+    }
+    m
+}
+
+fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (bool, f64, String, String) {
+    let plan_file = work.join("plan");
+    let _ = std::fs::remove_file(&plan_file);
+    let t = o.timeout;
+    let (d, p) = (df.display(), pf.display());
+    let ulimit = format!("ulimit -v {};", o.memory_mb * 1024);
+    let mut note = String::new();
+    let mut secs;
+    match engine {
+        "cindy" | "cindy-anytime" => {
+            let any = if engine == "cindy-anytime" { "--anytime" } else { "" };
+            let cmd = format!(
+                "{ulimit} exec {} plan {d} {p} --timeout {t} --memory {} {any} --output {} > {}/stdout",
+                cindy_bin().display(),
+                o.memory_mb,
+                plan_file.display(),
+                work.display()
+            );
+            let (_, _, s) = sh(&cmd, t + 10.0);
+            secs = s;
+        }
+        "kairos" | "kairos-anytime" => {
+            let any = if engine == "kairos" { "--no-anytime" } else { "--anytime" };
+            let base = work.join("kout");
+            let cmd = format!(
+                "rm -f {b} {b}.*; {ulimit} exec {}/bin/kairos solve {d} {p} --timeout {t} --threads 1 {any} --memory {} --output {b} > /dev/null",
+                o.venv.display(),
+                o.memory_mb,
+                b = base.display()
+            );
+            let (_, _, s) = sh(&cmd, t + 10.0);
+            secs = s;
+            // Anytime writes base.1, base.2, …: the last is the best.
+            let mut files: Vec<PathBuf> = std::fs::read_dir(work)
+                .map(|r| r.filter_map(Result::ok).map(|e| e.path()).collect())
+                .unwrap_or_default();
+            files.retain(|f| f.file_name().is_some_and(|n| n.to_string_lossy().starts_with("kout")));
+            files.sort_by_key(|f| {
+                f.extension()
+                    .and_then(|e| e.to_str())
+                    .and_then(|e| e.parse::<u32>().ok())
+                    .unwrap_or(0)
+            });
+            if let Some(last) = files.last() {
+                let _ = std::fs::copy(last, &plan_file);
+            }
+        }
+        peer => {
+            let cmd = format!(
+                "{}/bin/python {PEERS}/solve.py {peer} {d} {p} --timeout {t}",
+                o.venv.display()
+            );
+            let (_, stdout, s) = sh(&cmd, t + 20.0);
+            secs = s;
+            let mut plan = String::new();
+            for line in stdout.lines() {
+                if let Some(status) = line.strip_prefix("status=") {
+                    note = format!("status={status}");
+                    if let Some(solve) = line
+                        .split_whitespace()
+                        .find_map(|w| w.strip_prefix("solve_s="))
+                        .and_then(|v| v.parse::<f64>().ok())
+                    {
+                        secs = solve;
+                    }
+                } else if line.contains(": (") {
+                    plan.push_str(line);
+                    plan.push('\n');
+                }
+            }
+            if !plan.is_empty() {
+                let _ = std::fs::write(&plan_file, plan);
+            }
+        }
+    }
+    let text = std::fs::read_to_string(&plan_file).unwrap_or_default();
+    let has_plan = text.lines().any(|l| l.contains(": ("));
+    (has_plan, secs, text, note)
+}
+
+fn validate(o: &Opts, df: &Path, pf: &Path, plan: &Path) -> (Option<bool>, Option<f64>, Option<bool>) {
+    let cmd = format!(
+        "{PEERS}/validate.sh {} {} {}",
+        df.display(),
+        pf.display(),
+        plan.display()
+    );
+    let (rc, out, _) = sh(&cmd, 120.0);
+    let value = out
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("value="))
+        .and_then(|v| v.parse::<f64>().ok());
+    let cmd = format!(
+        "{} validate {} {} {} > /dev/null",
+        cindy_bin().display(),
+        df.display(),
+        pf.display(),
+        plan.display()
+    );
+    let (crc, _, _) = sh(&cmd, 120.0);
+    let _ = o;
+    (Some(rc == 0), value, Some(crc == 0))
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 })
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
+fn summary(o: &Opts, runs: &[Run]) -> String {
+    let mut s = String::new();
+    let engines = &o.engines;
+    let _ = writeln!(
+        s,
+        "## {} track, problems {}, {} s / {} MB per run\n",
+        o.track,
+        o.problems.join(" "),
+        o.timeout,
+        o.memory_mb
+    );
+    let mut by_domain: BTreeMap<&str, Vec<&Run>> = BTreeMap::new();
+    for r in runs {
+        by_domain.entry(&r.domain).or_default().push(r);
+    }
+    let _ = writeln!(s, "| domain | {} |", engines.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(engines.len()));
+    for (d, rs) in &by_domain {
+        let cells: Vec<String> = engines
+            .iter()
+            .map(|e| {
+                let mine: Vec<_> = rs.iter().filter(|r| &r.engine == e).collect();
+                let solved = mine.iter().filter(|r| r.solved()).count();
+                let invalid = mine.iter().filter(|r| r.plan && r.val == Some(false)).count();
+                if invalid > 0 {
+                    format!("{solved}/{} ({invalid} invalid)", mine.len())
+                } else {
+                    format!("{solved}/{}", mine.len())
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {d} | {} |", cells.join(" | "));
+    }
+    let totals: Vec<String> = engines
+        .iter()
+        .map(|e| {
+            let mine: Vec<_> = runs.iter().filter(|r| &r.engine == e).collect();
+            format!("**{}/{}**", mine.iter().filter(|r| r.solved()).count(), mine.len())
+        })
+        .collect();
+    let _ = writeln!(s, "| **total** | {} |\n", totals.join(" | "));
+    let _ = writeln!(s, "| engine | median time to a valid plan (s) | median makespan/value |");
+    let _ = writeln!(s, "|---|---|---|");
+    for e in engines {
+        let solved: Vec<&Run> = runs.iter().filter(|r| &r.engine == e && r.solved()).collect();
+        let _ = writeln!(
+            s,
+            "| {e} | {} | {} |",
+            fmt_opt(median(solved.iter().map(|r| r.seconds).collect()), 3),
+            fmt_opt(median(solved.iter().filter_map(|r| r.value).collect()), 3)
+        );
+    }
+    let Some(me) = engines.first() else { return s };
+    let _ = writeln!(
+        s,
+        "\nAgainst each peer, on the problems both solved (ratios {me}/peer; value = VAL's metric, lower is better for minimised metrics):\n"
+    );
+    let _ = writeln!(s, "| peer | both solved | median time ratio | median value ratio | {me} value within 10% of peer |");
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    let key = |r: &Run| (r.domain.clone(), r.problem.clone());
+    let mine: BTreeMap<_, &Run> = runs.iter().filter(|r| &r.engine == me && r.solved()).map(|r| (key(r), r)).collect();
+    for peer in engines.iter().skip(1) {
+        let mut times = Vec::new();
+        let mut values = Vec::new();
+        let mut within = 0;
+        let mut both = 0;
+        for r in runs.iter().filter(|r| &r.engine == peer && r.solved()) {
+            if let Some(m) = mine.get(&key(r)) {
+                both += 1;
+                times.push(m.seconds.max(1e-3) / r.seconds.max(1e-3));
+                if let (Some(a), Some(b)) = (m.value, r.value)
+                    && b.abs() > 1e-9
+                {
+                    values.push(a / b);
+                    if a <= b * 1.1 + 1e-9 {
+                        within += 1;
+                    }
+                }
+            }
+        }
+        let n = values.len();
+        let _ = writeln!(
+            s,
+            "| {peer} | {both} | {} | {} | {within}/{n} |",
+            fmt_opt(median(times), 3),
+            fmt_opt(median(values), 3),
+        );
+    }
+    let checked: Vec<&Run> = runs.iter().filter(|r| r.plan).collect();
+    let agree = checked.iter().filter(|r| r.val.is_some() && r.val == r.cindy_val).count();
+    let _ = writeln!(
+        s,
+        "\n`cindy validate` agrees with VAL on {agree}/{} plans (all engines).",
+        checked.len()
+    );
+    for r in checked.iter().filter(|r| r.val != r.cindy_val) {
+        let _ = writeln!(
+            s,
+            "- disagreement: {} {} {} (VAL {:?}, cindy {:?})",
+            r.engine, r.domain, r.problem, r.val, r.cindy_val
+        );
+    }
+    s
+}
+
+fn planners(o: &Opts) {
+    let probs = problems(o, &o.track);
+    let total = probs.len() * o.engines.len();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut runs = Vec::new();
+    let mut tsv = String::from("engine\tdomain\tproblem\tplan\tval\tcindy_val\tseconds\tvalue\tmakespan\tnote\n");
+    for (dn, pn, df, pf) in &probs {
+        for e in &o.engines {
+            bar.set_message(format!("{e} {dn} {pn}"));
+            let work = o.out.join("runs").join(&o.track).join(dn).join(format!("{pn}.{e}"));
+            let _ = std::fs::create_dir_all(&work);
+            let (has_plan, secs, text, note) = run_engine(o, e, df, pf, &work);
+            let (val, value, cindy_val) = if has_plan {
+                validate(o, df, pf, &work.join("plan"))
+            } else {
+                (None, None, None)
+            };
+            let r = Run {
+                engine: e.clone(),
+                domain: dn.clone(),
+                problem: pn.clone(),
+                plan: has_plan,
+                val,
+                cindy_val,
+                seconds: secs,
+                value,
+                makespan: plan_makespan(&text),
+                note,
+            };
+            let _ = writeln!(
+                tsv,
+                "{}\t{}\t{}\t{}\t{:?}\t{:?}\t{:.3}\t{}\t{}\t{}",
+                r.engine,
+                r.domain,
+                r.problem,
+                r.plan,
+                r.val,
+                r.cindy_val,
+                r.seconds,
+                fmt_opt(r.value, 3),
+                fmt_opt(r.makespan, 3),
+                r.note
+            );
+            runs.push(r);
+            bar.inc(1);
+            let _ = std::fs::write(o.out.join(format!("results-{}.tsv", o.track)), &tsv);
+        }
+    }
+    bar.finish_with_message("done");
+    let s = summary(o, &runs);
+    println!("{s}");
+    let _ = std::fs::write(o.out.join(format!("summary-{}.md", o.track)), s);
+}
+
+fn grounding(o: &Opts) {
+    let probs = problems(o, "classical");
+    let bar = ProgressBar::new(probs.len() as u64);
+    let mut s = String::from(
+        "| problem | cindy actions | FD operators (translated / instantiated) | cindy ground s | FD translate s |\n|---|---|---|---|---|\n",
+    );
+    let (mut ct, mut ft, mut fewer, mut faster) = (Vec::new(), Vec::new(), 0, 0);
+    for (dn, pn, df, pf) in &probs {
+        bar.set_message(format!("{dn} {pn}"));
+        let cmd = format!(
+            "{} ground {} {} --stats | grep '^;'",
+            cindy_bin().display(),
+            df.display(),
+            pf.display()
+        );
+        let (_, out, _) = sh(&cmd, 120.0);
+        let actions = out
+            .split("ground actions ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|n| n.parse::<u64>().ok());
+        let csecs = out
+            .split("total ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|n| n.parse::<f64>().ok());
+        let cmd = format!(
+            "cd /tmp && {}/bin/python -m fast_downward.translate {} {} --sas-file /tmp/cindy-bench-fd.sas",
+            o.venv.display(),
+            df.display(),
+            pf.display()
+        );
+        let (_, out, _) = sh(&cmd, 300.0);
+        let ops = out
+            .lines()
+            .find_map(|l| l.strip_prefix("Translator operators: "))
+            .and_then(|n| n.trim().parse::<u64>().ok());
+        let inst = out
+            .lines()
+            .find(|l| l.contains("operators necessary"))
+            .and_then(|l| l.split(" of ").nth(1))
+            .and_then(|r| r.split_whitespace().next())
+            .map(String::from)
+            .unwrap_or("-".into());
+        // FD's own wall time for the translation (without Python start-up).
+        let fsecs = out
+            .lines()
+            .find(|l| l.starts_with("Done!"))
+            .and_then(|l| l.split(", ").nth(1))
+            .and_then(|r| r.strip_suffix("s wall-clock]"))
+            .and_then(|n| n.parse::<f64>().ok());
+        if let (Some(a), Some(b)) = (actions, ops)
+            && a <= b
+        {
+            fewer += 1;
+        }
+        if let (Some(a), Some(b)) = (csecs, fsecs) {
+            ct.push(a);
+            ft.push(b);
+            if a < b {
+                faster += 1;
+            }
+        }
+        let _ = writeln!(
+            s,
+            "| {dn} {pn} | {} | {} / {inst} | {} | {} |",
+            actions.map_or("-".into(), |a| a.to_string()),
+            ops.map_or("-".into(), |a| a.to_string()),
+            fmt_opt(csecs, 4),
+            fmt_opt(fsecs, 3)
+        );
+        bar.inc(1);
+    }
+    bar.finish_with_message("done");
+    let _ = writeln!(
+        s,
+        "\n{fewer}/{} problems with no more ground actions than FD; cindy faster on {faster}/{}; median {} s (cindy) vs {} s (FD translator, its own wall clock).",
+        probs.len(),
+        ct.len(),
+        fmt_opt(median(ct), 4),
+        fmt_opt(median(ft), 3)
+    );
+    println!("{s}");
+    let _ = std::fs::create_dir_all(&o.out);
+    let _ = std::fs::write(o.out.join("summary-grounding.md"), s);
+}
+
+fn main() {
+    let o = parse_opts();
+    let _ = std::fs::create_dir_all(&o.out);
+    if o.grounding {
+        grounding(&o);
+    } else {
+        planners(&o);
+    }
+}

@@ -202,13 +202,20 @@ impl Driver<'_> {
         (stop, got)
     }
 
+    /// Compression gets a tenth of the time left, at most two seconds.
+    fn compress_deadline(&self) -> Instant {
+        let cap = Duration::from_secs(2);
+        let budget = self.remaining().map_or(cap, |r| (r / 10).min(cap));
+        Instant::now() + budget
+    }
+
     /// Turns steps into a plan, validates it, and keeps it if better.
     fn offer(&mut self, steps: &[Step], on_improve: &mut dyn FnMut(&FoundPlan)) -> bool {
         let plan = to_plan(self.dynamics.task, steps);
         let Ok(value) = validate(self.dynamics.task, &plan.steps) else {
             return false;
         };
-        let (plan, value) = match schedule::compress(self.dynamics.task, &plan) {
+        let (plan, value) = match schedule::compress(self.dynamics.task, &plan, Some(self.compress_deadline())) {
             Some((p, v)) if v.makespan < value.makespan - 1e-9 && !better(self.dynamics.task, &value, &v) => (p, v),
             _ => (plan, value),
         };

@@ -13,14 +13,19 @@ use super::plan::{Plan, PlanStep};
 use super::state::EPSILON;
 use super::validate::{Valuation, validate};
 use crate::ground::GroundTask;
+use std::time::Instant;
 
 /// Above this many steps, compression is skipped (it validates the plan
 /// once per candidate time).
 const MAX_STEPS: usize = 400;
 
 /// The compressed plan and its value, or `None` when the input is invalid
-/// or too long.
-pub fn compress(task: &GroundTask, plan: &Plan) -> Option<(Plan, Valuation)> {
+/// or too long. Stops moving actions at `deadline` (the plan stays valid).
+pub fn compress(
+    task: &GroundTask,
+    plan: &Plan,
+    deadline: Option<Instant>,
+) -> Option<(Plan, Valuation)> {
     if plan.steps.len() > MAX_STEPS || !task.is_temporal() {
         return None;
     }
@@ -38,6 +43,9 @@ pub fn compress(task: &GroundTask, plan: &Plan) -> Option<(Plan, Valuation)> {
         candidates.sort_by(f64::total_cmp);
         candidates.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
         let original = steps[i].time;
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
         for t in candidates {
             steps[i].time = t;
             if validate(task, &sorted(&steps)).is_ok() {
