@@ -1258,8 +1258,14 @@ impl<'t> Grounder<'t> {
         let coeffs: Vec<f64> = (0..self.fluent_keys.len())
             .map(|f| sign * linear_coefficient(&m.expr, FluentId(f as u32)))
             .collect();
+        // A metric charging time charges each action its duration (an
+        // overestimate for actions that run in parallel).
+        let per_second = sign * time_coefficient(&m.expr);
         for a in &mut self.out.actions {
-            let mut cost = 0.0;
+            let mut cost = match a.duration.as_ref().and_then(|d| d.min.as_ref()).and_then(NumExpr::as_const) {
+                Some(d) if per_second > 0.0 => per_second * d,
+                _ => 0.0,
+            };
             for e in a.start.eff.num.iter().chain(&a.end.eff.num) {
                 let c = coeffs.get(e.fluent.0 as usize).copied().unwrap_or(0.0);
                 if let Some(k) = e.expr.as_const() {
@@ -1308,6 +1314,23 @@ fn linear_coefficient(e: &MetricExpr, f: FluentId) -> f64 {
         },
         MetricExpr::Div(a, b) => match b.as_ref() {
             MetricExpr::Const(c) if *c != 0.0 => linear_coefficient(a, f) / c,
+            _ => 0.0,
+        },
+        _ => 0.0,
+    }
+}
+
+fn time_coefficient(e: &MetricExpr) -> f64 {
+    match e {
+        MetricExpr::TotalTime => 1.0,
+        MetricExpr::Add(a, b) => time_coefficient(a) + time_coefficient(b),
+        MetricExpr::Sub(a, b) => time_coefficient(a) - time_coefficient(b),
+        MetricExpr::Mul(a, b) => match (a.as_ref(), b.as_ref()) {
+            (MetricExpr::Const(c), x) | (x, MetricExpr::Const(c)) => c * time_coefficient(x),
+            _ => 0.0,
+        },
+        MetricExpr::Div(a, b) => match b.as_ref() {
+            MetricExpr::Const(c) if *c != 0.0 => time_coefficient(a) / c,
             _ => 0.0,
         },
         _ => 0.0,

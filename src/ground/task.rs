@@ -411,7 +411,8 @@ impl GroundTask {
             .filter(|(_, v)| !**v)
             .map(|(g, _)| g.reward)
             .sum();
-        rewards - self.cost(values, makespan)
+        // `+ 0.0` turns the -0.0 of an empty sum into 0.
+        rewards - self.cost(values, makespan) + 0.0
     }
 
     /// The action-cost part of the metric: the metric ("lower is better")

@@ -237,14 +237,16 @@ impl Driver<'_> {
     }
 }
 
-/// Whether plan value `a` beats `b`: a better metric when the problem has
-/// one, else a higher net benefit when it has soft goals, then a shorter
-/// makespan.
+/// Whether plan value `a` beats `b`: a higher net benefit when the problem
+/// has soft goals, else a better metric, then a shorter makespan.
 fn better(task: &GroundTask, a: &Valuation, b: &Valuation) -> bool {
     const TOL: f64 = 1e-6;
+    // With soft goals, net benefit decides: it is the rewards reached minus
+    // the metric's cost part, so it orders plans as a PDDL3 metric does and
+    // also counts the rewards of `[r] - soft` goals, which no metric names.
     let primary = |v: &Valuation| match (&task.metric, v.metric) {
-        (Some(m), Some(x)) if x.is_finite() => Some(if m.minimize { x } else { -x }),
         _ if !task.soft_goals.is_empty() => Some(-v.net_benefit),
+        (Some(m), Some(x)) if x.is_finite() => Some(if m.minimize { x } else { -x }),
         _ => None,
     };
     if let (Some(pa), Some(pb)) = (primary(a), primary(b)) {

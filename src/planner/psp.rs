@@ -174,6 +174,14 @@ pub(super) fn plan_soft(
     if !anytime {
         return StopReason::Solved;
     }
+    if !selection.chosen.is_empty() {
+        // The chosen goals were estimated profitable; check against the
+        // plan for the hard goals alone, by the real metric.
+        let stop = driver.run(&task.goal, None, 0.2, on_improve);
+        if stop.is_limit() && driver.remaining().is_some_and(|r| r.is_zero()) {
+            return stop;
+        }
+    }
     let unreachable: Vec<usize> = selection
         .ruled_out
         .iter()

@@ -1,0 +1,116 @@
+//! Plans for small IPC problems and the USAR fixtures, snapshotted. Every
+//! plan is checked by the validator (the outcome's value must equal the
+//! validator's), and the snapshot holds the plan, its value and the skipped
+//! soft goals, but no timings.
+
+use cindy::ground::expr::fmt_num;
+use cindy::ground::{GroundOptions, GroundTask, ground};
+use cindy::planner::{self, Limits, PlanConfig};
+use cindy::source::Sources;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+fn ipc_dir() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    [
+        std::env::var_os("CINDY_IPC_DIR").map(PathBuf::from),
+        Some(manifest.join("../shared/benchmarks/ipc")),
+        Some(manifest.join("../../shared/benchmarks/ipc")),
+        Some(PathBuf::from("/work/shared/benchmarks/ipc")),
+    ]
+    .into_iter()
+    .flatten()
+    .find(|p| p.is_dir())
+    .expect("the IPC benchmarks are missing: set CINDY_IPC_DIR to shared/benchmarks/ipc")
+}
+
+fn load(domain: &Path, problem: &Path) -> GroundTask {
+    let mut sources = Sources::new();
+    let dt = std::fs::read_to_string(domain).expect("domain file");
+    let pt = std::fs::read_to_string(problem).expect("problem file");
+    let did = sources.add(domain.display().to_string(), dt.clone());
+    let pid = sources.add(problem.display().to_string(), pt.clone());
+    let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
+    let task = task.unwrap_or_else(|| panic!("{} does not load: {diagnostics:?}", problem.display()));
+    ground(&task, &GroundOptions::default())
+        .expect("grounds")
+        .0
+}
+
+/// Plans, validates, and renders the outcome without timings.
+fn outcome(task: &GroundTask, anytime: bool) -> String {
+    let config = PlanConfig {
+        limits: Limits {
+            time: Some(Duration::from_secs(30)),
+            memory_bytes: Some(1 << 30),
+            // A node limit (not time) keeps the snapshots deterministic.
+            nodes: Some(20_000),
+        },
+        anytime,
+        ..PlanConfig::default()
+    };
+    let out = planner::plan(task, &config);
+    let mut text = String::new();
+    if let Some(best) = &out.best {
+        let v = planner::validate(task, &best.plan.steps).expect("every plan validates");
+        assert_eq!(v, best.value, "the planner reports the validator's value");
+        text.push_str(&best.plan.to_string());
+        text.push_str(&format!(
+            "; makespan {:.3}, cost {}, net benefit {}, violated [{}]\n",
+            v.makespan,
+            fmt_num(v.cost),
+            fmt_num(v.net_benefit),
+            v.violated.join(" ")
+        ));
+    } else {
+        text.push_str("; no plan\n");
+    }
+    for s in &out.skipped {
+        text.push_str(&format!("; skipped {} [{}]: {}\n", s.name, s.reward, s.reason));
+    }
+    for r in &out.unsolvable_reasons {
+        text.push_str(&format!("; unsolvable: {r}\n"));
+    }
+    text.push_str(&format!("; stop: {}\n", out.stop));
+    text
+}
+
+fn ipc(track: &str, domain: &str, problem: &str) -> String {
+    let dir = ipc_dir().join(track).join(domain);
+    let own = dir.join(format!("domain-{problem}.pddl"));
+    let d = if own.exists() { own } else { dir.join("domain.pddl") };
+    outcome(&load(&d, &dir.join(format!("{problem}.pddl"))), false)
+}
+
+fn usar(problem: &str, anytime: bool) -> String {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let task = load(
+        &root.join("domains/usar/domain.pddl"),
+        &root.join(format!("tests/fixtures/planner/usar/{problem}.pddl")),
+    );
+    outcome(&task, anytime)
+}
+
+macro_rules! snap {
+    ($name:ident, $value:expr) => {
+        #[test]
+        fn $name() {
+            insta::assert_snapshot!(stringify!($name), $value);
+        }
+    };
+}
+
+snap!(matchcellar_p01_required_concurrency, ipc("temporal", "matchcellar-2011", "p01"));
+snap!(turnandopen_p01_required_concurrency, ipc("temporal", "turnandopen-2011", "p01"));
+snap!(driverlog_simpletime_p01, ipc("temporal", "driverlog-simpletime-2002", "p01"));
+snap!(zenotravel_time_p01_numeric, ipc("temporal", "zenotravel-time-2002", "p01"));
+snap!(crewplanning_p01, ipc("temporal", "crewplanning-2008", "p01"));
+snap!(elevators_p01_static_durations, ipc("temporal", "elevators-2008", "p01"));
+snap!(elevators_netbenefit_p01, ipc("softgoals", "elevators-netbenefit-2008", "p01"));
+snap!(transport_netbenefit_p01_numeric, ipc("softgoals", "transport-netbenefit-2008", "p01"));
+snap!(rovers_simplepref_p01, ipc("softgoals", "rovers-simplepref-2006", "p01"));
+snap!(gripper_p01_classical, ipc("classical", "gripper-1998", "p01"));
+snap!(usar_deliver, usar("deliver", true));
+snap!(usar_deadline, usar("deadline", true));
+snap!(usar_unprofitable, usar("unprofitable", true));
+snap!(usar_unreachable, usar("unreachable", false));
