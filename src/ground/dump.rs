@@ -34,6 +34,23 @@ impl GroundTask {
         parts.join(" ")
     }
 
+    /// The metric with fluent and soft-goal names.
+    fn metric_text(&self, e: &super::task::MetricExpr) -> String {
+        use super::task::MetricExpr as M;
+        match e {
+            M::Fluent(f) => self.fluent_name(*f).to_string(),
+            M::Violated(i) => format!(
+                "(is-violated {})",
+                self.soft_goals.get(*i).map_or("?", |g| g.name.as_str())
+            ),
+            M::Add(a, b) => format!("(+ {} {})", self.metric_text(a), self.metric_text(b)),
+            M::Sub(a, b) => format!("(- {} {})", self.metric_text(a), self.metric_text(b)),
+            M::Mul(a, b) => format!("(* {} {})", self.metric_text(a), self.metric_text(b)),
+            M::Div(a, b) => format!("(/ {} {})", self.metric_text(a), self.metric_text(b)),
+            other => other.to_string(),
+        }
+    }
+
     fn write_condition(&self, out: &mut String, label: &str, c: &Condition) {
         if !c.is_empty() {
             let _ = writeln!(out, "    {label}: {}", self.condition_text(c));
@@ -108,7 +125,7 @@ impl GroundTask {
         }
         if let Some(m) = &self.metric {
             let sense = if m.minimize { "minimize" } else { "maximize" };
-            let _ = writeln!(out, "metric: {sense} {}", m.expr);
+            let _ = writeln!(out, "metric: {sense} {}", self.metric_text(&m.expr));
         }
         out.push_str("actions:\n");
         for a in &self.actions {
@@ -269,7 +286,7 @@ impl GroundTask {
             "goal": self.condition_json(&self.goal),
             "soft_goals": soft,
             "metric": self.metric.as_ref().map(|m| format!(
-                "{} {}", if m.minimize { "minimize" } else { "maximize" }, m.expr)),
+                "{} {}", if m.minimize { "minimize" } else { "maximize" }, self.metric_text(&m.expr))),
             "actions": actions,
         })
     }

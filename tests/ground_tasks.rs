@@ -1,0 +1,101 @@
+//! The grounder on a fixture that exercises its features, and its counts on
+//! small IPC problems (snapshots of the dump and of the statistics without
+//! phase times).
+
+use cindy::ground::{GroundOptions, GroundStats, GroundTask, ground};
+use cindy::source::Sources;
+use std::path::{Path, PathBuf};
+
+fn load(domain: &Path, problem: &Path) -> (GroundTask, GroundStats) {
+    let mut sources = Sources::new();
+    let dt = std::fs::read_to_string(domain).expect("domain file");
+    let pt = std::fs::read_to_string(problem).expect("problem file");
+    let did = sources.add(domain.display().to_string(), dt.clone());
+    let pid = sources.add(problem.display().to_string(), pt.clone());
+    let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
+    let task = task.unwrap_or_else(|| panic!("does not load: {diagnostics:?}"));
+    let (g, stats, _) = ground(&task, &GroundOptions::default()).expect("grounds");
+    (g, stats)
+}
+
+fn counts(s: &GroundStats) -> String {
+    format!(
+        "schemas {}, instantiated {}, kept {}, facts {}, fluents {}, reachable atoms {}, rounds {}\nstatic predicates: {}\nstatic functions: {}\nphases: {}\n",
+        s.schemas,
+        s.instantiated,
+        s.actions,
+        s.facts,
+        s.fluents,
+        s.reachable_atoms,
+        s.rounds,
+        s.static_predicates.join(" "),
+        s.static_functions.join(" "),
+        s.phases.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
+    )
+}
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ground").join(name)
+}
+
+#[test]
+fn grounding_compiles_statics_splits_and_prunes() {
+    let (task, stats) = load(&fixture("features.domain.pddl"), &fixture("features.pddl"));
+    insta::assert_snapshot!("features", format!("{task}{}", counts(&stats)));
+}
+
+#[test]
+fn the_json_dump_names_every_part() {
+    let (task, _) = load(&fixture("features.domain.pddl"), &fixture("features.pddl"));
+    let json = task.to_json();
+    let names: Vec<&str> = json["actions"]
+        .as_array()
+        .expect("actions")
+        .iter()
+        .filter_map(|a| a["name"].as_str())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "drive t1 home shop",
+            "load b1 t1 home",
+            "load b2 t1 home",
+            "unload-all t1 home",
+            "unload-all t1 shop",
+            "drive t1 shop home",
+            "load b2 t1 shop"
+        ]
+    );
+    assert_eq!(json["soft_goals"][0]["reward"], 10.0);
+    assert_eq!(json["actions"][0]["duration"]["min"], "5");
+}
+
+fn ipc(track: &str, domain: &str, problem: &str) -> GroundStats {
+    let dir = [
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/ipc"),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/benchmarks/ipc"),
+        PathBuf::from("/work/shared/benchmarks/ipc"),
+    ]
+    .into_iter()
+    .find(|p| p.is_dir())
+    .expect("IPC benchmarks")
+    .join(track)
+    .join(domain);
+    load(&dir.join("domain.pddl"), &dir.join(format!("{problem}.pddl"))).1
+}
+
+#[test]
+fn ground_counts_on_small_ipc_problems() {
+    let mut text = String::new();
+    for (track, domain, problem) in [
+        ("classical", "logistics-2000", "p01"),
+        ("classical", "gripper-1998", "p01"),
+        ("temporal", "matchcellar-2011", "p01"),
+        ("temporal", "elevators-2008", "p01"),
+        ("temporal", "zenotravel-time-2002", "p01"),
+        ("softgoals", "openstacks-netbenefit-2008", "p01"),
+    ] {
+        text.push_str(&format!("== {domain} {problem}\n{}", counts(&ipc(track, domain, problem))));
+    }
+    insta::assert_snapshot!("ipc_counts", text);
+}

@@ -1,0 +1,77 @@
+//! `cindy plan` and `cindy validate` as a user runs them: output, exit
+//! codes, and the diagnostic for an invalid plan.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn cindy(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cindy"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+const DOMAIN: &str = "domains/usar/domain.pddl";
+const PROBLEM: &str = "tests/fixtures/planner/usar/unprofitable.pddl";
+
+#[test]
+fn plan_prints_an_ipc_plan_that_validate_accepts() {
+    let dir = std::env::temp_dir().join(format!("cindy-plan-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let plan_file: PathBuf = dir.join("plan");
+    let plan_path = plan_file.to_string_lossy().to_string();
+    let (code, stdout, _) = cindy(&["plan", DOMAIN, PROBLEM, "--nodes", "20000", "--output", &plan_path]);
+    assert_eq!(code, 0);
+    let plan_lines: Vec<&str> = stdout.lines().filter(|l| !l.starts_with(';')).collect();
+    assert_eq!(
+        plan_lines,
+        [
+            "0.000: (lookfor cindy mk1 room1) [5.000]",
+            "5.001: (pickup cindy mk1 room1) [2.000]",
+            "7.002: (handover cindy mk1 cmdrX room1) [2.000]"
+        ]
+    );
+    assert!(stdout.contains("; makespan 9.002, cost 9.002, net benefit -9.002"));
+    assert!(stdout.contains("; soft goal goal-1 [5] skipped: unprofitable"));
+    let (code, stdout, _) = cindy(&["validate", DOMAIN, PROBLEM, &plan_path]);
+    assert_eq!(code, 0, "{stdout}");
+    assert_eq!(
+        stdout,
+        "valid: 3 steps, makespan 9.002, cost 9.002, net benefit -9.002, metric -9.002\nsoft goals not reached: goal-1\n"
+    );
+    // Break the plan: hand over before picking up.
+    std::fs::write(
+        &plan_file,
+        "0.000: (lookfor cindy mk1 room1) [5.000]\n5.001: (handover cindy mk1 cmdrX room1) [2.000]\n",
+    )
+    .expect("write");
+    let (code, _, stderr) = cindy(&["validate", DOMAIN, PROBLEM, &plan_path]);
+    assert_eq!(code, 1);
+    let stderr = stderr.replace(&plan_path, "PLAN");
+    insta::assert_snapshot!("invalid_plan", stderr);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_says_why_a_task_is_unsolvable() {
+    let (code, stdout, _) = cindy(&["plan", DOMAIN, "tests/fixtures/planner/usar/unreachable.pddl"]);
+    assert_eq!(code, 1);
+    assert!(stdout.contains("; unsolvable: goal (has cmdrZ mk1) is unreachable"), "{stdout}");
+    assert!(stdout.contains("; no plan found: unsolvable"), "{stdout}");
+}
+
+#[test]
+fn plan_json_has_the_outcome() {
+    let (code, stdout, _) = cindy(&["plan", DOMAIN, PROBLEM, "--nodes", "20000", "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("json");
+    assert_eq!(v["outcome"]["best"]["plan"]["steps"][0]["name"], "lookfor cindy mk1 room1");
+    assert_eq!(v["outcome"]["skipped"][0]["reason"], "unprofitable");
+}
