@@ -40,7 +40,9 @@ struct Opts {
 fn parse_opts() -> Opts {
     let mut o = Opts {
         track: "temporal".into(),
-        problems: ["p01", "p02", "p03", "p04", "p05"].map(String::from).to_vec(),
+        problems: ["p01", "p02", "p03", "p04", "p05"]
+            .map(String::from)
+            .to_vec(),
         domains: None,
         engines: vec!["cindy".into(), "kairos".into()],
         timeout: 60.0,
@@ -49,7 +51,10 @@ fn parse_opts() -> Opts {
         grounding: false,
         venv: PathBuf::from(std::env::var("PEERS_VENV").unwrap_or("/tmp/peers-venv".into())),
     };
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| a != "--bench")
+        .collect();
     let list = |s: &str| s.split(',').map(String::from).collect::<Vec<_>>();
     let mut i = 0;
     while i < args.len() {
@@ -110,11 +115,19 @@ fn problems(o: &Opts, track: &str) -> Vec<(String, String, PathBuf, PathBuf)> {
     let mut out = Vec::new();
     let dir = Path::new(BENCH).join(track);
     let mut domains: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map(|r| r.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.is_dir()).collect())
+        .map(|r| {
+            r.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.is_dir())
+                .collect()
+        })
         .unwrap_or_default();
     domains.sort();
     for d in domains {
-        let name = d.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+        let name = d
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
         if o.domains.as_ref().is_some_and(|ds| !ds.contains(&name)) {
             continue;
         }
@@ -124,7 +137,11 @@ fn problems(o: &Opts, track: &str) -> Vec<(String, String, PathBuf, PathBuf)> {
                 continue;
             }
             let own = d.join(format!("domain-{p}.pddl"));
-            let df = if own.exists() { own } else { d.join("domain.pddl") };
+            let df = if own.exists() {
+                own
+            } else {
+                d.join("domain.pddl")
+            };
             out.push((name.clone(), p.clone(), df, pf));
         }
     }
@@ -134,7 +151,11 @@ fn problems(o: &Opts, track: &str) -> Vec<(String, String, PathBuf, PathBuf)> {
 /// Runs a shell command with a wall-clock limit; returns (exit code, stdout, seconds).
 fn sh(cmd: &str, limit: f64) -> (i32, String, f64) {
     let started = Instant::now();
-    let full = format!("timeout -k 5 {} bash -c {}", limit.ceil() as u64, shell_quote(cmd));
+    let full = format!(
+        "timeout -k 5 {} bash -c {}",
+        limit.ceil() as u64,
+        shell_quote(cmd)
+    );
     let out = Command::new("bash")
         .arg("-c")
         .arg(full)
@@ -160,8 +181,12 @@ fn plan_makespan(text: &str) -> Option<f64> {
     let mut m: Option<f64> = None;
     for line in text.lines() {
         let line = line.trim();
-        let Some((t, rest)) = line.split_once(':') else { continue };
-        let Ok(t) = t.trim().parse::<f64>() else { continue };
+        let Some((t, rest)) = line.split_once(':') else {
+            continue;
+        };
+        let Ok(t) = t.trim().parse::<f64>() else {
+            continue;
+        };
         let d = rest
             .split_once('[')
             .and_then(|(_, r)| r.split_once(']'))
@@ -172,7 +197,13 @@ fn plan_makespan(text: &str) -> Option<f64> {
     m
 }
 
-fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (bool, f64, String, String) {
+fn run_engine(
+    o: &Opts,
+    engine: &str,
+    df: &Path,
+    pf: &Path,
+    work: &Path,
+) -> (bool, f64, String, String) {
     let plan_file = work.join("plan");
     let _ = std::fs::remove_file(&plan_file);
     let t = o.timeout;
@@ -182,7 +213,11 @@ fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (boo
     let mut secs;
     match engine {
         "cindy" | "cindy-anytime" => {
-            let any = if engine == "cindy-anytime" { "--anytime" } else { "" };
+            let any = if engine == "cindy-anytime" {
+                "--anytime"
+            } else {
+                ""
+            };
             let cmd = format!(
                 "{ulimit} exec {} plan {d} {p} --timeout {t} --memory {} {any} --output {} > {}/stdout",
                 cindy_bin().display(),
@@ -194,7 +229,11 @@ fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (boo
             secs = s;
         }
         "kairos" | "kairos-anytime" => {
-            let any = if engine == "kairos" { "--no-anytime" } else { "--anytime" };
+            let any = if engine == "kairos" {
+                "--no-anytime"
+            } else {
+                "--anytime"
+            };
             let base = work.join("kout");
             let cmd = format!(
                 "rm -f {b} {b}.*; {ulimit} exec {}/bin/kairos solve {d} {p} --timeout {t} --threads 1 {any} --memory {} --output {b} > /dev/null",
@@ -208,7 +247,10 @@ fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (boo
             let mut files: Vec<PathBuf> = std::fs::read_dir(work)
                 .map(|r| r.filter_map(Result::ok).map(|e| e.path()).collect())
                 .unwrap_or_default();
-            files.retain(|f| f.file_name().is_some_and(|n| n.to_string_lossy().starts_with("kout")));
+            files.retain(|f| {
+                f.file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with("kout"))
+            });
             files.sort_by_key(|f| {
                 f.extension()
                     .and_then(|e| e.to_str())
@@ -252,7 +294,12 @@ fn run_engine(o: &Opts, engine: &str, df: &Path, pf: &Path, work: &Path) -> (boo
     (has_plan, secs, text, note)
 }
 
-fn validate(o: &Opts, df: &Path, pf: &Path, plan: &Path) -> (Option<bool>, Option<f64>, Option<bool>) {
+fn validate(
+    o: &Opts,
+    df: &Path,
+    pf: &Path,
+    plan: &Path,
+) -> (Option<bool>, Option<f64>, Option<bool>) {
     let cmd = format!(
         "{PEERS}/validate.sh {} {} {}",
         df.display(),
@@ -282,7 +329,11 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    Some(if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 })
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    })
 }
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
@@ -312,7 +363,10 @@ fn summary(o: &Opts, runs: &[Run]) -> String {
             .map(|e| {
                 let mine: Vec<_> = rs.iter().filter(|r| &r.engine == e).collect();
                 let solved = mine.iter().filter(|r| r.solved()).count();
-                let invalid = mine.iter().filter(|r| r.plan && r.val == Some(false)).count();
+                let invalid = mine
+                    .iter()
+                    .filter(|r| r.plan && r.val == Some(false))
+                    .count();
                 if invalid > 0 {
                     format!("{solved}/{} ({invalid} invalid)", mine.len())
                 } else {
@@ -326,14 +380,24 @@ fn summary(o: &Opts, runs: &[Run]) -> String {
         .iter()
         .map(|e| {
             let mine: Vec<_> = runs.iter().filter(|r| &r.engine == e).collect();
-            format!("**{}/{}**", mine.iter().filter(|r| r.solved()).count(), mine.len())
+            format!(
+                "**{}/{}**",
+                mine.iter().filter(|r| r.solved()).count(),
+                mine.len()
+            )
         })
         .collect();
     let _ = writeln!(s, "| **total** | {} |\n", totals.join(" | "));
-    let _ = writeln!(s, "| engine | median time to a valid plan (s) | median makespan/value |");
+    let _ = writeln!(
+        s,
+        "| engine | median time to a valid plan (s) | median makespan/value |"
+    );
     let _ = writeln!(s, "|---|---|---|");
     for e in engines {
-        let solved: Vec<&Run> = runs.iter().filter(|r| &r.engine == e && r.solved()).collect();
+        let solved: Vec<&Run> = runs
+            .iter()
+            .filter(|r| &r.engine == e && r.solved())
+            .collect();
         let _ = writeln!(
             s,
             "| {e} | {} | {} |",
@@ -346,10 +410,17 @@ fn summary(o: &Opts, runs: &[Run]) -> String {
         s,
         "\nAgainst each peer, on the problems both solved (ratios {me}/peer; value = VAL's metric, lower is better for minimised metrics):\n"
     );
-    let _ = writeln!(s, "| peer | both solved | median time ratio | median value ratio | {me} value within 10% of peer |");
+    let _ = writeln!(
+        s,
+        "| peer | both solved | median time ratio | median value ratio | {me} value within 10% of peer |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|");
     let key = |r: &Run| (r.domain.clone(), r.problem.clone());
-    let mine: BTreeMap<_, &Run> = runs.iter().filter(|r| &r.engine == me && r.solved()).map(|r| (key(r), r)).collect();
+    let mine: BTreeMap<_, &Run> = runs
+        .iter()
+        .filter(|r| &r.engine == me && r.solved())
+        .map(|r| (key(r), r))
+        .collect();
     for peer in engines.iter().skip(1) {
         let mut times = Vec::new();
         let mut values = Vec::new();
@@ -378,7 +449,10 @@ fn summary(o: &Opts, runs: &[Run]) -> String {
         );
     }
     let checked: Vec<&Run> = runs.iter().filter(|r| r.plan).collect();
-    let agree = checked.iter().filter(|r| r.val.is_some() && r.val == r.cindy_val).count();
+    let agree = checked
+        .iter()
+        .filter(|r| r.val.is_some() && r.val == r.cindy_val)
+        .count();
     let _ = writeln!(
         s,
         "\n`cindy validate` agrees with VAL on {agree}/{} plans (all engines).",
@@ -403,11 +477,18 @@ fn planners(o: &Opts) {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let mut runs = Vec::new();
-    let mut tsv = String::from("engine\tdomain\tproblem\tplan\tval\tcindy_val\tseconds\tvalue\tmakespan\tnote\n");
+    let mut tsv = String::from(
+        "engine\tdomain\tproblem\tplan\tval\tcindy_val\tseconds\tvalue\tmakespan\tnote\n",
+    );
     for (dn, pn, df, pf) in &probs {
         for e in &o.engines {
             bar.set_message(format!("{e} {dn} {pn}"));
-            let work = o.out.join("runs").join(&o.track).join(dn).join(format!("{pn}.{e}"));
+            let work = o
+                .out
+                .join("runs")
+                .join(&o.track)
+                .join(dn)
+                .join(format!("{pn}.{e}"));
             let _ = std::fs::create_dir_all(&work);
             let (has_plan, secs, text, note) = run_engine(o, e, df, pf, &work);
             let (val, value, cindy_val) = if has_plan {

@@ -30,12 +30,18 @@ fn counts(s: &GroundStats) -> String {
         s.rounds,
         s.static_predicates.join(" "),
         s.static_functions.join(" "),
-        s.phases.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
+        s.phases
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     )
 }
 
 fn fixture(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ground").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/ground")
+        .join(name)
 }
 
 #[test]
@@ -81,7 +87,11 @@ fn ipc(track: &str, domain: &str, problem: &str) -> GroundStats {
     .expect("IPC benchmarks")
     .join(track)
     .join(domain);
-    load(&dir.join("domain.pddl"), &dir.join(format!("{problem}.pddl"))).1
+    load(
+        &dir.join("domain.pddl"),
+        &dir.join(format!("{problem}.pddl")),
+    )
+    .1
 }
 
 #[test]
@@ -95,7 +105,10 @@ fn ground_counts_on_small_ipc_problems() {
         ("temporal", "zenotravel-time-2002", "p01"),
         ("softgoals", "openstacks-netbenefit-2008", "p01"),
     ] {
-        text.push_str(&format!("== {domain} {problem}\n{}", counts(&ipc(track, domain, problem))));
+        text.push_str(&format!(
+            "== {domain} {problem}\n{}",
+            counts(&ipc(track, domain, problem))
+        ));
     }
     insta::assert_snapshot!("ipc_counts", text);
 }

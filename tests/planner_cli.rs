@@ -27,7 +27,9 @@ fn plan_prints_an_ipc_plan_that_validate_accepts() {
     std::fs::create_dir_all(&dir).expect("temp dir");
     let plan_file: PathBuf = dir.join("plan");
     let plan_path = plan_file.to_string_lossy().to_string();
-    let (code, stdout, _) = cindy(&["plan", DOMAIN, PROBLEM, "--nodes", "20000", "--output", &plan_path]);
+    let (code, stdout, _) = cindy(&[
+        "plan", DOMAIN, PROBLEM, "--nodes", "20000", "--output", &plan_path,
+    ]);
     assert_eq!(code, 0);
     let plan_lines: Vec<&str> = stdout.lines().filter(|l| !l.starts_with(';')).collect();
     assert_eq!(
@@ -61,17 +63,29 @@ fn plan_prints_an_ipc_plan_that_validate_accepts() {
 
 #[test]
 fn plan_says_why_a_task_is_unsolvable() {
-    let (code, stdout, _) = cindy(&["plan", DOMAIN, "tests/fixtures/planner/usar/unreachable.pddl"]);
+    let (code, stdout, _) = cindy(&[
+        "plan",
+        DOMAIN,
+        "tests/fixtures/planner/usar/unreachable.pddl",
+    ]);
     assert_eq!(code, 1);
-    assert!(stdout.contains("; unsolvable: goal (has cmdrZ mk1) is unreachable"), "{stdout}");
+    assert!(
+        stdout.contains("; unsolvable: goal (has cmdrZ mk1) is unreachable"),
+        "{stdout}"
+    );
     assert!(stdout.contains("; no plan found: unsolvable"), "{stdout}");
 }
 
 #[test]
 fn plan_json_has_the_outcome() {
-    let (code, stdout, _) = cindy(&["plan", DOMAIN, PROBLEM, "--nodes", "20000", "--format", "json"]);
+    let (code, stdout, _) = cindy(&[
+        "plan", DOMAIN, PROBLEM, "--nodes", "20000", "--format", "json",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&stdout).expect("json");
-    assert_eq!(v["outcome"]["best"]["plan"]["steps"][0]["name"], "lookfor cindy mk1 room1");
+    assert_eq!(
+        v["outcome"]["best"]["plan"]["steps"][0]["name"],
+        "lookfor cindy mk1 room1"
+    );
     assert_eq!(v["outcome"]["skipped"][0]["reason"], "unprofitable");
 }

@@ -120,7 +120,12 @@ fn corridor() -> Builder {
     b.task.domain = "corridor".into();
     b.task.problem = "p".into();
     b.init(&["(at cindy r1)"]);
-    for (from, to, d) in [("r1", "h1", 4.0), ("h1", "r1", 4.0), ("h1", "r2", 3.0), ("r2", "h1", 3.0)] {
+    for (from, to, d) in [
+        ("r1", "h1", 4.0),
+        ("h1", "r1", 4.0),
+        ("h1", "r2", 3.0),
+        ("r2", "h1", 3.0),
+    ] {
         let at_from = format!("(at cindy {from})");
         let at_to = format!("(at cindy {to})");
         b.durative(
@@ -226,7 +231,16 @@ fn timed_literal_deadlines_constrain_the_plan() {
         &["(at cindy b)"],
         &[],
     );
-    b.durative("wait cindy", 4.0, &["(at cindy a)"], &[], &[], &[], &["(rested)"], &[]);
+    b.durative(
+        "wait cindy",
+        4.0,
+        &["(at cindy a)"],
+        &[],
+        &[],
+        &[],
+        &["(rested)"],
+        &[],
+    );
     let door = b.fact("(open door)");
     b.task.timed_literals.push(TimedLiteral {
         time: 5.0,
@@ -327,7 +341,16 @@ fn anytime_search_shortens_the_makespan() {
     for r in ["r1", "r2"] {
         let from = format!("(at {r} a)");
         let to = format!("(at {r} b)");
-        b.durative(&format!("move {r} a b"), 5.0, &[&from], &[], &[&from], &[], &[&to], &[]);
+        b.durative(
+            &format!("move {r} a b"),
+            5.0,
+            &[&from],
+            &[],
+            &[&from],
+            &[],
+            &[&to],
+            &[],
+        );
     }
     b.goal(&["(at r1 b)", "(at r2 b)"]);
     let mut config = quick();
@@ -397,10 +420,31 @@ fn the_validator_names_the_failing_happening() {
 fn the_validator_checks_invariants() {
     let mut b = Builder::default();
     b.init(&["(unused m)", "(handfree)"]);
-    b.durative("light m", 3.0, &["(unused m)"], &["(light)"], &["(unused m)"], &[], &[], &["(light)"]);
-    b.durative("mend f", 5.0, &["(handfree)"], &[], &[], &["(light)"], &["(mended f)"], &[]);
+    b.durative(
+        "light m",
+        3.0,
+        &["(unused m)"],
+        &["(light)"],
+        &["(unused m)"],
+        &[],
+        &[],
+        &["(light)"],
+    );
+    b.durative(
+        "mend f",
+        5.0,
+        &["(handfree)"],
+        &[],
+        &[],
+        &["(light)"],
+        &["(mended f)"],
+        &[],
+    );
     b.goal(&["(mended f)"]);
-    let steps = vec![step(0.0, "light m", Some(3.0)), step(0.5, "mend f", Some(5.0))];
+    let steps = vec![
+        step(0.0, "light m", Some(3.0)),
+        step(0.5, "mend f", Some(5.0)),
+    ];
     let err = planner::validate(&b.task, &steps).unwrap_err();
     assert_eq!(
         err.to_string(),

@@ -31,10 +31,9 @@ fn load(domain: &Path, problem: &Path) -> GroundTask {
     let did = sources.add(domain.display().to_string(), dt.clone());
     let pid = sources.add(problem.display().to_string(), pt.clone());
     let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
-    let task = task.unwrap_or_else(|| panic!("{} does not load: {diagnostics:?}", problem.display()));
-    ground(&task, &GroundOptions::default())
-        .expect("grounds")
-        .0
+    let task =
+        task.unwrap_or_else(|| panic!("{} does not load: {diagnostics:?}", problem.display()));
+    ground(&task, &GroundOptions::default()).expect("grounds").0
 }
 
 /// Plans, validates, and renders the outcome without timings.
@@ -66,7 +65,10 @@ fn outcome(task: &GroundTask, anytime: bool) -> String {
         text.push_str("; no plan\n");
     }
     for s in &out.skipped {
-        text.push_str(&format!("; skipped {} [{}]: {}\n", s.name, s.reward, s.reason));
+        text.push_str(&format!(
+            "; skipped {} [{}]: {}\n",
+            s.name, s.reward, s.reason
+        ));
     }
     for r in &out.unsolvable_reasons {
         text.push_str(&format!("; unsolvable: {r}\n"));
@@ -78,7 +80,11 @@ fn outcome(task: &GroundTask, anytime: bool) -> String {
 fn ipc(track: &str, domain: &str, problem: &str) -> String {
     let dir = ipc_dir().join(track).join(domain);
     let own = dir.join(format!("domain-{problem}.pddl"));
-    let d = if own.exists() { own } else { dir.join("domain.pddl") };
+    let d = if own.exists() {
+        own
+    } else {
+        dir.join("domain.pddl")
+    };
     outcome(&load(&d, &dir.join(format!("{problem}.pddl"))), false)
 }
 
@@ -100,16 +106,46 @@ macro_rules! snap {
     };
 }
 
-snap!(matchcellar_p01_required_concurrency, ipc("temporal", "matchcellar-2011", "p01"));
-snap!(turnandopen_p01_required_concurrency, ipc("temporal", "turnandopen-2011", "p01"));
-snap!(driverlog_simpletime_p01, ipc("temporal", "driverlog-simpletime-2002", "p01"));
-snap!(zenotravel_time_p01_numeric, ipc("temporal", "zenotravel-time-2002", "p01"));
-snap!(crewplanning_p01, ipc("temporal", "crewplanning-2008", "p01"));
-snap!(elevators_p01_static_durations, ipc("temporal", "elevators-2008", "p01"));
-snap!(elevators_netbenefit_p01, ipc("softgoals", "elevators-netbenefit-2008", "p01"));
-snap!(transport_netbenefit_p01_numeric, ipc("softgoals", "transport-netbenefit-2008", "p01"));
-snap!(rovers_simplepref_p01, ipc("softgoals", "rovers-simplepref-2006", "p01"));
-snap!(gripper_p01_classical, ipc("classical", "gripper-1998", "p01"));
+snap!(
+    matchcellar_p01_required_concurrency,
+    ipc("temporal", "matchcellar-2011", "p01")
+);
+snap!(
+    turnandopen_p01_required_concurrency,
+    ipc("temporal", "turnandopen-2011", "p01")
+);
+snap!(
+    driverlog_simpletime_p01,
+    ipc("temporal", "driverlog-simpletime-2002", "p01")
+);
+snap!(
+    zenotravel_time_p01_numeric,
+    ipc("temporal", "zenotravel-time-2002", "p01")
+);
+snap!(
+    crewplanning_p01,
+    ipc("temporal", "crewplanning-2008", "p01")
+);
+snap!(
+    elevators_p01_static_durations,
+    ipc("temporal", "elevators-2008", "p01")
+);
+snap!(
+    elevators_netbenefit_p01,
+    ipc("softgoals", "elevators-netbenefit-2008", "p01")
+);
+snap!(
+    transport_netbenefit_p01_numeric,
+    ipc("softgoals", "transport-netbenefit-2008", "p01")
+);
+snap!(
+    rovers_simplepref_p01,
+    ipc("softgoals", "rovers-simplepref-2006", "p01")
+);
+snap!(
+    gripper_p01_classical,
+    ipc("classical", "gripper-1998", "p01")
+);
 snap!(usar_deliver, usar("deliver", true));
 snap!(usar_deadline, usar("deadline", true));
 snap!(usar_unprofitable, usar("unprofitable", true));

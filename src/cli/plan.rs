@@ -123,8 +123,12 @@ pub fn run(args: Args) -> u8 {
         if human && args.anytime {
             print!("{}", found.plan);
             stats_so_far.searches = count as u64;
-            println!("; plan {count}: makespan {}, net benefit {}, found after {:.3} s",
-                fmt_time(found.value.makespan), fmt_num(found.value.net_benefit), found.seconds);
+            println!(
+                "; plan {count}: makespan {}, net benefit {}, found after {:.3} s",
+                fmt_time(found.value.makespan),
+                fmt_num(found.value.net_benefit),
+                found.seconds
+            );
         }
     });
     if let (Some(path), Some(best)) = (&args.output, &outcome.best)

@@ -87,7 +87,8 @@ pub fn run(args: Args) -> u8 {
             EXIT_OK
         }
         Err(invalid) => {
-            let mut d = Diagnostic::error(E_INVALID_PLAN, format!("the plan is invalid: {invalid}"));
+            let mut d =
+                Diagnostic::error(E_INVALID_PLAN, format!("the plan is invalid: {invalid}"));
             d = match invalid.step.and_then(|i| plan.steps.get(i)) {
                 Some(step) => d.with_primary(step.span, invalid.reason.clone()),
                 None => d.with_help(

@@ -9,7 +9,11 @@ impl GroundTask {
     fn condition_text(&self, c: &Condition) -> String {
         let mut parts: Vec<String> = Vec::new();
         parts.extend(c.pos.iter().map(|f| self.fact_name(*f).to_string()));
-        parts.extend(c.neg.iter().map(|f| format!("(not {})", self.fact_name(*f))));
+        parts.extend(
+            c.neg
+                .iter()
+                .map(|f| format!("(not {})", self.fact_name(*f))),
+        );
         parts.extend(c.num.iter().map(|n| {
             Named {
                 value: n,
@@ -22,7 +26,11 @@ impl GroundTask {
 
     fn effect_text(&self, e: &Effect) -> String {
         let mut parts: Vec<String> = Vec::new();
-        parts.extend(e.del.iter().map(|f| format!("(not {})", self.fact_name(*f))));
+        parts.extend(
+            e.del
+                .iter()
+                .map(|f| format!("(not {})", self.fact_name(*f))),
+        );
         parts.extend(e.add.iter().map(|f| self.fact_name(*f).to_string()));
         parts.extend(e.num.iter().map(|n| {
             Named {

@@ -160,8 +160,10 @@ pub struct NumCond {
 impl NumCond {
     /// Whether it holds.
     pub fn holds(&self, values: &[f64], duration: f64) -> bool {
-        self.cmp
-            .test(self.lhs.eval(values, duration), self.rhs.eval(values, duration))
+        self.cmp.test(
+            self.lhs.eval(values, duration),
+            self.rhs.eval(values, duration),
+        )
     }
 }
 
@@ -206,7 +208,10 @@ pub struct NumEffect {
 impl NumEffect {
     /// The fluent's new value given the state before the happening.
     pub fn apply(&self, values: &[f64], duration: f64) -> f64 {
-        let old = values.get(self.fluent.0 as usize).copied().unwrap_or(f64::NAN);
+        let old = values
+            .get(self.fluent.0 as usize)
+            .copied()
+            .unwrap_or(f64::NAN);
         let v = self.expr.eval(values, duration);
         match self.op {
             UpdateOp::Assign => v,
@@ -247,11 +252,13 @@ pub struct Named<'a, T> {
 
 impl fmt::Display for Named<'_, NumExpr> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = |e: &NumExpr| Named {
-            value: e,
-            fluents: self.fluents,
-        }
-        .to_string();
+        let n = |e: &NumExpr| {
+            Named {
+                value: e,
+                fluents: self.fluents,
+            }
+            .to_string()
+        };
         match self.value {
             NumExpr::Const(c) => f.write_str(&fmt_num(*c)),
             NumExpr::Fluent(id) => f.write_str(

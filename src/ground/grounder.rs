@@ -213,10 +213,7 @@ pub fn ground(
         ..
     } = g;
     out.facts = fact_names;
-    out.fluents = fluent_keys
-        .iter()
-        .map(|k| show_fluent(task, k))
-        .collect();
+    out.fluents = fluent_keys.iter().map(|k| show_fluent(task, k)).collect();
     stats.instantiated = out.actions.len();
     super::relevance::simplify(&mut out);
     lap("relevance", &mut stats);
@@ -419,7 +416,11 @@ impl<'t> Grounder<'t> {
                         let f = self.fact(g);
                         return Gf::Lit(f, positive);
                     }
-                    return if holds == positive { Gf::True } else { Gf::False };
+                    return if holds == positive {
+                        Gf::True
+                    } else {
+                        Gf::False
+                    };
                 }
                 let reached = self.reached.contains(&g);
                 match mode {
@@ -457,7 +458,11 @@ impl<'t> Grounder<'t> {
                 // x → y  ≡  ¬x ∨ y
                 let nx = self.cond(x, vars, b, mode, !positive);
                 let py = self.cond(y, vars, b, mode, positive);
-                if positive { or(vec![nx, py]) } else { and(vec![nx, py]) }
+                if positive {
+                    or(vec![nx, py])
+                } else {
+                    and(vec![nx, py])
+                }
             }
             C::Forall(qs, inner) | C::Exists(qs, inner) => {
                 let is_and = matches!(c, C::Forall(..)) == positive;
@@ -508,7 +513,10 @@ impl<'t> Grounder<'t> {
             f(self, b);
             return;
         };
-        let types = vars.get(first.index()).map(|v| v.types.clone()).unwrap_or_default();
+        let types = vars
+            .get(first.index())
+            .map(|v| v.types.clone())
+            .unwrap_or_default();
         for o in self.task.objects_of(&types) {
             if b.len() <= first.index() {
                 b.resize(first.index() + 1, None);
@@ -673,7 +681,10 @@ impl<'t> Grounder<'t> {
         }
     }
 
-    fn reach(&mut self, stats: &mut GroundStats) -> Result<Vec<(usize, Vec<ObjectId>)>, Diagnostic> {
+    fn reach(
+        &mut self,
+        stats: &mut GroundStats,
+    ) -> Result<Vec<(usize, Vec<ObjectId>)>, Diagnostic> {
         let task = self.task;
         let mut seen: FxHashSet<(usize, Vec<ObjectId>)> = FxHashSet::default();
         let mut order = Vec::new();
@@ -681,7 +692,12 @@ impl<'t> Grounder<'t> {
         let join_preds: Vec<Vec<usize>> = task
             .actions
             .iter()
-            .map(|a| Self::join_atoms(a).iter().map(|at| at.predicate.index()).collect())
+            .map(|a| {
+                Self::join_atoms(a)
+                    .iter()
+                    .map(|at| at.predicate.index())
+                    .collect()
+            })
             .collect();
         // Schemas whose conditions mention no predicate at all are only
         // dirty once; others when a predicate they read changes.
@@ -729,10 +745,7 @@ impl<'t> Grounder<'t> {
                     if order.len() > self.options.max_actions {
                         return Err(Diagnostic::error(
                             codes::E_TOO_LARGE,
-                            format!(
-                                "grounding exceeds {} actions",
-                                self.options.max_actions
-                            ),
+                            format!("grounding exceeds {} actions", self.options.max_actions),
                         )
                         .with_help("the problem is too large for this machine's grounder limit"));
                     }
@@ -947,7 +960,11 @@ impl<'t> Grounder<'t> {
         Ok(())
     }
 
-    fn duration(&mut self, constraints: &[pddl::DurationConstraint], b: &Binding) -> DurationBounds {
+    fn duration(
+        &mut self,
+        constraints: &[pddl::DurationConstraint],
+        b: &Binding,
+    ) -> DurationBounds {
         let mut bounds = DurationBounds {
             min: None,
             max: None,
@@ -1088,9 +1105,8 @@ impl<'t> Grounder<'t> {
                         value: false,
                     });
                 }
-                TimedEvent::Assign(..) => self.warn_once(
-                    "numeric timed initial literals are not supported and were ignored",
-                ),
+                TimedEvent::Assign(..) => self
+                    .warn_once("numeric timed initial literals are not supported and were ignored"),
             }
         }
         self.out
@@ -1262,7 +1278,12 @@ impl<'t> Grounder<'t> {
         // overestimate for actions that run in parallel).
         let per_second = sign * time_coefficient(&m.expr);
         for a in &mut self.out.actions {
-            let mut cost = match a.duration.as_ref().and_then(|d| d.min.as_ref()).and_then(NumExpr::as_const) {
+            let mut cost = match a
+                .duration
+                .as_ref()
+                .and_then(|d| d.min.as_ref())
+                .and_then(NumExpr::as_const)
+            {
                 Some(d) if per_second > 0.0 => per_second * d,
                 _ => 0.0,
             };

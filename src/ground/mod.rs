@@ -25,5 +25,5 @@ pub use grounder::{GroundOptions, GroundStats, ground};
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use task::{
     ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
-    GroundAction, GroundTask, Metric, MetricExpr, SoftGoal, Snap, TimedLiteral,
+    GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
 };

@@ -74,9 +74,9 @@ impl Needs {
     }
 
     fn relevant(&self, a: &GroundAction) -> bool {
-        [&a.start, &a.end].iter().any(|s| {
-            self.wanted(&s.eff) || s.cond_eff.iter().any(|ce| self.wanted(&ce.effect))
-        })
+        [&a.start, &a.end]
+            .iter()
+            .any(|s| self.wanted(&s.eff) || s.cond_eff.iter().any(|ce| self.wanted(&ce.effect)))
     }
 
     fn mark_action(&mut self, a: &GroundAction) {

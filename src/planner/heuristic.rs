@@ -52,9 +52,14 @@ pub struct Estimate {
     pub needs_pending_end: bool,
 }
 
-#[derive(Clone, Copy, PartialEq, PartialOrd)]
+#[derive(Clone, Copy, PartialEq)]
 struct Cost(f64);
 impl Eq for Cost {}
+impl PartialOrd for Cost {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
 impl Ord for Cost {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&other.0)
@@ -193,7 +198,11 @@ impl Relaxed {
                 }
             }
         }
-        let fire = |o: usize, c: f64, cost: &mut Vec<f64>, support: &mut Vec<u32>, heap: &mut BinaryHeap<_>| {
+        let fire = |o: usize,
+                    c: f64,
+                    cost: &mut Vec<f64>,
+                    support: &mut Vec<u32>,
+                    heap: &mut BinaryHeap<_>| {
             let total = c + self.op_cost(task, o, model);
             for &f in &self.ops[o].add {
                 if total < cost[f as usize] {
@@ -208,11 +217,7 @@ impl Relaxed {
                 fire(o, 0.0, &mut cost, &mut support, &mut heap);
             }
         }
-        let mut goals_left = goal.map(|g| {
-            g.iter()
-                .filter(|f| cost[f.0 as usize] != 0.0)
-                .count()
-        });
+        let mut goals_left = goal.map(|g| g.iter().filter(|f| cost[f.0 as usize] != 0.0).count());
         let mut done = vec![false; self.n_facts];
         while let Some(Reverse((Cost(c), f))) = heap.pop() {
             let fi = f as usize;

@@ -160,8 +160,8 @@ impl Driver<'_> {
         self.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
         let (stop, found) = self.run_one(goal, None, deadline, true, on_improve);
         self.limits.nodes = saved;
-        let own_cap = stop == StopReason::NodeLimit
-            && saved.is_none_or(|n| self.stats.expanded < n);
+        let own_cap =
+            stop == StopReason::NodeLimit && saved.is_none_or(|n| self.stats.expanded < n);
         (if own_cap { StopReason::Exhausted } else { stop }, found)
     }
 
@@ -215,10 +215,16 @@ impl Driver<'_> {
         let Ok(value) = validate(self.dynamics.task, &plan.steps) else {
             return false;
         };
-        let (plan, value) = match schedule::compress(self.dynamics.task, &plan, Some(self.compress_deadline())) {
-            Some((p, v)) if v.makespan < value.makespan - 1e-9 && !better(self.dynamics.task, &value, &v) => (p, v),
-            _ => (plan, value),
-        };
+        let (plan, value) =
+            match schedule::compress(self.dynamics.task, &plan, Some(self.compress_deadline())) {
+                Some((p, v))
+                    if v.makespan < value.makespan - 1e-9
+                        && !better(self.dynamics.task, &value, &v) =>
+                {
+                    (p, v)
+                }
+                _ => (plan, value),
+            };
         let better = match &self.best {
             None => true,
             Some(b) => better(self.dynamics.task, &value, &b.value),

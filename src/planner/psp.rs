@@ -125,8 +125,11 @@ pub fn select(task: &GroundTask, relaxed: &Relaxed, init: &State) -> Selection {
             _ => break,
         }
     }
-    sel.ruled_out
-        .extend(candidates.into_iter().map(|i| (i, SkipReason::Unprofitable)));
+    sel.ruled_out.extend(
+        candidates
+            .into_iter()
+            .map(|i| (i, SkipReason::Unprofitable)),
+    );
     sel.ruled_out.sort_by_key(|(i, _)| *i);
     sel
 }

@@ -128,7 +128,17 @@ pub fn search(
     let mut closed: FxHashSet<Box<[u64]>> = FxHashSet::default();
     closed.insert(keyer.key(&root));
     if query.evaluation == Evaluation::Eager {
-        return eager(dynamics, relaxed, query, stats, &goal_facts, root, h0, keyer, closed);
+        return eager(
+            dynamics,
+            relaxed,
+            query,
+            stats,
+            &goal_facts,
+            root,
+            h0,
+            keyer,
+            closed,
+        );
     }
     let mut nodes = vec![Node {
         state: root,
@@ -159,7 +169,7 @@ pub fn search(
     let mut turn = 0u64;
     loop {
         turn += 1;
-        if turn % 64 == 0 {
+        if turn.is_multiple_of(64) {
             if query.deadline.is_some_and(|d| Instant::now() >= d) {
                 return (None, StopReason::TimeLimit);
             }
@@ -173,7 +183,8 @@ pub fn search(
         if query.nodes.is_some_and(|n| stats.expanded >= n) {
             return (None, StopReason::NodeLimit);
         }
-        let use_pref = !preferred.is_empty() && (boost > 0 || turn % 2 == 0 || regular.is_empty());
+        let use_pref =
+            !preferred.is_empty() && (boost > 0 || turn.is_multiple_of(2) || regular.is_empty());
         let entry = if use_pref {
             boost -= 1;
             preferred.pop()
@@ -280,18 +291,22 @@ fn eager(
     let mut turn = 0u64;
     loop {
         turn += 1;
-        if turn % 64 == 0 {
+        if turn.is_multiple_of(64) {
             if query.deadline.is_some_and(|d| Instant::now() >= d) {
                 return (None, StopReason::TimeLimit);
             }
-            if query.memory_bytes.is_some_and(|m| nodes.len() * node_bytes > m) {
+            if query
+                .memory_bytes
+                .is_some_and(|m| nodes.len() * node_bytes > m)
+            {
                 return (None, StopReason::MemoryLimit);
             }
         }
         if query.nodes.is_some_and(|n| stats.expanded >= n) {
             return (None, StopReason::NodeLimit);
         }
-        let use_pref = !preferred.is_empty() && (boost > 0 || turn % 2 == 0 || regular.is_empty());
+        let use_pref =
+            !preferred.is_empty() && (boost > 0 || turn.is_multiple_of(2) || regular.is_empty());
         let entry = if use_pref {
             boost -= 1;
             preferred.pop()
@@ -416,7 +431,7 @@ fn extract(nodes: Vec<Node>, mut id: u32) -> Found {
     steps.reverse();
     Found {
         steps,
-        last: last.unwrap_or_else(|| unreachable_state()),
+        last: last.unwrap_or_else(unreachable_state),
     }
 }
 

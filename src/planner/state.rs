@@ -154,9 +154,19 @@ impl<'t> Dynamics<'t> {
                 .iter()
                 .map(|a| {
                     let mut pos = a.start.pre.pos.clone();
-                    pos.extend(a.over_all.pos.iter().filter(|f| !a.start.eff.add.contains(f)));
+                    pos.extend(
+                        a.over_all
+                            .pos
+                            .iter()
+                            .filter(|f| !a.start.eff.add.contains(f)),
+                    );
                     let mut neg = a.start.pre.neg.clone();
-                    neg.extend(a.over_all.neg.iter().filter(|f| !a.start.eff.del.contains(f)));
+                    neg.extend(
+                        a.over_all
+                            .neg
+                            .iter()
+                            .filter(|f| !a.start.eff.del.contains(f)),
+                    );
                     (pos, neg)
                 })
                 .collect(),
@@ -197,7 +207,13 @@ impl<'t> Dynamics<'t> {
         for r in &s.running {
             let other = self.task.action(r.action);
             if r.end() < end - SAME_TIME {
-                if other.end.eff.del.iter().any(|f| needs(f) && !self.re_addable(s, *f)) {
+                if other
+                    .end
+                    .eff
+                    .del
+                    .iter()
+                    .any(|f| needs(f) && !self.re_addable(s, *f))
+                {
                     return true;
                 }
             } else if r.end() > end + SAME_TIME
@@ -280,11 +296,7 @@ impl<'t> Dynamics<'t> {
     /// The time of the next pending event (action end or timed literal).
     pub fn next_event(&self, s: &State) -> Option<f64> {
         let end = s.running.first().map(Running::end);
-        let til = self
-            .task
-            .timed_literals
-            .get(s.next_literal)
-            .map(|t| t.time);
+        let til = self.task.timed_literals.get(s.next_literal).map(|t| t.time);
         match (end, til) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
@@ -388,15 +400,17 @@ impl<'t> Dynamics<'t> {
         let mine = &self.end_touch[a.0 as usize];
         for r in &s.running {
             let e = r.end();
-            if (e - end).abs() < EPSILON - SAME_TIME {
-                if (e - end).abs() > SAME_TIME
-                    || mutex(mine, &self.end_touch[r.action.0 as usize])
-                {
-                    return false;
-                }
+            if (e - end).abs() < EPSILON - SAME_TIME
+                && ((e - end).abs() > SAME_TIME
+                    || mutex(mine, &self.end_touch[r.action.0 as usize]))
+            {
+                return false;
             }
         }
-        for (i, t) in self.task.timed_literals[s.next_literal..].iter().enumerate() {
+        for (i, t) in self.task.timed_literals[s.next_literal..]
+            .iter()
+            .enumerate()
+        {
             if (t.time - end).abs() < EPSILON - SAME_TIME
                 && ((t.time - end).abs() > SAME_TIME
                     || mutex(mine, &self.literal_touch[s.next_literal + i]))

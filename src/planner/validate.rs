@@ -112,10 +112,7 @@ impl Checker<'_> {
             return Some(format!("{} does not hold", self.task.fact_name(*f)));
         }
         if let Some(f) = c.neg.iter().find(|f| self.facts[f.0 as usize]) {
-            return Some(format!(
-                "{} holds but must not",
-                self.task.fact_name(*f)
-            ));
+            return Some(format!("{} holds but must not", self.task.fact_name(*f)));
         }
         if let Some(n) = c.num.iter().find(|n| !n.holds(&self.values, duration)) {
             let text = crate::ground::expr::Named {
@@ -470,11 +467,10 @@ fn finish(c: &Checker<'_>, hs: &[Happening]) -> Result<Valuation, Invalid> {
         });
     }
     for alternatives in &c.task.goal_disjunctions {
-        if let Some(why) = alternatives
+        if let Ok(why) = alternatives
             .iter()
             .map(|a| c.failure(a, 0.0))
             .try_fold(String::new(), |_, w| w.ok_or(()))
-            .ok()
         {
             return Err(Invalid {
                 step: None,
