@@ -467,11 +467,10 @@ fn finish(c: &Checker<'_>, hs: &[Happening]) -> Result<Valuation, Invalid> {
         });
     }
     for alternatives in &c.task.goal_disjunctions {
-        if let Some(why) = alternatives
+        if let Ok(why) = alternatives
             .iter()
             .map(|a| c.failure(a, 0.0))
             .try_fold(String::new(), |_, w| w.ok_or(()))
-            .ok()
         {
             return Err(Invalid {
                 step: None,
