@@ -68,7 +68,11 @@ pub(crate) struct Lowerer {
     pub context: Vec<(String, Span)>,
     /// Lowering the amount of an `(increase (total-cost) …)`: static
     /// functions there fall under `:action-costs`.
-    in_cost: bool,
+    pub(crate) in_cost: bool,
+    /// Record no features (initial values).
+    pub(crate) quiet_features: bool,
+    /// (code, place, message) of every diagnostic so far, to drop repeats.
+    reported: std::collections::HashSet<(&'static str, Option<Span>, String)>,
 }
 
 fn tname(n: &ast::Name) -> &str {
@@ -83,6 +87,8 @@ impl Lowerer {
             map: SourceMap::default(),
             context: Vec::new(),
             in_cost: false,
+            quiet_features: false,
+            reported: Default::default(),
         }
     }
 
@@ -91,13 +97,16 @@ impl Lowerer {
             d = d.with_secondary(*span, message.clone());
         }
         // One mistake, one diagnostic: `?a ?b - rooom` resolves the type twice.
-        if !self.diagnostics.contains(&d) {
+        let key = (d.code, d.primary_span(), d.message.clone());
+        if self.reported.insert(key) {
             self.diagnostics.push(d);
         }
     }
 
     pub(crate) fn feature(&mut self, requirement: &'static str, span: Span) {
-        self.map.features.entry(requirement).or_insert(span);
+        if !self.quiet_features {
+            self.map.features.entry(requirement).or_insert(span);
+        }
     }
 
     // ---- types ------------------------------------------------------------
@@ -119,11 +128,15 @@ impl Lowerer {
         None
     }
 
-    fn closest<'a>(&self, names: impl Iterator<Item = &'a str>, wanted: &str) -> Option<String> {
+    pub(crate) fn closest<'a>(
+        &self,
+        names: impl Iterator<Item = &'a str>,
+        wanted: &str,
+    ) -> Option<String> {
         let w = key(wanted);
         names
             .map(|n| (edit_distance(&key(n), &w), n))
-            .filter(|(d, n)| *d <= 1.max(n.len().min(w.len()) / 3))
+            .filter(|(d, n)| *d <= 1.max(n.len().min(w.len()) / 4))
             .min()
             .map(|(_, n)| n.to_string())
     }
@@ -186,7 +199,8 @@ impl Lowerer {
             let Some(id) = self.task.type_id(&t.name.text) else {
                 continue;
             };
-            if id == TypeId(0) {
+            // `object`, and domain types a problem redeclared (reported above).
+            if id == TypeId(0) || self.task.type_def(id).origin != origin {
                 continue;
             }
             let parent = match &t.ty {
@@ -194,6 +208,11 @@ impl Lowerer {
                 ast::TypeRef::Named(p) => match self.task.type_id(&p.text) {
                     Some(p) => p,
                     None if key(&p.text) == "number" => continue,
+                    // A problem's new types must extend known ones.
+                    None if origin != Origin::Domain => {
+                        let _ = self.resolve_type(p);
+                        continue;
+                    }
                     None => match self.task.add_type(&p.text, TypeId(0), origin) {
                         Ok(p) => p,
                         Err(_) => continue,
@@ -337,6 +356,12 @@ impl Lowerer {
             };
             if self.task.add_function(func).is_err() {
                 self.duplicate("function", &f.signature.name);
+            }
+        }
+        // Mark derived predicates first, so effects on them can be refused.
+        for x in &d.derived {
+            if let Some(p) = self.task.predicate_id(&x.head.name.text) {
+                self.task.predicates[p.index()].derived = true;
             }
         }
         for a in &d.actions {
@@ -577,185 +602,6 @@ impl Lowerer {
 
     // ---- formulas ---------------------------------------------------------
 
-    pub(crate) fn cond(
-        &mut self,
-        scope: &mut Scope,
-        g: &ast::Gd,
-        place: Place,
-    ) -> Option<Condition> {
-        use ast::GdKind as K;
-        Some(match &g.kind {
-            K::And(gs) => {
-                let parts: Vec<Condition> = gs
-                    .iter()
-                    .filter_map(|x| self.cond(scope, x, place))
-                    .collect();
-                if parts.is_empty() {
-                    Condition::True
-                } else {
-                    Condition::And(parts)
-                }
-            }
-            K::Or(gs) => {
-                self.feature("disjunctive-preconditions", g.span);
-                Condition::Or(
-                    gs.iter()
-                        .filter_map(|x| self.cond(scope, x, place))
-                        .collect(),
-                )
-            }
-            K::Not(x) => {
-                self.feature("negative-preconditions", g.span);
-                Condition::Not(Box::new(self.cond(scope, x, place)?))
-            }
-            K::Imply(a, b) => {
-                self.feature("disjunctive-preconditions", g.span);
-                let a = self.cond(scope, a, place);
-                let b = self.cond(scope, b, place);
-                Condition::Imply(Box::new(a?), Box::new(b?))
-            }
-            K::Exists(vars, body) | K::Forall(vars, body) => {
-                let is_exists = matches!(g.kind, K::Exists(..));
-                self.feature(
-                    if is_exists {
-                        "existential-preconditions"
-                    } else {
-                        "universal-preconditions"
-                    },
-                    g.span,
-                );
-                let ids = self.bind(scope, vars);
-                let body = self.cond(scope, body, place);
-                scope.stack.truncate(scope.stack.len() - ids.len());
-                let body = Box::new(body?);
-                if is_exists {
-                    Condition::Exists(ids, body)
-                } else {
-                    Condition::Forall(ids, body)
-                }
-            }
-            K::Atom(a) => Condition::Atom(self.atom(scope, a)?),
-            K::Equal(a, b) => {
-                self.feature("equality", g.span);
-                let a = self.term(scope, a);
-                let b = self.term(scope, b);
-                Condition::Equal(a?, b?)
-            }
-            K::Compare(op, a, b) => {
-                self.feature("numeric-fluents", g.span);
-                let a = self.expr(scope, a, place);
-                let b = self.expr(scope, b, place);
-                Condition::Compare(*op, a?, b?)
-            }
-            K::Preference(name, body) => {
-                self.feature("preferences", g.span);
-                if !place.preference {
-                    self.report(
-                        Diagnostic::error(codes::E_MISPLACED, "a preference cannot appear here")
-                            .with_primary(g.span, "preferences belong in goals and preconditions, not nested in other formulas"),
-                    );
-                    return None;
-                }
-                let inner = Place {
-                    preference: false,
-                    ..place
-                };
-                let name = name
-                    .as_ref()
-                    .map(|n| n.text.clone())
-                    .unwrap_or_else(|| "anonymous".into());
-                Condition::Preference(name, Box::new(self.cond(scope, body, inner)?))
-            }
-            K::Timed(t, body) => {
-                if !place.timed {
-                    self.report(
-                        Diagnostic::error(
-                            codes::E_MISPLACED,
-                            format!("`{t}` only has a meaning in a durative action"),
-                        )
-                        .with_primary(g.span, "no time point here")
-                        .with_help(
-                            "instantaneous actions and goals have no start or end; drop the time",
-                        ),
-                    );
-                    return None;
-                }
-                Condition::Timed(
-                    *t,
-                    Box::new(self.cond(
-                        scope,
-                        body,
-                        Place {
-                            timed: false,
-                            ..place
-                        },
-                    )?),
-                )
-            }
-            K::Within(_, _) => {
-                self.report(
-                    Diagnostic::error(
-                        codes::E_MISPLACED,
-                        "`within` is a goal deadline and only stands at the top of a goal",
-                    )
-                    .with_primary(g.span, "a deadline here has no meaning"),
-                );
-                return None;
-            }
-        })
-    }
-
-    pub(crate) fn term(&mut self, scope: &Scope, t: &ast::Term) -> Option<Term> {
-        match t {
-            ast::Term::Var(n) => match scope.lookup(&n.text) {
-                Some(v) => Some(Term::Var(v)),
-                None => {
-                    let mut d = Diagnostic::error(
-                        codes::E_UNBOUND_VARIABLE,
-                        format!("variable `?{}` is not bound here", n.text),
-                    )
-                    .with_primary(n.span, "no parameter or quantifier declares it");
-                    d = match self.closest(scope.vars.iter().map(|v| v.name.as_str()), &n.text) {
-                        Some(s) if scope.lookup(&s).is_some() => {
-                            d.with_help(format!("did you mean `?{s}`?"))
-                        }
-                        _ => d.with_help(
-                            "add it to `:parameters`, or bind it with `forall` or `exists`",
-                        ),
-                    };
-                    self.report(d);
-                    None
-                }
-            },
-            ast::Term::Name(n) => match self.task.object_id(&n.text) {
-                Some(o) => Some(Term::Object(o)),
-                None => {
-                    let mut d = Diagnostic::error(
-                        codes::E_UNDEFINED_OBJECT,
-                        format!("there is no object or constant `{}`", n.text),
-                    )
-                    .with_primary(n.span, "undefined");
-                    d = match self.closest(self.task.objects.iter().map(|o| o.name.as_str()), &n.text) {
-                        Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                        None if self.context.first().is_some_and(|c| c.0.starts_with("in action")) => {
-                            d.with_help("actions can only name the domain's `(:constants …)`; use a parameter instead")
-                        }
-                        None => d.with_help("declare it in `(:objects …)`"),
-                    };
-                    self.report(d);
-                    None
-                }
-            },
-        }
-    }
-
-    fn term_types(&self, scope: &Scope, t: Term) -> Vec<TypeId> {
-        match t {
-            Term::Object(o) => self.task.object(o).types.clone(),
-            Term::Var(v) => scope.vars[v.index()].types.clone(),
-        }
-    }
-
     pub(crate) fn arity(&mut self, what: &str, name: &str, want: usize, got: usize, span: Span) {
         let s = |n: usize| if n == 1 { "" } else { "s" };
         self.report(
@@ -770,318 +616,6 @@ impl Lowerer {
             .with_primary(span, format!("{got} argument{}", s(got))),
         );
     }
-
-    /// Resolves arguments and checks count and types against `params`.
-    fn args(
-        &mut self,
-        scope: &Scope,
-        what: &str,
-        name: &ast::Name,
-        args: &[ast::Term],
-        params: &[Param],
-        span: Span,
-    ) -> Option<Vec<Term>> {
-        let terms: Vec<Option<Term>> = args.iter().map(|a| self.term(scope, a)).collect();
-        if params.len() != args.len() {
-            self.arity(what, &name.text, params.len(), args.len(), span);
-            return None;
-        }
-        let terms: Vec<Term> = terms.into_iter().collect::<Option<_>>()?;
-        let mut ok = true;
-        for ((t, p), a) in terms.iter().zip(params).zip(args) {
-            let have = self.term_types(scope, *t);
-            let fits = match t {
-                Term::Object(o) => self.task.object_has_type(*o, &p.types),
-                // A variable fits when its type and the parameter's overlap:
-                // a wider variable type only restricts which bindings apply.
-                Term::Var(_) => have.iter().any(|&h| {
-                    p.types
-                        .iter()
-                        .any(|&w| self.task.is_subtype(h, w) || self.task.is_subtype(w, h))
-                }),
-            };
-            if !fits {
-                ok = false;
-                let show = |ts: &[TypeId]| {
-                    ts.iter()
-                        .map(|t| format!("`{}`", self.task.type_def(*t).name))
-                        .collect::<Vec<_>>()
-                        .join(" or ")
-                };
-                let (want, got) = (show(&p.types), show(&have));
-                let arg = match a {
-                    ast::Term::Var(n) => format!("?{}", n.text),
-                    ast::Term::Name(n) => n.text.clone(),
-                };
-                self.report(
-                    Diagnostic::error(
-                        codes::E_TYPE_MISMATCH,
-                        format!(
-                            "`{arg}` is {} {got}, but `{}` of {what} `{}` must be {} {want}",
-                            article(&got),
-                            p.name,
-                            name.text,
-                            article(&want)
-                        ),
-                    )
-                    .with_primary(a.span(), format!("of type {got}")),
-                );
-            }
-        }
-        ok.then_some(terms)
-    }
-
-    pub(crate) fn atom(&mut self, scope: &Scope, a: &ast::Atom) -> Option<Atom> {
-        let Some(pred) = self.task.predicate_id(&a.name.text) else {
-            let mut d = Diagnostic::error(
-                codes::E_UNDEFINED_PREDICATE,
-                format!("there is no predicate `{}`", a.name.text),
-            )
-            .with_primary(a.name.span, "undefined");
-            d = match self.closest(
-                self.task.predicates.iter().map(|p| p.name.as_str()),
-                &a.name.text,
-            ) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help("declare it in `(:predicates …)`"),
-            };
-            if self.task.function_id(&a.name.text).is_some() {
-                d = d.with_note(format!(
-                    "`{}` is a function; compare it with `(= ({} …) VALUE)`",
-                    a.name.text, a.name.text
-                ));
-            }
-            self.report(d);
-            return None;
-        };
-        let params = self.task.predicate(pred).params.clone();
-        let args = self.args(scope, "predicate", &a.name, &a.args, &params, a.span)?;
-        Some(Atom {
-            predicate: pred,
-            args,
-        })
-    }
-
-    pub(crate) fn fluent(&mut self, scope: &Scope, a: &ast::Atom) -> Option<FluentRef> {
-        let Some(f) = self.task.function_id(&a.name.text) else {
-            let mut d = Diagnostic::error(
-                codes::E_UNDEFINED_FUNCTION,
-                format!("there is no function `{}`", a.name.text),
-            )
-            .with_primary(a.name.span, "undefined");
-            d = match self.closest(
-                self.task.functions.iter().map(|p| p.name.as_str()),
-                &a.name.text,
-            ) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_help("declare it in `(:functions …)`"),
-            };
-            self.report(d);
-            return None;
-        };
-        if key(&a.name.text) == "total-cost" || self.in_cost {
-            self.feature("action-costs", a.span);
-        } else {
-            self.feature("numeric-fluents", a.span);
-        }
-        let params = self.task.function(f).params.clone();
-        let args = self.args(scope, "function", &a.name, &a.args, &params, a.span)?;
-        Some(FluentRef { function: f, args })
-    }
-
-    pub(crate) fn expr(&mut self, scope: &Scope, e: &ast::FExp, place: Place) -> Option<Expr> {
-        Some(match e {
-            ast::FExp::Number(v, _) => Expr::Number(*v),
-            ast::FExp::Var(n) if key(&n.text) == "duration" && scope.lookup(&n.text).is_none() => {
-                if !place.duration && !place.durative {
-                    self.report(
-                        Diagnostic::error(
-                            codes::E_DURATION_MISUSE,
-                            "`?duration` has no value here",
-                        )
-                        .with_primary(
-                            n.span,
-                            "only a durative action's `:duration` and effects know their duration",
-                        ),
-                    );
-                    return None;
-                }
-                Expr::Duration
-            }
-            ast::FExp::Var(n) => {
-                self.report(
-                    Diagnostic::error(codes::E_MISPLACED, format!("`?{}` is an object variable, not a number", n.text))
-                        .with_primary(n.span, "not numeric")
-                        .with_help("numeric expressions use numbers, `?duration` and functions such as `(distance ?a ?b)`"),
-                );
-                return None;
-            }
-            ast::FExp::Fluent(a)
-                if a.args.is_empty()
-                    && key(&a.name.text) == "total-time"
-                    && self.task.function_id("total-time").is_none() =>
-            {
-                Expr::TotalTime
-            }
-            ast::FExp::Fluent(a) => Expr::Fluent(self.fluent(scope, a)?),
-            ast::FExp::Neg(x, _) => Expr::Neg(Box::new(self.expr(scope, x, place)?)),
-            ast::FExp::Op(op, xs, _) => {
-                let parts: Vec<Option<Expr>> =
-                    xs.iter().map(|x| self.expr(scope, x, place)).collect();
-                let mut parts = parts.into_iter().collect::<Option<Vec<_>>>()?.into_iter();
-                let first = parts.next()?;
-                parts.fold(first, |acc, x| Expr::Op(*op, Box::new(acc), Box::new(x)))
-            }
-            ast::FExp::IsViolated(n, span) => {
-                self.report(
-                    Diagnostic::error(
-                        codes::E_MISPLACED,
-                        format!("`(is-violated {})` only has a meaning in `:metric`", n.text),
-                    )
-                    .with_primary(*span, "not in a metric"),
-                );
-                return None;
-            }
-        })
-    }
-
-    /// Flattens an effect into simple effects under their guards.
-    #[allow(clippy::too_many_arguments)]
-    fn effect(
-        &mut self,
-        scope: &mut Scope,
-        e: &ast::Effect,
-        place: Place,
-        forall: &mut Vec<VarId>,
-        guards: &mut Vec<Condition>,
-        time: Option<TimeSpec>,
-        start: &mut Vec<Effect>,
-        end: &mut Vec<Effect>,
-    ) {
-        use ast::EffectKind as K;
-        let simple = |this: &mut Lowerer,
-                      kind: Option<EffectKind>,
-                      start: &mut Vec<Effect>,
-                      end: &mut Vec<Effect>,
-                      forall: &[VarId],
-                      guards: &[Condition]| {
-            let Some(kind) = kind else { return };
-            let effect = Effect {
-                forall: forall.to_vec(),
-                condition: conj(guards.to_vec()),
-                kind,
-            };
-            match (place.durative, time) {
-                (false, _) | (true, Some(TimeSpec::AtStart)) => start.push(effect),
-                (true, Some(TimeSpec::AtEnd)) => end.push(effect),
-                (true, _) => this.report(
-                    Diagnostic::error(
-                        codes::E_MISPLACED,
-                        "an effect of a durative action needs a time",
-                    )
-                    .with_primary(e.span, "not under `at start` or `at end`")
-                    .with_help("write `(at start …)` or `(at end …)` around it"),
-                ),
-            }
-        };
-        match &e.kind {
-            K::And(es) => {
-                for x in es {
-                    self.effect(scope, x, place, forall, guards, time, start, end);
-                }
-            }
-            K::Add(a) => {
-                let k = self.atom(scope, a).map(EffectKind::Add);
-                simple(self, k, start, end, forall, guards);
-            }
-            K::Delete(a) => {
-                let k = self.atom(scope, a).map(EffectKind::Delete);
-                simple(self, k, start, end, forall, guards);
-            }
-            K::Numeric(op, target, value) => {
-                let fluent = self.fluent(scope, target);
-                let value_place = Place {
-                    duration: place.durative,
-                    ..place
-                };
-                self.in_cost = fluent
-                    .as_ref()
-                    .is_some_and(|f| key(&self.task.function(f.function).name) == "total-cost");
-                let value = self.expr(scope, value, value_place);
-                self.in_cost = false;
-                if let (Some(f), true) = (
-                    &fluent,
-                    fluent
-                        .as_ref()
-                        .is_some_and(|f| self.task.function(f.function).object_type.is_some()),
-                ) {
-                    let name = self.task.function(f.function).name.clone();
-                    self.report(
-                        Diagnostic::error(
-                            codes::E_MISPLACED,
-                            format!("`{name}` holds objects, not numbers: `{op}` cannot change it"),
-                        )
-                        .with_primary(target.span, "an object fluent"),
-                    );
-                    return;
-                }
-                let k = match (fluent, value) {
-                    (Some(fluent), Some(value)) => Some(EffectKind::Numeric {
-                        op: *op,
-                        fluent,
-                        value,
-                    }),
-                    _ => None,
-                };
-                simple(self, k, start, end, forall, guards);
-            }
-            K::Forall(vars, body) => {
-                self.feature("conditional-effects", e.span);
-                let ids = self.bind(scope, vars);
-                forall.extend(&ids);
-                self.effect(scope, body, place, forall, guards, time, start, end);
-                forall.truncate(forall.len() - ids.len());
-                scope.stack.truncate(scope.stack.len() - ids.len());
-            }
-            K::When(c, body) => {
-                self.feature("conditional-effects", e.span);
-                let cplace = Place {
-                    timed: place.durative,
-                    preference: false,
-                    ..Place::default()
-                };
-                let Some(c) = self.cond(scope, c, cplace) else {
-                    return;
-                };
-                guards.push(c);
-                self.effect(scope, body, place, forall, guards, time, start, end);
-                guards.pop();
-            }
-            K::Timed(t, body) => {
-                if !place.durative {
-                    self.report(
-                        Diagnostic::error(
-                            codes::E_MISPLACED,
-                            format!("`{t}` only has a meaning in a durative action"),
-                        )
-                        .with_primary(e.span, "no time point here")
-                        .with_help(
-                            "effects of an instantaneous action happen at once; drop the time",
-                        ),
-                    );
-                    return;
-                }
-                if *t == TimeSpec::OverAll || time.is_some() {
-                    self.report(
-                        Diagnostic::error(codes::E_MISPLACED, format!("`{t}` cannot be used here"))
-                            .with_primary(e.span, "effects happen `at start` or `at end`, once"),
-                    );
-                    return;
-                }
-                self.effect(scope, body, place, forall, guards, Some(*t), start, end);
-            }
-        }
-    }
 }
 
 /// `(and …)` of `parts`, or the single part, or `True`.
@@ -1094,25 +628,47 @@ pub(crate) fn conj(mut parts: Vec<Condition>) -> Condition {
 }
 
 /// `a` or `an` before a back-quoted name.
-fn article(quoted: &str) -> &'static str {
+pub(crate) fn article(quoted: &str) -> &'static str {
     match quoted.trim_start_matches('`').chars().next() {
         Some('a' | 'e' | 'i' | 'o' | 'u' | 'A' | 'E' | 'I' | 'O' | 'U') => "an",
         _ => "a",
     }
 }
 
-/// Levenshtein distance, for "did you mean" hints.
+/// Edit distance with adjacent transpositions (optimal string alignment),
+/// for "did you mean" hints: `claer` is one edit from `clear`.
 fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
         }
     }
-    row[b.len()]
+    d[a.len()][b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn edit_distance_counts_transpositions_once() {
+        assert_eq!(super::edit_distance("claer", "clear"), 1);
+        assert_eq!(super::edit_distance("rooom", "room"), 1);
+        assert_eq!(super::edit_distance("widget", "gadget"), 2);
+        assert_eq!(super::edit_distance("", "abc"), 3);
+    }
 }
