@@ -85,10 +85,24 @@ fn s1_medkit_in_the_current_room_is_found_and_delivered() {
     let owqg = medkit_owqg(
         Quantifier::Forall,
         &[],
-        "r1",
+        "room1",
         vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
     );
     let (run, _) = run("s1", vec![owqg]);
+    let first = run.rounds[0]
+        .replan
+        .cut
+        .sensing
+        .as_ref()
+        .map(|s| s.name.clone());
+    assert_eq!(first.as_deref(), Some("lookfor cindy medkit!1 room1"));
+    assert!(
+        run.goals
+            .values()
+            .any(|g| g.atom.to_string() == "(has cmdrZ mk1)"
+                && matches!(g.status, GoalStatus::Achieved { .. })),
+        "{run}"
+    );
     let text = run.to_string();
     insta::assert_snapshot!(text);
 }
@@ -102,7 +116,7 @@ fn s1_medkit_absent_is_reported_and_the_robot_stops() {
     let owqg = medkit_owqg(
         Quantifier::Forall,
         &[],
-        "r1",
+        "room1",
         vec![soft("has", &["cmdrZ", "?mk"], 100.0)],
     );
     let (run, problem) = run("s1-faulted", vec![owqg]);
@@ -163,7 +177,7 @@ fn s3_faulted_replans_after_failed_sensing_and_a_relocated_medkit() {
     let (run, problem) = run("s3-faulted", vec![owqg]);
     assert!(
         problem.objects.contains_key("mk2"),
-        "mk2 was found in r6\n{run}"
+        "mk2 was found in room3\n{run}"
     );
     insta::assert_snapshot!(run.to_string());
 }
@@ -208,7 +222,7 @@ fn s4_endroom_approximation_still_works() {
         .sensing
         .as_ref()
         .map(|s| s.name.clone());
-    assert_eq!(first.as_deref(), Some("lookfor cindy medkit!1 r4"));
+    assert_eq!(first.as_deref(), Some("lookfor cindy medkit!1 room4"));
     insta::assert_snapshot!(run.to_string());
 }
 

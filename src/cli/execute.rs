@@ -75,6 +75,7 @@ pub fn run(args: Args) -> u8 {
                 ..Limits::default()
             },
             anytime: false,
+            ..PlanConfig::default()
         },
         max_rounds: args.rounds,
     };
@@ -185,6 +186,7 @@ pub(super) fn plan_open_world(
             ..Limits::default()
         },
         anytime: false,
+        ..PlanConfig::default()
     };
     let mut grounder = Grounder::new(domain);
     let round = crate::owq::replan(&mut grounder, &problem, &config);
