@@ -166,7 +166,6 @@ fn regrounding_after_a_dynamic_update_reuses_every_schema() {
         after.stats.schemas_grounded, 3,
         "move is reused; item schemas are not"
     );
-    let removed = p.remove_object("r2");
-    let _ = removed;
+    p.remove_object("r2");
     assert!(!p.objects.contains_key("medkit!2"), "{p}");
 }
