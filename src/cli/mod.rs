@@ -4,11 +4,15 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod execute;
 mod fmt;
 mod fs;
+mod ground;
 mod output;
-mod sim;
+mod plan;
 mod query;
+mod sim;
+mod validate;
 mod why;
 
 use clap::{Parser, Subcommand};
@@ -47,6 +51,14 @@ enum Command {
     Query(query::Args),
     /// Explain how each fact matching a pattern is derived (rules, premises, origins).
     Why(why::Args),
+    /// Run the executive against a scripted observation file.
+    Execute(execute::Args),
+    /// Ground a planning task by relaxed reachability and print it.
+    Ground(ground::Args),
+    /// Plan: print a temporal plan in the IPC format.
+    Plan(plan::Args),
+    /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
+    Validate(validate::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -65,6 +77,10 @@ pub fn main() -> ExitCode {
         Command::Sim(args) => sim::run(args),
         Command::Query(args) => query::run(args),
         Command::Why(args) => why::run(args),
+        Command::Execute(args) => execute::run(args),
+        Command::Ground(args) => ground::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Validate(args) => validate::run(args),
     };
     ExitCode::from(status)
 }

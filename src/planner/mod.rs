@@ -1,2 +1,387 @@
 //! The grounded temporal planner: search, heuristics, partial satisfaction,
-//! open-world goals, replanning and plan validation.
+//! deadlines, anytime improvement and plan validation.
+//!
+//! Public API (what the CLI and the open-world replanner use):
+//! - [`plan`]`(task, &PlanConfig) -> PlanOutcome`: plans with explicit
+//!   [`Limits`]; the outcome carries the best plan (if any), every
+//!   improvement found on the way, why the planner stopped
+//!   ([`StopReason`]), the soft goals it skipped and why, the reasons a
+//!   task is unsolvable, and [`SearchStats`].
+//! - [`plan_with`]: the same, calling back on each improvement (the CLI
+//!   prints them as they come).
+//! - [`validate`]`(task, steps) -> Result<Valuation, Invalid>`: PDDL 2.1
+//!   plan validation, naming the failing happening and the reason.
+//!
+//! How it plans: forward search over temporal states ([`state`]) with a
+//! relaxed-plan heuristic ([`heuristic`]) in a lazy greedy best-first search
+//! with preferred operators ([`search`]). Soft goals are chosen before
+//! search by their reward against the relaxed cost of reaching them
+//! ([`psp`]); the chosen ones become goals of the search, and anytime mode
+//! then tries to add the skipped ones and to shorten the makespan under a
+//! bound, keeping each better plan.
+
+mod facts;
+pub mod heuristic;
+pub mod limits;
+mod mutex;
+pub mod plan;
+pub mod psp;
+pub mod schedule;
+pub mod search;
+pub mod state;
+pub mod validate;
+
+pub use limits::{Limits, StopReason};
+pub use plan::{Plan, PlanStep};
+pub use psp::{SkipReason, SkippedGoal};
+pub use search::SearchStats;
+pub use validate::{Invalid, Valuation, validate};
+
+use crate::ground::{Condition, GroundTask};
+use heuristic::Relaxed;
+use state::{Dynamics, Step};
+use std::time::{Duration, Instant};
+
+/// Expansions the first (concurrent) search gets before the sequential
+/// fallback runs.
+const FIRST_PHASE_NODES: u64 = 30_000;
+
+/// How to plan.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlanConfig {
+    /// Budgets.
+    pub limits: Limits,
+    /// Keep improving after the first plan until a limit is hit.
+    pub anytime: bool,
+    /// Lazy or eager evaluation of successors.
+    pub evaluation: search::Evaluation,
+}
+
+/// A plan with its value.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FoundPlan {
+    /// The plan.
+    pub plan: Plan,
+    /// Makespan, cost, net benefit, metric, violated soft goals (computed by
+    /// the validator).
+    pub value: Valuation,
+    /// Time from the start of planning.
+    pub seconds: f64,
+}
+
+/// Everything a planning call produced.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PlanOutcome {
+    /// The best plan found, if any.
+    pub best: Option<FoundPlan>,
+    /// Each improvement, in order (the last equals `best`).
+    pub improvements: Vec<FoundPlan>,
+    /// Why the planner stopped.
+    pub stop: StopReason,
+    /// Why the task is unsolvable, when relaxed reachability proves it
+    /// (e.g. `goal (at p1 b) is unreachable`).
+    pub unsolvable_reasons: Vec<String>,
+    /// Soft goals the planner decided not to pursue, and why.
+    pub skipped: Vec<SkippedGoal>,
+    /// Search counters over all searches.
+    pub stats: SearchStats,
+    /// Total time spent.
+    pub seconds: f64,
+}
+
+/// Plans for `task` (see the module docs).
+pub fn plan(task: &GroundTask, config: &PlanConfig) -> PlanOutcome {
+    plan_with(task, config, &mut |_| {})
+}
+
+struct Driver<'t> {
+    dynamics: Dynamics<'t>,
+    relaxed: Relaxed,
+    started: Instant,
+    deadline: Option<Instant>,
+    limits: Limits,
+    evaluation: search::Evaluation,
+    stats: SearchStats,
+    best: Option<FoundPlan>,
+    improvements: Vec<FoundPlan>,
+}
+
+impl Driver<'_> {
+    fn remaining(&self) -> Option<Duration> {
+        self.deadline
+            .map(|d| d.saturating_duration_since(Instant::now()))
+    }
+
+    /// Searches for `goal` with a share of the remaining time: a
+    /// concurrent search first; if it finds nothing in 30% of the share, a
+    /// sequential one (much smaller space; its plan is compressed by the
+    /// scheduler) for half of what is left; then concurrent again. Bounded
+    /// (anytime) searches are concurrent only.
+    fn run(
+        &mut self,
+        goal: &Condition,
+        bound: Option<f64>,
+        share: f64,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> StopReason {
+        let Some(left) = self.remaining() else {
+            return self.run_one(goal, bound, None, true, on_improve).0;
+        };
+        let end = Instant::now() + left.mul_f64(share.clamp(0.0, 1.0));
+        if bound.is_some() || !self.dynamics.task.is_temporal() {
+            return self.run_one(goal, bound, Some(end), true, on_improve).0;
+        }
+        let part = |f: f64| {
+            let now = Instant::now();
+            now + end.saturating_duration_since(now).mul_f64(f)
+        };
+        let (stop, found) =
+            self.run_one_capped(goal, Some(part(0.3)), FIRST_PHASE_NODES, on_improve);
+        if found || stop.is_limit() && stop != StopReason::TimeLimit {
+            return stop;
+        }
+        let (stop, found) = self.run_one(goal, None, Some(part(0.5)), false, on_improve);
+        if found || stop.is_limit() && stop != StopReason::TimeLimit {
+            return stop;
+        }
+        self.run_one(goal, None, Some(end), true, on_improve).0
+    }
+
+    /// A concurrent search that also stops after `cap` expansions.
+    fn run_one_capped(
+        &mut self,
+        goal: &Condition,
+        deadline: Option<Instant>,
+        cap: u64,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> (StopReason, bool) {
+        let saved = self.limits.nodes;
+        let cap = self.stats.expanded.saturating_add(cap);
+        self.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
+        let (stop, found) = self.run_one(goal, None, deadline, true, on_improve);
+        self.limits.nodes = saved;
+        let own_cap =
+            stop == StopReason::NodeLimit && saved.is_none_or(|n| self.stats.expanded < n);
+        (if own_cap { StopReason::Exhausted } else { stop }, found)
+    }
+
+    /// Runs one search until `deadline`; returns why it stopped and whether
+    /// it found a plan.
+    fn run_one(
+        &mut self,
+        goal: &Condition,
+        bound: Option<f64>,
+        deadline: Option<Instant>,
+        concurrent: bool,
+        on_improve: &mut dyn FnMut(&FoundPlan),
+    ) -> (StopReason, bool) {
+        let nodes = self
+            .limits
+            .nodes
+            .map(|n| n.saturating_sub(self.stats.expanded));
+        let query = search::Query {
+            evaluation: self.evaluation,
+            concurrent,
+            goal,
+            makespan_bound: bound,
+            deadline,
+            memory_bytes: self.limits.memory_bytes,
+            nodes,
+        };
+        let mut stats = SearchStats::default();
+        let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
+        self.stats.absorb(&stats);
+        let got = found.is_some();
+        if let Some(found) = found {
+            self.offer(&found.steps, on_improve);
+        }
+        if stop == StopReason::TimeLimit && self.remaining().is_some_and(|r| !r.is_zero()) {
+            // Only this search's share ran out.
+            return (StopReason::Exhausted, got);
+        }
+        (stop, got)
+    }
+
+    /// Compression gets a tenth of the time left, at most two seconds.
+    fn compress_deadline(&self) -> Instant {
+        let cap = Duration::from_secs(2);
+        let budget = self.remaining().map_or(cap, |r| (r / 10).min(cap));
+        Instant::now() + budget
+    }
+
+    /// Turns steps into a plan, validates it, and keeps it if better.
+    fn offer(&mut self, steps: &[Step], on_improve: &mut dyn FnMut(&FoundPlan)) -> bool {
+        let plan = to_plan(self.dynamics.task, steps);
+        let Ok(value) = validate(self.dynamics.task, &plan.steps) else {
+            return false;
+        };
+        let (plan, value) =
+            match schedule::compress(self.dynamics.task, &plan, Some(self.compress_deadline())) {
+                Some((p, v))
+                    if v.makespan < value.makespan - 1e-9
+                        && !better(self.dynamics.task, &value, &v) =>
+                {
+                    (p, v)
+                }
+                _ => (plan, value),
+            };
+        let better = match &self.best {
+            None => true,
+            Some(b) => better(self.dynamics.task, &value, &b.value),
+        };
+        if better {
+            let found = FoundPlan {
+                plan,
+                value,
+                seconds: self.started.elapsed().as_secs_f64(),
+            };
+            on_improve(&found);
+            self.improvements.push(found.clone());
+            self.best = Some(found);
+        }
+        better
+    }
+}
+
+/// Whether plan value `a` beats `b`: a higher net benefit when the problem
+/// has soft goals, else a better metric, then a shorter makespan.
+fn better(task: &GroundTask, a: &Valuation, b: &Valuation) -> bool {
+    const TOL: f64 = 1e-6;
+    // With soft goals, net benefit decides: it is the rewards reached minus
+    // the metric's cost part, so it orders plans as a PDDL3 metric does and
+    // also counts the rewards of `[r] - soft` goals, which no metric names.
+    let primary = |v: &Valuation| match (&task.metric, v.metric) {
+        _ if !task.soft_goals.is_empty() => Some(-v.net_benefit),
+        (Some(m), Some(x)) if x.is_finite() => Some(if m.minimize { x } else { -x }),
+        _ => None,
+    };
+    if let (Some(pa), Some(pb)) = (primary(a), primary(b)) {
+        if pa < pb - TOL {
+            return true;
+        }
+        if pa > pb + TOL {
+            return false;
+        }
+    }
+    a.makespan < b.makespan - TOL
+}
+
+/// Converts search steps into plan steps (artificial actions dropped).
+fn to_plan(task: &GroundTask, steps: &[Step]) -> Plan {
+    let mut out = Vec::new();
+    for s in steps {
+        if let Step::Start {
+            action,
+            time,
+            duration,
+        } = s
+        {
+            let a = task.action(*action);
+            if a.artificial {
+                continue;
+            }
+            out.push(PlanStep {
+                time: *time,
+                name: a.name.clone(),
+                duration: a.duration.as_ref().map(|_| *duration),
+                action: Some(*action),
+            });
+        }
+    }
+    Plan { steps: out }
+}
+
+/// Like [`plan`], calling `on_improve` with every better plan as soon as it
+/// is found.
+pub fn plan_with(
+    task: &GroundTask,
+    config: &PlanConfig,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> PlanOutcome {
+    let started = Instant::now();
+    let mut driver = Driver {
+        dynamics: Dynamics::new(task),
+        relaxed: Relaxed::new(task),
+        started,
+        deadline: config.limits.time.map(|t| started + t),
+        limits: config.limits.clone(),
+        evaluation: config.evaluation,
+        stats: SearchStats::default(),
+        best: None,
+        improvements: Vec::new(),
+    };
+    let init = driver.dynamics.initial();
+    let mut hard: Vec<_> = task.goal.pos.clone();
+    hard.extend(task.goal_deadlines.iter().map(|d| d.fact));
+    let unreachable = driver.relaxed.unreachable(task, &init, &hard);
+    let outcome = |driver: Driver<'_>, stop, reasons, skipped| PlanOutcome {
+        best: driver.best,
+        improvements: driver.improvements,
+        stop,
+        unsolvable_reasons: reasons,
+        skipped,
+        stats: driver.stats,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    if !unreachable.is_empty() {
+        let reasons = unreachable
+            .iter()
+            .map(|f| {
+                format!(
+                    "goal {} is unreachable: no sequence of actions can make it true, even \
+                     ignoring deletes",
+                    task.fact_name(*f)
+                )
+            })
+            .collect();
+        return outcome(driver, StopReason::Unsolvable, reasons, Vec::new());
+    }
+    let selection = psp::select(task, &driver.relaxed, &init);
+    let stop = if task.soft_goals.is_empty() {
+        plan_hard(&mut driver, config.anytime, on_improve)
+    } else {
+        psp::plan_soft(&mut driver, &selection, config.anytime, on_improve)
+    };
+    let skipped = psp::skipped_in(task, &selection, driver.best.as_ref());
+    outcome(driver, stop, Vec::new(), skipped)
+}
+
+/// Plans for the hard goals; in anytime mode, then searches again under a
+/// shrinking makespan bound.
+fn plan_hard(
+    driver: &mut Driver<'_>,
+    anytime: bool,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> StopReason {
+    let goal = driver.dynamics.task.goal.clone();
+    let first = driver.run(&goal, None, 1.0, on_improve);
+    if driver.best.is_none() || !anytime {
+        return first;
+    }
+    improve_makespan(driver, &goal, on_improve)
+}
+
+/// Searches for plans shorter than the best one until none exists or a
+/// limit is hit.
+fn improve_makespan(
+    driver: &mut Driver<'_>,
+    goal: &Condition,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> StopReason {
+    if !driver.dynamics.task.is_temporal() {
+        return StopReason::Solved;
+    }
+    loop {
+        let Some(bound) = driver.best.as_ref().map(|b| b.value.makespan) else {
+            return StopReason::Exhausted;
+        };
+        let before = driver.improvements.len();
+        let stop = driver.run(goal, Some(bound), 1.0, on_improve);
+        if stop.is_limit() {
+            return stop;
+        }
+        if driver.improvements.len() == before {
+            return StopReason::Exhausted;
+        }
+    }
+}
