@@ -35,6 +35,8 @@ struct Opts {
     out: PathBuf,
     grounding: bool,
     venv: PathBuf,
+    /// Print the summary of an earlier (possibly interrupted) run's TSV.
+    summarize: Option<PathBuf>,
 }
 
 fn parse_opts() -> Opts {
@@ -49,6 +51,7 @@ fn parse_opts() -> Opts {
         memory_mb: 4096,
         out: PathBuf::from("/tmp/cindy-bench"),
         grounding: false,
+        summarize: None,
         venv: PathBuf::from(std::env::var("PEERS_VENV").unwrap_or("/tmp/peers-venv".into())),
     };
     let args: Vec<String> = std::env::args()
@@ -67,6 +70,7 @@ fn parse_opts() -> Opts {
             "--timeout" => o.timeout = v.parse().unwrap_or(60.0),
             "--memory" => o.memory_mb = v.parse().unwrap_or(4096),
             "--out" => o.out = PathBuf::from(v),
+            "--summarize" => o.summarize = Some(PathBuf::from(v)),
             "--grounding" => {
                 o.grounding = true;
                 i += 1;
@@ -209,6 +213,7 @@ fn run_engine(
     let t = o.timeout;
     let (d, p) = (df.display(), pf.display());
     let ulimit = format!("ulimit -v {};", o.memory_mb * 1024);
+    let rc;
     let mut note = String::new();
     let mut secs;
     match engine {
@@ -225,8 +230,8 @@ fn run_engine(
                 plan_file.display(),
                 work.display()
             );
-            let (_, _, s) = sh(&cmd, t + 10.0);
-            secs = s;
+            let (code, _, s) = sh(&cmd, t + 10.0);
+            (rc, secs) = (code, s);
         }
         "kairos" | "kairos-anytime" => {
             let any = if engine == "kairos" {
@@ -241,8 +246,8 @@ fn run_engine(
                 o.memory_mb,
                 b = base.display()
             );
-            let (_, _, s) = sh(&cmd, t + 10.0);
-            secs = s;
+            let (code, _, s) = sh(&cmd, t + 10.0);
+            (rc, secs) = (code, s);
             // Anytime writes base.1, base.2, …: the last is the best.
             let mut files: Vec<PathBuf> = std::fs::read_dir(work)
                 .map(|r| r.filter_map(Result::ok).map(|e| e.path()).collect())
@@ -266,8 +271,8 @@ fn run_engine(
                 "{}/bin/python {PEERS}/solve.py {peer} {d} {p} --timeout {t}",
                 o.venv.display()
             );
-            let (_, stdout, s) = sh(&cmd, t + 20.0);
-            secs = s;
+            let (code, stdout, s) = sh(&cmd, t + 20.0);
+            (rc, secs) = (code, s);
             let mut plan = String::new();
             for line in stdout.lines() {
                 if let Some(status) = line.strip_prefix("status=") {
@@ -289,8 +294,15 @@ fn run_engine(
             }
         }
     }
-    let text = std::fs::read_to_string(&plan_file).unwrap_or_default();
-    let has_plan = text.lines().any(|l| l.contains(": ("));
+    // A plan file from a successful run is a plan, even an empty one (the
+    // goals may hold initially); classical plans may be bare `(a x)` lines.
+    let text = std::fs::read_to_string(&plan_file).ok();
+    let has_plan = text.as_ref().is_some_and(|t| {
+        rc == 0
+            || t.lines()
+                .any(|l| l.trim_start().starts_with('(') || l.contains(": ("))
+    });
+    let text = text.unwrap_or_default();
     (has_plan, secs, text, note)
 }
 
@@ -620,9 +632,49 @@ fn grounding(o: &Opts) {
     let _ = std::fs::write(o.out.join("summary-grounding.md"), s);
 }
 
+/// Reads the rows `planners` writes.
+fn read_tsv(path: &Path) -> Vec<Run> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let opt_bool = |s: &str| match s {
+        "Some(true)" => Some(true),
+        "Some(false)" => Some(false),
+        _ => None,
+    };
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split('\t').collect();
+            (f.len() >= 9).then(|| Run {
+                engine: f[0].into(),
+                domain: f[1].into(),
+                problem: f[2].into(),
+                plan: f[3] == "true",
+                val: opt_bool(f[4]),
+                cindy_val: opt_bool(f[5]),
+                seconds: f[6].parse().unwrap_or(0.0),
+                value: f[7].parse().ok(),
+                makespan: f[8].parse().ok(),
+                note: f.get(9).map(|s| s.to_string()).unwrap_or_default(),
+            })
+        })
+        .collect()
+}
+
 fn main() {
-    let o = parse_opts();
+    let mut o = parse_opts();
     let _ = std::fs::create_dir_all(&o.out);
+    if let Some(path) = o.summarize.clone() {
+        let runs = read_tsv(&path);
+        let mut engines: Vec<String> = Vec::new();
+        for r in &runs {
+            if !engines.contains(&r.engine) {
+                engines.push(r.engine.clone());
+            }
+        }
+        o.engines = engines;
+        println!("{}", summary(&o, &runs));
+        return;
+    }
     if o.grounding {
         grounding(&o);
     } else {

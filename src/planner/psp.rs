@@ -163,7 +163,9 @@ pub(super) fn plan_soft(
 ) -> StopReason {
     let task = driver.dynamics.task;
     if !selection.chosen.is_empty() {
-        let stop = driver.run(&goal_with(task, &selection.chosen), None, 0.5, on_improve);
+        // A fifth of the time: a plan for the hard goals alone is the
+        // fallback, and anytime mode adds goals back afterwards.
+        let stop = driver.run(&goal_with(task, &selection.chosen), None, 0.2, on_improve);
         if stop.is_limit() && driver.remaining().is_some_and(|r| r.is_zero()) {
             return stop;
         }
