@@ -89,3 +89,33 @@ fn plan_json_has_the_outcome() {
     );
     assert_eq!(v["outcome"]["skipped"][0]["reason"], "unprofitable");
 }
+
+#[test]
+fn validate_reads_bare_sequential_plans() {
+    let ipc = [
+        "../shared/benchmarks/ipc",
+        "../../shared/benchmarks/ipc",
+        "/work/shared/benchmarks/ipc",
+    ]
+    .iter()
+    .map(|p| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p))
+    .find(|p| p.is_dir())
+    .expect("IPC benchmarks");
+    let dir = ipc.join("classical/gripper-1998");
+    let plan = std::env::temp_dir().join(format!("cindy-bare-plan-{}", std::process::id()));
+    std::fs::write(
+        &plan,
+        "; cost = 3\n(pick ball1 rooma left)\n(move rooma roomb)\n(drop ball1 roomb left)\n",
+    )
+    .expect("write");
+    let d = dir.join("domain.pddl").to_string_lossy().to_string();
+    let p = dir.join("p01.pddl").to_string_lossy().to_string();
+    let (code, _, stderr) = cindy(&["validate", &d, &p, &plan.to_string_lossy()]);
+    // Valid steps, but p01 wants every ball in roomb: the goal fails.
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("not reached at the end of the plan"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_file(&plan);
+}

@@ -26,6 +26,29 @@ pub struct Args {
     format: Format,
 }
 
+/// Classical planners print bare steps, `(a x)` one per line; give each the
+/// time of its position (`i.000: (a x)`) so the IPC plan parser reads them
+/// as a sequence. Timed plans are returned unchanged. (Columns of
+/// diagnostics on such lines shift by the inserted prefix.)
+fn timed_sequence(text: &str) -> String {
+    let bare = |l: &str| l.trim_start().starts_with('(');
+    if !text.lines().any(bare) || text.lines().any(|l| l.contains(": (")) {
+        return text.to_string();
+    }
+    let mut step = 0;
+    let mut out = String::with_capacity(text.len() + 16 * text.lines().count());
+    for line in text.lines() {
+        if bare(line) {
+            out.push_str(&format!("{step}.000: {}\n", line.trim_start()));
+            step += 1;
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// Runs `cindy validate`.
 pub fn run(args: Args) -> u8 {
     let mut loaded = match load_and_ground(&args.domain, &args.problem, args.format) {
@@ -36,7 +59,7 @@ pub fn run(args: Args) -> u8 {
         Ok(id) => id,
         Err(code) => return code,
     };
-    let text = loaded.sources.get(plan_id).text.clone();
+    let text = timed_sequence(&loaded.sources.get(plan_id).text);
     let (plan, diagnostics) = crate::syntax::plan::parse_plan(&text, plan_id);
     if diagnostics.iter().any(Diagnostic::is_error) {
         print_diagnostics(&diagnostics, &loaded.sources, args.format);
