@@ -1,2 +1,281 @@
 //! Language understanding and generation: tokenizer, lexicon, chart parser,
 //! references, templates.
+//!
+//! The stages, each with a printable result:
+//!
+//! ```text
+//! text ─▶ token::tokenize ─▶ sentences (split at . ? ! ;) ─▶ vocative
+//!      ─▶ chart::parse (lexicon + guesses) ─▶ modifiers pulled out
+//!      ─▶ discourse::Discourse::resolve (pronouns, places) ─▶ Utterance
+//! ```
+//!
+//! Understanding never fails as a whole: a sentence the grammar cannot
+//! cover becomes [`Sentence::NotUnderstood`] naming the words it could not
+//! use, and the rest of the turn goes on.
+
+pub mod category;
+pub mod chart;
+pub mod discourse;
+pub mod generate;
+pub mod lexicon;
+pub mod sem;
+pub mod token;
+
+use crate::source::SourceId;
+use chart::{ChartLimits, ChartResult, Derivation, Edge};
+use discourse::{Discourse, EntityKind, Participants, PlaceMap, Resolution};
+use lexicon::Lexicon;
+use sem::Sem;
+use std::fmt;
+use token::{Token, TokenKind};
+
+/// One understood sentence: the paper's `UtteranceType(α, β, φ, M)` plus
+/// what the parser guessed and how references were resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Utterance {
+    /// `stmt`, `instr`, `question`, `ack`…
+    pub kind: String,
+    /// α.
+    pub speaker: Sem,
+    /// β.
+    pub listener: Sem,
+    /// φ, with references resolved.
+    pub semantics: Sem,
+    /// M, sorted.
+    pub modifiers: Vec<Sem>,
+    /// Guesses about unknown words (`guessed(cmdrZ, name)`).
+    pub guesses: Vec<Sem>,
+    /// φ before references were resolved.
+    pub surface: Sem,
+    /// The derivation that won.
+    pub derivation: String,
+    /// How references were resolved.
+    pub resolutions: Vec<Resolution>,
+    /// A vocative that opened the sentence ("Cindy, …").
+    pub vocative: Option<Sem>,
+}
+
+impl Utterance {
+    /// `stmt(cmdrX, self, needs(cmdrZ, medkit), {really})`.
+    pub fn pattern(&self) -> Sem {
+        Sem::app(
+            &self.kind,
+            vec![self.speaker.clone(), self.listener.clone(), self.semantics.clone(), Sem::Set(self.modifiers.clone())],
+        )
+    }
+}
+
+impl fmt::Display for Utterance {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.pattern())
+    }
+}
+
+/// One sentence of a turn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sentence {
+    /// Parsed and resolved.
+    Understood(Box<Utterance>),
+    /// The grammar could not cover it.
+    NotUnderstood {
+        /// The sentence as written.
+        text: String,
+        /// The parts it could not use, as written.
+        unusable: Vec<String>,
+        /// Why, for the trace.
+        reason: String,
+    },
+}
+
+/// Everything understanding produced for one turn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Turn {
+    /// The tokens of the whole turn.
+    pub tokens: Vec<Token>,
+    /// Its sentences in order.
+    pub sentences: Vec<Sentence>,
+}
+
+/// The fixed inputs of understanding.
+pub struct Understander<'a> {
+    /// The lexicon.
+    pub lexicon: &'a Lexicon,
+    /// What the robot knows of the map.
+    pub places: &'a dyn PlaceMap,
+    /// Parser limits.
+    pub limits: ChartLimits,
+}
+
+impl Understander<'_> {
+    /// Understands one turn of `who.speaker` addressed (by default) to
+    /// `who.listener`, updating the discourse model.
+    pub fn understand(&self, text: &str, source: SourceId, who: &Participants, discourse: &mut Discourse) -> Turn {
+        let tokens = token::tokenize(text, source);
+        let mut who = who.clone();
+        let mut sentences = Vec::new();
+        for (words, end) in split_sentences(&tokens) {
+            if words.is_empty() {
+                continue;
+            }
+            sentences.push(self.sentence(text, &words, end, &mut who, discourse));
+        }
+        Turn { tokens, sentences }
+    }
+
+    fn sentence(&self, text: &str, words: &[Token], end: Option<&Token>, who: &mut Participants, discourse: &mut Discourse) -> Sentence {
+        let (vocative, body) = self.vocative(words);
+        if let Some(v) = &vocative {
+            who.listener = v.clone();
+        }
+        let body: Vec<Token> = body.iter().filter(|t| !(t.kind == TokenKind::Punct && t.text == ",")).cloned().collect();
+        match chart::parse(&body, self.lexicon, &self.limits) {
+            ChartResult::Parsed { edge, mood } => {
+                let question = end.is_some_and(|t| t.text == "?");
+                let kind = if question && mood == "stmt" { "question".to_string() } else { mood };
+                Sentence::Understood(Box::new(self.utterance(&edge, kind, vocative, who, discourse)))
+            }
+            ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {
+                text: slice(text, words),
+                unusable: unusable.iter().map(|&(s, e)| slice(text, &body[s..e.min(body.len())])).collect(),
+                reason,
+            },
+        }
+    }
+
+    /// "Cindy, …": a proper name first, then a comma.
+    fn vocative<'t>(&self, words: &'t [Token]) -> (Option<Sem>, &'t [Token]) {
+        let Some(comma) = words.iter().position(|t| t.text == ",") else {
+            return (None, words);
+        };
+        if comma == 0 || comma > 3 {
+            return (None, words);
+        }
+        let form = words[..comma].iter().map(Token::lower).collect::<Vec<_>>().join(" ");
+        match self.lexicon.lookup(&form).iter().find(|e| e.proper) {
+            Some(entry) => (Some(entry.sem.clone()), &words[comma + 1..]),
+            None => (None, words),
+        }
+    }
+
+    fn utterance(&self, edge: &Edge, kind: String, vocative: Option<Sem>, who: &Participants, discourse: &mut Discourse) -> Utterance {
+        let mut modifiers = Vec::new();
+        let surface = pull_modifiers(&edge.sem, &mut modifiers).canonical();
+        modifiers.sort_by_key(|m| m.to_string());
+        modifiers.dedup();
+        let (semantics, resolutions) = discourse.resolve(&surface, who, self.places, self.lexicon.place_kinds());
+        self.mention(edge, &resolutions, discourse);
+        Utterance {
+            kind,
+            speaker: who.speaker.clone(),
+            listener: who.listener.clone(),
+            semantics,
+            modifiers,
+            guesses: edge.guesses.clone(),
+            surface,
+            derivation: edge.to_string(),
+            resolutions,
+            vocative,
+        }
+    }
+
+    /// Brings the sentence's names and types into the discourse, in order,
+    /// then what its pronouns referred to (the most salient now).
+    fn mention(&self, edge: &Edge, resolutions: &[Resolution], discourse: &mut Discourse) {
+        for leaf in edge.leaves() {
+            let Derivation::Leaf { guess, family, proper, .. } = &leaf.derivation else {
+                continue;
+            };
+            let Sem::Sym(id) = &leaf.sem else {
+                continue;
+            };
+            let kind = if *proper || guess.as_deref() == Some("name") {
+                Some(EntityKind::Person)
+            } else if self.lexicon.place_kinds().contains(id) {
+                Some(EntityKind::Place)
+            } else {
+                match family.as_deref().and_then(|f| self.lexicon.referent_kind(f)) {
+                    Some("type") => Some(EntityKind::Type),
+                    Some("person") => Some(EntityKind::Person),
+                    _ => None,
+                }
+            };
+            if let Some(kind) = kind {
+                discourse.mention(leaf.sem.clone(), kind);
+            }
+        }
+        for r in resolutions {
+            if let Some(e) = discourse.entities().iter().find(|e| e.id == r.to).cloned() {
+                discourse.mention(e.id, e.kind);
+            }
+        }
+    }
+}
+
+/// `mod(really, P)` anywhere → `P`, with `really` collected.
+fn pull_modifiers(sem: &Sem, out: &mut Vec<Sem>) -> Sem {
+    match sem {
+        Sem::App(f, args) if f == "mod" && args.len() == 2 => {
+            out.push(args[0].clone());
+            pull_modifiers(&args[1], out)
+        }
+        Sem::App(f, args) => Sem::App(f.clone(), args.iter().map(|a| pull_modifiers(a, out)).collect()),
+        Sem::Set(items) => Sem::Set(items.iter().map(|a| pull_modifiers(a, out)).collect()),
+        Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(pull_modifiers(b, out))),
+        other => other.clone(),
+    }
+}
+
+/// Splits at `.`, `?`, `!`, `;`, returning each sentence's tokens and its
+/// end mark.
+fn split_sentences(tokens: &[Token]) -> Vec<(Vec<Token>, Option<&Token>)> {
+    let mut out = Vec::new();
+    let mut current = Vec::new();
+    for t in tokens {
+        if t.kind == TokenKind::Punct && matches!(t.text.as_str(), "." | "?" | "!" | ";") {
+            out.push((std::mem::take(&mut current), Some(t)));
+        } else {
+            current.push(t.clone());
+        }
+    }
+    if !current.is_empty() {
+        out.push((current, None));
+    }
+    out
+}
+
+/// The text from the first to the last token, as written.
+fn slice(text: &str, tokens: &[Token]) -> String {
+    match (tokens.first(), tokens.last()) {
+        (Some(a), Some(b)) => text.get(a.span.start as usize..b.span.end as usize).unwrap_or("").to_string(),
+        _ => String::new(),
+    }
+}
+
+impl fmt::Display for Turn {
+    /// The stage-by-stage trace of a turn.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "tokens: {}", token::dump(&self.tokens))?;
+        for s in &self.sentences {
+            match s {
+                Sentence::Understood(u) => {
+                    writeln!(f, "parse: {}", u.derivation)?;
+                    if let Some(v) = &u.vocative {
+                        writeln!(f, "vocative: {v}")?;
+                    }
+                    for g in &u.guesses {
+                        writeln!(f, "guess: {g}")?;
+                    }
+                    writeln!(f, "surface: {} {}", u.surface, Sem::Set(u.modifiers.clone()))?;
+                    for r in &u.resolutions {
+                        writeln!(f, "reference: {r}")?;
+                    }
+                    writeln!(f, "utterance: {u}")?;
+                }
+                Sentence::NotUnderstood { text, unusable, reason } => {
+                    writeln!(f, "not understood: {text:?} ({reason}); unusable: {unusable:?}")?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
