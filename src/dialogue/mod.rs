@@ -1,1 +1,327 @@
 //! The dialogue component: pragmatic rules and discourse state.
+//!
+//! One turn goes: understanding ([`crate::nl`]) → for each sentence, the
+//! parser's guesses and the pragmatic rules' effects become belief updates
+//! → the belief engine's changes are read back: a new `itk(self, Q)` is a
+//! question to ask, a new `goal(self, …)` a commitment to announce → the
+//! generation templates say it. The dialogue state remembers the questions
+//! asked and not yet answered (so "Yes." can confirm the pending one), who
+//! spoke last and to whom.
+
+pub mod beliefs;
+pub mod pragmatics;
+
+use crate::diag::Diagnostic;
+use crate::nl::chart::ChartLimits;
+use crate::nl::discourse::{Discourse, EntityKind, Participants, PlaceMap};
+use crate::nl::generate::{Generator, RefContext, TemplateKind};
+use crate::nl::lexicon::Lexicon;
+use crate::nl::sem::Sem;
+use crate::nl::{Sentence, Turn, Understander, Utterance};
+use crate::source::SourceId;
+use crate::syntax::kb::ast::{Item, KbFile, PragmaticRule, Section};
+use beliefs::{BeliefChange, Beliefs, ChangeKind};
+use pragmatics::{Heard, Update};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// What the dialogue needs from the KB: the lexicon, the templates and the
+/// pragmatic rules.
+#[derive(Clone, Debug, Default)]
+pub struct DialogueKb {
+    /// The lexicon.
+    pub lexicon: Lexicon,
+    /// The generation templates.
+    pub generator: Generator,
+    /// Pragmatic rules in file order.
+    pub rules: Vec<PragmaticRule>,
+}
+
+impl DialogueKb {
+    /// Collects the lexicon and generation sections and the pragmatic rules
+    /// of parsed KB files.
+    pub fn from_files(files: &[&KbFile]) -> (DialogueKb, Vec<Diagnostic>) {
+        let mut sections: Vec<&Section> = Vec::new();
+        let mut rules = Vec::new();
+        for file in files {
+            for item in &file.items {
+                match item {
+                    Item::Section(s) => sections.push(s),
+                    Item::Pragmatic(r) => rules.push(r.as_ref().clone()),
+                    _ => {}
+                }
+            }
+        }
+        let (lexicon, mut diagnostics) = Lexicon::load(&sections);
+        let (generator, more) = Generator::load(&sections);
+        diagnostics.extend(more);
+        (DialogueKb { lexicon, generator, rules }, diagnostics)
+    }
+}
+
+/// The dialogue state.
+#[derive(Clone, Debug, Default)]
+pub struct DialogueState {
+    /// Questions asked and not yet answered, oldest first.
+    pub pending: Vec<Sem>,
+    /// Every question ever asked (so none is asked twice).
+    pub asked: Vec<Sem>,
+    /// Who spoke last, and to whom.
+    pub last: Option<Participants>,
+    /// Titles of people met (`cmdrZ` → `commander`), from the guesses.
+    pub titles: BTreeMap<String, String>,
+}
+
+impl DialogueState {
+    /// The facts pragmatic contexts can test.
+    fn facts(&self) -> Vec<Sem> {
+        let mut facts: Vec<Sem> = self.pending.iter().map(|q| Sem::app("pending", vec![q.clone()])).collect();
+        if let Some(p) = &self.last {
+            facts.push(Sem::app("speaker", vec![p.speaker.clone()]));
+            facts.push(Sem::app("addressee", vec![p.listener.clone()]));
+        }
+        facts
+    }
+}
+
+/// What happened to one sentence.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SentenceReport {
+    /// The utterance, when it was understood (with its type after context:
+    /// an `ack` answering a pending question becomes a `reply`).
+    pub utterance: Option<Utterance>,
+    /// Belief updates from guesses and pragmatic rules.
+    pub updates: Vec<Update>,
+    /// What the belief engine concluded from them.
+    pub changes: Vec<BeliefChange>,
+    /// Errors the belief engine reported (limits).
+    pub errors: Vec<String>,
+}
+
+/// Everything one turn did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TurnReport {
+    /// Understanding's trace.
+    pub heard: Turn,
+    /// Per understood sentence.
+    pub sentences: Vec<SentenceReport>,
+    /// New questions (intentions to know).
+    pub questions: Vec<Sem>,
+    /// The robot's replies, in order.
+    pub replies: Vec<String>,
+}
+
+/// A dialogue with one robot over a belief store.
+pub struct Dialogue<'k, B: Beliefs> {
+    kb: &'k DialogueKb,
+    places: &'k dyn PlaceMap,
+    /// The belief store.
+    pub beliefs: B,
+    /// The discourse model.
+    pub discourse: Discourse,
+    /// The dialogue state.
+    pub state: DialogueState,
+    me: Sem,
+    current_speaker: Option<Sem>,
+    /// Parser limits.
+    pub limits: ChartLimits,
+}
+
+impl<'k, B: Beliefs> Dialogue<'k, B> {
+    /// A new dialogue; the robot is `self`.
+    pub fn new(kb: &'k DialogueKb, places: &'k dyn PlaceMap, beliefs: B) -> Dialogue<'k, B> {
+        Dialogue {
+            kb,
+            places,
+            beliefs,
+            discourse: Discourse::default(),
+            state: DialogueState::default(),
+            me: Sem::sym("self"),
+            current_speaker: None,
+            limits: ChartLimits::default(),
+        }
+    }
+
+    /// Handles one turn of `speaker`.
+    pub fn hear(&mut self, speaker: &Sem, text: &str, source: SourceId) -> TurnReport {
+        let who = Participants { speaker: speaker.clone(), listener: self.me.clone() };
+        self.current_speaker = Some(speaker.clone());
+        let understander = Understander { lexicon: &self.kb.lexicon, places: self.places, limits: self.limits };
+        let heard = understander.understand(text, source, &who, &mut self.discourse);
+        let mut sentences = Vec::new();
+        let mut acks = Vec::new();
+        let mut says = Vec::new();
+        let mut failures = Vec::new();
+        let mut questions = Vec::new();
+        let mut generic = false;
+        for sentence in &heard.sentences {
+            match sentence {
+                Sentence::Understood(u) => {
+                    let report = self.sentence(u);
+                    self.read_changes(&report.changes, &mut says, &mut questions);
+                    match self.render(TemplateKind::Ack, &report_pattern(&report)) {
+                        Some(text) => acks.push(text),
+                        None => generic = true,
+                    }
+                    sentences.push(report);
+                }
+                Sentence::NotUnderstood { text, unusable, .. } => {
+                    let part = if unusable.is_empty() { text.clone() } else { unusable.join("\", \"") };
+                    let term = Sem::app("not_understood", vec![Sem::Str(part.clone())]);
+                    failures.push(self.render(TemplateKind::Fail, &term).unwrap_or_else(|| format!("I did not understand \"{part}\".")));
+                }
+            }
+        }
+        let mut replies = Vec::new();
+        let mut line: Vec<String> = acks.into_iter().take(1).collect();
+        line.extend(says);
+        for q in &questions {
+            if let Some(text) = self.render(TemplateKind::Ask, q) {
+                line.push(text);
+            }
+            self.mention_args(q);
+        }
+        if line.is_empty() && generic && failures.is_empty() {
+            line.extend(self.render(TemplateKind::Ack, &Sem::sym("understood")));
+        }
+        line.extend(failures);
+        if !line.is_empty() {
+            replies.push(line.join(" "));
+        }
+        self.state.last = Some(Participants { speaker: speaker.clone(), listener: self.me.clone() });
+        TurnReport { heard, sentences, questions, replies }
+    }
+
+    /// Asks a question another component needs answered (the goal manager:
+    /// `itk(self, looks(medkit))`, "What does it look like?"). Returns the
+    /// text, or `None` when it was asked before or no template fits.
+    pub fn ask(&mut self, question: &Sem) -> Option<String> {
+        if self.state.asked.contains(question) {
+            return None;
+        }
+        let text = self.render(TemplateKind::Ask, question)?;
+        self.state.asked.push(question.clone());
+        self.state.pending.push(question.clone());
+        self.mention_args(question);
+        Some(text)
+    }
+
+    fn sentence(&mut self, u: &Utterance) -> SentenceReport {
+        let mut u = u.clone();
+        if u.kind == "ack" && !self.state.pending.is_empty() {
+            u.kind = "reply".into();
+        }
+        let mut updates = Vec::new();
+        for g in &u.guesses {
+            if let Some((f, [who, kind])) = g.functor()
+                && f == "titled"
+                && let Some(kind) = kind.as_sym()
+            {
+                self.state.titles.insert(who.to_string(), kind.to_string());
+            }
+            updates.push(Update { rule: "guess".into(), assert: true, fact: g.clone() });
+        }
+        let heard = Heard { kind: &u.kind, speaker: &u.speaker, listener: &u.listener, semantics: &u.semantics, modifiers: &u.modifiers };
+        let state = self.state.facts();
+        updates.extend(pragmatics::apply(&self.kb.rules, &heard, &state, &mut self.beliefs));
+        if u.kind == "reply" && !self.state.pending.is_empty() {
+            self.state.pending.remove(0);
+        }
+        let mut changes = Vec::new();
+        let mut errors = Vec::new();
+        for up in &updates {
+            let result = if up.assert { self.beliefs.assert(&up.fact, &up.rule) } else { self.beliefs.retract(&up.fact) };
+            match result {
+                Ok(c) => changes.extend(c),
+                Err(e) => errors.push(e),
+            }
+        }
+        SentenceReport { utterance: Some(u), updates, changes, errors }
+    }
+
+    /// New `itk(self, Q)` → a question; new `goal(self, …)` → announce it.
+    fn read_changes(&mut self, changes: &[BeliefChange], says: &mut Vec<String>, questions: &mut Vec<Sem>) {
+        for c in changes {
+            match (c.kind, c.fact.functor()) {
+                (ChangeKind::Added, Some(("itk", [who, _]))) if *who == self.me => {
+                    if !self.state.asked.contains(&c.fact) && !questions.contains(&c.fact) {
+                        questions.push(c.fact.clone());
+                        self.state.asked.push(c.fact.clone());
+                        self.state.pending.push(c.fact.clone());
+                    }
+                }
+                (ChangeKind::Removed, Some(("itk", _))) => self.state.pending.retain(|q| *q != c.fact),
+                (ChangeKind::Added, _) => {
+                    if let Some(text) = self.render(TemplateKind::Say, &c.fact) {
+                        says.push(text);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn render(&self, kind: TemplateKind, value: &Sem) -> Option<String> {
+        let you = self.current_speaker.clone().unwrap_or_else(|| Sem::sym("you"));
+        let ctx = RefContext { discourse: &self.discourse, titles: &self.state.titles, me: self.me.clone(), you };
+        self.kb.generator.render(kind, value, &ctx)
+    }
+
+    /// What the robot asks about becomes salient ("What does it look like?"
+    /// makes the medkit what "it" refers to next).
+    fn mention_args(&mut self, question: &Sem) {
+        let mut syms = Vec::new();
+        collect_syms(question, &mut syms);
+        for s in syms {
+            if let Some(e) = self.discourse.entities().iter().find(|e| e.id == s).cloned() {
+                self.discourse.mention(e.id, e.kind);
+            } else if self.state.titles.contains_key(&s.to_string()) {
+                self.discourse.mention(s, EntityKind::Person);
+            }
+        }
+    }
+}
+
+fn report_pattern(report: &SentenceReport) -> Sem {
+    report.utterance.as_ref().map_or_else(|| Sem::sym("nothing"), Utterance::pattern)
+}
+
+fn collect_syms(sem: &Sem, out: &mut Vec<Sem>) {
+    match sem {
+        Sem::Sym(_) => {
+            if !out.contains(sem) {
+                out.push(sem.clone());
+            }
+        }
+        Sem::App(_, args) | Sem::Set(args) => args.iter().for_each(|a| collect_syms(a, out)),
+        _ => {}
+    }
+}
+
+impl fmt::Display for TurnReport {
+    /// The stage-by-stage trace of a turn.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.heard)?;
+        for s in &self.sentences {
+            if let Some(u) = &s.utterance {
+                writeln!(f, "in context: {u}")?;
+            }
+            for up in &s.updates {
+                writeln!(f, "update: {up}")?;
+            }
+            for c in &s.changes {
+                writeln!(f, "belief: {c}")?;
+            }
+            for e in &s.errors {
+                writeln!(f, "error: {e}")?;
+            }
+        }
+        for q in &self.questions {
+            writeln!(f, "question: {q}")?;
+        }
+        for r in &self.replies {
+            writeln!(f, "R: {r}")?;
+        }
+        Ok(())
+    }
+}

@@ -1,1 +1,243 @@
-//! Generation from templates.
+//! Generation: templates from `section generation { … }` in kb/ turn
+//! utterances, conclusions and requests into English.
+//!
+//! Entries (terms of the rule language):
+//!
+//! | entry | meaning |
+//! |---|---|
+//! | `ack(stmt(_, _, needs(G, X), {really}), "Okay. Understood. {the:G} really needs {a:X}.").` | how to acknowledge an utterance |
+//! | `ask(itk(self, goal(self, have(H, X), _)), "Should I get {one:X} for {obj:H}?").` | how to ask about an intention to know |
+//! | `say(goal(self, have(H, X), _), "Okay. I will get {one:X} for {obj:H}.").` | how to announce a conclusion |
+//! | `fail(not_understood(T), "I did not understand \"{text:T}\".").` | how to report a failure |
+//! | `noun(medkit, "medkit").` | the word for a type |
+//! | `person(commander, "commander", he, him).` | how to refer to someone with a title |
+//!
+//! Slots `{how:Var}` refer to the pattern's variables: `a` ("a medkit"),
+//! `the` ("the commander"), `one` ("one" when the type is the most salient,
+//! else "a medkit"), `subj`/`obj` (a pronoun when the referent is salient,
+//! else a description), `text` (a string as it is). The first template of
+//! a kind whose pattern matches wins, so specific templates go first.
+
+use super::discourse::Discourse;
+use super::pattern::{Bindings, match_term};
+use super::sem::Sem;
+use crate::diag::Diagnostic;
+use crate::syntax::kb::ast::{Section, Term, TermKind};
+use std::collections::BTreeMap;
+
+/// What a template is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum TemplateKind {
+    /// Acknowledging an utterance.
+    Ack,
+    /// Asking a question for an intention to know.
+    Ask,
+    /// Announcing a conclusion.
+    Say,
+    /// Reporting a failure.
+    Fail,
+}
+
+/// One piece of a template's text.
+#[derive(Clone, Debug, PartialEq)]
+enum Piece {
+    Text(String),
+    Slot { how: String, var: String },
+}
+
+/// A template.
+#[derive(Clone, Debug)]
+struct Template {
+    kind: TemplateKind,
+    pattern: Term,
+    pieces: Vec<Piece>,
+}
+
+/// How to refer to people with a title.
+#[derive(Clone, Debug, PartialEq)]
+struct PersonForm {
+    noun: String,
+    subject: String,
+    object: String,
+}
+
+/// Who is who, for referring expressions.
+pub struct RefContext<'a> {
+    /// Salience.
+    pub discourse: &'a Discourse,
+    /// Titles of people (`cmdrZ` → `commander`).
+    pub titles: &'a BTreeMap<String, String>,
+    /// The robot itself (`self`).
+    pub me: Sem,
+    /// Whom the robot is talking to.
+    pub you: Sem,
+}
+
+/// The loaded templates and word choices.
+#[derive(Clone, Debug, Default)]
+pub struct Generator {
+    templates: Vec<Template>,
+    nouns: BTreeMap<String, String>,
+    people: BTreeMap<String, PersonForm>,
+}
+
+const SLOTS: [&str; 6] = ["a", "the", "one", "subj", "obj", "text"];
+
+impl Generator {
+    /// Loads every `section generation` among `sections`.
+    pub fn load(sections: &[&Section]) -> (Generator, Vec<Diagnostic>) {
+        let mut g = Generator::default();
+        let mut diagnostics = Vec::new();
+        for term in sections.iter().filter(|s| s.name.name == "generation").flat_map(|s| &s.entries) {
+            if let Err(d) = g.entry(term) {
+                diagnostics.push(d);
+            }
+        }
+        (g, diagnostics)
+    }
+
+    fn entry(&mut self, term: &Term) -> Result<(), Diagnostic> {
+        let bad = |message: &str| {
+            Diagnostic::error("E0811", message.to_string())
+                .with_primary(term.span, "this entry")
+                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2 and person/4")
+        };
+        let TermKind::Compound { functor, args } = &term.kind else {
+            return Err(bad("a generation entry must be a term such as `noun(medkit, \"medkit\")`"));
+        };
+        let text = |t: &Term| match &t.kind {
+            TermKind::String(s) | TermKind::Symbol(s) => Some(s.clone()),
+            _ => None,
+        };
+        let kind = match functor.name.as_str() {
+            "ack" => Some(TemplateKind::Ack),
+            "ask" => Some(TemplateKind::Ask),
+            "say" => Some(TemplateKind::Say),
+            "fail" => Some(TemplateKind::Fail),
+            _ => None,
+        };
+        match (kind, functor.name.as_str(), args.as_slice()) {
+            (Some(kind), _, [pattern, body]) => {
+                let body = text(body).ok_or_else(|| bad("the template text must be a string"))?;
+                let pieces = parse_template(&body).map_err(|m| bad(&m))?;
+                self.templates.push(Template { kind, pattern: pattern.clone(), pieces });
+            }
+            (None, "noun", [ty, word]) => {
+                let (Some(ty), Some(word)) = (text(ty), text(word)) else {
+                    return Err(bad("write `noun(type, \"word\")`"));
+                };
+                self.nouns.insert(ty, word);
+            }
+            (None, "person", [kind, noun, subject, object]) => {
+                let (Some(kind), Some(noun), Some(subject), Some(object)) = (text(kind), text(noun), text(subject), text(object)) else {
+                    return Err(bad("write `person(commander, \"commander\", he, him)`"));
+                };
+                self.people.insert(kind, PersonForm { noun, subject, object });
+            }
+            _ => return Err(bad(&format!("unknown generation entry `{}/{}`", functor.name, args.len()))),
+        }
+        Ok(())
+    }
+
+    /// Renders the first template of `kind` matching `value`.
+    pub fn render(&self, kind: TemplateKind, value: &Sem, ctx: &RefContext<'_>) -> Option<String> {
+        self.templates.iter().filter(|t| t.kind == kind).find_map(|t| {
+            let mut b = Bindings::new();
+            if !match_term(&t.pattern, value, &mut b) {
+                return None;
+            }
+            let text: String = t
+                .pieces
+                .iter()
+                .map(|p| match p {
+                    Piece::Text(s) => s.clone(),
+                    Piece::Slot { how, var } => b.get(var).map_or_else(|| format!("{{{var}}}"), |v| self.refer(how, v, ctx)),
+                })
+                .collect();
+            Some(capitalise_sentences(&text))
+        })
+    }
+
+    fn noun(&self, ty: &Sem) -> String {
+        match ty {
+            Sem::Sym(s) => self.nouns.get(s).cloned().unwrap_or_else(|| s.replace('_', " ")),
+            Sem::Str(s) => s.clone(),
+            other => other.to_string(),
+        }
+    }
+
+    fn refer(&self, how: &str, v: &Sem, ctx: &RefContext<'_>) -> String {
+        if *v == ctx.me {
+            return if how == "obj" { "me".into() } else { "I".into() };
+        }
+        if *v == ctx.you {
+            return "you".into();
+        }
+        let person = ctx.titles.get(&v.to_string()).and_then(|k| self.people.get(k).map(|p| (k, p)));
+        let salient = ctx.discourse.is_salient(v);
+        match (how, person) {
+            ("text", _) => match v {
+                Sem::Str(s) => s.clone(),
+                other => other.to_string(),
+            },
+            ("subj", Some((_, p))) if salient => p.subject.clone(),
+            ("obj", Some((_, p))) if salient => p.object.clone(),
+            (_, Some((_, p))) => format!("the {}", p.noun),
+            ("subj" | "obj", None) if salient => "it".into(),
+            ("one", None) if salient => "one".into(),
+            ("a" | "one", None) => with_article(&self.noun(v)),
+            (_, None) => match v {
+                Sem::Sym(s) if s.chars().next().is_some_and(char::is_uppercase) => s.clone(),
+                _ => format!("the {}", self.noun(v)),
+            },
+        }
+    }
+}
+
+fn with_article(noun: &str) -> String {
+    let vowel = noun.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {noun}", if vowel { "an" } else { "a" })
+}
+
+/// Capitalises the first letter of the text and after `. `, `? `, `! `.
+fn capitalise_sentences(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut upper = true;
+    for c in text.chars() {
+        if upper && c.is_alphabetic() {
+            out.extend(c.to_uppercase());
+            upper = false;
+        } else {
+            out.push(c);
+            if matches!(c, '.' | '?' | '!') {
+                upper = true;
+            } else if !c.is_whitespace() && c != '"' {
+                upper = false;
+            }
+        }
+    }
+    out
+}
+
+fn parse_template(text: &str) -> Result<Vec<Piece>, String> {
+    let mut pieces = Vec::new();
+    let mut rest = text;
+    while let Some(open) = rest.find('{') {
+        if open > 0 {
+            pieces.push(Piece::Text(rest[..open].to_string()));
+        }
+        let after = &rest[open + 1..];
+        let close = after.find('}').ok_or("a `{` in the template text has no `}`")?;
+        let slot = &after[..close];
+        let (how, var) = slot.split_once(':').ok_or_else(|| format!("slot `{{{slot}}}` must be `{{how:Var}}`, e.g. `{{a:X}}`"))?;
+        if !SLOTS.contains(&how) {
+            return Err(format!("unknown slot kind `{how}`; use one of {}", SLOTS.join(", ")));
+        }
+        pieces.push(Piece::Slot { how: how.to_string(), var: var.to_string() });
+        rest = &after[close + 1..];
+    }
+    if !rest.is_empty() {
+        pieces.push(Piece::Text(rest.to_string()));
+    }
+    Ok(pieces)
+}

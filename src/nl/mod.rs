@@ -18,6 +18,7 @@ pub mod chart;
 pub mod discourse;
 pub mod generate;
 pub mod lexicon;
+pub mod pattern;
 pub mod sem;
 pub mod token;
 
@@ -211,10 +212,10 @@ impl Understander<'_> {
     }
 }
 
-/// `mod(really, P)` anywhere → `P`, with `really` collected.
+/// `modified(really, P)` anywhere → `P`, with `really` collected.
 fn pull_modifiers(sem: &Sem, out: &mut Vec<Sem>) -> Sem {
     match sem {
-        Sem::App(f, args) if f == "mod" && args.len() == 2 => {
+        Sem::App(f, args) if f == "modified" && args.len() == 2 => {
             out.push(args[0].clone());
             pull_modifiers(&args[1], out)
         }
