@@ -87,8 +87,7 @@ impl DialogueState {
 /// What happened to one sentence.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SentenceReport {
-    /// The utterance, when it was understood (with its type after context:
-    /// an `ack` answering a pending question becomes a `reply`).
+    /// The utterance, when it was understood.
     pub utterance: Option<Utterance>,
     /// Belief updates from guesses and pragmatic rules.
     pub updates: Vec<Update>,
@@ -207,15 +206,11 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     }
 
     fn sentence(&mut self, u: &Utterance) -> SentenceReport {
-        let mut u = u.clone();
-        if u.kind == "ack" && !self.state.pending.is_empty() {
-            u.kind = "reply".into();
-        }
+        let u = u.clone();
         let mut updates = Vec::new();
         for g in &u.guesses {
-            if let Some((f, [who, kind])) = g.functor()
-                && f == "titled"
-                && let Some(kind) = kind.as_sym()
+            if let Some((kind, [who])) = g.functor()
+                && self.kb.lexicon.is_title_kind(kind)
             {
                 self.state.titles.insert(who.to_string(), kind.to_string());
             }
@@ -224,7 +219,8 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let heard = Heard { kind: &u.kind, speaker: &u.speaker, listener: &u.listener, semantics: &u.semantics, modifiers: &u.modifiers };
         let state = self.state.facts();
         updates.extend(pragmatics::apply(&self.kb.rules, &heard, &state, &mut self.beliefs));
-        if u.kind == "reply" && !self.state.pending.is_empty() {
+        // "Yes." / "No." answer the oldest pending question.
+        if u.kind == "ack" && !self.state.pending.is_empty() {
             self.state.pending.remove(0);
         }
         let mut changes = Vec::new();

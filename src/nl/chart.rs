@@ -246,7 +246,7 @@ fn title_edges(tokens: &[Token], start: usize, lexicon: &Lexicon, chart: &mut Ch
     let constant = Sem::Sym(format!("{}{}", title.prefix, name_tok.text));
     let guesses = vec![
         Sem::app("guessed", vec![constant.clone(), Sem::sym("name")]),
-        Sem::app("titled", vec![constant.clone(), Sem::sym(&title.kind)]),
+        Sem::app(&title.kind, vec![constant.clone()]),
     ];
     let text = format!("{} {}", title_tok.text, name_tok.text);
     for entry in name_entries(lexicon, &constant) {

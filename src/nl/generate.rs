@@ -184,7 +184,8 @@ impl Generator {
             ("obj", Some((_, p))) if salient => p.object.clone(),
             (_, Some((_, p))) => format!("the {}", p.noun),
             ("subj" | "obj", None) if salient => "it".into(),
-            ("one", None) if salient => "one".into(),
+            // "one": a new instance of a type the dialogue has mentioned.
+            ("one", None) if ctx.discourse.entities().iter().any(|e| e.id == *v) => "one".into(),
             ("a" | "one", None) => with_article(&self.noun(v)),
             (_, None) => match v {
                 Sem::Sym(s) if s.chars().next().is_some_and(char::is_uppercase) => s.clone(),

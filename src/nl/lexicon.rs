@@ -119,6 +119,11 @@ impl Lexicon {
         self.titles.get(word)
     }
 
+    /// Whether `kind` is what some title makes someone (`commander`).
+    pub fn is_title_kind(&self, kind: &str) -> bool {
+        self.titles.values().any(|t| t.kind == kind)
+    }
+
     /// The unary rules.
     pub fn unary_rules(&self) -> &[UnaryRule] {
         &self.unary
