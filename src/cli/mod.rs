@@ -4,6 +4,7 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod dialogue;
 mod fmt;
 mod fs;
 mod output;
@@ -38,6 +39,8 @@ enum Command {
     Check(check::Args),
     /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
     Fmt(fmt::Args),
+    /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
+    Dialogue(dialogue::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -53,6 +56,7 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Dialogue(args) => dialogue::run(args),
     };
     ExitCode::from(status)
 }

@@ -122,6 +122,7 @@ pub struct Dialogue<'k, B: Beliefs> {
     pub state: DialogueState,
     me: Sem,
     current_speaker: Option<Sem>,
+    answered: bool,
     /// Parser limits.
     pub limits: ChartLimits,
 }
@@ -137,6 +138,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             state: DialogueState::default(),
             me: Sem::sym("self"),
             current_speaker: None,
+            answered: false,
             limits: ChartLimits::default(),
         }
     }
@@ -153,6 +155,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let mut failures = Vec::new();
         let mut questions = Vec::new();
         let mut generic = false;
+        let mut reasked: Option<Sem> = None;
         for sentence in &heard.sentences {
             match sentence {
                 Sentence::Understood(u) => {
@@ -171,6 +174,17 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 }
             }
         }
+        let answered = self.answered;
+        self.answered = false;
+        if questions.is_empty()
+            && !answered
+            && failures.is_empty()
+            && let Some(q) = self.state.pending.first().cloned()
+        {
+            // Nothing new to ask and the last question still open: ask it
+            // again, so the human knows what the robot waits for.
+            reasked = Some(q);
+        }
         let mut replies = Vec::new();
         let mut line: Vec<String> = acks.into_iter().take(1).collect();
         line.extend(says);
@@ -179,6 +193,11 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 line.push(text);
             }
             self.mention_args(q);
+        }
+        if let Some(q) = &reasked
+            && let Some(text) = self.render(TemplateKind::Ask, q)
+        {
+            line.push(text);
         }
         if line.is_empty() && generic && failures.is_empty() {
             line.extend(self.render(TemplateKind::Ack, &Sem::sym("understood")));
@@ -222,6 +241,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         // "Yes." / "No." answer the oldest pending question.
         if u.kind == "ack" && !self.state.pending.is_empty() {
             self.state.pending.remove(0);
+            self.answered = true;
         }
         let mut changes = Vec::new();
         let mut errors = Vec::new();
@@ -250,6 +270,8 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 (ChangeKind::Added, _) => {
                     if let Some(text) = self.render(TemplateKind::Say, &c.fact) {
                         says.push(text);
+                        // What the robot just talked about is salient now.
+                        self.mention_args(&c.fact);
                     }
                 }
                 _ => {}
