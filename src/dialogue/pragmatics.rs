@@ -31,6 +31,7 @@ impl fmt::Display for Update {
 }
 
 /// The utterance as rules see it.
+#[derive(Clone, Copy)]
 pub struct Heard<'a> {
     /// Utterance type.
     pub kind: &'a str,
@@ -44,8 +45,22 @@ pub struct Heard<'a> {
     pub modifiers: &'a [Sem],
 }
 
-/// The updates every matching rule makes, in rule order.
+/// The updates every matching rule makes, in rule order. A conjunction
+/// `and(P, Q)` means what `P` and `Q` each mean ("They are white in color
+/// with a red cross on them").
 pub fn apply(rules: &[PragmaticRule], heard: &Heard<'_>, state: &[Sem], beliefs: &mut dyn Beliefs) -> Vec<Update> {
+    if let Some(("and", parts)) = heard.semantics.functor() {
+        let mut updates = Vec::new();
+        for part in parts {
+            let sub = Heard { semantics: part, ..*heard };
+            for u in apply(rules, &sub, state, beliefs) {
+                if !updates.contains(&u) {
+                    updates.push(u);
+                }
+            }
+        }
+        return updates;
+    }
     let mut updates = Vec::new();
     for (i, rule) in rules.iter().enumerate() {
         let Some(b) = match_utterance(rule, heard) else {
@@ -108,15 +123,19 @@ fn contexts(literals: &[Literal], b: Bindings, state: &[Sem], beliefs: &mut dyn 
                         next.push(b);
                     }
                 }
+                // `X = all(_)` matches the value of X against the pattern
+                // (binding its variables); `X != all(_)` holds when it
+                // does not match. Order comparisons belong to the engine.
                 Literal::Compare { op, lhs, rhs, .. } => {
-                    let (l, r) = (instantiate(lhs, &b), instantiate(rhs, &b));
-                    let holds = match op {
-                        CompareOp::Eq => l == r,
-                        CompareOp::Ne => l != r,
-                        _ => false,
+                    let Some(value) = instantiate(lhs, &b) else {
+                        continue;
                     };
-                    if holds {
-                        next.push(b);
+                    let mut trial = b.clone();
+                    let matched = match_term(rhs, &value, &mut trial);
+                    match op {
+                        CompareOp::Eq if matched => next.push(trial),
+                        CompareOp::Ne if !matched => next.push(b),
+                        _ => {}
                     }
                 }
                 Literal::Variable(t) => {
