@@ -12,6 +12,7 @@ mod output;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub use dialogue::turns_of as dialogue_turns;
 pub use fs::DiskLoader;
 pub use output::Format;
 

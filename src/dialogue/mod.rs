@@ -70,6 +70,8 @@ pub struct DialogueState {
     pub last: Option<Participants>,
     /// Titles of people met (`cmdrZ` → `commander`), from the guesses.
     pub titles: BTreeMap<String, String>,
+    /// Names of people met without a title (`bob` → `Bob`).
+    pub names: BTreeMap<String, String>,
 }
 
 impl DialogueState {
@@ -228,19 +230,28 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let u = u.clone();
         let mut updates = Vec::new();
         for g in &u.guesses {
-            if let Some((kind, [who])) = g.functor()
-                && self.kb.lexicon.is_title_kind(kind)
-            {
-                self.state.titles.insert(who.to_string(), kind.to_string());
+            match g.functor() {
+                Some((kind, [who])) if self.kb.lexicon.is_title_kind(kind) => {
+                    self.state.titles.insert(who.to_string(), kind.to_string());
+                }
+                Some(("guessed", [Sem::Sym(who), kind])) if kind.as_sym() == Some("name") => {
+                    self.state.names.insert(who.clone(), capitalise(who));
+                }
+                _ => {}
             }
             updates.push(Update { rule: "guess".into(), assert: true, fact: g.clone() });
         }
         let heard = Heard { kind: &u.kind, speaker: &u.speaker, listener: &u.listener, semantics: &u.semantics, modifiers: &u.modifiers };
         let state = self.state.facts();
         updates.extend(pragmatics::apply(&self.kb.rules, &heard, &state, &mut self.beliefs));
-        // "Yes." / "No." answer the oldest pending question.
-        if u.kind == "ack" && !self.state.pending.is_empty() {
-            self.state.pending.remove(0);
+        // A question is answered when a rule asserted its content ("Yes."
+        // confirms `itk(self, G)` by asserting G) or retracted it.
+        let before = self.state.pending.len();
+        self.state.pending.retain(|q| {
+            let content = q.functor().and_then(|(_, args)| args.get(1));
+            !updates.iter().any(|up| (up.assert && Some(&up.fact) == content) || (!up.assert && up.fact == *q))
+        });
+        if self.state.pending.len() < before {
             self.answered = true;
         }
         let mut changes = Vec::new();
@@ -281,7 +292,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
 
     fn render(&self, kind: TemplateKind, value: &Sem) -> Option<String> {
         let you = self.current_speaker.clone().unwrap_or_else(|| Sem::sym("you"));
-        let ctx = RefContext { discourse: &self.discourse, titles: &self.state.titles, me: self.me.clone(), you };
+        let ctx = RefContext { discourse: &self.discourse, titles: &self.state.titles, names: &self.state.names, me: self.me.clone(), you };
         self.kb.generator.render(kind, value, &ctx)
     }
 
@@ -302,6 +313,11 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
 
 fn report_pattern(report: &SentenceReport) -> Sem {
     report.utterance.as_ref().map_or_else(|| Sem::sym("nothing"), Utterance::pattern)
+}
+
+fn capitalise(name: &str) -> String {
+    let mut chars = name.chars();
+    chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()
 }
 
 fn collect_syms(sem: &Sem, out: &mut Vec<Sem>) {

@@ -315,9 +315,26 @@ fn guessed_meaning(token: &Token, kind: &str) -> Sem {
 
 #[allow(clippy::too_many_arguments)]
 fn add_guess(chart: &mut Chart<'_>, lexicon: &Lexicon, start: usize, end: usize, text: String, sem: Sem, kind: &str, family: &str, cost: u32) {
-    let guesses = vec![Sem::app("guessed", vec![sem.clone(), Sem::sym(kind)])];
+    // A number is what it says: nothing to record.
+    let record = |s: &Sem| if kind == "number" { Vec::new() } else { vec![Sem::app("guessed", vec![s.clone(), Sem::sym(kind)])] };
     for entry in lexicon.instantiate(&text, family, &sem, kind == "name") {
-        chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, guesses.clone(), Some(kind.to_string())));
+        chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, record(&sem), Some(kind.to_string())));
+    }
+    // "fire extinguishers": also the inflected form of a new noun
+    // "fire extinguisher", through the lexicon's inflection rules.
+    let Sem::Sym(name) = &sem else {
+        return;
+    };
+    for (from, suffix, to) in lexicon.inflections() {
+        if from != family {
+            continue;
+        }
+        if let Some(stem) = name.strip_suffix(suffix.as_str()).filter(|s| s.len() > 1) {
+            let stem = Sem::Sym(stem.to_string());
+            for entry in lexicon.instantiate(&text, to, &stem, false) {
+                chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, record(&stem), Some(kind.to_string())));
+            }
+        }
     }
 }
 

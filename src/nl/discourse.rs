@@ -33,6 +33,9 @@ pub struct Entity {
     pub id: Sem,
     /// Its kind.
     pub kind: EntityKind,
+    /// What else is known of it: a person's title kind (`commander`), so
+    /// "the commander" can refer to Commander Z.
+    pub sort: Option<String>,
 }
 
 /// One constraint of a place description.
@@ -187,8 +190,17 @@ impl Discourse {
 
     /// Makes `id` the most salient entity.
     pub fn mention(&mut self, id: Sem, kind: EntityKind) {
+        let sort = self.entities.iter().find(|e| e.id == id).and_then(|e| e.sort.clone());
         self.entities.retain(|e| e.id != id);
-        self.entities.push(Entity { id, kind });
+        self.entities.push(Entity { id, kind, sort });
+    }
+
+    /// Makes `id` the most salient person, of sort `sort`.
+    pub fn mention_person(&mut self, id: Sem, sort: Option<String>) {
+        self.mention(id, EntityKind::Person);
+        if let (Some(last), Some(sort)) = (self.entities.last_mut(), sort) {
+            last.sort = Some(sort);
+        }
     }
 
     /// The most salient entity of one of `kinds`, skipping `except`.
@@ -253,11 +265,17 @@ impl Discourse {
             }
             Sem::App(f, args) if f == "the" && args.len() == 1 => {
                 let inner = self.walk(&args[0], who, places, kinds, &mut Vec::new());
-                if let Sem::Sym(_) = inner
-                    && !matches!(&inner, Sem::Sym(k) if kinds.contains(k))
+                if let Sem::Sym(sort) = &inner
+                    && !kinds.contains(sort)
                 {
-                    // "the medkit": the type already in the discourse.
-                    return Some(inner);
+                    // "the commander": the most salient person of that
+                    // sort; "the medkit": the type itself.
+                    let person = self
+                        .entities
+                        .iter()
+                        .rev()
+                        .find(|e| e.kind == EntityKind::Person && e.sort.as_deref() == Some(sort.as_str()));
+                    return Some(person.map_or(inner.clone(), |e| e.id.clone()));
                 }
                 let description = place_description(&inner, kinds)?;
                 Some(places.resolve(&description).unwrap_or_else(|| description.described()))

@@ -67,6 +67,8 @@ pub struct RefContext<'a> {
     pub discourse: &'a Discourse,
     /// Titles of people (`cmdrZ` → `commander`).
     pub titles: &'a BTreeMap<String, String>,
+    /// Names of people without a title (`bob` → `Bob`).
+    pub names: &'a BTreeMap<String, String>,
     /// The robot itself (`self`).
     pub me: Sem,
     /// Whom the robot is talking to.
@@ -172,6 +174,12 @@ impl Generator {
         }
         if *v == ctx.you {
             return "you".into();
+        }
+        if let Some(name) = ctx.names.get(&v.to_string())
+            && !ctx.titles.contains_key(&v.to_string())
+            && !matches!(how, "subj" | "obj")
+        {
+            return name.clone();
         }
         let person = ctx.titles.get(&v.to_string()).and_then(|k| self.people.get(k).map(|p| (k, p)));
         let salient = ctx.discourse.is_salient(v);

@@ -96,6 +96,7 @@ pub struct Lexicon {
     longest_form: usize,
     place_kinds: std::collections::BTreeSet<String>,
     referents: BTreeMap<String, String>,
+    inflections: Vec<(String, String, String)>,
 }
 
 impl Lexicon {
@@ -117,6 +118,11 @@ impl Lexicon {
     /// The title a word is, if any.
     pub fn title(&self, word: &str) -> Option<&Title> {
         self.titles.get(word)
+    }
+
+    /// The inflection rules: (family, suffix, family of the inflected form).
+    pub fn inflections(&self) -> &[(String, String, String)] {
+        &self.inflections
     }
 
     /// Whether `kind` is what some title makes someone (`commander`).
@@ -379,6 +385,7 @@ impl Loader {
     fn inflect(&mut self) {
         let words = std::mem::take(&mut self.pending_words);
         let rules = std::mem::take(&mut self.inflections);
+        self.lexicon.inflections = rules.clone();
         for (form, family, sem) in &words {
             for (from, suffix, to) in &rules {
                 if from == family {

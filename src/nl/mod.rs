@@ -164,7 +164,7 @@ impl Understander<'_> {
         modifiers.sort_by_key(|m| m.to_string());
         modifiers.dedup();
         let (semantics, resolutions) = discourse.resolve(&surface, who, self.places, self.lexicon.place_kinds());
-        self.mention(edge, &resolutions, discourse);
+        self.mention(edge, &semantics, &resolutions, discourse);
         Utterance {
             kind,
             speaker: who.speaker.clone(),
@@ -181,7 +181,7 @@ impl Understander<'_> {
 
     /// Brings the sentence's names and types into the discourse, in order,
     /// then what its pronouns referred to (the most salient now).
-    fn mention(&self, edge: &Edge, resolutions: &[Resolution], discourse: &mut Discourse) {
+    fn mention(&self, edge: &Edge, semantics: &Sem, resolutions: &[Resolution], discourse: &mut Discourse) {
         for leaf in edge.leaves() {
             let Derivation::Leaf { guess, family, proper, .. } = &leaf.derivation else {
                 continue;
@@ -189,9 +189,15 @@ impl Understander<'_> {
             let Sem::Sym(id) = &leaf.sem else {
                 continue;
             };
-            let kind = if *proper || guess.as_deref() == Some("name") {
-                Some(EntityKind::Person)
-            } else if self.lexicon.place_kinds().contains(id) {
+            if *proper || guess.as_deref() == Some("name") {
+                let sort = leaf.guesses.iter().find_map(|g| match g.functor() {
+                    Some((kind, [who])) if who == &leaf.sem && self.lexicon.is_title_kind(kind) => Some(kind.to_string()),
+                    _ => None,
+                });
+                discourse.mention_person(leaf.sem.clone(), sort);
+                continue;
+            }
+            let kind = if self.lexicon.place_kinds().contains(id) {
                 Some(EntityKind::Place)
             } else {
                 match family.as_deref().and_then(|f| self.lexicon.referent_kind(f)) {
@@ -208,6 +214,13 @@ impl Understander<'_> {
             if let Some(e) = discourse.entities().iter().find(|e| e.id == r.to).cloned() {
                 discourse.mention(e.id, e.kind);
             }
+        }
+        // The subject stays the most salient thing ("Medkits are white boxes
+        // with a red cross. It looks like …": "it" is the medkit).
+        if let Some((_, [subject, ..])) = semantics.functor()
+            && let Some(e) = discourse.entities().iter().find(|e| e.id == *subject).cloned()
+        {
+            discourse.mention(e.id, e.kind);
         }
     }
 }

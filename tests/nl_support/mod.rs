@@ -1,63 +1,76 @@
 //! Shared helpers for the language and dialogue tests: load the shipped KB
-//! from disk (tests may read files; the library does not).
+//! from disk (tests may read files; the library does not) and run turns.
 
 #![allow(dead_code)]
 
-use cindy::dialogue::DialogueKb;
-use cindy::nl::chart::ChartLimits;
-use cindy::nl::discourse::{Discourse, NoMap, Participants, PlaceMap};
+use cindy::cli::DiskLoader;
+use cindy::dialogue::beliefs::EngineBeliefs;
+use cindy::dialogue::{Dialogue, DialogueKb};
+use cindy::logic::Config;
+use cindy::nl::discourse::PlaceMap;
 use cindy::nl::sem::Sem;
-use cindy::nl::Understander;
-use cindy::source::{SourceId, Sources};
-use cindy::syntax::kb::{ParseOptions, parse};
-use std::path::Path;
+use cindy::source::Sources;
+use cindy::syntax::kb::ast::{Item, KbFile};
+use cindy::syntax::kb::{LoadOptions, load};
+use std::path::{Path, PathBuf};
 
-/// The shipped KB files the language stages read.
-pub const KB_FILES: [&str; 3] = ["kb/lexicon.kb", "kb/generation.kb", "kb/dialogue.kb"];
-
-/// Parses the named KB files (relative to the crate root) and builds the
-/// dialogue KB; panics with the diagnostics if anything is wrong.
-pub fn shipped_kb() -> DialogueKb {
-    kb_from(&KB_FILES)
+/// The crate root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Parses the given files (skipping ones that do not exist) into a
-/// dialogue KB.
-pub fn kb_from(paths: &[&str]) -> DialogueKb {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+/// The shipped KB (kb/robot.kb and its includes), parsed; panics with the
+/// diagnostics if anything is wrong.
+pub fn shipped_files() -> Vec<KbFile> {
+    let kb = root().join("kb");
     let mut sources = Sources::new();
-    let mut files = Vec::new();
-    for p in paths {
-        let Ok(text) = std::fs::read_to_string(root.join(p)) else {
-            continue;
-        };
-        let id = sources.add(p.to_string(), text.clone());
-        let (file, diags) = parse(&text, id, &ParseOptions::default());
-        assert!(diags.is_empty(), "{p}: {diags:?}");
-        files.push(file);
-    }
-    let refs: Vec<_> = files.iter().collect();
+    let (loaded, diags) = load(&[kb.join("robot.kb")], &DiskLoader, &mut sources, &LoadOptions::with_root(&kb));
+    assert!(diags.iter().all(|d| !d.is_error()), "{}", cindy::diag::render(&diags, &sources, false));
+    loaded.files.into_iter().map(|f| f.ast).collect()
+}
+
+/// The dialogue KB and the loaded engine for some KB files.
+pub fn build(files: &[KbFile]) -> (DialogueKb, EngineBeliefs) {
+    let refs: Vec<&KbFile> = files.iter().collect();
     let (kb, diags) = DialogueKb::from_files(&refs);
     assert!(diags.is_empty(), "{diags:?}");
-    kb
+    let (beliefs, diags) = EngineBeliefs::from_files(&refs, Config { threshold: 0.5, ..Config::default() });
+    assert!(diags.iter().all(|d| !d.is_error()), "{diags:?}");
+    (kb, beliefs.expect("the shipped KB compiles"))
 }
 
-/// Understands a sequence of human turns (speaker cmdrX) and returns the
-/// trace of each.
-pub fn understand_all(kb: &DialogueKb, places: &dyn PlaceMap, turns: &[&str]) -> String {
-    let u = Understander { lexicon: &kb.lexicon, places, limits: ChartLimits::default() };
-    let who = Participants { speaker: Sem::sym("cmdrX"), listener: Sem::sym("self") };
-    let mut discourse = Discourse::default();
+/// Runs the human turns of a transcript (`H:` lines; `R:` and `#` lines
+/// skipped) and returns the full trace of every turn.
+pub fn run_transcript(kb: &DialogueKb, beliefs: EngineBeliefs, places: &dyn PlaceMap, text: &str) -> String {
+    let mut dialogue = Dialogue::new(kb, places, beliefs);
+    let mut sources = Sources::new();
     let mut out = String::new();
-    for t in turns {
-        out.push_str(&format!("H: {t}\n"));
-        out.push_str(&u.understand(t, SourceId(0), &who, &mut discourse).to_string());
-        out.push('\n');
+    for turn in cindy::cli::dialogue_turns(text) {
+        let id = sources.add("<turn>", turn.clone());
+        let report = dialogue.hear(&Sem::sym("cmdrX"), &turn, id);
+        out.push_str(&format!("H: {turn}\n{report}\n"));
     }
     out
 }
 
-/// A map that knows nothing.
-pub fn no_map() -> NoMap {
-    NoMap
+/// Every file in `dir` with extension `ext`, sorted.
+pub fn fixtures(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| rd.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == ext)).collect())
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+/// Removes the facts with this predicate from the files (to show that a
+/// conclusion depends on them).
+pub fn without_facts(files: &[KbFile], predicate: &str) -> Vec<KbFile> {
+    files
+        .iter()
+        .map(|f| {
+            let mut f = f.clone();
+            f.items.retain(|i| !matches!(i, Item::Fact(fact) if fact.atom.predicate.name == predicate));
+            f
+        })
+        .collect()
 }

@@ -1,0 +1,33 @@
+//! Every transcript in tests/fixtures/dialogue/ runs through the whole
+//! language pipeline (tokens, parse, semantics, references, pragmatic
+//! rules, the belief engine with the shipped KB, generation); the full
+//! trace of each is a snapshot. Files named `paraphrase_*` and `s*_*` must
+//! be understood completely; `not_understood*` files must get an honest
+//! "I did not understand" for every turn.
+
+mod nl_support;
+
+use cindy::nl::discourse::NoMap;
+
+#[test]
+fn dialogue_fixtures() {
+    let files = nl_support::shipped_files();
+    let dir = nl_support::root().join("tests/fixtures/dialogue");
+    let fixtures = nl_support::fixtures(&dir, "dlg");
+    assert!(fixtures.len() >= 15, "fixtures missing in {}", dir.display());
+    for path in fixtures {
+        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fixture").to_string();
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        let (kb, beliefs) = nl_support::build(&files);
+        let trace = nl_support::run_transcript(&kb, beliefs, &NoMap, &text);
+        if name.starts_with("not_understood") {
+            let turns = trace.matches("\nH: ").count() + 1;
+            assert_eq!(trace.matches("I did not understand").count(), turns, "{name}:\n{trace}");
+        } else {
+            assert!(!trace.contains("not understood"), "{name} has a sentence the parser did not cover:\n{trace}");
+        }
+        insta::with_settings!({ snapshot_path => "snapshots/dialogue", prepend_module_to_snapshot => false }, {
+            insta::assert_snapshot!(name, trace);
+        });
+    }
+}
