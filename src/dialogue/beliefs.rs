@@ -52,6 +52,7 @@ pub trait Beliefs {
 }
 
 /// [`Beliefs`] over the belief engine ([`crate::logic::Engine`]).
+#[derive(Clone)]
 pub struct EngineBeliefs {
     engine: Engine,
 }

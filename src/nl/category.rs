@@ -247,9 +247,19 @@ mod tests {
 
     #[test]
     fn parses_and_prints() {
-        for text in ["(s[dcl]\\np)/np", "s[F]\\s[F]", "n\\n", "((s\\np)/pp)/np", "s/(s\\np)"] {
+        // Slashes associate to the left, so left operands print bare.
+        let cases = [
+            ("(s[dcl]\\np)/np", "s[dcl]\\np/np"),
+            ("s[F]\\s[F]", "s[F]\\s[F]"),
+            ("n\\n", "n\\n"),
+            ("((s\\np)/pp)/np", "s\\np/pp/np"),
+            ("s/(s\\np)", "s/(s\\np)"),
+        ];
+        for (text, printed) in cases {
             let cat = Category::parse(text).map(|c| c.to_string());
-            assert_eq!(cat.as_deref(), Ok(text.replace("((s\\np)/pp)/np", "(s\\np)/pp/np").as_str()));
+            assert_eq!(cat.as_deref(), Ok(printed));
+            // What is printed reads back as the same category.
+            assert_eq!(Category::parse(printed), Category::parse(text));
         }
     }
 
