@@ -190,6 +190,13 @@ impl<'l> Chart<'l> {
         &self.cells[start][end]
     }
 
+    /// Whether the cell already holds as many edges as it may, none dearer
+    /// than `cost` (so an edge of that cost would not get in).
+    fn is_full_for(&self, start: usize, end: usize, cost: u32) -> bool {
+        let cell = &self.cells[start][end];
+        cell.len() >= self.limits.edges_per_cell && cell.last().is_some_and(|e| e.cost <= cost)
+    }
+
     /// Adds an edge unless an equal or cheaper one with the same category
     /// and meaning is there; keeps the cell bounded.
     fn add(&mut self, edge: Edge) -> bool {
@@ -339,86 +346,119 @@ fn add_guess(chart: &mut Chart<'_>, lexicon: &Lexicon, start: usize, end: usize,
 }
 
 fn combine_span(start: usize, end: usize, chart: &mut Chart<'_>) {
-    let mut new_edges = Vec::new();
-    let mut fresh = chart.fresh;
+    let mut candidates = Vec::new();
     for split in start + 1..end {
         for left in chart.cell(start, split) {
             for right in chart.cell(split, end) {
-                combine(left, right, chart.limits, &mut fresh, &mut new_edges);
+                combine(left, right, chart.limits, &mut candidates);
             }
         }
     }
-    chart.fresh = fresh;
-    for edge in new_edges {
-        chart.add(edge);
+    // Meanings are built cheapest first, and only while the cell has room:
+    // most combinations are never reduced.
+    candidates.sort_by_key(|c| c.cost);
+    for c in candidates {
+        if chart.is_full_for(start, end, c.cost) {
+            break;
+        }
+        chart.fresh += 1;
+        let sem = match c.rule {
+            ">" => Sem::Apply(Box::new(c.left.sem.clone()), Box::new(c.right.sem.clone())),
+            "<" => Sem::Apply(Box::new(c.right.sem.clone()), Box::new(c.left.sem.clone())),
+            ">B" => compose(&c.left.sem, &c.right.sem, chart.fresh),
+            _ => compose(&c.right.sem, &c.left.sem, chart.fresh),
+        };
+        let Ok(sem) = sem.into_normal(chart.limits.reduce_steps) else {
+            continue;
+        };
+        let mut guesses = c.left.guesses.clone();
+        guesses.extend(c.right.guesses.iter().cloned());
+        chart.add(Edge {
+            start,
+            end,
+            category: c.category,
+            sem,
+            cost: c.cost,
+            guesses,
+            derivation: Derivation::Binary { rule: c.rule, left: c.left, right: c.right },
+        });
     }
 }
 
+/// A combination whose meaning is not built yet.
+struct Candidate {
+    rule: &'static str,
+    category: Category,
+    cost: u32,
+    left: Rc<Edge>,
+    right: Rc<Edge>,
+}
+
+/// Whether the edge was built by this binary rule.
+fn built_by(edge: &Edge, rule: &str) -> bool {
+    matches!(&edge.derivation, Derivation::Binary { rule: r, .. } if *r == rule)
+}
+
 /// Tries every binary rule on two adjacent edges.
-fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, fresh: &mut u32, out: &mut Vec<Edge>) {
+///
+/// Eisner's normal form keeps out derivations that only differ in
+/// bracketing: the result of a forward composition is never the functor of
+/// a further forward rule (and likewise backward), which loses no meaning
+/// and saves most of the work on long noun phrases. A type-raised subject
+/// applied to its verb phrase means what backward application already
+/// built, so raised edges only compose.
+fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Vec<Candidate>) {
+    let cost = left.cost + right.cost;
+    let mut push = |rule, category: Category| {
+        out.push(Candidate { rule, category, cost, left: left.clone(), right: right.clone() });
+    };
     let mut b = Bindings::new();
-    // Forward application: X/Y Y => X.
-    if let Category::Forward(x, y) = &left.category
-        && y.unify(&right.category, &mut b)
-    {
-        let sem = Sem::Apply(Box::new(left.sem.clone()), Box::new(right.sem.clone()));
-        push_binary(">", x.substitute(&b).ground(), sem, left, right, limits, out);
-    }
-    // Backward application: Y X\Y => X.
-    b.clear();
-    if let Category::Backward(x, y) = &right.category
-        && y.unify(&left.category, &mut b)
-    {
-        let sem = Sem::Apply(Box::new(right.sem.clone()), Box::new(left.sem.clone()));
-        push_binary("<", x.substitute(&b).ground(), sem, left, right, limits, out);
-    }
-    // Forward composition: X/Y Y/Z => X/Z.
-    b.clear();
-    if let (Category::Forward(x, y), Category::Forward(y2, z)) = (&left.category, &right.category)
-        && y.unify(y2, &mut b)
-    {
-        let cat = Category::Forward(Box::new(x.substitute(&b)), z.clone()).ground();
-        if cat.size() <= limits.max_category_size {
-            let sem = compose(&left.sem, &right.sem, fresh);
-            push_binary(">B", cat, sem, left, right, limits, out);
+    if !built_by(left, ">B") {
+        let raised = matches!(left.derivation, Derivation::Unary { .. }) && matches!(left.category, Category::Forward(..));
+        // Forward application: X/Y Y => X.
+        if let Category::Forward(x, y) = &left.category
+            && !raised
+            && y.unify(&right.category, &mut b)
+        {
+            push(">", x.substitute(&b).ground());
+        }
+        // Forward composition: X/Y Y/Z => X/Z.
+        b.clear();
+        if let (Category::Forward(x, y), Category::Forward(y2, z)) = (&left.category, &right.category)
+            && y.unify(y2, &mut b)
+        {
+            let cat = Category::Forward(Box::new(x.substitute(&b)), z.clone()).ground();
+            if cat.size() <= limits.max_category_size {
+                push(">B", cat);
+            }
         }
     }
-    // Backward composition: Y\Z X\Y => X\Z.
-    b.clear();
-    if let (Category::Backward(y, z), Category::Backward(x, y2)) = (&left.category, &right.category)
-        && y2.unify(y, &mut b)
-    {
-        let cat = Category::Backward(Box::new(x.substitute(&b)), z.clone()).ground();
-        if cat.size() <= limits.max_category_size {
-            let sem = compose(&right.sem, &left.sem, fresh);
-            push_binary("<B", cat, sem, left, right, limits, out);
+    if !built_by(right, "<B") {
+        // Backward application: Y X\Y => X.
+        b.clear();
+        if let Category::Backward(x, y) = &right.category
+            && y.unify(&left.category, &mut b)
+        {
+            push("<", x.substitute(&b).ground());
+        }
+        // Backward composition: Y\Z X\Y => X\Z.
+        b.clear();
+        if let (Category::Backward(y, z), Category::Backward(x, y2)) = (&left.category, &right.category)
+            && y2.unify(y, &mut b)
+        {
+            let cat = Category::Backward(Box::new(x.substitute(&b)), z.clone()).ground();
+            if cat.size() <= limits.max_category_size {
+                push("<B", cat);
+            }
         }
     }
 }
 
 /// `λz. f(g(z))`.
-fn compose(f: &Sem, g: &Sem, fresh: &mut u32) -> Sem {
-    *fresh += 1;
+fn compose(f: &Sem, g: &Sem, fresh: u32) -> Sem {
     let z = format!("C{fresh}");
     let inner = Sem::Apply(Box::new(g.clone()), Box::new(Sem::Var(z.clone())));
     Sem::Lam(z, Box::new(Sem::Apply(Box::new(f.clone()), Box::new(inner))))
-}
-
-fn push_binary(rule: &'static str, category: Category, sem: Sem, left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Vec<Edge>) {
-    let Ok(sem) = sem.normalise(limits.reduce_steps) else {
-        return;
-    };
-    let mut guesses = left.guesses.clone();
-    guesses.extend(right.guesses.iter().cloned());
-    out.push(Edge {
-        start: left.start,
-        end: right.end,
-        category,
-        sem,
-        cost: left.cost + right.cost,
-        guesses,
-        derivation: Derivation::Binary { rule, left: left.clone(), right: right.clone() },
-    });
 }
 
 fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_>) {
@@ -433,7 +473,7 @@ fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_
                 continue;
             }
             let sem = Sem::Apply(Box::new(rule.sem.clone()), Box::new(edge.sem.clone()));
-            let Ok(sem) = sem.normalise(chart.limits.reduce_steps) else {
+            let Ok(sem) = sem.into_normal(chart.limits.reduce_steps) else {
                 continue;
             };
             new_edges.push(Edge {

@@ -171,42 +171,75 @@ impl Sem {
         }
     }
 
-    /// Capture-avoiding substitution of `value` for free `var`.
-    fn substitute(&self, var: &str, value: &Sem, fresh: &mut u32) -> Sem {
+    /// Capture-avoiding substitution of `value` (whose free variables are
+    /// `value_free`) for free `var`, consuming the term.
+    fn substitute(self, var: &str, value: &Sem, value_free: &BTreeSet<String>, fresh: &mut u32) -> Sem {
         match self {
             Sem::Var(v) if v == var => value.clone(),
             Sem::App(g, args) => Sem::App(
-                g.clone(),
-                args.iter().map(|a| a.substitute(var, value, fresh)).collect(),
+                g,
+                args.into_iter().map(|a| a.substitute(var, value, value_free, fresh)).collect(),
             ),
-            Sem::Set(items) => Sem::Set(items.iter().map(|a| a.substitute(var, value, fresh)).collect()),
+            Sem::Set(items) => Sem::Set(items.into_iter().map(|a| a.substitute(var, value, value_free, fresh)).collect()),
             Sem::Apply(g, x) => Sem::Apply(
-                Box::new(g.substitute(var, value, fresh)),
-                Box::new(x.substitute(var, value, fresh)),
+                Box::new(g.substitute(var, value, value_free, fresh)),
+                Box::new(x.substitute(var, value, value_free, fresh)),
             ),
-            Sem::Lam(v, _) if v == var => self.clone(),
+            Sem::Lam(v, b) if v == var => Sem::Lam(v, b),
             Sem::Lam(v, b) => {
-                if value.free_vars().contains(v) {
+                if value_free.contains(&v) {
                     *fresh += 1;
                     let renamed = format!("{v}'{fresh}");
-                    let body = b.substitute(v, &Sem::Var(renamed.clone()), fresh);
-                    Sem::Lam(renamed, Box::new(body.substitute(var, value, fresh)))
+                    let renamed_var = Sem::Var(renamed.clone());
+                    let renamed_free = BTreeSet::from([renamed.clone()]);
+                    let body = b.substitute(&v, &renamed_var, &renamed_free, fresh);
+                    Sem::Lam(renamed, Box::new(body.substitute(var, value, value_free, fresh)))
                 } else {
-                    Sem::Lam(v.clone(), Box::new(b.substitute(var, value, fresh)))
+                    Sem::Lam(v, Box::new(b.substitute(var, value, value_free, fresh)))
                 }
             }
-            other => other.clone(),
+            other => other,
+        }
+    }
+
+    /// Whether `var` occurs free.
+    fn mentions(&self, var: &str) -> bool {
+        match self {
+            Sem::Var(v) => v == var,
+            Sem::App(_, args) | Sem::Set(args) => args.iter().any(|a| a.mentions(var)),
+            Sem::Lam(v, b) => v != var && b.mentions(var),
+            Sem::Apply(g, x) => g.mentions(var) || x.mentions(var),
+            _ => false,
         }
     }
 
     /// β-reduces to normal form in at most `limit` steps.
     pub fn normalise(&self, limit: usize) -> Result<Sem, NormaliseLimit> {
+        self.clone().into_normal(limit)
+    }
+
+    /// β-reduces, consuming the term so unchanged subterms are moved, not
+    /// copied.
+    pub fn into_normal(self, limit: usize) -> Result<Sem, NormaliseLimit> {
         let mut steps = 0;
         let mut fresh = 0;
         self.reduce(&mut steps, limit, &mut fresh)
     }
 
-    fn reduce(&self, steps: &mut usize, limit: usize, fresh: &mut u32) -> Result<Sem, NormaliseLimit> {
+    /// Whether the term has an application left to reduce.
+    fn has_redex(&self) -> bool {
+        match self {
+            Sem::Apply(..) => true,
+            Sem::App(_, args) | Sem::Set(args) => args.iter().any(Sem::has_redex),
+            Sem::Lam(_, b) => b.has_redex(),
+            _ => false,
+        }
+    }
+
+    fn reduce(self, steps: &mut usize, limit: usize, fresh: &mut u32) -> Result<Sem, NormaliseLimit> {
+        if !self.has_redex() {
+            return Ok(self);
+        }
         *steps += 1;
         if *steps > limit {
             return Err(NormaliseLimit { steps: limit });
@@ -216,24 +249,28 @@ impl Sem {
                 let g = g.reduce(steps, limit, fresh)?;
                 let x = x.reduce(steps, limit, fresh)?;
                 match g {
-                    Sem::Lam(v, body) => body.substitute(&v, &x, fresh).reduce(steps, limit, fresh)?,
+                    Sem::Lam(v, body) if !body.mentions(&v) => *body,
+                    Sem::Lam(v, body) => {
+                        let free = x.free_vars();
+                        body.substitute(&v, &x, &free, fresh).reduce(steps, limit, fresh)?
+                    }
                     other => Sem::Apply(Box::new(other), Box::new(x)),
                 }
             }
             Sem::App(g, args) => Sem::App(
-                g.clone(),
-                args.iter()
+                g,
+                args.into_iter()
                     .map(|a| a.reduce(steps, limit, fresh))
                     .collect::<Result<_, _>>()?,
             ),
             Sem::Set(items) => Sem::Set(
                 items
-                    .iter()
+                    .into_iter()
                     .map(|a| a.reduce(steps, limit, fresh))
                     .collect::<Result<_, _>>()?,
             ),
-            Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(b.reduce(steps, limit, fresh)?)),
-            other => other.clone(),
+            Sem::Lam(v, b) => Sem::Lam(v, Box::new(b.reduce(steps, limit, fresh)?)),
+            other => other,
         })
     }
 
