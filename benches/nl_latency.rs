@@ -35,21 +35,33 @@ const DIALOGUES: [&[&str]; 3] = [
 fn main() {
     let kb_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("kb");
     let mut sources = Sources::new();
-    let (loaded, diags) = load(&[kb_dir.join("robot.kb")], &DiskLoader, &mut sources, &LoadOptions::with_root(&kb_dir));
+    let (loaded, diags) = load(
+        &[kb_dir.join("robot.kb")],
+        &DiskLoader,
+        &mut sources,
+        &LoadOptions::with_root(&kb_dir),
+    );
     if diags.iter().any(|d| d.is_error()) {
         eprintln!("{}", cindy::diag::render(&diags, &sources, false));
         std::process::exit(1);
     }
     let files: Vec<_> = loaded.files.iter().map(|f| &f.ast).collect();
     let (kb, _) = DialogueKb::from_files(&files);
-    let (beliefs, _) = EngineBeliefs::from_files(&files, Config { threshold: 0.5, ..Config::default() });
+    let (beliefs, _) = EngineBeliefs::from_files(
+        &files,
+        Config {
+            threshold: 0.5,
+            ..Config::default()
+        },
+    );
     let Some(beliefs) = beliefs else {
         eprintln!("the shipped KB does not compile");
         std::process::exit(1);
     };
     let repetitions = 300;
     let mut per_turn: Vec<Duration> = Vec::new();
-    let mut per_line: Vec<Vec<Duration>> = vec![Vec::new(); DIALOGUES.iter().map(|d| d.len()).sum()];
+    let mut per_line: Vec<Vec<Duration>> =
+        vec![Vec::new(); DIALOGUES.iter().map(|d| d.len()).sum()];
     for _ in 0..repetitions {
         let mut line = 0;
         for dialogue in DIALOGUES {
@@ -84,7 +96,11 @@ fn main() {
         all.as_secs_f64() * 1e3,
         p90.as_secs_f64() * 1e3,
         per_turn.len(),
-        if all < Duration::from_millis(5) { "OK" } else { "OVER" }
+        if all < Duration::from_millis(5) {
+            "OK"
+        } else {
+            "OVER"
+        }
     );
 }
 

@@ -14,17 +14,32 @@ fn dialogue_fixtures() {
     let files = nl_support::shipped_files();
     let dir = nl_support::root().join("tests/fixtures/dialogue");
     let fixtures = nl_support::fixtures(&dir, "dlg");
-    assert!(fixtures.len() >= 15, "fixtures missing in {}", dir.display());
+    assert!(
+        fixtures.len() >= 15,
+        "fixtures missing in {}",
+        dir.display()
+    );
     for path in fixtures {
-        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("fixture").to_string();
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("fixture")
+            .to_string();
         let text = std::fs::read_to_string(&path).unwrap_or_default();
         let (kb, beliefs) = nl_support::build(&files);
         let trace = nl_support::run_transcript(&kb, beliefs, &NoMap, &text);
         if name.starts_with("not_understood") {
             let turns = trace.matches("\nH: ").count() + 1;
-            assert_eq!(trace.matches("I did not understand").count(), turns, "{name}:\n{trace}");
+            assert_eq!(
+                trace.matches("I did not understand").count(),
+                turns,
+                "{name}:\n{trace}"
+            );
         } else {
-            assert!(!trace.contains("not understood"), "{name} has a sentence the parser did not cover:\n{trace}");
+            assert!(
+                !trace.contains("not understood"),
+                "{name} has a sentence the parser did not cover:\n{trace}"
+            );
         }
         insta::with_settings!({ snapshot_path => "snapshots/dialogue", prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!(name, trace);

@@ -8,41 +8,70 @@ mod nl_support;
 use cindy::nl::discourse::{KnownPlace, KnownPlaces, NoMap, PlaceConstraint};
 use cindy::nl::sem::Sem;
 
-const S1_FIRST: &str = "H: Cindy, Commander Z really needs a medical kit. There should be one in the room you are in.";
+const S1_FIRST: &str =
+    "H: Cindy, Commander Z really needs a medical kit. There should be one in the room you are in.";
 
 #[test]
 fn the_question_comes_from_the_deference_rule() {
     let files = nl_support::shipped_files();
     let (kb, beliefs) = nl_support::build(&files);
     let with_rank = nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
-    assert!(with_rank.contains("question: itk(self, goal(self, have(cmdrZ, medkit), high))"), "{with_rank}");
-    assert!(with_rank.contains("Should I get one for him?"), "{with_rank}");
+    assert!(
+        with_rank.contains("question: itk(self, goal(self, have(cmdrZ, medkit), high))"),
+        "{with_rank}"
+    );
+    assert!(
+        with_rank.contains("Should I get one for him?"),
+        "{with_rank}"
+    );
 
     let files = nl_support::without_facts(&files, "crewman");
     let (kb, beliefs) = nl_support::build(&files);
     let without_rank = nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
     assert!(!without_rank.contains("question:"), "{without_rank}");
-    assert!(without_rank.contains("R: Okay. Understood. The commander really needs a medkit.\n"), "{without_rank}");
+    assert!(
+        without_rank.contains("R: Okay. Understood. The commander really needs a medkit.\n"),
+        "{without_rank}"
+    );
 }
 
 #[test]
 fn a_break_is_not_delivered() {
     let files = nl_support::shipped_files();
     let (kb, beliefs) = nl_support::build(&files);
-    let trace = nl_support::run_transcript(&kb, beliefs, &NoMap, "H: Commander Z really needs a break.\nH: Yes.");
-    assert!(trace.contains("+ goal(self, have(cmdrZ, break), high)"), "{trace}");
+    let trace = nl_support::run_transcript(
+        &kb,
+        beliefs,
+        &NoMap,
+        "H: Commander Z really needs a break.\nH: Yes.",
+    );
+    assert!(
+        trace.contains("+ goal(self, have(cmdrZ, break), high)"),
+        "{trace}"
+    );
     assert!(!trace.contains("deliver("), "{trace}");
 }
 
 fn map() -> KnownPlaces {
-    let place = |id: &str, kind: &str, facts: Vec<PlaceConstraint>| KnownPlace { id: id.into(), kind: kind.into(), facts };
+    let place = |id: &str, kind: &str, facts: Vec<PlaceConstraint>| KnownPlace {
+        id: id.into(),
+        kind: kind.into(),
+        facts,
+    };
     KnownPlaces {
         places: vec![
-            place("room1", "room", vec![PlaceConstraint::Contains(Sem::sym("self"))]),
+            place(
+                "room1",
+                "room",
+                vec![PlaceConstraint::Contains(Sem::sym("self"))],
+            ),
             place(
                 "room2",
                 "room",
-                vec![PlaceConstraint::Has { part: Sem::sym("door"), properties: vec![Sem::app("hascolor", vec![Sem::sym("green")])] }],
+                vec![PlaceConstraint::Has {
+                    part: Sem::sym("door"),
+                    properties: vec![Sem::app("hascolor", vec![Sem::sym("green")])],
+                }],
             ),
             place("hall1", "hallway", vec![]),
         ],
@@ -58,8 +87,17 @@ fn places_resolve_against_the_map() {
                 H: Yes. He is in the room with the green door.\n\
                 H: There is one in the room at the end of the hallway.";
     let trace = nl_support::run_transcript(&kb, beliefs, &places, text);
-    assert!(trace.contains("utterance: stmt(cmdrX, self, at(medkit, room1), {should})"), "{trace}");
-    assert!(trace.contains("utterance: stmt(cmdrX, self, at(cmdrZ, room2), {})"), "{trace}");
+    assert!(
+        trace.contains("utterance: stmt(cmdrX, self, at(medkit, room1), {should})"),
+        "{trace}"
+    );
+    assert!(
+        trace.contains("utterance: stmt(cmdrX, self, at(cmdrZ, room2), {})"),
+        "{trace}"
+    );
     // The map knows the hallway but not what is at its end.
-    assert!(trace.contains("at(medkit, described(room, end_of(hall1)))"), "{trace}");
+    assert!(
+        trace.contains("at(medkit, described(room, end_of(hall1)))"),
+        "{trace}"
+    );
 }

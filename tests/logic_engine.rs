@@ -140,7 +140,10 @@ fn transitive_closure_grows_and_shrinks_exactly() {
             .build(),
     ];
     let mut e = engine(store, rules, Config::default());
-    load(&mut e, &["edge(a, b)", "edge(b, c)", "edge(c, d)", "edge(a, c)"]);
+    load(
+        &mut e,
+        &["edge(a, b)", "edge(b, c)", "edge(c, d)", "edge(a, c)"],
+    );
     let pa = |e: &Engine| {
         e.facts()
             .iter()
@@ -214,9 +217,15 @@ fn a_negative_cycle_is_reported_with_the_rule() {
             .build(),
     ];
     let err = Engine::new(store, &Program { rules }, Config::default()).err();
-    let messages: Vec<String> = err.unwrap_or_default().into_iter().map(|d| d.message).collect();
+    let messages: Vec<String> = err
+        .unwrap_or_default()
+        .into_iter()
+        .map(|d| d.message)
+        .collect();
     assert!(
-        messages.iter().any(|m| m.contains("depends on its own negation")),
+        messages
+            .iter()
+            .any(|m| m.contains("depends on its own negation")),
         "{messages:?}"
     );
 }
@@ -361,7 +370,10 @@ fn variable_literals_and_term_inspection() {
             .build(),
     ];
     let mut e = engine(store, rules, Config::default());
-    load(&mut e, &["itk(self, at(medkit, room1))", "itk(self, at(box, room2))"]);
+    load(
+        &mut e,
+        &["itk(self, at(medkit, room1))", "itk(self, at(box, room2))"],
+    );
     assert!(!facts_text(&e).contains("known"));
     let at = ground(e.store_mut(), "at(medkit, room1)");
     let d = e.assert(at, Conf::ONE, "yes").unwrap_or_default();
@@ -370,8 +382,6 @@ fn variable_literals_and_term_inspection() {
     + known(at(medkit, room1)) [1]
     + shape(at, 2, medkit) [1]
     ");
-    let d = e
-        .update(vec![Change::Retract(at)])
-        .unwrap_or_default();
+    let d = e.update(vec![Change::Retract(at)]).unwrap_or_default();
     assert_eq!(d.removed.len(), 3);
 }

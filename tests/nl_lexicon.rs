@@ -15,12 +15,19 @@ fn bad_entries_are_reported() {
     let fixtures = nl_support::fixtures(&dir, "kb");
     assert!(!fixtures.is_empty());
     for path in fixtures {
-        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("x").to_string();
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("x")
+            .to_string();
         let text = std::fs::read_to_string(&path).unwrap_or_default();
         let mut sources = Sources::new();
         let id = sources.add(format!("{name}.kb"), text.clone());
         let (file, syntax) = parse(&text, id, &ParseOptions::default());
-        assert!(syntax.is_empty(), "{name}: the fixture must parse: {syntax:?}");
+        assert!(
+            syntax.is_empty(),
+            "{name}: the fixture must parse: {syntax:?}"
+        );
         let (kb, mut diags) = DialogueKb::from_files(&[&file]);
         cindy::diag::sort(&mut diags);
         assert!(!diags.is_empty());

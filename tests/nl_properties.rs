@@ -22,7 +22,21 @@ fn fixture() -> &'static Fixture {
         let files = nl_support::shipped_files();
         let (kb, _) = nl_support::build(&files);
         let mut words: Vec<String> = kb.lexicon.forms().map(str::to_string).collect();
-        words.extend(["Cindy", "Commander", "Z", ",", ".", "?", "!", "Y", "'ll", "n't"].map(String::from));
+        words.extend(
+            [
+                "Cindy",
+                "Commander",
+                "Z",
+                ",",
+                ".",
+                "?",
+                "!",
+                "Y",
+                "'ll",
+                "n't",
+            ]
+            .map(String::from),
+        );
         Fixture { files, words }
     })
 }
@@ -34,7 +48,10 @@ fn run(turns: &[String]) {
     for t in turns {
         let report = d.hear(&Sem::sym("cmdrX"), t, SourceId(0));
         let understood_something = !report.heard.sentences.is_empty();
-        assert!(!understood_something || !report.replies.is_empty(), "no reply to {t:?}");
+        assert!(
+            !understood_something || !report.replies.is_empty(),
+            "no reply to {t:?}"
+        );
         let _ = report.to_string();
     }
 }
@@ -66,6 +83,8 @@ proptest! {
 #[test]
 fn a_very_long_turn_is_bounded() {
     let words = &fixture().words;
-    let long: Vec<&str> = (0..400).map(|i| words[(i * 7919) % words.len()].as_str()).collect();
+    let long: Vec<&str> = (0..400)
+        .map(|i| words[(i * 7919) % words.len()].as_str())
+        .collect();
     run(&[long.join(" "), "the ".repeat(300)]);
 }

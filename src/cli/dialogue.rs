@@ -8,9 +8,9 @@ use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
 use crate::dialogue::beliefs::EngineBeliefs;
 use crate::dialogue::{Dialogue, DialogueKb, TurnReport};
 use crate::logic::Config;
+use crate::nl::Sentence;
 use crate::nl::discourse::NoMap;
 use crate::nl::sem::Sem;
-use crate::nl::Sentence;
 use crate::source::Sources;
 use crate::syntax::kb::{LoadOptions, load};
 use std::io::{BufRead, Write};
@@ -43,22 +43,40 @@ pub struct Args {
 
 /// Runs the dialogue and returns the exit status.
 pub fn run(args: Args) -> u8 {
-    let entry = if args.kb.is_dir() { args.kb.join("robot.kb") } else { args.kb.clone() };
+    let entry = if args.kb.is_dir() {
+        args.kb.join("robot.kb")
+    } else {
+        args.kb.clone()
+    };
     if !entry.is_file() {
-        eprintln!("error: no knowledge base at {} (expected a directory with robot.kb, or a .kb file)", args.kb.display());
+        eprintln!(
+            "error: no knowledge base at {} (expected a directory with robot.kb, or a .kb file)",
+            args.kb.display()
+        );
         return EXIT_USAGE;
     }
     if !(0.0..=1.0).contains(&args.threshold) {
-        eprintln!("error: --threshold must be between 0 and 1, not {}", args.threshold);
+        eprintln!(
+            "error: --threshold must be between 0 and 1, not {}",
+            args.threshold
+        );
         return EXIT_USAGE;
     }
     let root = entry.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut sources = Sources::new();
-    let (loaded, mut diagnostics) = load(&[entry], &DiskLoader, &mut sources, &LoadOptions::with_root(root));
+    let (loaded, mut diagnostics) = load(
+        &[entry],
+        &DiskLoader,
+        &mut sources,
+        &LoadOptions::with_root(root),
+    );
     let files: Vec<_> = loaded.files.iter().map(|f| &f.ast).collect();
     let (kb, more) = DialogueKb::from_files(&files);
     diagnostics.extend(more);
-    let config = Config { threshold: args.threshold, ..Config::default() };
+    let config = Config {
+        threshold: args.threshold,
+        ..Config::default()
+    };
     let (beliefs, more) = EngineBeliefs::from_files(&files, config);
     diagnostics.extend(more);
     crate::diag::sort(&mut diagnostics);
@@ -109,7 +127,8 @@ pub fn run(args: Args) -> u8 {
 /// The human turns of a transcript or of stdin.
 fn read_turns(file: Option<&Path>) -> Result<Vec<String>, String> {
     let text = match file {
-        Some(path) => std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+        Some(path) => std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
         None => {
             let mut s = String::new();
             for line in std::io::stdin().lock().lines() {
@@ -147,7 +166,11 @@ fn turn_json(text: &str, report: &TurnReport) -> serde_json::Value {
                 "modifiers": u.modifiers.iter().map(ToString::to_string).collect::<Vec<_>>(),
                 "references": u.resolutions.iter().map(ToString::to_string).collect::<Vec<_>>(),
             }),
-            Sentence::NotUnderstood { text, unusable, reason } => serde_json::json!({
+            Sentence::NotUnderstood {
+                text,
+                unusable,
+                reason,
+            } => serde_json::json!({
                 "not_understood": text, "unusable": unusable, "reason": reason,
             }),
         })

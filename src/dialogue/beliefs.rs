@@ -65,7 +65,10 @@ impl EngineBeliefs {
     /// Lowers the belief rules and facts of `files` and loads them into a
     /// new engine. Returns the diagnostics of lowering and compiling; the
     /// engine is `None` when the program could not be compiled.
-    pub fn from_files(files: &[&KbFile], config: Config) -> (Option<EngineBeliefs>, Vec<Diagnostic>) {
+    pub fn from_files(
+        files: &[&KbFile],
+        config: Config,
+    ) -> (Option<EngineBeliefs>, Vec<Diagnostic>) {
         let mut store = TermStore::new();
         let (lowered, mut diagnostics) = logic::lower(&mut store, files);
         let mut engine = match Engine::new(store, &lowered.program, config) {
@@ -76,7 +79,10 @@ impl EngineBeliefs {
             }
         };
         if let Err(e) = engine.load(lowered.facts) {
-            diagnostics.push(Diagnostic::error("E0821", format!("loading the KB facts hit a limit: {e}")));
+            diagnostics.push(Diagnostic::error(
+                "E0821",
+                format!("loading the KB facts hit a limit: {e}"),
+            ));
             return (None, diagnostics);
         }
         (Some(EngineBeliefs { engine }), diagnostics)
@@ -94,11 +100,30 @@ impl EngineBeliefs {
 
     fn changes(&self, delta: &Delta) -> Vec<BeliefChange> {
         let store = self.engine.store();
-        let one = |kind, f: &TermId, c: String| BeliefChange { kind, fact: from_term(store, *f), confidence: c };
+        let one = |kind, f: &TermId, c: String| BeliefChange {
+            kind,
+            fact: from_term(store, *f),
+            confidence: c,
+        };
         let mut out: Vec<BeliefChange> = Vec::new();
-        out.extend(delta.added.iter().map(|(f, c)| one(ChangeKind::Added, f, c.to_string())));
-        out.extend(delta.removed.iter().map(|(f, c)| one(ChangeKind::Removed, f, c.to_string())));
-        out.extend(delta.changed.iter().map(|(f, a, b)| one(ChangeKind::Changed, f, format!("{a} -> {b}"))));
+        out.extend(
+            delta
+                .added
+                .iter()
+                .map(|(f, c)| one(ChangeKind::Added, f, c.to_string())),
+        );
+        out.extend(
+            delta
+                .removed
+                .iter()
+                .map(|(f, c)| one(ChangeKind::Removed, f, c.to_string())),
+        );
+        out.extend(
+            delta
+                .changed
+                .iter()
+                .map(|(f, a, b)| one(ChangeKind::Changed, f, format!("{a} -> {b}"))),
+        );
         out
     }
 }
@@ -106,7 +131,10 @@ impl EngineBeliefs {
 impl Beliefs for EngineBeliefs {
     fn assert(&mut self, fact: &Sem, label: &str) -> Result<Vec<BeliefChange>, String> {
         let id = self.term(fact);
-        let delta = self.engine.assert(id, Conf::ONE, label).map_err(|e| e.to_string())?;
+        let delta = self
+            .engine
+            .assert(id, Conf::ONE, label)
+            .map_err(|e| e.to_string())?;
         Ok(self.changes(&delta))
     }
 
@@ -119,7 +147,10 @@ impl Beliefs for EngineBeliefs {
     fn query(&mut self, pattern: &Term) -> Vec<Sem> {
         let (pat, vars) = logic::lower_pattern(self.engine.store_mut(), pattern);
         let found = self.engine.query(&pat, vars.len());
-        found.into_iter().map(|(f, _)| from_term(self.engine.store(), f)).collect()
+        found
+            .into_iter()
+            .map(|(f, _)| from_term(self.engine.store(), f))
+            .collect()
     }
 }
 
@@ -137,7 +168,11 @@ fn to_term(store: &mut TermStore, sem: &Sem) -> TermId {
         }
         Sem::Set(items) => {
             let ids: Vec<TermId> = items.iter().map(|a| to_term(store, a)).collect();
-            if ids.is_empty() { store.constant("set") } else { store.app("set", &ids) }
+            if ids.is_empty() {
+                store.constant("set")
+            } else {
+                store.app("set", &ids)
+            }
         }
         Sem::Var(_) | Sem::Lam(..) | Sem::Apply(..) => store.string(&sem.canonical().to_string()),
     }
@@ -149,6 +184,9 @@ fn from_term(store: &TermStore, id: TermId) -> Sem {
         logic::Term::Int(i) => Sem::Int(*i),
         logic::Term::Float(bits) => Sem::Num(f64::from_bits(*bits)),
         logic::Term::Str(s) => Sem::Str(store.name(*s).to_string()),
-        logic::Term::App(f, args) => Sem::App(store.name(*f).to_string(), args.iter().map(|a| from_term(store, *a)).collect()),
+        logic::Term::App(f, args) => Sem::App(
+            store.name(*f).to_string(),
+            args.iter().map(|a| from_term(store, *a)).collect(),
+        ),
     }
 }

@@ -55,7 +55,14 @@ impl DialogueKb {
         let (lexicon, mut diagnostics) = Lexicon::load(&sections);
         let (generator, more) = Generator::load(&sections);
         diagnostics.extend(more);
-        (DialogueKb { lexicon, generator, rules }, diagnostics)
+        (
+            DialogueKb {
+                lexicon,
+                generator,
+                rules,
+            },
+            diagnostics,
+        )
     }
 }
 
@@ -77,7 +84,11 @@ pub struct DialogueState {
 impl DialogueState {
     /// The facts pragmatic contexts can test.
     fn facts(&self) -> Vec<Sem> {
-        let mut facts: Vec<Sem> = self.pending.iter().map(|q| Sem::app("pending", vec![q.clone()])).collect();
+        let mut facts: Vec<Sem> = self
+            .pending
+            .iter()
+            .map(|q| Sem::app("pending", vec![q.clone()]))
+            .collect();
         if let Some(p) = &self.last {
             facts.push(Sem::app("speaker", vec![p.speaker.clone()]));
             facts.push(Sem::app("addressee", vec![p.listener.clone()]));
@@ -147,9 +158,16 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
 
     /// Handles one turn of `speaker`.
     pub fn hear(&mut self, speaker: &Sem, text: &str, source: SourceId) -> TurnReport {
-        let who = Participants { speaker: speaker.clone(), listener: self.me.clone() };
+        let who = Participants {
+            speaker: speaker.clone(),
+            listener: self.me.clone(),
+        };
         self.current_speaker = Some(speaker.clone());
-        let understander = Understander { lexicon: &self.kb.lexicon, places: self.places, limits: self.limits };
+        let understander = Understander {
+            lexicon: &self.kb.lexicon,
+            places: self.places,
+            limits: self.limits,
+        };
         let heard = understander.understand(text, source, &who, &mut self.discourse);
         let mut sentences = Vec::new();
         let mut acks = Vec::new();
@@ -170,9 +188,16 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                     sentences.push(report);
                 }
                 Sentence::NotUnderstood { text, unusable, .. } => {
-                    let part = if unusable.is_empty() { text.clone() } else { unusable.join("\", \"") };
+                    let part = if unusable.is_empty() {
+                        text.clone()
+                    } else {
+                        unusable.join("\", \"")
+                    };
                     let term = Sem::app("not_understood", vec![Sem::Str(part.clone())]);
-                    failures.push(self.render(TemplateKind::Fail, &term).unwrap_or_else(|| format!("I did not understand \"{part}\".")));
+                    failures.push(
+                        self.render(TemplateKind::Fail, &term)
+                            .unwrap_or_else(|| format!("I did not understand \"{part}\".")),
+                    );
                 }
             }
         }
@@ -208,8 +233,16 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         if !line.is_empty() {
             replies.push(line.join(" "));
         }
-        self.state.last = Some(Participants { speaker: speaker.clone(), listener: self.me.clone() });
-        TurnReport { heard, sentences, questions, replies }
+        self.state.last = Some(Participants {
+            speaker: speaker.clone(),
+            listener: self.me.clone(),
+        });
+        TurnReport {
+            heard,
+            sentences,
+            questions,
+            replies,
+        }
     }
 
     /// Asks a question another component needs answered (the goal manager:
@@ -239,17 +272,34 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 }
                 _ => {}
             }
-            updates.push(Update { rule: "guess".into(), assert: true, fact: g.clone() });
+            updates.push(Update {
+                rule: "guess".into(),
+                assert: true,
+                fact: g.clone(),
+            });
         }
-        let heard = Heard { kind: &u.kind, speaker: &u.speaker, listener: &u.listener, semantics: &u.semantics, modifiers: &u.modifiers };
+        let heard = Heard {
+            kind: &u.kind,
+            speaker: &u.speaker,
+            listener: &u.listener,
+            semantics: &u.semantics,
+            modifiers: &u.modifiers,
+        };
         let state = self.state.facts();
-        updates.extend(pragmatics::apply(&self.kb.rules, &heard, &state, &mut self.beliefs));
+        updates.extend(pragmatics::apply(
+            &self.kb.rules,
+            &heard,
+            &state,
+            &mut self.beliefs,
+        ));
         // A question is answered when a rule asserted its content ("Yes."
         // confirms `itk(self, G)` by asserting G) or retracted it.
         let before = self.state.pending.len();
         self.state.pending.retain(|q| {
             let content = q.functor().and_then(|(_, args)| args.get(1));
-            !updates.iter().any(|up| (up.assert && Some(&up.fact) == content) || (!up.assert && up.fact == *q))
+            !updates
+                .iter()
+                .any(|up| (up.assert && Some(&up.fact) == content) || (!up.assert && up.fact == *q))
         });
         if self.state.pending.len() < before {
             self.answered = true;
@@ -257,27 +307,46 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let mut changes = Vec::new();
         let mut errors = Vec::new();
         for up in &updates {
-            let result = if up.assert { self.beliefs.assert(&up.fact, &up.rule) } else { self.beliefs.retract(&up.fact) };
+            let result = if up.assert {
+                self.beliefs.assert(&up.fact, &up.rule)
+            } else {
+                self.beliefs.retract(&up.fact)
+            };
             match result {
                 Ok(c) => changes.extend(c),
                 Err(e) => errors.push(e),
             }
         }
-        SentenceReport { utterance: Some(u), updates, changes, errors }
+        SentenceReport {
+            utterance: Some(u),
+            updates,
+            changes,
+            errors,
+        }
     }
 
     /// New `itk(self, Q)` → a question; new `goal(self, …)` → announce it.
-    fn read_changes(&mut self, changes: &[BeliefChange], says: &mut Vec<String>, questions: &mut Vec<Sem>) {
+    fn read_changes(
+        &mut self,
+        changes: &[BeliefChange],
+        says: &mut Vec<String>,
+        questions: &mut Vec<Sem>,
+    ) {
         for c in changes {
             match (c.kind, c.fact.functor()) {
-                (ChangeKind::Added, Some(("itk", [who, _]))) if *who == self.me => {
-                    if !self.state.asked.contains(&c.fact) && !questions.contains(&c.fact) {
-                        questions.push(c.fact.clone());
-                        self.state.asked.push(c.fact.clone());
-                        self.state.pending.push(c.fact.clone());
-                    }
+                (ChangeKind::Added, Some(("itk", [who, _])))
+                    if *who == self.me
+                        && !self.state.asked.contains(&c.fact)
+                        && !questions.contains(&c.fact) =>
+                {
+                    questions.push(c.fact.clone());
+                    self.state.asked.push(c.fact.clone());
+                    self.state.pending.push(c.fact.clone());
                 }
-                (ChangeKind::Removed, Some(("itk", _))) => self.state.pending.retain(|q| *q != c.fact),
+                (ChangeKind::Added, Some(("itk", [who, _]))) if *who == self.me => {}
+                (ChangeKind::Removed, Some(("itk", _))) => {
+                    self.state.pending.retain(|q| *q != c.fact)
+                }
                 (ChangeKind::Added, _) => {
                     if let Some(text) = self.render(TemplateKind::Say, &c.fact) {
                         says.push(text);
@@ -291,8 +360,17 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     }
 
     fn render(&self, kind: TemplateKind, value: &Sem) -> Option<String> {
-        let you = self.current_speaker.clone().unwrap_or_else(|| Sem::sym("you"));
-        let ctx = RefContext { discourse: &self.discourse, titles: &self.state.titles, names: &self.state.names, me: self.me.clone(), you };
+        let you = self
+            .current_speaker
+            .clone()
+            .unwrap_or_else(|| Sem::sym("you"));
+        let ctx = RefContext {
+            discourse: &self.discourse,
+            titles: &self.state.titles,
+            names: &self.state.names,
+            me: self.me.clone(),
+            you,
+        };
         self.kb.generator.render(kind, value, &ctx)
     }
 
@@ -302,7 +380,13 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let mut syms = Vec::new();
         collect_syms(question, &mut syms);
         for s in syms {
-            if let Some(e) = self.discourse.entities().iter().find(|e| e.id == s).cloned() {
+            if let Some(e) = self
+                .discourse
+                .entities()
+                .iter()
+                .find(|e| e.id == s)
+                .cloned()
+            {
                 self.discourse.mention(e.id, e.kind);
             } else if self.state.titles.contains_key(&s.to_string()) {
                 self.discourse.mention(s, EntityKind::Person);
@@ -312,21 +396,23 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
 }
 
 fn report_pattern(report: &SentenceReport) -> Sem {
-    report.utterance.as_ref().map_or_else(|| Sem::sym("nothing"), Utterance::pattern)
+    report
+        .utterance
+        .as_ref()
+        .map_or_else(|| Sem::sym("nothing"), Utterance::pattern)
 }
 
 fn capitalise(name: &str) -> String {
     let mut chars = name.chars();
-    chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()
+    chars
+        .next()
+        .map(|c| c.to_uppercase().chain(chars).collect())
+        .unwrap_or_default()
 }
 
 fn collect_syms(sem: &Sem, out: &mut Vec<Sem>) {
     match sem {
-        Sem::Sym(_) => {
-            if !out.contains(sem) {
-                out.push(sem.clone());
-            }
-        }
+        Sem::Sym(_) if !out.contains(sem) => out.push(sem.clone()),
         Sem::App(_, args) | Sem::Set(args) => args.iter().for_each(|a| collect_syms(a, out)),
         _ => {}
     }

@@ -48,11 +48,19 @@ pub struct Heard<'a> {
 /// The updates every matching rule makes, in rule order. A conjunction
 /// `and(P, Q)` means what `P` and `Q` each mean ("They are white in color
 /// with a red cross on them").
-pub fn apply(rules: &[PragmaticRule], heard: &Heard<'_>, state: &[Sem], beliefs: &mut dyn Beliefs) -> Vec<Update> {
+pub fn apply(
+    rules: &[PragmaticRule],
+    heard: &Heard<'_>,
+    state: &[Sem],
+    beliefs: &mut dyn Beliefs,
+) -> Vec<Update> {
     if let Some(("and", parts)) = heard.semantics.functor() {
         let mut updates = Vec::new();
         for part in parts {
-            let sub = Heard { semantics: part, ..*heard };
+            let sub = Heard {
+                semantics: part,
+                ..*heard
+            };
             for u in apply(rules, &sub, state, beliefs) {
                 if !updates.contains(&u) {
                     updates.push(u);
@@ -66,7 +74,10 @@ pub fn apply(rules: &[PragmaticRule], heard: &Heard<'_>, state: &[Sem], beliefs:
         let Some(b) = match_utterance(rule, heard) else {
             continue;
         };
-        let name = rule.name.as_ref().map_or_else(|| format!("{}#{}", rule.utterance.kind.name, i + 1), |n| n.name.clone());
+        let name = rule.name.as_ref().map_or_else(
+            || format!("{}#{}", rule.utterance.kind.name, i + 1),
+            |n| n.name.clone(),
+        );
         for b in contexts(&rule.context, b, state, beliefs) {
             for effect in &rule.effects {
                 let (assert, term) = match effect {
@@ -74,7 +85,11 @@ pub fn apply(rules: &[PragmaticRule], heard: &Heard<'_>, state: &[Sem], beliefs:
                     Effect::Retract { term } => (false, term),
                 };
                 if let Some(fact) = instantiate(term, &b).filter(|f| f.free_vars().is_empty()) {
-                    let u = Update { rule: name.clone(), assert, fact };
+                    let u = Update {
+                        rule: name.clone(),
+                        assert,
+                        fact,
+                    };
                     if !updates.contains(&u) {
                         updates.push(u);
                     }
@@ -94,12 +109,22 @@ fn match_utterance(rule: &PragmaticRule, heard: &Heard<'_>) -> Option<Bindings> 
     let ok = match_term(&u.speaker, heard.speaker, &mut b)
         && match_term(&u.listener, heard.listener, &mut b)
         && match_term(&u.semantics, heard.semantics, &mut b)
-        && match_set(&u.modifiers.items, heard.modifiers, u.modifiers.open, &mut b);
+        && match_set(
+            &u.modifiers.items,
+            heard.modifiers,
+            u.modifiers.open,
+            &mut b,
+        );
     ok.then_some(b)
 }
 
 /// Every way the context literals hold, extending `b`.
-fn contexts(literals: &[Literal], b: Bindings, state: &[Sem], beliefs: &mut dyn Beliefs) -> Vec<Bindings> {
+fn contexts(
+    literals: &[Literal],
+    b: Bindings,
+    state: &[Sem],
+    beliefs: &mut dyn Beliefs,
+) -> Vec<Bindings> {
     let mut current = vec![b];
     for lit in literals {
         let mut next = Vec::new();
@@ -140,7 +165,8 @@ fn contexts(literals: &[Literal], b: Bindings, state: &[Sem], beliefs: &mut dyn 
                 }
                 Literal::Variable(t) => {
                     if let Some(fact) = instantiate(t, &b)
-                        && (state.contains(&fact) || !beliefs.query(&as_pattern(&fact, t)).is_empty())
+                        && (state.contains(&fact)
+                            || !beliefs.query(&as_pattern(&fact, t)).is_empty())
                     {
                         next.push(b);
                     }
@@ -154,8 +180,14 @@ fn contexts(literals: &[Literal], b: Bindings, state: &[Sem], beliefs: &mut dyn 
 
 /// Dialogue-state facts first, then beliefs matching the pattern.
 fn candidates(pattern: &Term, b: &Bindings, state: &[Sem], beliefs: &mut dyn Beliefs) -> Vec<Sem> {
-    let mut out: Vec<Sem> = state.iter().filter(|f| match_term(pattern, f, &mut b.clone())).cloned().collect();
-    let bound = instantiate(pattern, b).map(|s| as_pattern(&s, pattern)).unwrap_or_else(|| pattern.clone());
+    let mut out: Vec<Sem> = state
+        .iter()
+        .filter(|f| match_term(pattern, f, &mut b.clone()))
+        .cloned()
+        .collect();
+    let bound = instantiate(pattern, b)
+        .map(|s| as_pattern(&s, pattern))
+        .unwrap_or_else(|| pattern.clone());
     out.extend(beliefs.query(&bound));
     out
 }
@@ -164,9 +196,15 @@ fn atom_term(atom: &crate::syntax::kb::ast::Atom) -> Term {
     let kind = if atom.args.is_empty() {
         TermKind::Symbol(atom.predicate.name.clone())
     } else {
-        TermKind::Compound { functor: atom.predicate.clone(), args: atom.args.clone() }
+        TermKind::Compound {
+            functor: atom.predicate.clone(),
+            args: atom.args.clone(),
+        }
     };
-    Term { kind, span: atom.span }
+    Term {
+        kind,
+        span: atom.span,
+    }
 }
 
 /// A rule-language term for a semantic term (variables stay variables).
@@ -180,7 +218,10 @@ pub fn as_pattern(sem: &Sem, like: &Term) -> Term {
         Sem::Num(n) => TermKind::Decimal(*n),
         Sem::Str(s) => TermKind::String(s.clone()),
         Sem::App(f, args) => TermKind::Compound {
-            functor: crate::syntax::kb::ast::Ident { name: f.clone(), span },
+            functor: crate::syntax::kb::ast::Ident {
+                name: f.clone(),
+                span,
+            },
             args: args.iter().map(|a| as_pattern(a, like)).collect(),
         },
         Sem::Set(items) => TermKind::Set(items.iter().map(|a| as_pattern(a, like)).collect()),

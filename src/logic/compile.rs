@@ -344,11 +344,13 @@ fn compile_rule(
                     "rename the predicate; built-ins cannot be derived",
                 ));
             }
-            Some(p) if !head.has_arith() && !{
-                let mut w = false;
-                has_wild(head, &mut w);
-                w
-            } =>
+            Some(p)
+                if !head.has_arith()
+                    && !{
+                        let mut w = false;
+                        has_wild(head, &mut w);
+                        w
+                    } =>
             {
                 head_preds.push(p)
             }
@@ -495,7 +497,13 @@ fn order(
             .position(|&j| filter_ready(&rule.body[j], &bound))
         {
             let j = left.remove(pos);
-            steps.push(filter_step(store, &rule.body[j], slots[j], &mut bound, table));
+            steps.push(filter_step(
+                store,
+                &rule.body[j],
+                slots[j],
+                &mut bound,
+                table,
+            ));
             continue;
         }
         let best = left
@@ -619,7 +627,8 @@ fn filter_ready(lit: &BodyLit, bound: &FxHashSet<u16>) -> bool {
                 Builtin::Arg => &[0, 1],
                 _ => &[0],
             };
-            need.iter().all(|&i| args.get(i).is_some_and(|a| all_bound(a, bound)))
+            need.iter()
+                .all(|&i| args.get(i).is_some_and(|a| all_bound(a, bound)))
         }
     }
 }
@@ -858,9 +867,11 @@ fn stratify(
                         )
                         .with_help("break the cycle: a predicate must not be derived, directly or through other rules, from `not` of itself");
                         let d = match culprit {
-                            Some(CRule { span: Some(s), name, .. }) => {
-                                d.with_primary(*s, format!("rule `{name}` closes the cycle"))
-                            }
+                            Some(CRule {
+                                span: Some(s),
+                                name,
+                                ..
+                            }) => d.with_primary(*s, format!("rule `{name}` closes the cycle")),
                             _ => d,
                         };
                         if !errors.iter().any(|x| x.message == d.message) {
@@ -968,7 +979,11 @@ fn lit_text(store: &TermStore, rule: &super::program::Rule, lit: &BodyLit) -> St
 /// The rule as KB text: `name [conf]: body => heads.`
 pub fn rule_text(store: &TermStore, rule: &super::program::Rule) -> String {
     let body: Vec<String> = rule.body.iter().map(|l| lit_text(store, rule, l)).collect();
-    let heads: Vec<String> = rule.heads.iter().map(|h| pat_text(store, rule, h)).collect();
+    let heads: Vec<String> = rule
+        .heads
+        .iter()
+        .map(|h| pat_text(store, rule, h))
+        .collect();
     let conf = if rule.conf == Conf::ONE {
         String::new()
     } else {
@@ -1031,7 +1046,10 @@ impl fmt::Display for Dump<'_> {
                 .map(|p| {
                     format!(
                         "[{}]",
-                        p.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(".")
+                        p.iter()
+                            .map(|i| i.to_string())
+                            .collect::<Vec<_>>()
+                            .join(".")
                     )
                 })
                 .collect();
@@ -1087,7 +1105,10 @@ fn mpat(store: &TermStore, p: &MPat) -> String {
         MPat::App(fun, args) => format!(
             "{}({})",
             store.name(*fun),
-            args.iter().map(|a| mpat(store, a)).collect::<Vec<_>>().join(", ")
+            args.iter()
+                .map(|a| mpat(store, a))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     }
 }
@@ -1100,7 +1121,10 @@ fn expr(store: &TermStore, e: &Expr) -> String {
         Expr::App(fun, args) => format!(
             "{}({})",
             store.name(*fun),
-            args.iter().map(|a| expr(store, a)).collect::<Vec<_>>().join(", ")
+            args.iter()
+                .map(|a| expr(store, a))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         Expr::Arith(op, a, b) => format!(
             "({} {} {})",

@@ -55,7 +55,8 @@ impl Conf {
 
     /// An interval; `None` unless `0 ≤ lo ≤ hi ≤ 1`.
     pub fn interval(lo: f64, hi: f64) -> Option<Conf> {
-        (0.0..=1.0).contains(&lo)
+        (0.0..=1.0)
+            .contains(&lo)
             .then_some(())
             .filter(|_| (lo..=1.0).contains(&hi))
             .map(|_| Conf { lo, hi })

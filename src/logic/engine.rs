@@ -278,7 +278,11 @@ impl Engine {
         Ok(())
     }
 
-    fn load_in(&mut self, tx: &mut Tx, facts: Vec<(TermId, Conf, Origin)>) -> Result<(), LimitError> {
+    fn load_in(
+        &mut self,
+        tx: &mut Tx,
+        facts: Vec<(TermId, Conf, Origin)>,
+    ) -> Result<(), LimitError> {
         for (f, c, o) in facts {
             self.set_base(tx, f, Some((c, o)));
             self.apply_base(tx, f)?;
@@ -449,9 +453,17 @@ impl Engine {
         let shape = self.store.shape(hit.term);
         let limits = self.config.limits;
         let (kind, value, limit) = if shape.depth > limits.max_depth {
-            (LimitKind::TermDepth, shape.depth as usize, limits.max_depth as usize)
+            (
+                LimitKind::TermDepth,
+                shape.depth as usize,
+                limits.max_depth as usize,
+            )
         } else {
-            (LimitKind::TermSize, shape.size as usize, limits.max_size as usize)
+            (
+                LimitKind::TermSize,
+                shape.size as usize,
+                limits.max_size as usize,
+            )
         };
         let rule = &self.compiled.rules[hit.rule as usize];
         let mut text = self.store.show(hit.term).to_string();
@@ -598,11 +610,21 @@ impl Engine {
         self.apply_all(tx, &em)
     }
 
-    fn rederive_one(&mut self, tx: &mut Tx, f: TermId, em: &mut Emissions) -> Result<(), LimitError> {
+    fn rederive_one(
+        &mut self,
+        tx: &mut Tx,
+        f: TermId,
+        em: &mut Emissions,
+    ) -> Result<(), LimitError> {
         let Some(pred) = self.store.pred_of(f) else {
             return Ok(());
         };
-        let producers = self.compiled.producers.get(&pred).cloned().unwrap_or_default();
+        let producers = self
+            .compiled
+            .producers
+            .get(&pred)
+            .cloned()
+            .unwrap_or_default();
         for (r, h) in producers {
             let rule = &self.compiled.rules[r];
             let mut frame = vec![TermId(u32::MAX); rule.nvars];
@@ -718,7 +740,11 @@ impl Engine {
                         let better = e.conf.lo > old.conf.lo;
                         let entry = Entry {
                             conf: old.conf.or(e.conf),
-                            support: if better { support() } else { old.support.clone() },
+                            support: if better {
+                                support()
+                            } else {
+                                old.support.clone()
+                            },
                         };
                         self.journal(tx, e.fact);
                         if let Some(slot) = self.db.get_mut(e.fact) {

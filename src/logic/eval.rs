@@ -281,14 +281,19 @@ impl Join<'_, '_> {
                 Arg::Out(_) => None,
             });
         }
-        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i] {
+        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i]
+        {
             Arg::In(_) => vals[i] == Some(value),
             Arg::Out(p) => matches(store, p, value, frame),
         };
-        let Some(t) = vals.get(match b {
-            Builtin::Arg => 1,
-            _ => 0,
-        }).copied().flatten() else {
+        let Some(t) = vals
+            .get(match b {
+                Builtin::Arg => 1,
+                _ => 0,
+            })
+            .copied()
+            .flatten()
+        else {
             return false;
         };
         match b {
@@ -300,10 +305,12 @@ impl Join<'_, '_> {
                 let (name, arity) = match self.store.get(t).clone() {
                     Term::App(f, a) => (f, a.len()),
                     Term::Sym(s) => (s, 0),
-                    _ => return out(self.store, frame, 1, t) && {
-                        let zero = self.store.int(0);
-                        out(self.store, frame, 2, zero)
-                    },
+                    _ => {
+                        return out(self.store, frame, 1, t) && {
+                            let zero = self.store.int(0);
+                            out(self.store, frame, 2, zero)
+                        };
+                    }
                 };
                 let f = self.store.intern(Term::Sym(name));
                 let n = self.store.int(arity as i64);

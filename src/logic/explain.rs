@@ -48,7 +48,11 @@ pub enum Why {
 
 /// The derivation tree of `fact`, or `None` when it does not hold.
 /// `locate` turns a span into `file:line` text.
-pub fn explain(engine: &Engine, fact: TermId, locate: &dyn Fn(Span) -> String) -> Option<Explanation> {
+pub fn explain(
+    engine: &Engine,
+    fact: TermId,
+    locate: &dyn Fn(Span) -> String,
+) -> Option<Explanation> {
     let mut path = FxHashSet::default();
     node(engine, fact, locate, &mut path)
 }
@@ -109,11 +113,17 @@ impl Explanation {
         let pad = "  ".repeat(depth);
         match &self.why {
             Why::Asserted { from } => {
-                out.push_str(&format!("{pad}{} {}  <- asserted at {from}\n", self.fact, self.conf));
+                out.push_str(&format!(
+                    "{pad}{} {}  <- asserted at {from}\n",
+                    self.fact, self.conf
+                ));
             }
             Why::Derived { rule, at, premises } => {
                 let at = at.as_ref().map(|a| format!(" ({a})")).unwrap_or_default();
-                out.push_str(&format!("{pad}{} {}  <- rule `{rule}`{at}\n", self.fact, self.conf));
+                out.push_str(&format!(
+                    "{pad}{} {}  <- rule `{rule}`{at}\n",
+                    self.fact, self.conf
+                ));
                 for p in premises {
                     p.write(depth + 1, out);
                 }

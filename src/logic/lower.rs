@@ -57,7 +57,10 @@ pub fn lower_conf(c: Option<&ast::Confidence>) -> Result<Conf, Diagnostic> {
     Conf::interval(c.lo, c.hi).ok_or_else(|| {
         Diagnostic::error(
             "E0403",
-            format!("confidence [{}, {}] is not an interval inside [0, 1]", c.lo, c.hi),
+            format!(
+                "confidence [{}, {}] is not an interval inside [0, 1]",
+                c.lo, c.hi
+            ),
         )
         .with_primary(c.span, "here")
         .with_help("write `[c]` with 0 ≤ c ≤ 1, or `[lo, hi]` with 0 ≤ lo ≤ hi ≤ 1")
@@ -79,7 +82,9 @@ pub fn lower_fact(
             format!("the fact `{}` is not ground", fact.atom.predicate.name),
         )
         .with_primary(fact.atom.span, "contains a variable, `_` or arithmetic")
-        .with_help("facts must be ground; write a rule (`body => head.`) to derive facts with variables")),
+        .with_help(
+            "facts must be ground; write a rule (`body => head.`) to derive facts with variables",
+        )),
     }
 }
 
@@ -143,8 +148,13 @@ fn lower_rule(
             }
             Literal::Variable(t) => match &t.kind {
                 TermKind::Variable(v) => Ok(BodyLit::Holds(b.var_id(v))),
-                _ => Err(Diagnostic::error("E0406", "this literal is not an atom or a variable")
-                    .with_primary(t.span, "expected `name(args)` or a variable bound to an atom")),
+                _ => Err(
+                    Diagnostic::error("E0406", "this literal is not an atom or a variable")
+                        .with_primary(
+                            t.span,
+                            "expected `name(args)` or a variable bound to an atom",
+                        ),
+                ),
             },
         };
         match lowered {

@@ -277,12 +277,10 @@ impl<'a> RuleBuilder<'a> {
         let p = self.pat(text);
         let lit = match p {
             Pat::Var(v) => BodyLit::Holds(v),
-            p => match p.pred(self.store).map(|q| {
-                (
-                    Builtin::find(self.store.name(q.name), q.arity as usize),
-                    q,
-                )
-            }) {
+            p => match p
+                .pred(self.store)
+                .map(|q| (Builtin::find(self.store.name(q.name), q.arity as usize), q))
+            {
                 Some((Some(b), _)) => match p {
                     Pat::App(_, args) => BodyLit::Builtin(b, args),
                     _ => BodyLit::Pos(p),

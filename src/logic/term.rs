@@ -327,7 +327,10 @@ mod tests {
         let high = store.constant("high");
         let goal = store.app("goal", &[z, have, high]);
         assert_eq!(store.shape(goal), TermShape { depth: 3, size: 6 });
-        assert_eq!(store.show(goal).to_string(), "goal(cmdrZ, have(cmdrZ, medkit), high)");
+        assert_eq!(
+            store.show(goal).to_string(),
+            "goal(cmdrZ, have(cmdrZ, medkit), high)"
+        );
         assert_ne!(store.int(1), store.float(1.0));
         assert_eq!(store.lookup(&Term::Float(2f64.to_bits())), None);
     }

@@ -46,7 +46,10 @@ pub struct CategoryError {
 impl Category {
     /// Reads a category such as `(s[dcl]\np)/np`.
     pub fn parse(text: &str) -> Result<Category, CategoryError> {
-        let mut p = CatParser { text: text.as_bytes(), pos: 0 };
+        let mut p = CatParser {
+            text: text.as_bytes(),
+            pos: 0,
+        };
         let cat = p.category()?;
         p.skip_ws();
         if p.pos < p.text.len() {
@@ -67,7 +70,9 @@ impl Category {
     /// `other` (what is there), extending `bindings`.
     pub fn unify(&self, other: &Category, bindings: &mut Bindings) -> bool {
         match (self, other) {
-            (Category::Atom(a, fa), Category::Atom(b, fb)) => a == b && unify_feature(fa, fb, bindings),
+            (Category::Atom(a, fa), Category::Atom(b, fb)) => {
+                a == b && unify_feature(fa, fb, bindings)
+            }
             (Category::Forward(r1, a1), Category::Forward(r2, a2))
             | (Category::Backward(r1, a1), Category::Backward(r2, a2)) => {
                 r1.unify(r2, bindings) && a1.unify(a2, bindings)
@@ -84,12 +89,14 @@ impl Category {
                 None => self.clone(),
             },
             Category::Atom(..) => self.clone(),
-            Category::Forward(r, a) => {
-                Category::Forward(Box::new(r.substitute(bindings)), Box::new(a.substitute(bindings)))
-            }
-            Category::Backward(r, a) => {
-                Category::Backward(Box::new(r.substitute(bindings)), Box::new(a.substitute(bindings)))
-            }
+            Category::Forward(r, a) => Category::Forward(
+                Box::new(r.substitute(bindings)),
+                Box::new(a.substitute(bindings)),
+            ),
+            Category::Backward(r, a) => Category::Backward(
+                Box::new(r.substitute(bindings)),
+                Box::new(a.substitute(bindings)),
+            ),
         }
     }
 
@@ -98,8 +105,12 @@ impl Category {
         match self {
             Category::Atom(b, Feature::Var(_)) => Category::Atom(b.clone(), Feature::Any),
             Category::Atom(..) => self.clone(),
-            Category::Forward(r, a) => Category::Forward(Box::new(r.ground()), Box::new(a.ground())),
-            Category::Backward(r, a) => Category::Backward(Box::new(r.ground()), Box::new(a.ground())),
+            Category::Forward(r, a) => {
+                Category::Forward(Box::new(r.ground()), Box::new(a.ground()))
+            }
+            Category::Backward(r, a) => {
+                Category::Backward(Box::new(r.ground()), Box::new(a.ground()))
+            }
         }
     }
 
@@ -165,7 +176,10 @@ struct CatParser<'a> {
 
 impl CatParser<'_> {
     fn error(&self, expected: &'static str) -> CategoryError {
-        CategoryError { offset: self.pos, expected }
+        CategoryError {
+            offset: self.pos,
+            expected,
+        }
     }
 
     fn skip_ws(&mut self) {
@@ -267,7 +281,10 @@ mod tests {
     fn reports_errors() {
         assert_eq!(
             Category::parse("(s\\np"),
-            Err(CategoryError { offset: 5, expected: "`)`" })
+            Err(CategoryError {
+                offset: 5,
+                expected: "`)`"
+            })
         );
         assert!(Category::parse("s/").is_err());
         assert!(Category::parse("s np").is_err());
@@ -275,8 +292,10 @@ mod tests {
 
     #[test]
     fn feature_variables_bind() {
-        let pattern = Category::parse("s[F]\\np").unwrap_or(Category::Atom("x".into(), Feature::Any));
-        let actual = Category::parse("s[dcl]\\np").unwrap_or(Category::Atom("y".into(), Feature::Any));
+        let pattern =
+            Category::parse("s[F]\\np").unwrap_or(Category::Atom("x".into(), Feature::Any));
+        let actual =
+            Category::parse("s[dcl]\\np").unwrap_or(Category::Atom("y".into(), Feature::Any));
         let mut b = Bindings::new();
         assert!(pattern.unify(&actual, &mut b));
         assert_eq!(b.get("F").map(String::as_str), Some("dcl"));

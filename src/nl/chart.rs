@@ -33,7 +33,12 @@ pub struct ChartLimits {
 
 impl Default for ChartLimits {
     fn default() -> ChartLimits {
-        ChartLimits { edges_per_cell: 24, max_tokens: 40, reduce_steps: 4000, max_category_size: 7 }
+        ChartLimits {
+            edges_per_cell: 24,
+            max_tokens: 40,
+            reduce_steps: 4000,
+            max_category_size: 7,
+        }
     }
 }
 
@@ -89,7 +94,15 @@ pub struct Edge {
 }
 
 impl Edge {
-    fn leaf(start: usize, end: usize, entry: &LexEntry, text: String, cost: u32, guesses: Vec<Sem>, guess: Option<String>) -> Edge {
+    fn leaf(
+        start: usize,
+        end: usize,
+        entry: &LexEntry,
+        text: String,
+        cost: u32,
+        guesses: Vec<Sem>,
+        guess: Option<String>,
+    ) -> Edge {
         Edge {
             start,
             end,
@@ -97,7 +110,12 @@ impl Edge {
             sem: entry.sem.clone(),
             cost,
             guesses,
-            derivation: Derivation::Leaf { text, guess, family: entry.family.clone(), proper: entry.proper },
+            derivation: Derivation::Leaf {
+                text,
+                guess,
+                family: entry.family.clone(),
+                proper: entry.proper,
+            },
         }
     }
 }
@@ -121,8 +139,14 @@ impl fmt::Display for Edge {
     /// A bracketed derivation: `(< Commander Z:np (> needs:(s[dcl]\np)/np medkit:np))`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.derivation {
-            Derivation::Leaf { text, guess: None, .. } => write!(f, "{text}:{}", self.category),
-            Derivation::Leaf { text, guess: Some(kind), .. } => write!(f, "{text}?{kind}:{}", self.category),
+            Derivation::Leaf {
+                text, guess: None, ..
+            } => write!(f, "{text}:{}", self.category),
+            Derivation::Leaf {
+                text,
+                guess: Some(kind),
+                ..
+            } => write!(f, "{text}?{kind}:{}", self.category),
             Derivation::Binary { rule, left, right } => write!(f, "({rule} {left} {right})"),
             Derivation::Unary { rule, child } => write!(f, "({rule} {child} => {})", self.category),
         }
@@ -153,7 +177,10 @@ pub enum ChartResult {
 pub fn parse(tokens: &[Token], lexicon: &Lexicon, limits: &ChartLimits) -> ChartResult {
     let n = tokens.len();
     if n == 0 {
-        return ChartResult::Failed { unusable: Vec::new(), reason: "empty sentence".into() };
+        return ChartResult::Failed {
+            unusable: Vec::new(),
+            reason: "empty sentence".into(),
+        };
     }
     if n > limits.max_tokens {
         return ChartResult::Failed {
@@ -183,7 +210,11 @@ struct Chart<'l> {
 
 impl<'l> Chart<'l> {
     fn new(n: usize, limits: &'l ChartLimits) -> Chart<'l> {
-        Chart { cells: vec![vec![Vec::new(); n + 1]; n + 1], limits, fresh: 0 }
+        Chart {
+            cells: vec![vec![Vec::new(); n + 1]; n + 1],
+            limits,
+            fresh: 0,
+        }
     }
 
     fn cell(&self, start: usize, end: usize) -> &[Rc<Edge>] {
@@ -202,7 +233,10 @@ impl<'l> Chart<'l> {
     fn add(&mut self, edge: Edge) -> bool {
         let limit = self.limits.edges_per_cell;
         let cell = &mut self.cells[edge.start][edge.end];
-        if let Some(pos) = cell.iter().position(|e| e.category == edge.category && e.sem == edge.sem) {
+        if let Some(pos) = cell
+            .iter()
+            .position(|e| e.category == edge.category && e.sem == edge.sem)
+        {
             if cell[pos].cost <= edge.cost {
                 return false;
             }
@@ -224,14 +258,31 @@ fn lexical_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>) {
     for start in 0..n {
         for len in 1..=lexicon.longest_form().min(n - start) {
             let words = &tokens[start..start + len];
-            if words.iter().any(|t| t.kind != TokenKind::Word && t.kind != TokenKind::Number) {
+            if words
+                .iter()
+                .any(|t| t.kind != TokenKind::Word && t.kind != TokenKind::Number)
+            {
                 break;
             }
             let form = words.iter().map(Token::lower).collect::<Vec<_>>().join(" ");
-            let text = words.iter().map(|t| t.text.as_str()).collect::<Vec<_>>().join(" ");
+            let text = words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
             for entry in lexicon.lookup(&form) {
-                chart.add(Edge::leaf(start, start + len, entry, text.clone(), 1, Vec::new(), None));
-                covered[start..start + len].iter_mut().for_each(|c| *c = true);
+                chart.add(Edge::leaf(
+                    start,
+                    start + len,
+                    entry,
+                    text.clone(),
+                    1,
+                    Vec::new(),
+                    None,
+                ));
+                covered[start..start + len]
+                    .iter_mut()
+                    .for_each(|c| *c = true);
             }
         }
         title_edges(tokens, start, lexicon, chart, &mut covered);
@@ -240,7 +291,13 @@ fn lexical_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>) {
 }
 
 /// "Commander Z": a title and a capitalised word make a name constant.
-fn title_edges(tokens: &[Token], start: usize, lexicon: &Lexicon, chart: &mut Chart<'_>, covered: &mut [bool]) {
+fn title_edges(
+    tokens: &[Token],
+    start: usize,
+    lexicon: &Lexicon,
+    chart: &mut Chart<'_>,
+    covered: &mut [bool],
+) {
     let (Some(title_tok), Some(name_tok)) = (tokens.get(start), tokens.get(start + 1)) else {
         return;
     };
@@ -257,7 +314,15 @@ fn title_edges(tokens: &[Token], start: usize, lexicon: &Lexicon, chart: &mut Ch
     ];
     let text = format!("{} {}", title_tok.text, name_tok.text);
     for entry in name_entries(lexicon, &constant) {
-        chart.add(Edge::leaf(start, start + 2, &entry, text.clone(), 1, guesses.clone(), Some("name".into())));
+        chart.add(Edge::leaf(
+            start,
+            start + 2,
+            &entry,
+            text.clone(),
+            1,
+            guesses.clone(),
+            Some("name".into()),
+        ));
     }
     covered[start] = true;
     covered[start + 1] = true;
@@ -292,17 +357,45 @@ fn guess_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>, cover
                 continue;
             }
             let sem = guessed_meaning(token, &rule.kind);
-            add_guess(chart, lexicon, start, start + 1, token.text.clone(), sem, &rule.kind, &rule.family, rule.cost);
+            add_guess(
+                chart,
+                lexicon,
+                start,
+                start + 1,
+                token.text.clone(),
+                sem,
+                &rule.kind,
+                &rule.family,
+                rule.cost,
+            );
         }
         // Multi-word new nouns.
         let mut end = start + 1;
-        while end < n && !covered[end] && tokens[end].kind == TokenKind::Word && !tokens[end].is_capitalised() {
+        while end < n
+            && !covered[end]
+            && tokens[end].kind == TokenKind::Word
+            && !tokens[end].is_capitalised()
+        {
             end += 1;
             let words = &tokens[start..end];
             let name = words.iter().map(Token::lower).collect::<Vec<_>>().join("_");
-            let text = words.iter().map(|t| t.text.as_str()).collect::<Vec<_>>().join(" ");
+            let text = words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
             for rule in lexicon.guess_rules().iter().filter(|r| r.kind == "noun") {
-                add_guess(chart, lexicon, start, end, text.clone(), Sem::Sym(name.clone()), "noun", &rule.family, rule.cost);
+                add_guess(
+                    chart,
+                    lexicon,
+                    start,
+                    end,
+                    text.clone(),
+                    Sem::Sym(name.clone()),
+                    "noun",
+                    &rule.family,
+                    rule.cost,
+                );
             }
         }
     }
@@ -313,7 +406,10 @@ fn guessed_meaning(token: &Token, kind: &str) -> Sem {
         ("number", Ok(i)) => Sem::Int(i),
         ("name", _) => {
             let mut chars = token.text.chars();
-            let first = chars.next().map(|c| c.to_lowercase().to_string()).unwrap_or_default();
+            let first = chars
+                .next()
+                .map(|c| c.to_lowercase().to_string())
+                .unwrap_or_default();
             Sem::Sym(format!("{first}{}", chars.as_str()))
         }
         _ => Sem::Sym(token.lower().replace(['\'', '’', '-'], "_")),
@@ -321,11 +417,35 @@ fn guessed_meaning(token: &Token, kind: &str) -> Sem {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn add_guess(chart: &mut Chart<'_>, lexicon: &Lexicon, start: usize, end: usize, text: String, sem: Sem, kind: &str, family: &str, cost: u32) {
+fn add_guess(
+    chart: &mut Chart<'_>,
+    lexicon: &Lexicon,
+    start: usize,
+    end: usize,
+    text: String,
+    sem: Sem,
+    kind: &str,
+    family: &str,
+    cost: u32,
+) {
     // A number is what it says: nothing to record.
-    let record = |s: &Sem| if kind == "number" { Vec::new() } else { vec![Sem::app("guessed", vec![s.clone(), Sem::sym(kind)])] };
+    let record = |s: &Sem| {
+        if kind == "number" {
+            Vec::new()
+        } else {
+            vec![Sem::app("guessed", vec![s.clone(), Sem::sym(kind)])]
+        }
+    };
     for entry in lexicon.instantiate(&text, family, &sem, kind == "name") {
-        chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, record(&sem), Some(kind.to_string())));
+        chart.add(Edge::leaf(
+            start,
+            end,
+            &entry,
+            text.clone(),
+            cost,
+            record(&sem),
+            Some(kind.to_string()),
+        ));
     }
     // "fire extinguishers": also the inflected form of a new noun
     // "fire extinguisher", through the lexicon's inflection rules.
@@ -339,7 +459,15 @@ fn add_guess(chart: &mut Chart<'_>, lexicon: &Lexicon, start: usize, end: usize,
         if let Some(stem) = name.strip_suffix(suffix.as_str()).filter(|s| s.len() > 1) {
             let stem = Sem::Sym(stem.to_string());
             for entry in lexicon.instantiate(&text, to, &stem, false) {
-                chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, record(&stem), Some(kind.to_string())));
+                chart.add(Edge::leaf(
+                    start,
+                    end,
+                    &entry,
+                    text.clone(),
+                    cost,
+                    record(&stem),
+                    Some(kind.to_string()),
+                ));
             }
         }
     }
@@ -380,7 +508,11 @@ fn combine_span(start: usize, end: usize, chart: &mut Chart<'_>) {
             sem,
             cost: c.cost,
             guesses,
-            derivation: Derivation::Binary { rule: c.rule, left: c.left, right: c.right },
+            derivation: Derivation::Binary {
+                rule: c.rule,
+                left: c.left,
+                right: c.right,
+            },
         });
     }
 }
@@ -410,11 +542,18 @@ fn built_by(edge: &Edge, rule: &str) -> bool {
 fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Vec<Candidate>) {
     let cost = left.cost + right.cost;
     let mut push = |rule, category: Category| {
-        out.push(Candidate { rule, category, cost, left: left.clone(), right: right.clone() });
+        out.push(Candidate {
+            rule,
+            category,
+            cost,
+            left: left.clone(),
+            right: right.clone(),
+        });
     };
     let mut b = Bindings::new();
     if !built_by(left, ">B") {
-        let raised = matches!(left.derivation, Derivation::Unary { .. }) && matches!(left.category, Category::Forward(..));
+        let raised = matches!(left.derivation, Derivation::Unary { .. })
+            && matches!(left.category, Category::Forward(..));
         // Forward application: X/Y Y => X.
         if let Category::Forward(x, y) = &left.category
             && !raised
@@ -424,7 +563,8 @@ fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Ve
         }
         // Forward composition: X/Y Y/Z => X/Z.
         b.clear();
-        if let (Category::Forward(x, y), Category::Forward(y2, z)) = (&left.category, &right.category)
+        if let (Category::Forward(x, y), Category::Forward(y2, z)) =
+            (&left.category, &right.category)
             && y.unify(y2, &mut b)
         {
             let cat = Category::Forward(Box::new(x.substitute(&b)), z.clone()).ground();
@@ -443,7 +583,8 @@ fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Ve
         }
         // Backward composition: Y\Z X\Y => X\Z.
         b.clear();
-        if let (Category::Backward(y, z), Category::Backward(x, y2)) = (&left.category, &right.category)
+        if let (Category::Backward(y, z), Category::Backward(x, y2)) =
+            (&left.category, &right.category)
             && y2.unify(y, &mut b)
         {
             let cat = Category::Backward(Box::new(x.substitute(&b)), z.clone()).ground();
@@ -458,7 +599,10 @@ fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Ve
 fn compose(f: &Sem, g: &Sem, fresh: u32) -> Sem {
     let z = format!("C{fresh}");
     let inner = Sem::Apply(Box::new(g.clone()), Box::new(Sem::Var(z.clone())));
-    Sem::Lam(z, Box::new(Sem::Apply(Box::new(f.clone()), Box::new(inner))))
+    Sem::Lam(
+        z,
+        Box::new(Sem::Apply(Box::new(f.clone()), Box::new(inner))),
+    )
 }
 
 fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_>) {
@@ -483,7 +627,10 @@ fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_
                 sem,
                 cost: edge.cost + 1,
                 guesses: edge.guesses.clone(),
-                derivation: Derivation::Unary { rule: rule.name.clone(), child: edge.clone() },
+                derivation: Derivation::Unary {
+                    rule: rule.name.clone(),
+                    child: edge.clone(),
+                },
             });
         }
     }
@@ -498,12 +645,22 @@ fn choose(tokens: &[Token], lexicon: &Lexicon, chart: &Chart<'_>) -> ChartResult
         .cell(0, n)
         .iter()
         .filter_map(|e| lexicon.mood_of(&e.category).map(|m| (e, m)))
-        .min_by(|(a, _), (b, _)| a.cost.cmp(&b.cost).then_with(|| a.sem.to_string().cmp(&b.sem.to_string())));
+        .min_by(|(a, _), (b, _)| {
+            a.cost
+                .cmp(&b.cost)
+                .then_with(|| a.sem.to_string().cmp(&b.sem.to_string()))
+        });
     match best {
-        Some((edge, mood)) => ChartResult::Parsed { edge: edge.clone(), mood: mood.to_string() },
+        Some((edge, mood)) => ChartResult::Parsed {
+            edge: edge.clone(),
+            mood: mood.to_string(),
+        },
         None => explain_failure(tokens, chart),
     }
 }
+
+/// A cover of a prefix of the sentence: how many pieces, and which.
+type Cover = (usize, Vec<(usize, usize)>);
 
 /// Finds what to name in "I did not understand …": tokens no entry or guess
 /// covers; otherwise the pieces left over beside the largest piece that
@@ -515,19 +672,22 @@ fn explain_failure(tokens: &[Token], chart: &Chart<'_>) -> ChartResult {
         .map(|i| (i, i + 1))
         .collect();
     if !uncovered.is_empty() {
-        return ChartResult::Failed { unusable: merge_ranges(uncovered), reason: "no lexicon entry or guess fits these words".into() };
+        return ChartResult::Failed {
+            unusable: merge_ranges(uncovered),
+            reason: "no lexicon entry or guess fits these words".into(),
+        };
     }
     // Cover the sentence with as few edges as possible; the largest one is
     // what was understood, the rest is what was not.
-    let mut best: Vec<Option<(usize, Vec<(usize, usize)>)>> = vec![None; n + 1];
+    let mut best: Vec<Option<Cover>> = vec![None; n + 1];
     best[0] = Some((0, Vec::new()));
     for end in 1..=n {
         let mut choice: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
-        for start in 0..end {
+        for (start, cover) in best.iter().enumerate().take(end) {
             if chart.cell(start, end).is_empty() {
                 continue;
             }
-            if let Some((count, pieces)) = &best[start] {
+            if let Some((count, pieces)) = cover {
                 let mut p = pieces.clone();
                 p.push((start, end));
                 choice.entry(count + 1).or_insert(p);
@@ -535,11 +695,24 @@ fn explain_failure(tokens: &[Token], chart: &Chart<'_>) -> ChartResult {
         }
         best[end] = choice.into_iter().next();
     }
-    let pieces = best[n].clone().map(|(_, p)| p).unwrap_or_else(|| vec![(0, n)]);
-    let largest = pieces.iter().copied().max_by_key(|(s, e)| (e - s, usize::MAX - s));
+    let pieces = best[n]
+        .clone()
+        .map(|(_, p)| p)
+        .unwrap_or_else(|| vec![(0, n)]);
+    let largest = pieces
+        .iter()
+        .copied()
+        .max_by_key(|(s, e)| (e - s, usize::MAX - s));
     let rest: Vec<(usize, usize)> = pieces.into_iter().filter(|p| Some(*p) != largest).collect();
-    let unusable = if rest.is_empty() { vec![(0, n)] } else { merge_ranges(rest) };
-    ChartResult::Failed { unusable, reason: "the words do not combine into a sentence".into() }
+    let unusable = if rest.is_empty() {
+        vec![(0, n)]
+    } else {
+        merge_ranges(rest)
+    };
+    ChartResult::Failed {
+        unusable,
+        reason: "the words do not combine into a sentence".into(),
+    }
 }
 
 fn merge_ranges(mut ranges: Vec<(usize, usize)>) -> Vec<(usize, usize)> {

@@ -90,7 +90,10 @@ impl PlaceDescription {
         match self.constraints.as_slice() {
             [] => {}
             [one] => args.push(one.to_sem()),
-            many => args.push(Sem::app("and", many.iter().map(PlaceConstraint::to_sem).collect())),
+            many => args.push(Sem::app(
+                "and",
+                many.iter().map(PlaceConstraint::to_sem).collect(),
+            )),
         }
         Sem::app("described", args)
     }
@@ -140,10 +143,10 @@ pub struct KnownPlaces {
 
 impl PlaceMap for KnownPlaces {
     fn resolve(&self, description: &PlaceDescription) -> Option<Sem> {
-        let mut fits = self
-            .places
-            .iter()
-            .filter(|p| p.kind == description.kind && description.constraints.iter().all(|c| p.facts.contains(c)));
+        let mut fits = self.places.iter().filter(|p| {
+            p.kind == description.kind
+                && description.constraints.iter().all(|c| p.facts.contains(c))
+        });
         let first = fits.next()?;
         if fits.next().is_some() {
             return None;
@@ -190,7 +193,11 @@ impl Discourse {
 
     /// Makes `id` the most salient entity.
     pub fn mention(&mut self, id: Sem, kind: EntityKind) {
-        let sort = self.entities.iter().find(|e| e.id == id).and_then(|e| e.sort.clone());
+        let sort = self
+            .entities
+            .iter()
+            .find(|e| e.id == id)
+            .and_then(|e| e.sort.clone());
         self.entities.retain(|e| e.id != id);
         self.entities.push(Entity { id, kind, sort });
     }
@@ -235,20 +242,46 @@ impl Discourse {
         (out, resolutions)
     }
 
-    fn walk(&self, sem: &Sem, who: &Participants, places: &dyn PlaceMap, kinds: &BTreeSet<String>, out: &mut Vec<Resolution>) -> Sem {
+    fn walk(
+        &self,
+        sem: &Sem,
+        who: &Participants,
+        places: &dyn PlaceMap,
+        kinds: &BTreeSet<String>,
+        out: &mut Vec<Resolution>,
+    ) -> Sem {
         if let Some(to) = self.resolve_one(sem, who, places, kinds) {
-            out.push(Resolution { from: sem.clone(), to: to.clone() });
+            out.push(Resolution {
+                from: sem.clone(),
+                to: to.clone(),
+            });
             return to;
         }
         match sem {
-            Sem::App(f, args) => Sem::App(f.clone(), args.iter().map(|a| self.walk(a, who, places, kinds, out)).collect()),
-            Sem::Set(items) => Sem::Set(items.iter().map(|a| self.walk(a, who, places, kinds, out)).collect()),
+            Sem::App(f, args) => Sem::App(
+                f.clone(),
+                args.iter()
+                    .map(|a| self.walk(a, who, places, kinds, out))
+                    .collect(),
+            ),
+            Sem::Set(items) => Sem::Set(
+                items
+                    .iter()
+                    .map(|a| self.walk(a, who, places, kinds, out))
+                    .collect(),
+            ),
             Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(self.walk(b, who, places, kinds, out))),
             other => other.clone(),
         }
     }
 
-    fn resolve_one(&self, sem: &Sem, who: &Participants, places: &dyn PlaceMap, kinds: &BTreeSet<String>) -> Option<Sem> {
+    fn resolve_one(
+        &self,
+        sem: &Sem,
+        who: &Participants,
+        places: &dyn PlaceMap,
+        kinds: &BTreeSet<String>,
+    ) -> Option<Sem> {
         match sem {
             Sem::Sym(s) if s == "addressee" => Some(who.listener.clone()),
             Sem::Sym(s) if s == "speaker" => Some(who.speaker.clone()),
@@ -270,15 +303,17 @@ impl Discourse {
                 {
                     // "the commander": the most salient person of that
                     // sort; "the medkit": the type itself.
-                    let person = self
-                        .entities
-                        .iter()
-                        .rev()
-                        .find(|e| e.kind == EntityKind::Person && e.sort.as_deref() == Some(sort.as_str()));
+                    let person = self.entities.iter().rev().find(|e| {
+                        e.kind == EntityKind::Person && e.sort.as_deref() == Some(sort.as_str())
+                    });
                     return Some(person.map_or(inner.clone(), |e| e.id.clone()));
                 }
                 let description = place_description(&inner, kinds)?;
-                Some(places.resolve(&description).unwrap_or_else(|| description.described()))
+                Some(
+                    places
+                        .resolve(&description)
+                        .unwrap_or_else(|| description.described()),
+                )
             }
             _ => None,
         }
@@ -290,7 +325,10 @@ impl Discourse {
 /// `has(room, with(door, hascolor(green)))`.
 pub fn place_description(sem: &Sem, kinds: &BTreeSet<String>) -> Option<PlaceDescription> {
     match sem {
-        Sem::Sym(kind) if kinds.contains(kind) => Some(PlaceDescription { kind: kind.clone(), constraints: Vec::new() }),
+        Sem::Sym(kind) if kinds.contains(kind) => Some(PlaceDescription {
+            kind: kind.clone(),
+            constraints: Vec::new(),
+        }),
         Sem::App(f, args) if args.len() == 2 => {
             let mut base = place_description(&args[0], kinds)?;
             base.constraints.push(constraint(f, &args[1]));
@@ -308,7 +346,9 @@ fn constraint(relation: &str, arg: &Sem) -> PlaceConstraint {
             }
             _ => PlaceConstraint::Other(Sem::app("that", vec![arg.clone()]).canonical()),
         },
-        ("where", Sem::App(e, xs)) if e == "end_of" && xs.len() == 1 => PlaceConstraint::EndOf(strip_the(&xs[0])),
+        ("where", Sem::App(e, xs)) if e == "end_of" && xs.len() == 1 => {
+            PlaceConstraint::EndOf(strip_the(&xs[0]))
+        }
         ("has", part) => {
             let (part, properties) = split_with(&strip_the(part));
             PlaceConstraint::Has { part, properties }

@@ -90,7 +90,11 @@ impl Generator {
     pub fn load(sections: &[&Section]) -> (Generator, Vec<Diagnostic>) {
         let mut g = Generator::default();
         let mut diagnostics = Vec::new();
-        for term in sections.iter().filter(|s| s.name.name == "generation").flat_map(|s| &s.entries) {
+        for term in sections
+            .iter()
+            .filter(|s| s.name.name == "generation")
+            .flat_map(|s| &s.entries)
+        {
             if let Err(d) = g.entry(term) {
                 diagnostics.push(d);
             }
@@ -105,7 +109,9 @@ impl Generator {
                 .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2 and person/4")
         };
         let TermKind::Compound { functor, args } = &term.kind else {
-            return Err(bad("a generation entry must be a term such as `noun(medkit, \"medkit\")`"));
+            return Err(bad(
+                "a generation entry must be a term such as `noun(medkit, \"medkit\")`",
+            ));
         };
         let text = |t: &Term| match &t.kind {
             TermKind::String(s) | TermKind::Symbol(s) => Some(s.clone()),
@@ -122,7 +128,11 @@ impl Generator {
             (Some(kind), _, [pattern, body]) => {
                 let body = text(body).ok_or_else(|| bad("the template text must be a string"))?;
                 let pieces = parse_template(&body).map_err(|m| bad(&m))?;
-                self.templates.push(Template { kind, pattern: pattern.clone(), pieces });
+                self.templates.push(Template {
+                    kind,
+                    pattern: pattern.clone(),
+                    pieces,
+                });
             }
             (None, "noun", [ty, word]) => {
                 let (Some(ty), Some(word)) = (text(ty), text(word)) else {
@@ -131,38 +141,62 @@ impl Generator {
                 self.nouns.insert(ty, word);
             }
             (None, "person", [kind, noun, subject, object]) => {
-                let (Some(kind), Some(noun), Some(subject), Some(object)) = (text(kind), text(noun), text(subject), text(object)) else {
+                let (Some(kind), Some(noun), Some(subject), Some(object)) =
+                    (text(kind), text(noun), text(subject), text(object))
+                else {
                     return Err(bad("write `person(commander, \"commander\", he, him)`"));
                 };
-                self.people.insert(kind, PersonForm { noun, subject, object });
+                self.people.insert(
+                    kind,
+                    PersonForm {
+                        noun,
+                        subject,
+                        object,
+                    },
+                );
             }
-            _ => return Err(bad(&format!("unknown generation entry `{}/{}`", functor.name, args.len()))),
+            _ => {
+                return Err(bad(&format!(
+                    "unknown generation entry `{}/{}`",
+                    functor.name,
+                    args.len()
+                )));
+            }
         }
         Ok(())
     }
 
     /// Renders the first template of `kind` matching `value`.
     pub fn render(&self, kind: TemplateKind, value: &Sem, ctx: &RefContext<'_>) -> Option<String> {
-        self.templates.iter().filter(|t| t.kind == kind).find_map(|t| {
-            let mut b = Bindings::new();
-            if !match_term(&t.pattern, value, &mut b) {
-                return None;
-            }
-            let text: String = t
-                .pieces
-                .iter()
-                .map(|p| match p {
-                    Piece::Text(s) => s.clone(),
-                    Piece::Slot { how, var } => b.get(var).map_or_else(|| format!("{{{var}}}"), |v| self.refer(how, v, ctx)),
-                })
-                .collect();
-            Some(capitalise_sentences(&text))
-        })
+        self.templates
+            .iter()
+            .filter(|t| t.kind == kind)
+            .find_map(|t| {
+                let mut b = Bindings::new();
+                if !match_term(&t.pattern, value, &mut b) {
+                    return None;
+                }
+                let text: String = t
+                    .pieces
+                    .iter()
+                    .map(|p| match p {
+                        Piece::Text(s) => s.clone(),
+                        Piece::Slot { how, var } => b
+                            .get(var)
+                            .map_or_else(|| format!("{{{var}}}"), |v| self.refer(how, v, ctx)),
+                    })
+                    .collect();
+                Some(capitalise_sentences(&text))
+            })
     }
 
     fn noun(&self, ty: &Sem) -> String {
         match ty {
-            Sem::Sym(s) => self.nouns.get(s).cloned().unwrap_or_else(|| s.replace('_', " ")),
+            Sem::Sym(s) => self
+                .nouns
+                .get(s)
+                .cloned()
+                .unwrap_or_else(|| s.replace('_', " ")),
             Sem::Str(s) => s.clone(),
             other => other.to_string(),
         }
@@ -170,7 +204,11 @@ impl Generator {
 
     fn refer(&self, how: &str, v: &Sem, ctx: &RefContext<'_>) -> String {
         if *v == ctx.me {
-            return if how == "obj" { "me".into() } else { "I".into() };
+            return if how == "obj" {
+                "me".into()
+            } else {
+                "I".into()
+            };
         }
         if *v == ctx.you {
             return "you".into();
@@ -181,7 +219,10 @@ impl Generator {
         {
             return name.clone();
         }
-        let person = ctx.titles.get(&v.to_string()).and_then(|k| self.people.get(k).map(|p| (k, p)));
+        let person = ctx
+            .titles
+            .get(&v.to_string())
+            .and_then(|k| self.people.get(k).map(|p| (k, p)));
         let salient = ctx.discourse.is_salient(v);
         match (how, person) {
             ("text", _) => match v {
@@ -236,13 +277,23 @@ fn parse_template(text: &str) -> Result<Vec<Piece>, String> {
             pieces.push(Piece::Text(rest[..open].to_string()));
         }
         let after = &rest[open + 1..];
-        let close = after.find('}').ok_or("a `{` in the template text has no `}`")?;
+        let close = after
+            .find('}')
+            .ok_or("a `{` in the template text has no `}`")?;
         let slot = &after[..close];
-        let (how, var) = slot.split_once(':').ok_or_else(|| format!("slot `{{{slot}}}` must be `{{how:Var}}`, e.g. `{{a:X}}`"))?;
+        let (how, var) = slot
+            .split_once(':')
+            .ok_or_else(|| format!("slot `{{{slot}}}` must be `{{how:Var}}`, e.g. `{{a:X}}`"))?;
         if !SLOTS.contains(&how) {
-            return Err(format!("unknown slot kind `{how}`; use one of {}", SLOTS.join(", ")));
+            return Err(format!(
+                "unknown slot kind `{how}`; use one of {}",
+                SLOTS.join(", ")
+            ));
         }
-        pieces.push(Piece::Slot { how: how.to_string(), var: var.to_string() });
+        pieces.push(Piece::Slot {
+            how: how.to_string(),
+            var: var.to_string(),
+        });
         rest = &after[close + 1..];
     }
     if !rest.is_empty() {

@@ -139,7 +139,10 @@ impl Lexicon {
     pub fn mood_of(&self, category: &Category) -> Option<&str> {
         self.moods
             .iter()
-            .find(|(c, _)| c.unify(category, &mut Default::default()) && category.unify(c, &mut Default::default()))
+            .find(|(c, _)| {
+                c.unify(category, &mut Default::default())
+                    && category.unify(c, &mut Default::default())
+            })
             .map(|(_, m)| m.as_str())
     }
 
@@ -246,17 +249,24 @@ impl Loader {
         };
         match (functor, args) {
             ("category", [name, cat, sem]) => {
-                let (Some(name), Some(cat), Some(sem)) = (self.symbol(name), self.category(cat), self.sem(sem)) else {
+                let (Some(name), Some(cat), Some(sem)) =
+                    (self.symbol(name), self.category(cat), self.sem(sem))
+                else {
                     return;
                 };
                 self.lexicon
                     .families
                     .entry(name)
                     .or_default()
-                    .push(FamilyMember { category: cat, template: sem });
+                    .push(FamilyMember {
+                        category: cat,
+                        template: sem,
+                    });
             }
             ("inflect", [family, suffix, target]) => {
-                let (Some(f), Some(s), Some(t)) = (self.symbol(family), self.text(suffix), self.symbol(target)) else {
+                let (Some(f), Some(s), Some(t)) =
+                    (self.symbol(family), self.text(suffix), self.symbol(target))
+                else {
                     return;
                 };
                 self.inflections.push((f, s, t));
@@ -349,7 +359,10 @@ impl Loader {
             span,
             format!("no category family `{family}`"),
             "unknown family",
-            &format!("define it with `category({family}, \"…\", …)`; known families: {}", known.join(", ")),
+            &format!(
+                "define it with `category({family}, \"…\", …)`; known families: {}",
+                known.join(", ")
+            ),
         );
     }
 
@@ -359,14 +372,25 @@ impl Loader {
         };
         let form_text = normalise_form(&text);
         if form_text.is_empty() {
-            self.error(form.span, "a word form must not be empty".into(), "empty", "write the word, e.g. \"medkit\"");
+            self.error(
+                form.span,
+                "a word form must not be empty".into(),
+                "empty",
+                "write the word, e.g. \"medkit\"",
+            );
             return;
         }
         if let TermKind::String(cat) = &family.kind {
             let Some(category) = self.category_text(cat, family.span) else {
                 return;
             };
-            self.lexicon.add(LexEntry { form: form_text, category, sem: meaning, family: None, proper: false });
+            self.lexicon.add(LexEntry {
+                form: form_text,
+                category,
+                sem: meaning,
+                family: None,
+                proper: false,
+            });
             return;
         }
         let Some(family_name) = self.symbol(family) else {
@@ -376,7 +400,10 @@ impl Loader {
             self.unknown_family(family_name, family.span);
             return;
         }
-        for entry in self.lexicon.instantiate(&form_text, &family_name, &meaning, false) {
+        for entry in self
+            .lexicon
+            .instantiate(&form_text, &family_name, &meaning, false)
+        {
             self.lexicon.add(entry);
         }
         self.pending_words.push((form_text, family_name, meaning));
@@ -402,7 +429,12 @@ impl Loader {
         match &term.kind {
             TermKind::Symbol(s) => Some(s.clone()),
             _ => {
-                self.error(term.span, "expected a lower-case name here".into(), "not a name", "e.g. `tv`, `noun`, `commander`");
+                self.error(
+                    term.span,
+                    "expected a lower-case name here".into(),
+                    "not a name",
+                    "e.g. `tv`, `noun`, `commander`",
+                );
                 None
             }
         }
@@ -412,7 +444,12 @@ impl Loader {
         match &term.kind {
             TermKind::Symbol(s) | TermKind::String(s) => Some(s.clone()),
             _ => {
-                self.error(term.span, "expected a word: a name or a quoted string".into(), "not a word", "write several words as a string: \"medical kit\"");
+                self.error(
+                    term.span,
+                    "expected a word: a name or a quoted string".into(),
+                    "not a word",
+                    "write several words as a string: \"medical kit\"",
+                );
                 None
             }
         }
@@ -421,7 +458,12 @@ impl Loader {
     fn sem(&mut self, term: &Term) -> Option<Sem> {
         let sem = Sem::from_ast(term);
         if sem.is_none() {
-            self.error(term.span, "arithmetic has no meaning in the lexicon".into(), "arithmetic", "write a term such as `needs(S, O)`");
+            self.error(
+                term.span,
+                "arithmetic has no meaning in the lexicon".into(),
+                "arithmetic",
+                "write a term such as `needs(S, O)`",
+            );
         }
         sem
     }
@@ -431,7 +473,12 @@ impl Loader {
             TermKind::String(s) => self.category_text(s, term.span),
             TermKind::Symbol(s) => self.category_text(s, term.span),
             _ => {
-                self.error(term.span, "expected a category string such as \"(s[dcl]\\\\np)/np\"".into(), "not a category", "write categories in double quotes");
+                self.error(
+                    term.span,
+                    "expected a category string such as \"(s[dcl]\\\\np)/np\"".into(),
+                    "not a category",
+                    "write categories in double quotes",
+                );
                 None
             }
         }

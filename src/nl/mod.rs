@@ -61,7 +61,12 @@ impl Utterance {
     pub fn pattern(&self) -> Sem {
         Sem::app(
             &self.kind,
-            vec![self.speaker.clone(), self.listener.clone(), self.semantics.clone(), Sem::Set(self.modifiers.clone())],
+            vec![
+                self.speaker.clone(),
+                self.listener.clone(),
+                self.semantics.clone(),
+                Sem::Set(self.modifiers.clone()),
+            ],
         )
     }
 }
@@ -110,7 +115,13 @@ pub struct Understander<'a> {
 impl Understander<'_> {
     /// Understands one turn of `who.speaker` addressed (by default) to
     /// `who.listener`, updating the discourse model.
-    pub fn understand(&self, text: &str, source: SourceId, who: &Participants, discourse: &mut Discourse) -> Turn {
+    pub fn understand(
+        &self,
+        text: &str,
+        source: SourceId,
+        who: &Participants,
+        discourse: &mut Discourse,
+    ) -> Turn {
         let tokens = token::tokenize(text, source);
         let mut who = who.clone();
         let mut sentences = Vec::new();
@@ -123,21 +134,41 @@ impl Understander<'_> {
         Turn { tokens, sentences }
     }
 
-    fn sentence(&self, text: &str, words: &[Token], end: Option<&Token>, who: &mut Participants, discourse: &mut Discourse) -> Sentence {
+    fn sentence(
+        &self,
+        text: &str,
+        words: &[Token],
+        end: Option<&Token>,
+        who: &mut Participants,
+        discourse: &mut Discourse,
+    ) -> Sentence {
         let (vocative, body) = self.vocative(words);
         if let Some(v) = &vocative {
             who.listener = v.clone();
         }
-        let body: Vec<Token> = body.iter().filter(|t| !(t.kind == TokenKind::Punct && t.text == ",")).cloned().collect();
+        let body: Vec<Token> = body
+            .iter()
+            .filter(|t| !(t.kind == TokenKind::Punct && t.text == ","))
+            .cloned()
+            .collect();
         match chart::parse(&body, self.lexicon, &self.limits) {
             ChartResult::Parsed { edge, mood } => {
                 let question = end.is_some_and(|t| t.text == "?");
-                let kind = if question && mood == "stmt" { "question".to_string() } else { mood };
-                Sentence::Understood(Box::new(self.utterance(&edge, kind, vocative, who, discourse)))
+                let kind = if question && mood == "stmt" {
+                    "question".to_string()
+                } else {
+                    mood
+                };
+                Sentence::Understood(Box::new(
+                    self.utterance(&edge, kind, vocative, who, discourse),
+                ))
             }
             ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {
                 text: slice(text, words),
-                unusable: unusable.iter().map(|&(s, e)| slice(text, &body[s..e.min(body.len())])).collect(),
+                unusable: unusable
+                    .iter()
+                    .map(|&(s, e)| slice(text, &body[s..e.min(body.len())]))
+                    .collect(),
                 reason,
             },
         }
@@ -151,19 +182,31 @@ impl Understander<'_> {
         if comma == 0 || comma > 3 {
             return (None, words);
         }
-        let form = words[..comma].iter().map(Token::lower).collect::<Vec<_>>().join(" ");
+        let form = words[..comma]
+            .iter()
+            .map(Token::lower)
+            .collect::<Vec<_>>()
+            .join(" ");
         match self.lexicon.lookup(&form).iter().find(|e| e.proper) {
             Some(entry) => (Some(entry.sem.clone()), &words[comma + 1..]),
             None => (None, words),
         }
     }
 
-    fn utterance(&self, edge: &Edge, kind: String, vocative: Option<Sem>, who: &Participants, discourse: &mut Discourse) -> Utterance {
+    fn utterance(
+        &self,
+        edge: &Edge,
+        kind: String,
+        vocative: Option<Sem>,
+        who: &Participants,
+        discourse: &mut Discourse,
+    ) -> Utterance {
         let mut modifiers = Vec::new();
         let surface = pull_modifiers(&edge.sem, &mut modifiers).canonical();
         modifiers.sort_by_key(|m| m.to_string());
         modifiers.dedup();
-        let (semantics, resolutions) = discourse.resolve(&surface, who, self.places, self.lexicon.place_kinds());
+        let (semantics, resolutions) =
+            discourse.resolve(&surface, who, self.places, self.lexicon.place_kinds());
         self.mention(edge, &semantics, &resolutions, discourse);
         Utterance {
             kind,
@@ -181,9 +224,21 @@ impl Understander<'_> {
 
     /// Brings the sentence's names and types into the discourse, in order,
     /// then what its pronouns referred to (the most salient now).
-    fn mention(&self, edge: &Edge, semantics: &Sem, resolutions: &[Resolution], discourse: &mut Discourse) {
+    fn mention(
+        &self,
+        edge: &Edge,
+        semantics: &Sem,
+        resolutions: &[Resolution],
+        discourse: &mut Discourse,
+    ) {
         for leaf in edge.leaves() {
-            let Derivation::Leaf { guess, family, proper, .. } = &leaf.derivation else {
+            let Derivation::Leaf {
+                guess,
+                family,
+                proper,
+                ..
+            } = &leaf.derivation
+            else {
                 continue;
             };
             let Sem::Sym(id) = &leaf.sem else {
@@ -191,7 +246,9 @@ impl Understander<'_> {
             };
             if *proper || guess.as_deref() == Some("name") {
                 let sort = leaf.guesses.iter().find_map(|g| match g.functor() {
-                    Some((kind, [who])) if who == &leaf.sem && self.lexicon.is_title_kind(kind) => Some(kind.to_string()),
+                    Some((kind, [who])) if who == &leaf.sem && self.lexicon.is_title_kind(kind) => {
+                        Some(kind.to_string())
+                    }
                     _ => None,
                 });
                 discourse.mention_person(leaf.sem.clone(), sort);
@@ -200,7 +257,10 @@ impl Understander<'_> {
             let kind = if self.lexicon.place_kinds().contains(id) {
                 Some(EntityKind::Place)
             } else {
-                match family.as_deref().and_then(|f| self.lexicon.referent_kind(f)) {
+                match family
+                    .as_deref()
+                    .and_then(|f| self.lexicon.referent_kind(f))
+                {
                     Some("type") => Some(EntityKind::Type),
                     Some("person") => Some(EntityKind::Person),
                     _ => None,
@@ -218,7 +278,11 @@ impl Understander<'_> {
         // The subject stays the most salient thing ("Medkits are white boxes
         // with a red cross. It looks like …": "it" is the medkit).
         if let Some((_, [subject, ..])) = semantics.functor()
-            && let Some(e) = discourse.entities().iter().find(|e| e.id == *subject).cloned()
+            && let Some(e) = discourse
+                .entities()
+                .iter()
+                .find(|e| e.id == *subject)
+                .cloned()
         {
             discourse.mention(e.id, e.kind);
         }
@@ -232,7 +296,10 @@ fn pull_modifiers(sem: &Sem, out: &mut Vec<Sem>) -> Sem {
             out.push(args[0].clone());
             pull_modifiers(&args[1], out)
         }
-        Sem::App(f, args) => Sem::App(f.clone(), args.iter().map(|a| pull_modifiers(a, out)).collect()),
+        Sem::App(f, args) => Sem::App(
+            f.clone(),
+            args.iter().map(|a| pull_modifiers(a, out)).collect(),
+        ),
         Sem::Set(items) => Sem::Set(items.iter().map(|a| pull_modifiers(a, out)).collect()),
         Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(pull_modifiers(b, out))),
         other => other.clone(),
@@ -260,7 +327,10 @@ fn split_sentences(tokens: &[Token]) -> Vec<(Vec<Token>, Option<&Token>)> {
 /// The text from the first to the last token, as written.
 fn slice(text: &str, tokens: &[Token]) -> String {
     match (tokens.first(), tokens.last()) {
-        (Some(a), Some(b)) => text.get(a.span.start as usize..b.span.end as usize).unwrap_or("").to_string(),
+        (Some(a), Some(b)) => text
+            .get(a.span.start as usize..b.span.end as usize)
+            .unwrap_or("")
+            .to_string(),
         _ => String::new(),
     }
 }
@@ -279,14 +349,26 @@ impl fmt::Display for Turn {
                     for g in &u.guesses {
                         writeln!(f, "guess: {g}")?;
                     }
-                    writeln!(f, "surface: {} {}", u.surface, Sem::Set(u.modifiers.clone()))?;
+                    writeln!(
+                        f,
+                        "surface: {} {}",
+                        u.surface,
+                        Sem::Set(u.modifiers.clone())
+                    )?;
                     for r in &u.resolutions {
                         writeln!(f, "reference: {r}")?;
                     }
                     writeln!(f, "utterance: {u}")?;
                 }
-                Sentence::NotUnderstood { text, unusable, reason } => {
-                    writeln!(f, "not understood: {text:?} ({reason}); unusable: {unusable:?}")?;
+                Sentence::NotUnderstood {
+                    text,
+                    unusable,
+                    reason,
+                } => {
+                    writeln!(
+                        f,
+                        "not understood: {text:?} ({reason}); unusable: {unusable:?}"
+                    )?;
                 }
             }
         }

@@ -29,7 +29,9 @@ pub fn match_term(pattern: &Term, value: &Sem, b: &mut Bindings) -> bool {
         (TermKind::Decimal(x), Sem::Num(y)) => x == y,
         (TermKind::String(s), Sem::Str(t)) => s == t,
         (TermKind::Compound { functor, args }, Sem::App(f, vals)) => {
-            functor.name == *f && args.len() == vals.len() && args.iter().zip(vals).all(|(p, v)| match_term(p, v, b))
+            functor.name == *f
+                && args.len() == vals.len()
+                && args.iter().zip(vals).all(|(p, v)| match_term(p, v, b))
         }
         (TermKind::Set(items), Sem::Set(vals)) => match_set(items, vals, false, b),
         _ => false,
@@ -65,9 +67,16 @@ pub fn instantiate(term: &Term, b: &Bindings) -> Option<Sem> {
         TermKind::Variable(v) => b.get(v).cloned().unwrap_or_else(|| Sem::Var(v.clone())),
         TermKind::Compound { functor, args } => Sem::App(
             functor.name.clone(),
-            args.iter().map(|a| instantiate(a, b)).collect::<Option<_>>()?,
+            args.iter()
+                .map(|a| instantiate(a, b))
+                .collect::<Option<_>>()?,
         ),
-        TermKind::Set(items) => Sem::Set(items.iter().map(|a| instantiate(a, b)).collect::<Option<_>>()?),
+        TermKind::Set(items) => Sem::Set(
+            items
+                .iter()
+                .map(|a| instantiate(a, b))
+                .collect::<Option<_>>()?,
+        ),
         _ => Sem::from_ast(term)?,
     })
 }

@@ -64,7 +64,9 @@ impl Sem {
             TermKind::Integer(i) => Sem::Int(*i),
             TermKind::Decimal(d) => Sem::Num(*d),
             TermKind::String(s) => Sem::Str(s.clone()),
-            TermKind::Set(items) => Sem::Set(items.iter().map(Sem::from_ast).collect::<Option<_>>()?),
+            TermKind::Set(items) => {
+                Sem::Set(items.iter().map(Sem::from_ast).collect::<Option<_>>()?)
+            }
             TermKind::Compound { functor, args } => {
                 let args: Vec<Sem> = args.iter().map(Sem::from_ast).collect::<Option<_>>()?;
                 match (functor.name.as_str(), args.as_slice()) {
@@ -173,14 +175,27 @@ impl Sem {
 
     /// Capture-avoiding substitution of `value` (whose free variables are
     /// `value_free`) for free `var`, consuming the term.
-    fn substitute(self, var: &str, value: &Sem, value_free: &BTreeSet<String>, fresh: &mut u32) -> Sem {
+    fn substitute(
+        self,
+        var: &str,
+        value: &Sem,
+        value_free: &BTreeSet<String>,
+        fresh: &mut u32,
+    ) -> Sem {
         match self {
             Sem::Var(v) if v == var => value.clone(),
             Sem::App(g, args) => Sem::App(
                 g,
-                args.into_iter().map(|a| a.substitute(var, value, value_free, fresh)).collect(),
+                args.into_iter()
+                    .map(|a| a.substitute(var, value, value_free, fresh))
+                    .collect(),
             ),
-            Sem::Set(items) => Sem::Set(items.into_iter().map(|a| a.substitute(var, value, value_free, fresh)).collect()),
+            Sem::Set(items) => Sem::Set(
+                items
+                    .into_iter()
+                    .map(|a| a.substitute(var, value, value_free, fresh))
+                    .collect(),
+            ),
             Sem::Apply(g, x) => Sem::Apply(
                 Box::new(g.substitute(var, value, value_free, fresh)),
                 Box::new(x.substitute(var, value, value_free, fresh)),
@@ -193,7 +208,10 @@ impl Sem {
                     let renamed_var = Sem::Var(renamed.clone());
                     let renamed_free = BTreeSet::from([renamed.clone()]);
                     let body = b.substitute(&v, &renamed_var, &renamed_free, fresh);
-                    Sem::Lam(renamed, Box::new(body.substitute(var, value, value_free, fresh)))
+                    Sem::Lam(
+                        renamed,
+                        Box::new(body.substitute(var, value, value_free, fresh)),
+                    )
                 } else {
                     Sem::Lam(v, Box::new(b.substitute(var, value, value_free, fresh)))
                 }
@@ -236,7 +254,12 @@ impl Sem {
         }
     }
 
-    fn reduce(self, steps: &mut usize, limit: usize, fresh: &mut u32) -> Result<Sem, NormaliseLimit> {
+    fn reduce(
+        self,
+        steps: &mut usize,
+        limit: usize,
+        fresh: &mut u32,
+    ) -> Result<Sem, NormaliseLimit> {
         if !self.has_redex() {
             return Ok(self);
         }
@@ -252,7 +275,8 @@ impl Sem {
                     Sem::Lam(v, body) if !body.mentions(&v) => *body,
                     Sem::Lam(v, body) => {
                         let free = x.free_vars();
-                        body.substitute(&v, &x, &free, fresh).reduce(steps, limit, fresh)?
+                        body.substitute(&v, &x, &free, fresh)
+                            .reduce(steps, limit, fresh)?
                     }
                     other => Sem::Apply(Box::new(other), Box::new(x)),
                 }
@@ -318,10 +342,15 @@ impl Sem {
             return to.clone();
         }
         match self {
-            Sem::App(g, args) => Sem::App(g.clone(), args.iter().map(|a| a.replace(from, to)).collect()),
+            Sem::App(g, args) => Sem::App(
+                g.clone(),
+                args.iter().map(|a| a.replace(from, to)).collect(),
+            ),
             Sem::Set(items) => Sem::Set(items.iter().map(|a| a.replace(from, to)).collect()),
             Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(b.replace(from, to))),
-            Sem::Apply(g, x) => Sem::Apply(Box::new(g.replace(from, to)), Box::new(x.replace(from, to))),
+            Sem::Apply(g, x) => {
+                Sem::Apply(Box::new(g.replace(from, to)), Box::new(x.replace(from, to)))
+            }
             other => other.clone(),
         }
     }
@@ -329,7 +358,9 @@ impl Sem {
     /// Depth of nesting (for limits).
     pub fn depth(&self) -> usize {
         match self {
-            Sem::App(_, args) | Sem::Set(args) => 1 + args.iter().map(Sem::depth).max().unwrap_or(0),
+            Sem::App(_, args) | Sem::Set(args) => {
+                1 + args.iter().map(Sem::depth).max().unwrap_or(0)
+            }
             Sem::Lam(_, b) => 1 + b.depth(),
             Sem::Apply(g, x) => 1 + g.depth().max(x.depth()),
             _ => 1,
@@ -390,13 +421,19 @@ mod tests {
         let needs = lam("O", lam("S", Sem::app("needs", vec![var("S"), var("O")])));
         let vp = apply(needs, Sem::sym("medkit"));
         let s = apply(vp, Sem::sym("cmdrZ"));
-        assert_eq!(s.normalise(100).map(|t| t.to_string()), Ok("needs(cmdrZ, medkit)".into()));
+        assert_eq!(
+            s.normalise(100).map(|t| t.to_string()),
+            Ok("needs(cmdrZ, medkit)".into())
+        );
     }
 
     #[test]
     fn substitution_avoids_capture() {
         // (λX. λY. f(X, Y)) Y  must not capture the free Y.
-        let t = apply(lam("X", lam("Y", Sem::app("f", vec![var("X"), var("Y")]))), var("Y"));
+        let t = apply(
+            lam("X", lam("Y", Sem::app("f", vec![var("X"), var("Y")]))),
+            var("Y"),
+        );
         let n = t.normalise(100).map(|t| t.to_string());
         assert_eq!(n, Ok("lam(Y'1, f(Y, Y'1))".into()));
     }
@@ -404,12 +441,18 @@ mod tests {
     #[test]
     fn looping_terms_hit_the_limit() {
         let w = lam("X", apply(var("X"), var("X")));
-        assert_eq!(apply(w.clone(), w).normalise(50), Err(NormaliseLimit { steps: 50 }));
+        assert_eq!(
+            apply(w.clone(), w).normalise(50),
+            Err(NormaliseLimit { steps: 50 })
+        );
     }
 
     #[test]
     fn placeholder_takes_the_word() {
         let family = lam("O", lam("S", Sem::app("sem", vec![var("S"), var("O")])));
-        assert_eq!(family.fill_placeholder(&Sem::sym("needs")).to_string(), "lam(O, lam(S, needs(S, O)))");
+        assert_eq!(
+            family.fill_placeholder(&Sem::sym("needs")).to_string(),
+            "lam(O, lam(S, needs(S, O)))"
+        );
     }
 }

@@ -24,8 +24,17 @@ pub fn root() -> PathBuf {
 pub fn shipped_files() -> Vec<KbFile> {
     let kb = root().join("kb");
     let mut sources = Sources::new();
-    let (loaded, diags) = load(&[kb.join("robot.kb")], &DiskLoader, &mut sources, &LoadOptions::with_root(&kb));
-    assert!(diags.iter().all(|d| !d.is_error()), "{}", cindy::diag::render(&diags, &sources, false));
+    let (loaded, diags) = load(
+        &[kb.join("robot.kb")],
+        &DiskLoader,
+        &mut sources,
+        &LoadOptions::with_root(&kb),
+    );
+    assert!(
+        diags.iter().all(|d| !d.is_error()),
+        "{}",
+        cindy::diag::render(&diags, &sources, false)
+    );
     loaded.files.into_iter().map(|f| f.ast).collect()
 }
 
@@ -34,14 +43,25 @@ pub fn build(files: &[KbFile]) -> (DialogueKb, EngineBeliefs) {
     let refs: Vec<&KbFile> = files.iter().collect();
     let (kb, diags) = DialogueKb::from_files(&refs);
     assert!(diags.is_empty(), "{diags:?}");
-    let (beliefs, diags) = EngineBeliefs::from_files(&refs, Config { threshold: 0.5, ..Config::default() });
+    let (beliefs, diags) = EngineBeliefs::from_files(
+        &refs,
+        Config {
+            threshold: 0.5,
+            ..Config::default()
+        },
+    );
     assert!(diags.iter().all(|d| !d.is_error()), "{diags:?}");
     (kb, beliefs.expect("the shipped KB compiles"))
 }
 
 /// Runs the human turns of a transcript (`H:` lines; `R:` and `#` lines
 /// skipped) and returns the full trace of every turn.
-pub fn run_transcript(kb: &DialogueKb, beliefs: EngineBeliefs, places: &dyn PlaceMap, text: &str) -> String {
+pub fn run_transcript(
+    kb: &DialogueKb,
+    beliefs: EngineBeliefs,
+    places: &dyn PlaceMap,
+    text: &str,
+) -> String {
     let mut dialogue = Dialogue::new(kb, places, beliefs);
     let mut sources = Sources::new();
     let mut out = String::new();
@@ -56,7 +76,12 @@ pub fn run_transcript(kb: &DialogueKb, beliefs: EngineBeliefs, places: &dyn Plac
 /// Every file in `dir` with extension `ext`, sorted.
 pub fn fixtures(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.extension().is_some_and(|e| e == ext)).collect())
+        .map(|rd| {
+            rd.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|e| e == ext))
+                .collect()
+        })
         .unwrap_or_default();
     files.sort();
     files
@@ -69,7 +94,9 @@ pub fn without_facts(files: &[KbFile], predicate: &str) -> Vec<KbFile> {
         .iter()
         .map(|f| {
             let mut f = f.clone();
-            f.items.retain(|i| !matches!(i, Item::Fact(fact) if fact.atom.predicate.name == predicate));
+            f.items.retain(
+                |i| !matches!(i, Item::Fact(fact) if fact.atom.predicate.name == predicate),
+            );
             f
         })
         .collect()
