@@ -8,6 +8,8 @@ mod dialogue;
 mod fmt;
 mod fs;
 mod output;
+mod query;
+mod why;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -42,6 +44,10 @@ enum Command {
     Fmt(fmt::Args),
     /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
     Dialogue(dialogue::Args),
+    /// Print every fact a knowledge base supports that matches a pattern, with its confidence.
+    Query(query::Args),
+    /// Explain how each fact matching a pattern is derived (rules, premises, origins).
+    Why(why::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -58,6 +64,8 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Dialogue(args) => dialogue::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }

@@ -29,14 +29,19 @@
 //! can ask when belief (`lo`) is low but plausibility is high.
 //!
 //! **Adoption.** A derived conclusion whose belief `lo` is below the
-//! engine's adoption threshold is not adopted: the engine derives
-//! `itk(self, P)` (an intention to know P) instead of `P`.
+//! engine's adoption threshold is not adopted: the engine reports
+//! `itk(self, P)` (an intention to know P: the robot will ask) instead of
+//! `P`. The decision is taken on the fixpoint's confidences, never on an
+//! intermediate one, so it does not depend on evaluation order; because
+//! confidences only shrink along derivations, consequences of an unadopted
+//! conclusion are unadopted too unless something else supports them.
 
 use serde::Serialize;
 use std::fmt;
 
-/// A confidence interval `[lo, hi]`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// A confidence interval `[lo, hi]`. Serialised as `{"lo", "hi"}` rounded
+/// to 6 decimals, like its text form.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conf {
     /// Belief.
     pub lo: f64,
@@ -87,6 +92,16 @@ impl Conf {
     /// Whether this is a point confidence.
     pub fn is_point(self) -> bool {
         self.lo == self.hi
+    }
+}
+
+impl Serialize for Conf {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut s = serializer.serialize_struct("Conf", 2)?;
+        s.serialize_field("lo", &round(self.lo))?;
+        s.serialize_field("hi", &round(self.hi))?;
+        s.end()
     }
 }
 
