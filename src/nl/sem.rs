@@ -125,12 +125,6 @@ impl Sem {
         }
     }
 
-    /// Renames every variable apart with `suffix`, so two uses of one
-    /// lexical entry never share variables.
-    pub fn rename_apart(&self, suffix: u32) -> Sem {
-        self.map_vars(&|v| format!("{v}_{suffix}"))
-    }
-
     fn map_vars(&self, f: &dyn Fn(&str) -> String) -> Sem {
         match self {
             Sem::Var(v) if v == "_" => self.clone(),
@@ -324,46 +318,6 @@ impl Sem {
                 x.collect_order(names);
             }
             _ => {}
-        }
-    }
-
-    /// Whether the term contains a λ or an unreduced application.
-    pub fn has_lambda(&self) -> bool {
-        match self {
-            Sem::Lam(..) | Sem::Apply(..) => true,
-            Sem::App(_, args) | Sem::Set(args) => args.iter().any(Sem::has_lambda),
-            _ => false,
-        }
-    }
-
-    /// Replaces every subterm equal to `from` by `to`.
-    pub fn replace(&self, from: &Sem, to: &Sem) -> Sem {
-        if self == from {
-            return to.clone();
-        }
-        match self {
-            Sem::App(g, args) => Sem::App(
-                g.clone(),
-                args.iter().map(|a| a.replace(from, to)).collect(),
-            ),
-            Sem::Set(items) => Sem::Set(items.iter().map(|a| a.replace(from, to)).collect()),
-            Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(b.replace(from, to))),
-            Sem::Apply(g, x) => {
-                Sem::Apply(Box::new(g.replace(from, to)), Box::new(x.replace(from, to)))
-            }
-            other => other.clone(),
-        }
-    }
-
-    /// Depth of nesting (for limits).
-    pub fn depth(&self) -> usize {
-        match self {
-            Sem::App(_, args) | Sem::Set(args) => {
-                1 + args.iter().map(Sem::depth).max().unwrap_or(0)
-            }
-            Sem::Lam(_, b) => 1 + b.depth(),
-            Sem::Apply(g, x) => 1 + g.depth().max(x.depth()),
-            _ => 1,
         }
     }
 }
