@@ -221,8 +221,6 @@ pub struct Compiled {
     pub holds_triggers: Vec<(usize, usize)>,
     /// Rules and heads that may derive a predicate: (rule, head).
     pub producers: FxHashMap<Pred, Vec<(usize, usize)>>,
-    /// Rules whose heads are patterns matching anything (a variable head).
-    pub wild_producers: Vec<(usize, usize)>,
     /// The `itk/2` predicate of intentions to know.
     pub itk: Pred,
     /// The constant `self`.
@@ -271,7 +269,6 @@ pub fn compile(store: &mut TermStore, program: &Program) -> Result<Compiled, Vec
         neg_triggers: FxHashMap::default(),
         holds_triggers: Vec::new(),
         producers: FxHashMap::default(),
-        wild_producers: Vec::new(),
         itk,
         self_term,
     };
@@ -294,7 +291,6 @@ pub fn compile(store: &mut TermStore, program: &Program) -> Result<Compiled, Vec
             compiled.producers.entry(*pred).or_default().push((r, h));
         }
     }
-    let _ = &mut compiled.wild_producers;
     Ok(compiled)
 }
 
@@ -698,8 +694,8 @@ fn has_wild(p: &Pat, out: &mut bool) {
 /// Bound leaves of a pattern with their paths: constants and variables
 /// already bound.
 fn key_leaves(p: &Pat, bound: &FxHashSet<u16>, path: &mut Path, out: &mut Vec<(Path, KeySrc)>) {
-    match p {
-        Pat::App(_, args) => {
+    if let Pat::App(_, args) = p {
+        {
             for (i, a) in args.iter().enumerate() {
                 path.push(i as u8);
                 match a {
@@ -713,7 +709,6 @@ fn key_leaves(p: &Pat, bound: &FxHashSet<u16>, path: &mut Path, out: &mut Vec<(P
                 path.pop();
             }
         }
-        _ => {}
     }
 }
 
@@ -789,14 +784,12 @@ fn stratify(
     }
     node_in(&mut nodes, &mut graph, itk);
     let mut rule_edges: Vec<(usize, Vec<(Pred, bool)>)> = Vec::new();
-    let mut any_holds = false;
     for (r, rule) in rules.iter().enumerate() {
         let mut deps = Vec::new();
         for step in rule.full.steps.iter() {
             match step {
                 Step::Scan { pred, .. } => deps.push((*pred, false)),
                 Step::Neg { pred, .. } => deps.push((*pred, true)),
-                Step::Holds(..) => any_holds = true,
                 _ => {}
             }
         }
@@ -828,7 +821,6 @@ fn stratify(
             }
         }
     }
-    let _ = any_holds;
     // tarjan_scc returns SCCs in reverse topological order.
     let mut sccs = petgraph::algo::tarjan_scc(&graph);
     sccs.reverse();
