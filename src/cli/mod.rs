@@ -4,6 +4,7 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod dialogue;
 mod execute;
 mod fmt;
 mod fs;
@@ -18,6 +19,7 @@ mod why;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub use dialogue::turns_of as dialogue_turns;
 pub use fs::DiskLoader;
 pub use output::Format;
 
@@ -47,6 +49,8 @@ enum Command {
     Fmt(fmt::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
+    /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
+    Dialogue(dialogue::Args),
     /// Print every fact a knowledge base supports that matches a pattern, with its confidence.
     Query(query::Args),
     /// Explain how each fact matching a pattern is derived (rules, premises, origins).
@@ -75,6 +79,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Sim(args) => sim::run(args),
+        Command::Dialogue(args) => dialogue::run(args),
         Command::Query(args) => query::run(args),
         Command::Why(args) => why::run(args),
         Command::Execute(args) => execute::run(args),
