@@ -202,10 +202,12 @@ impl Driver<'_> {
         (stop, got)
     }
 
-    /// Compression gets a tenth of the time left, at most two seconds.
+    /// Compression is bounded by work (see `schedule::compress`); the clock
+    /// only stops it when a quarter of the time left has gone, so that a
+    /// busy machine does not change the plan.
     fn compress_deadline(&self) -> Instant {
-        let cap = Duration::from_secs(2);
-        let budget = self.remaining().map_or(cap, |r| (r / 10).min(cap));
+        let cap = Duration::from_secs(3600);
+        let budget = self.remaining().map_or(cap, |r| r / 4);
         Instant::now() + budget
     }
 

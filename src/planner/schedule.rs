@@ -19,8 +19,16 @@ use std::time::Instant;
 /// once per candidate time).
 const MAX_STEPS: usize = 400;
 
+/// At most this many steps are validated in all while compressing one
+/// plan (each candidate time validates the whole plan). A work budget, not
+/// a clock, so that the same task always gives the same plan however busy
+/// the machine is.
+const MAX_VALIDATED_STEPS: usize = 4_000_000;
+
 /// The compressed plan and its value, or `None` when the input is invalid
-/// or too long. Stops moving actions at `deadline` (the plan stays valid).
+/// or too long. Stops moving actions when the work budget is spent, or at
+/// `deadline` (a safety net for tight overall time limits); the plan stays
+/// valid either way.
 pub fn compress(
     task: &GroundTask,
     plan: &Plan,
@@ -31,6 +39,7 @@ pub fn compress(
     }
     let mut steps: Vec<PlanStep> = plan.steps.clone();
     validate(task, &steps).ok()?;
+    let mut budget = MAX_VALIDATED_STEPS;
     for i in 0..steps.len() {
         let mut candidates: Vec<f64> = vec![0.0];
         for s in &steps[..i] {
@@ -47,6 +56,10 @@ pub fn compress(
             break;
         }
         for t in candidates {
+            if budget < steps.len() {
+                break;
+            }
+            budget -= steps.len();
             steps[i].time = t;
             if validate(task, &sorted(&steps)).is_ok() {
                 break;
