@@ -4,6 +4,7 @@
 //! subcommand lives in its own file and turns library values into text.
 
 mod check;
+mod dialogue;
 mod fmt;
 mod fs;
 mod output;
@@ -41,6 +42,8 @@ enum Command {
     Fmt(fmt::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
+    /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
+    Dialogue(dialogue::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -57,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Sim(args) => sim::run(args),
+        Command::Dialogue(args) => dialogue::run(args),
     };
     ExitCode::from(status)
 }
