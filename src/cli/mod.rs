@@ -9,6 +9,8 @@ mod fmt;
 mod fs;
 mod output;
 mod sim;
+mod query;
+mod why;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -44,6 +46,10 @@ enum Command {
     Sim(sim::Args),
     /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
     Dialogue(dialogue::Args),
+    /// Print every fact a knowledge base supports that matches a pattern, with its confidence.
+    Query(query::Args),
+    /// Explain how each fact matching a pattern is derived (rules, premises, origins).
+    Why(why::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -61,6 +67,8 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => fmt::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Dialogue(args) => dialogue::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }
