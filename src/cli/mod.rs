@@ -7,10 +7,13 @@ mod check;
 mod dialogue;
 mod fmt;
 mod fs;
+mod ground;
 mod output;
 mod sim;
 mod query;
 mod why;
+mod plan;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -50,6 +53,12 @@ enum Command {
     Query(query::Args),
     /// Explain how each fact matching a pattern is derived (rules, premises, origins).
     Why(why::Args),
+    /// Ground a planning task by relaxed reachability and print it.
+    Ground(ground::Args),
+    /// Plan: print a temporal plan in the IPC format.
+    Plan(plan::Args),
+    /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
+    Validate(validate::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -69,6 +78,9 @@ pub fn main() -> ExitCode {
         Command::Dialogue(args) => dialogue::run(args),
         Command::Query(args) => query::run(args),
         Command::Why(args) => why::run(args),
+        Command::Ground(args) => ground::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Validate(args) => validate::run(args),
     };
     ExitCode::from(status)
 }
