@@ -13,10 +13,12 @@
 
 #![warn(missing_docs)]
 
+pub mod agent;
 pub mod cli;
 pub mod diag;
 pub mod dialogue;
 pub mod executive;
+pub mod goals;
 pub mod ground;
 pub mod lint;
 pub mod logic;

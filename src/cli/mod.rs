@@ -13,6 +13,7 @@ mod sim;
 mod query;
 mod why;
 mod plan;
+mod run;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -59,6 +60,8 @@ enum Command {
     Plan(plan::Args),
     /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
     Validate(validate::Args),
+    /// Run a scenario end to end: dialogue, goals, plans, the simulated world.
+    Run(run::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -81,6 +84,7 @@ pub fn main() -> ExitCode {
         Command::Ground(args) => ground::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Validate(args) => validate::run(args),
+        Command::Run(args) => run::run(args),
     };
     ExitCode::from(status)
 }

@@ -472,6 +472,7 @@ impl Grounder {
                             neg: Vec::new(),
                             num: Vec::new(),
                         },
+                        alternatives: Vec::new(),
                         reward,
                         deadline: relative,
                     });

@@ -1,0 +1,602 @@
+//! The whole robot: the architecture loop of the paper on one simulated
+//! clock.
+//!
+//! ```text
+//! human turn ─▶ dialogue (nl, pragmatics) ─▶ belief changes ─▶ goal manager
+//!   ─▶ decisions (ask, say, submit, withdraw, learn, deadline)
+//!   ─▶ open-world problem (owq) ─▶ executive: plan, act in the simulator,
+//!      observe, update, replan ─▶ reports ─▶ transcript
+//! ```
+//!
+//! Human turns arrive at scripted times or right after the robot says
+//! something. The executive runs through an [`Interrupting`] world that
+//! refuses the next command once a human turn is due, so the robot hears
+//! it between two actions (an action is never cut in half), then replans
+//! with whatever the turn changed.
+
+pub mod scenario;
+pub mod transcript;
+
+pub use scenario::{Expectation, HumanTurn, Scenario, Trigger, parse_scenario};
+pub use transcript::{Entry, EntryKind, Outcome, Transcript};
+
+use crate::diag::Diagnostic;
+use crate::dialogue::beliefs::{ChangeKind, EngineBeliefs};
+use crate::dialogue::{Dialogue, DialogueKb};
+use crate::executive::{ExecConfig, GoalRecord, StopCause, execute};
+use crate::goals::{Context, Decision, GoalManager, Submission};
+use crate::logic::Config;
+use crate::nl::discourse::NoMap;
+use crate::nl::sem::Sem;
+use crate::owq::{Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map};
+use crate::sim::engine::ItemPlace;
+use crate::sim::export::{Knowledge, export};
+use crate::sim::{MapModel, SimConfig, Simulator, load_map};
+use crate::source::{FileLoader, LoadError, SourceId, Sources, Span};
+use crate::syntax::kb::{LoadOptions, load};
+use crate::world::{Command, Observation, Outcome as StepOutcome, Step, Time, World};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Everything a run needs, loaded and checked.
+pub struct Prepared {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The map with the scenario's faults.
+    pub model: MapModel,
+    /// Lexicon, templates, pragmatic rules.
+    pub kb: DialogueKb,
+    /// The belief engine with the KB's rules and facts.
+    pub beliefs: EngineBeliefs,
+    /// The planning domain.
+    pub domain: Domain,
+}
+
+/// How a run goes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunConfig {
+    /// Record every stage's output as trace entries.
+    pub trace: bool,
+    /// The executive's (and planner's) configuration.
+    pub exec: ExecConfig,
+    /// Conclusions below this confidence become questions.
+    pub threshold: f64,
+}
+
+impl Default for RunConfig {
+    fn default() -> RunConfig {
+        RunConfig { trace: false, exec: ExecConfig::default(), threshold: 0.5 }
+    }
+}
+
+/// Real time spent per stage of a run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Loading (KB, map) is measured by the caller; this is the dialogue.
+    pub dialogue: Duration,
+    /// The goal manager.
+    pub goals: Duration,
+    /// The executive (planning, acting, updating).
+    pub executive: Duration,
+    /// Number of planning rounds.
+    pub rounds: usize,
+}
+
+fn read(loader: &dyn FileLoader, sources: &mut Sources, path: &Path, why: &str, span: Option<Span>) -> Result<(SourceId, String), Diagnostic> {
+    match loader.load(path) {
+        Ok(text) => Ok((sources.add(path.display().to_string(), text.clone()), text)),
+        Err(e) => {
+            let reason = match e {
+                LoadError::NotFound => "no such file".to_string(),
+                LoadError::IsDirectory => "it is a directory".to_string(),
+                LoadError::NotUtf8 { offset } => format!("not UTF-8 (bad byte at offset {offset})"),
+                LoadError::Io(m) => m,
+            };
+            let d = Diagnostic::error(scenario::codes::E_FILE, format!("cannot read the {why} {}: {reason}", path.display()))
+                .with_help("paths in a scenario are relative to the scenario file");
+            Err(match span {
+                Some(s) => d.with_primary(s, "named here"),
+                None => d,
+            })
+        }
+    }
+}
+
+/// Loads a scenario and everything it names through `loader`.
+pub fn prepare(path: &Path, loader: &dyn FileLoader, sources: &mut Sources) -> (Option<Prepared>, Vec<Diagnostic>) {
+    let (id, text) = match read(loader, sources, path, "scenario", None) {
+        Ok(x) => x,
+        Err(d) => return (None, vec![d]),
+    };
+    let (scenario, mut diagnostics) = parse_scenario(&text, id);
+    let Some(mut scenario) = scenario else {
+        return (None, diagnostics);
+    };
+    if scenario.name.is_empty() {
+        scenario.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    }
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let line_of = |needle: &str| text.find(needle).map(|at| Span::new(id, at, at + needle.len()));
+    // The map, with the scenario's faults added.
+    let map_path = base.join(&scenario.map);
+    let model = match read(loader, sources, &map_path, "map", line_of(&scenario.map)) {
+        Ok((map_id, map_text)) => {
+            let (model, more) = load_map(&map_text, map_id);
+            diagnostics.extend(more);
+            model.map(|mut m| {
+                let (faults, more) = crate::sim::map::parse_faults(&scenario.fault_text, id);
+                diagnostics.extend(more);
+                crate::sim::model::add_faults(&mut m, &faults, &mut diagnostics);
+                m
+            })
+        }
+        Err(d) => {
+            diagnostics.push(d);
+            None
+        }
+    };
+    if let Some(domain) = &scenario.domain {
+        // The executive plans with the USAR domain built into owq; the
+        // file is read so a wrong path is reported.
+        if let Err(d) = read(loader, sources, &base.join(domain), "domain", line_of(domain)) {
+            diagnostics.push(d);
+        }
+    }
+    let (kb, beliefs) = load_kb(&base.join(&scenario.kb), loader, sources, &mut diagnostics, line_of(&scenario.kb));
+    crate::diag::sort(&mut diagnostics);
+    if diagnostics.iter().any(Diagnostic::is_error) {
+        return (None, diagnostics);
+    }
+    match (model, kb, beliefs) {
+        (Some(model), Some(kb), Some(beliefs)) => (Some(Prepared { scenario, model, kb, beliefs, domain: Domain::usar() }), diagnostics),
+        _ => (None, diagnostics),
+    }
+}
+
+fn load_kb(path: &Path, loader: &dyn FileLoader, sources: &mut Sources, diagnostics: &mut Vec<Diagnostic>, span: Option<Span>) -> (Option<DialogueKb>, Option<EngineBeliefs>) {
+    let is_file = path.extension().is_some_and(|e| e == "kb");
+    let entry: PathBuf = if is_file { path.to_path_buf() } else { path.join("robot.kb") };
+    if let Err(d) = read(loader, sources, &entry, "knowledge base", span) {
+        diagnostics.push(d.with_note("`kb` names a directory with robot.kb, or a .kb file"));
+        return (None, None);
+    }
+    let root = entry.parent().map(Path::to_path_buf).unwrap_or_default();
+    let (loaded, more) = load(&[entry], loader, sources, &LoadOptions::with_root(root));
+    diagnostics.extend(more);
+    let files: Vec<_> = loaded.files.iter().map(|f| &f.ast).collect();
+    let (kb, more) = DialogueKb::from_files(&files);
+    diagnostics.extend(more);
+    let (beliefs, more) = EngineBeliefs::from_files(&files, Config::default());
+    diagnostics.extend(more);
+    (Some(kb), beliefs)
+}
+
+/// A world that refuses the next command once a human turn is due, so the
+/// executive stops between two actions and the agent can listen.
+pub struct Interrupting<'w> {
+    world: &'w mut Simulator,
+    until: Option<Time>,
+    /// Robot lines that would wake a waiting `after` turn stop the run too.
+    wake_on: Vec<String>,
+    /// Set when a command was refused.
+    pub interrupted: bool,
+    /// Progress reports produced by the steps, with their times.
+    pub reports: Vec<(f64, String)>,
+}
+
+impl World for Interrupting<'_> {
+    fn now(&self) -> Time {
+        self.world.now()
+    }
+
+    fn execute(&mut self, command: &Command) -> Step {
+        let due = self.until.is_some_and(|t| self.world.now() >= t);
+        let woken = self.reports.iter().any(|(_, r)| self.wake_on.iter().any(|w| contains(r, w)));
+        if due || woken {
+            self.interrupted = true;
+            let now = self.world.now();
+            return Step {
+                command: command.clone(),
+                start: now,
+                end: now,
+                outcome: StepOutcome::Rejected { reason: "interrupted: a human turn is due".into() },
+                observations: Vec::new(),
+            };
+        }
+        let step = self.world.execute(command);
+        let model = self.world.model();
+        let type_of = |name: &str| model.items.iter().find(|i| i.name == name).map(|i| i.type_name.clone());
+        for text in crate::goals::reports(&step, &type_of) {
+            self.reports.push((step.end.seconds(), text));
+        }
+        step
+    }
+
+    fn wait_until(&mut self, time: Time) -> Vec<Observation> {
+        self.world.wait_until(time)
+    }
+}
+
+fn contains(text: &str, needle: &str) -> bool {
+    text.to_lowercase().contains(&needle.to_lowercase())
+}
+
+/// What the agent did with a belief goal: which planner goals and OWQG it
+/// became.
+#[derive(Clone, Debug, Default)]
+struct Submitted {
+    goals: Vec<GoalId>,
+    owqg: Option<usize>,
+}
+
+struct Loop<'k> {
+    dialogue: Dialogue<'k, EngineBeliefs>,
+    goals: GoalManager,
+    problem: OpenProblem,
+    grounder: Grounder,
+    sim: Simulator,
+    model: &'k MapModel,
+    knowledge: Knowledge,
+    transcript: Transcript,
+    submitted: BTreeMap<String, Submitted>,
+    records: BTreeMap<GoalId, GoalRecord>,
+    deadline: Option<f64>,
+    waiting_after: Vec<(usize, HumanTurn)>,
+    timed: Vec<(usize, HumanTurn)>,
+    due: Vec<HumanTurn>,
+    sources: Sources,
+    config: RunConfig,
+    times: StageTimes,
+    dirty: bool,
+    stop: String,
+}
+
+/// Runs a prepared scenario; returns the transcript and the real time per
+/// stage.
+pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
+    let Prepared { scenario, model, kb, beliefs, domain } = prepared;
+    let places = NoMap;
+    let knowledge = Knowledge::of_map(&model);
+    let problem = problem_from_map(&scenario.name, &domain, &export(&model, &knowledge));
+    let sim = Simulator::new(model.clone(), SimConfig { seed: scenario.seed });
+    let mut timed = Vec::new();
+    let mut waiting_after = Vec::new();
+    for (k, t) in scenario.turns.iter().enumerate() {
+        match t.trigger {
+            Trigger::At { .. } => timed.push((k, t.clone())),
+            Trigger::After { .. } => waiting_after.push((k, t.clone())),
+        }
+    }
+    timed.sort_by(|a, b| at_seconds(&a.1).total_cmp(&at_seconds(&b.1)).then(a.0.cmp(&b.0)));
+    let mut l = Loop {
+        dialogue: Dialogue::new(&kb, &places, beliefs),
+        goals: GoalManager::new(),
+        problem,
+        grounder: Grounder::new(domain),
+        sim,
+        model: &model,
+        knowledge,
+        transcript: Transcript { scenario: scenario.name.clone(), title: scenario.title.clone(), ..Transcript::default() },
+        submitted: BTreeMap::new(),
+        records: BTreeMap::new(),
+        deadline: None,
+        waiting_after,
+        timed,
+        due: Vec::new(),
+        sources: Sources::new(),
+        config: config.clone(),
+        times: StageTimes::default(),
+        dirty: false,
+        stop: String::new(),
+    };
+    l.run(scenario.max_seconds);
+    l.finish(&scenario);
+    (l.transcript, l.times)
+}
+
+fn at_seconds(t: &HumanTurn) -> f64 {
+    match t.trigger {
+        Trigger::At { seconds } => seconds,
+        Trigger::After { .. } => 0.0,
+    }
+}
+
+impl Loop<'_> {
+    fn now(&self) -> f64 {
+        self.sim.now().seconds()
+    }
+
+    fn run(&mut self, max_seconds: f64) {
+        loop {
+            if self.now() > max_seconds {
+                self.stop = format!("the time limit of {max_seconds} s was reached");
+                return;
+            }
+            if let Some(turn) = self.next_due() {
+                self.hear(&turn);
+                continue;
+            }
+            if self.dirty {
+                self.act();
+                continue;
+            }
+            match self.timed.first() {
+                Some((_, t)) => {
+                    let at = Time::from_seconds(at_seconds(t));
+                    let _ = self.sim.wait_until(at);
+                }
+                None => {
+                    if self.stop.is_empty() {
+                        self.stop = "nothing left to do and nobody speaks".into();
+                    }
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The next turn to hear now, if any.
+    fn next_due(&mut self) -> Option<HumanTurn> {
+        if !self.due.is_empty() {
+            return Some(self.due.remove(0));
+        }
+        let now = self.now();
+        if self.timed.first().is_some_and(|(_, t)| at_seconds(t) <= now + 1e-9) {
+            return Some(self.timed.remove(0).1);
+        }
+        None
+    }
+
+    fn say(&mut self, text: String) {
+        let mut woken = Vec::new();
+        self.waiting_after.retain(|(_, t)| match &t.trigger {
+            Trigger::After { said } if contains(&text, said) => {
+                woken.push(t.clone());
+                false
+            }
+            _ => true,
+        });
+        self.due.extend(woken);
+        let now = self.now();
+        self.transcript.push(now, EntryKind::Robot { text });
+    }
+
+    fn trace(&mut self, stage: &str, text: String) {
+        if self.config.trace {
+            let now = self.now();
+            self.transcript.push(now, EntryKind::Trace { stage: stage.into(), text });
+        }
+    }
+
+    fn hear(&mut self, turn: &HumanTurn) {
+        let now = self.now();
+        self.transcript.push(now, EntryKind::Human { speaker: turn.speaker.clone(), text: turn.text.clone() });
+        let started = Instant::now();
+        let source = self.sources.add("<turn>", turn.text.clone());
+        let report = self.dialogue.hear(&Sem::sym(&turn.speaker), &turn.text, source);
+        self.times.dialogue += started.elapsed();
+        let mut added = Vec::new();
+        let mut removed = Vec::new();
+        for s in &report.sentences {
+            for c in &s.changes {
+                match c.kind {
+                    ChangeKind::Added => added.push(c.fact.clone()),
+                    ChangeKind::Removed => removed.push(c.fact.clone()),
+                    ChangeKind::Changed => {}
+                }
+                let line = c.to_string();
+                self.trace("belief", line);
+            }
+        }
+        for r in report.replies.clone() {
+            self.say(r);
+        }
+        let started = Instant::now();
+        self.goals.observe(&added, &removed);
+        self.decide();
+        self.times.goals += started.elapsed();
+    }
+
+    fn decide(&mut self) {
+        let decisions = {
+            let ctx = Context { model: self.model, knowledge: &self.knowledge, problem: &self.problem, now: self.now() };
+            self.goals.decide(&ctx)
+        };
+        for d in decisions {
+            self.apply(d);
+        }
+    }
+
+    fn apply(&mut self, decision: Decision) {
+        let now = self.now();
+        match &decision {
+            Decision::Ask(_) | Decision::Say(_) => {}
+            _ => self.transcript.push(now, EntryKind::Goal { text: decision.to_string() }),
+        }
+        match decision {
+            Decision::Ask(q) => {
+                if let Some(text) = self.dialogue.ask(&q) {
+                    self.say(text);
+                }
+            }
+            Decision::Say(text) => self.say(text),
+            Decision::Submit { key, submission } => {
+                let mut entry = Submitted::default();
+                match submission {
+                    Submission::Goal { atom, reward } => {
+                        let id = self.problem.add_goal(Goal { atom, reward: Some(reward), deadline: self.deadline, source: GoalSource::Given });
+                        entry.goals.push(id);
+                    }
+                    Submission::Owqg(mut o) => {
+                        for g in &mut o.goals {
+                            g.deadline = self.deadline;
+                        }
+                        self.problem.add_owqg(o);
+                        entry.owqg = Some(self.problem.owqgs.len() - 1);
+                    }
+                }
+                self.submitted.insert(key.to_string(), entry);
+                self.dirty = true;
+            }
+            Decision::Withdraw { key } => {
+                if let Some(s) = self.submitted.remove(&key.to_string()) {
+                    self.withdraw(&s);
+                    self.dirty = true;
+                }
+            }
+            Decision::Learn(atom) => {
+                let who = atom.args.first().cloned().unwrap_or_default();
+                self.problem.facts.retain(|a| !(a.predicate == "at" && a.args.first() == Some(&who)));
+                self.problem.add_fact(atom);
+                self.dirty = true;
+            }
+            Decision::Deadline(at) => {
+                self.deadline = Some(at);
+                let ids: Vec<GoalId> = self.problem.goals.keys().copied().collect();
+                for id in ids {
+                    self.problem.set_deadline(id, Some(at));
+                }
+                for o in &mut self.problem.owqgs {
+                    for g in &mut o.goals {
+                        g.deadline = Some(at);
+                    }
+                }
+                self.dirty = true;
+            }
+        }
+    }
+
+    fn withdraw(&mut self, s: &Submitted) {
+        for id in &s.goals {
+            self.problem.remove_goal(*id);
+        }
+        if let Some(k) = s.owqg {
+            let open: Vec<_> = self.problem.instances.iter().filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open).map(|(id, _)| *id).collect();
+            for id in open {
+                self.problem.drop_instance(id, "the goal was withdrawn");
+            }
+            let of_owqg: Vec<GoalId> = self
+                .problem
+                .goals
+                .iter()
+                .filter(|(_, g)| matches!(g.source, GoalSource::Owqg { instance } if self.problem.instances.get(&instance).is_some_and(|i| i.owqg == k)))
+                .map(|(id, _)| *id)
+                .collect();
+            for id in of_owqg {
+                self.problem.remove_goal(id);
+            }
+            self.problem.owqgs[k].goals.clear();
+        }
+    }
+
+    /// Runs the executive until it is done or a human turn is due.
+    fn act(&mut self) {
+        let until = self.timed.first().map(|(_, t)| Time::from_seconds(at_seconds(t)));
+        let wake_on: Vec<String> = self
+            .waiting_after
+            .iter()
+            .filter_map(|(_, t)| match &t.trigger {
+                Trigger::After { said } => Some(said.clone()),
+                Trigger::At { .. } => None,
+            })
+            .collect();
+        let started = Instant::now();
+        let mut world = Interrupting { world: &mut self.sim, until, wake_on, interrupted: false, reports: Vec::new() };
+        let execution = execute(&mut world, &mut self.grounder, &mut self.problem, &self.config.exec);
+        let interrupted = world.interrupted;
+        let mut reports = std::mem::take(&mut world.reports);
+        self.times.executive += started.elapsed();
+        self.times.rounds += execution.rounds.len();
+        for event in &execution.events {
+            self.record(event, &mut reports);
+        }
+        for (time, text) in reports {
+            self.say_at(time, text);
+        }
+        for (id, r) in execution.goals {
+            self.records.insert(id, r);
+        }
+        if !interrupted {
+            self.dirty = false;
+            self.stop = execution.stop.to_string();
+            if let StopCause::Rejected { reason, .. } = &execution.stop {
+                self.trace("executive", reason.clone());
+            }
+        }
+    }
+
+    /// Adds an executive event to the transcript, and the reports due
+    /// before it.
+    fn record(&mut self, event: &crate::executive::Event, reports: &mut Vec<(f64, String)>) {
+        use crate::executive::Event;
+        let (time, kind) = match event {
+            Event::Plan { at, reason, steps, skipped, .. } => {
+                (at.seconds(), EntryKind::Plan { reason: reason.to_string(), steps: steps.clone(), skipped: skipped.clone() })
+            }
+            Event::Result { at, command, outcome, observations } => {
+                if outcome.starts_with("rejected: interrupted") {
+                    return;
+                }
+                (at.seconds(), EntryKind::Action { command: command.clone(), outcome: outcome.clone(), observations: observations.clone() })
+            }
+            Event::Update { at, changes } => {
+                let text = changes.join("; ");
+                if self.config.trace {
+                    (at.seconds(), EntryKind::Trace { stage: "update".into(), text })
+                } else {
+                    return;
+                }
+            }
+            Event::Dispatch { .. } | Event::Stop { .. } => return,
+        };
+        while reports.first().is_some_and(|(t, _)| *t <= time + 1e-9) {
+            let (t, text) = reports.remove(0);
+            self.say_at(t, text);
+        }
+        self.transcript.push(time, kind);
+    }
+
+    fn say_at(&mut self, time: f64, text: String) {
+        let before = self.transcript.entries.len();
+        self.say(text);
+        if let Some(e) = self.transcript.entries.get_mut(before) {
+            e.time = time;
+        }
+    }
+
+    fn finish(&mut self, scenario: &Scenario) {
+        let state = self.sim.state();
+        let model = self.sim.model();
+        let mut holdings = Vec::new();
+        for (k, place) in state.items.iter().enumerate() {
+            let name = &model.items[k].name;
+            match place {
+                ItemPlace::With(h) => holdings.push(format!("{} has {name}", model.humans[*h].0)),
+                ItemPlace::Held => holdings.push(format!("{} holds {name}", model.robot)),
+                ItemPlace::At(_) | ItemPlace::Gone => {}
+            }
+        }
+        let said: Vec<String> = self.transcript.robot_lines().map(str::to_string).collect();
+        let mut failed = Vec::new();
+        for e in &scenario.expect {
+            let ok = match e {
+                Expectation::Has { human, item } => holdings.contains(&format!("{human} has {item}")),
+                Expectation::NobodyHas { item } => !holdings.iter().any(|h| h.ends_with(&format!(" has {item}"))),
+                Expectation::Said { text } => said.iter().any(|s| contains(s, text)),
+                Expectation::NotSaid { text } => !said.iter().any(|s| contains(s, text)),
+            };
+            if !ok {
+                failed.push(e.to_string());
+            }
+        }
+        self.transcript.outcome = Outcome {
+            goals: self.records.values().map(ToString::to_string).collect(),
+            holdings,
+            robot_at: model.location_name(state.robot_at).to_string(),
+            end: self.now(),
+            stop: self.stop.clone(),
+            failed_expectations: failed,
+        };
+    }
+}
