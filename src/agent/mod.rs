@@ -249,6 +249,9 @@ struct Loop<'k> {
     config: RunConfig,
     times: StageTimes,
     dirty: bool,
+    /// Set when the goal manager submitted something after the executive
+    /// stopped: run it again.
+    dirty_again: bool,
     stop: String,
 }
 
@@ -288,6 +291,7 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
         config: config.clone(),
         times: StageTimes::default(),
         dirty: false,
+        dirty_again: false,
         stop: String::new(),
     };
     l.run(scenario.max_seconds);
@@ -349,9 +353,13 @@ impl Loop<'_> {
     }
 
     fn say(&mut self, text: String) {
+        // `after` turns are heard in file order: only the first waiting one
+        // listens, so two turns waiting for the same words take turns.
         let mut woken = Vec::new();
+        let mut first = true;
         self.waiting_after.retain(|(_, t)| match &t.trigger {
-            Trigger::After { said } if contains(&text, said) => {
+            _ if !std::mem::replace(&mut first, false) => true,
+            Trigger::After { said } if woken.is_empty() && contains(&text, said) => {
                 woken.push(t.clone());
                 false
             }
@@ -425,6 +433,14 @@ impl Loop<'_> {
                 let mut entry = Submitted::default();
                 match submission {
                     Submission::Goal { atom, reward } => {
+                        // A handover supersedes the fetch goal on the same item.
+                        if let [_, item] = atom.args.as_slice() {
+                            let fetch: Vec<GoalId> = self.problem.goals.iter().filter(|(_, g)| g.atom.predicate == "holding" && g.atom.args.get(1) == Some(item)).map(|(id, _)| *id).collect();
+                            for id in fetch {
+                                self.problem.remove_goal(id);
+                                self.records.remove(&id);
+                            }
+                        }
                         let id = self.problem.add_goal(Goal { atom, reward: Some(reward), deadline: self.deadline, source: GoalSource::Given });
                         entry.goals.push(id);
                     }
@@ -436,8 +452,11 @@ impl Loop<'_> {
                         entry.owqg = Some(self.problem.owqgs.len() - 1);
                     }
                 }
-                self.submitted.insert(key.to_string(), entry);
+                let slot = self.submitted.entry(key.to_string()).or_default();
+                slot.goals.extend(entry.goals);
+                slot.owqg = slot.owqg.or(entry.owqg);
                 self.dirty = true;
+                self.dirty_again = true;
             }
             Decision::Withdraw { key } => {
                 if let Some(s) = self.submitted.remove(&key.to_string()) {
@@ -496,11 +515,13 @@ impl Loop<'_> {
         let wake_on: Vec<String> = self
             .waiting_after
             .iter()
+            .take(1)
             .filter_map(|(_, t)| match &t.trigger {
                 Trigger::After { said } => Some(said.clone()),
                 Trigger::At { .. } => None,
             })
             .collect();
+        self.dirty_again = false;
         let started = Instant::now();
         let mut world = Interrupting { world: &mut self.sim, until, wake_on, interrupted: false, reports: Vec::new() };
         let execution = execute(&mut world, &mut self.grounder, &mut self.problem, &self.config.exec);
@@ -517,7 +538,14 @@ impl Loop<'_> {
         for (id, r) in execution.goals {
             self.records.insert(id, r);
         }
-        if !interrupted {
+        let decisions = {
+            let ctx = Context { model: self.model, knowledge: &self.knowledge, problem: &self.problem, now: self.now() };
+            self.goals.after_execution(&ctx)
+        };
+        for d in decisions {
+            self.apply(d);
+        }
+        if !interrupted && !self.dirty_again {
             self.dirty = false;
             self.stop = execution.stop.to_string();
             if let StopCause::Rejected { reason, .. } = &execution.stop {

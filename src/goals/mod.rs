@@ -210,6 +210,45 @@ impl GoalManager {
         out
     }
 
+    /// After the executive stopped: a delivery whose item the robot holds
+    /// but whose recipient's place is unknown asks where the recipient is;
+    /// once it is known, the handover becomes a goal on the real item.
+    pub fn after_execution(&mut self, ctx: &Context<'_>) -> Vec<Decision> {
+        let mut out = Vec::new();
+        let robot = ctx.model.robot.as_str();
+        let held: Vec<&str> = ctx
+            .problem
+            .facts
+            .iter()
+            .filter(|a| a.predicate == "holding" && a.args.first().map(String::as_str) == Some(robot))
+            .filter_map(|a| a.args.get(1).map(String::as_str))
+            .collect();
+        let submitted: Vec<Sem> = self.goals.values().filter(|(_, st)| *st == GoalState::Submitted).map(|(k, _)| k.clone()).collect();
+        for key in submitted {
+            let Some(("goal", [_, wanted, urgency])) = key.functor() else { continue };
+            let Some(("have", [human, thing])) = wanted.functor() else { continue };
+            let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else { continue };
+            let Some(item) = held.iter().find(|i| ctx.problem.objects.get(**i).is_some_and(|o| ctx.problem.is_subtype(&o.type_name, thing))) else {
+                continue;
+            };
+            let has = Atom::new("has", &[human, item]);
+            if ctx.problem.goals.values().any(|g| g.atom == has) {
+                continue;
+            }
+            let located = ctx.problem.facts.iter().any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
+            if located {
+                let reward = if urgency.as_sym() == Some("high") { HIGH_REWARD } else { NORMAL_REWARD };
+                out.push(Decision::Submit { key: key.clone(), submission: Submission::Goal { atom: has, reward } });
+            } else {
+                let question = Sem::app("itk", vec![Sem::sym("self"), Sem::app("location", vec![Sem::sym(human)])]);
+                if self.asked.insert(question.to_string()) {
+                    out.push(Decision::Ask(question));
+                }
+            }
+        }
+        out
+    }
+
     /// `bel(self, at(H, Place))` → `(at H room)` when the map resolves it.
     fn learn_places(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
         let places: Vec<(String, Sem)> = self
@@ -305,7 +344,12 @@ impl GoalManager {
                 _ => None,
             })
             .or_else(|| self.believed_location(thing));
-        let goal = GoalTemplate { template: Template::parse("has", &[human, "?mk"]), reward: Some(reward), deadline: None };
+        // Where the recipient is matters only once the robot holds the
+        // item: until then, the OWQG fetches it (`holding`), and
+        // [`GoalManager::after_execution`] asks and hands it over.
+        let located = ctx.problem.facts.iter().any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
+        let template = if located { Template::parse("has", &[human, "?mk"]) } else { Template::parse("holding", &[&ctx.model.robot, "?mk"]) };
+        let goal = GoalTemplate { template, reward: Some(reward), deadline: None };
         Ok(Submission::Owqg(open_goal(thing, place.as_ref(), facts, vec![goal], Quantifier::Exists, ctx)))
     }
 
@@ -429,7 +473,9 @@ pub fn reports(step: &Step, type_of: &dyn Fn(&str) -> Option<String>) -> Vec<Str
                     _ => None,
                 })
                 .collect();
-            if found.is_empty() {
+            let seen_known = step.observations.iter().any(|o| matches!(o, Observation::Holds { atom } if atom.predicate == "found"
+                && atom.args.first().and_then(|x| type_of(x)).as_deref() == Some(sought)));
+            if found.is_empty() && !seen_known {
                 out.push(format!("There was no {sought} in this room."));
             }
             for t in found {
