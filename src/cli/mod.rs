@@ -14,6 +14,7 @@ mod query;
 mod why;
 mod plan;
 mod run;
+mod test;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -62,6 +63,8 @@ enum Command {
     Validate(validate::Args),
     /// Run a scenario end to end: dialogue, goals, plans, the simulated world.
     Run(run::Args),
+    /// Run every scenario of a directory and compare with the stored expectations.
+    Test(test::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Run(args) => run::run(args),
+        Command::Test(args) => test::run(args),
     };
     ExitCode::from(status)
 }
