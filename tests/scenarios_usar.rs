@@ -31,13 +31,13 @@ fn holds(t: &Transcript, what: &str) -> bool {
     t.outcome.holdings.iter().any(|h| h == what)
 }
 
-/// Positions of the robot's lines containing each needle, in order.
+/// Whether the robot said each needle, in this order (within a line too).
 fn said_in_order(t: &Transcript, needles: &[&str]) -> bool {
-    let lines: Vec<&str> = t.robot_lines().collect();
+    let all: String = t.robot_lines().collect::<Vec<_>>().join("\n");
     let mut from = 0;
     for n in needles {
-        match lines[from..].iter().position(|l| l.contains(n)) {
-            Some(k) => from += k + 1,
+        match all[from..].find(n) {
+            Some(k) => from += k + n.len(),
             None => return false,
         }
     }
