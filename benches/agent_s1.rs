@@ -16,7 +16,8 @@ fn median(mut v: Vec<Duration>) -> f64 {
 fn main() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s1.scenario");
     let runs = 21;
-    let (mut load, mut total, mut dialogue, mut goals, mut exec) = (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut load, mut total, mut dialogue, mut goals, mut exec) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..runs {
         let started = Instant::now();
         let mut sources = Sources::new();
@@ -35,11 +36,29 @@ fn main() {
         exec.push(times.executive);
     }
     println!("S1, median of {runs} runs (real time, ms):");
-    println!("  load (KB parse + lower + compile, map)  {:8.3}", median(load));
-    println!("  run total                              {:8.3}", median(total.clone()));
-    println!("    dialogue (nl + pragmatics + beliefs)  {:8.3}", median(dialogue));
-    println!("    goal manager                          {:8.3}", median(goals));
-    println!("    executive (plan + act + replan)       {:8.3}", median(exec));
+    println!(
+        "  load (KB parse + lower + compile, map)  {:8.3}",
+        median(load)
+    );
+    println!(
+        "  run total                              {:8.3}",
+        median(total.clone())
+    );
+    println!(
+        "    dialogue (nl + pragmatics + beliefs)  {:8.3}",
+        median(dialogue)
+    );
+    println!(
+        "    goal manager                          {:8.3}",
+        median(goals)
+    );
+    println!(
+        "    executive (plan + act + replan)       {:8.3}",
+        median(exec)
+    );
     let ok = median(total) < 100.0;
-    println!("  goal: whole run under 100 ms: {}", if ok { "met" } else { "NOT met" });
+    println!(
+        "  goal: whole run under 100 ms: {}",
+        if ok { "met" } else { "NOT met" }
+    );
 }

@@ -9,13 +9,19 @@ use cindy::source::Sources;
 use std::path::PathBuf;
 
 fn scenario_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios").join(format!("{name}.scenario"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("domains/usar/scenarios")
+        .join(format!("{name}.scenario"))
 }
 
 fn run_with(name: &str, config: &RunConfig) -> Transcript {
     let mut sources = Sources::new();
     let (prepared, diagnostics) = agent::prepare(&scenario_path(name), &DiskLoader, &mut sources);
-    let errors: Vec<String> = diagnostics.iter().filter(|d| d.is_error()).map(|d| d.message.clone()).collect();
+    let errors: Vec<String> = diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.message.clone())
+        .collect();
     assert!(errors.is_empty(), "{name}: {errors:?}");
     let prepared = prepared.unwrap_or_else(|| panic!("{name} did not load"));
     agent::run(prepared, config).0
@@ -23,7 +29,11 @@ fn run_with(name: &str, config: &RunConfig) -> Transcript {
 
 fn run(name: &str) -> Transcript {
     let t = run_with(name, &RunConfig::default());
-    assert!(t.outcome.failed_expectations.is_empty(), "{name}: {:?}\n{t}", t.outcome.failed_expectations);
+    assert!(
+        t.outcome.failed_expectations.is_empty(),
+        "{name}: {:?}\n{t}",
+        t.outcome.failed_expectations
+    );
     t
 }
 
@@ -65,7 +75,19 @@ snapshot_scenario!(s5_insists, "s5-insists");
 #[test]
 fn s1_questions_come_in_the_papers_order_and_the_commander_gets_the_medkit() {
     let t = run("s1");
-    assert!(said_in_order(&t, &["Should I get one for him?", "I will get one for him", "What does it look like?", "I found a medkit.", "Here is the medkit, Commander Z."]), "{t}");
+    assert!(
+        said_in_order(
+            &t,
+            &[
+                "Should I get one for him?",
+                "I will get one for him",
+                "What does it look like?",
+                "I found a medkit.",
+                "Here is the medkit, Commander Z."
+            ]
+        ),
+        "{t}"
+    );
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
     assert_eq!(t.outcome.robot_at, "room2");
     insta::assert_snapshot!(t.to_string());
@@ -74,14 +96,28 @@ fn s1_questions_come_in_the_papers_order_and_the_commander_gets_the_medkit() {
 #[test]
 fn s1_absent_medkit_is_reported_and_nobody_gets_one() {
     let t = run("s1-medkit-absent");
-    assert!(t.robot_lines().any(|l| l == "There was no medkit in this room."), "{t}");
+    assert!(
+        t.robot_lines()
+            .any(|l| l == "There was no medkit in this room."),
+        "{t}"
+    );
     assert!(t.outcome.holdings.is_empty(), "{t}");
 }
 
 #[test]
 fn s2_searches_rooms_and_delivers() {
     let t = run("s2");
-    assert!(said_in_order(&t, &["Should I get one for him?", "What does it look like?", "Here is the medkit"]), "{t}");
+    assert!(
+        said_in_order(
+            &t,
+            &[
+                "Should I get one for him?",
+                "What does it look like?",
+                "Here is the medkit"
+            ]
+        ),
+        "{t}"
+    );
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
     insta::assert_snapshot!(t.to_string());
 }
@@ -89,7 +125,13 @@ fn s2_searches_rooms_and_delivers() {
 #[test]
 fn s3_finds_both_medkits_and_asks_nothing() {
     let t = run("s3");
-    assert_eq!(t.robot_lines().filter(|l| *l == "I found a medkit.").count(), 2, "{t}");
+    assert_eq!(
+        t.robot_lines()
+            .filter(|l| *l == "I found a medkit.")
+            .count(),
+        2,
+        "{t}"
+    );
     assert!(!t.robot_lines().any(|l| l.contains('?')), "{t}");
     insta::assert_snapshot!(t.to_string());
 }
@@ -105,7 +147,12 @@ fn s4_delivers_the_one_medkit() {
 fn s5_plans_nothing_to_fetch() {
     for name in ["s5", "s5-insists"] {
         let t = run(name);
-        let acted = t.entries.iter().any(|e| matches!(e.kind, agent::EntryKind::Action { .. } | agent::EntryKind::Plan { .. }));
+        let acted = t.entries.iter().any(|e| {
+            matches!(
+                e.kind,
+                agent::EntryKind::Action { .. } | agent::EntryKind::Plan { .. }
+            )
+        });
         assert!(!acted, "{name} planned or acted:\n{t}");
         assert!(t.outcome.holdings.is_empty());
     }
@@ -136,13 +183,24 @@ fn the_stored_expectations_match() {
     // What `cindy test` checks, so `cargo test` catches a stale .expected.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .map(|d| d.filter_map(Result::ok).map(|e| e.path()).filter(|p| p.extension().is_some_and(|x| x == "scenario")).filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned())).collect())
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "scenario"))
+                .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+                .collect()
+        })
         .unwrap_or_default();
     names.sort();
     assert!(names.len() >= 10, "{names:?}");
     for name in names {
         let t = run(&name);
-        let expected = std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_default();
-        assert_eq!(expected, t.to_string(), "{name}: run `cindy test --bless` after checking the diff");
+        let expected =
+            std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_default();
+        assert_eq!(
+            expected,
+            t.to_string(),
+            "{name}: run `cindy test --bless` after checking the diff"
+        );
     }
 }

@@ -28,7 +28,9 @@ use crate::goals::{Context, Decision, GoalManager, Submission};
 use crate::logic::Config;
 use crate::nl::discourse::NoMap;
 use crate::nl::sem::Sem;
-use crate::owq::{Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map};
+use crate::owq::{
+    Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map,
+};
 use crate::sim::engine::ItemPlace;
 use crate::sim::export::{Knowledge, export};
 use crate::sim::{MapModel, SimConfig, Simulator, load_map};
@@ -66,7 +68,11 @@ pub struct RunConfig {
 
 impl Default for RunConfig {
     fn default() -> RunConfig {
-        RunConfig { trace: false, exec: ExecConfig::default(), threshold: 0.5 }
+        RunConfig {
+            trace: false,
+            exec: ExecConfig::default(),
+            threshold: 0.5,
+        }
     }
 }
 
@@ -83,7 +89,13 @@ pub struct StageTimes {
     pub rounds: usize,
 }
 
-fn read(loader: &dyn FileLoader, sources: &mut Sources, path: &Path, why: &str, span: Option<Span>) -> Result<(SourceId, String), Diagnostic> {
+fn read(
+    loader: &dyn FileLoader,
+    sources: &mut Sources,
+    path: &Path,
+    why: &str,
+    span: Option<Span>,
+) -> Result<(SourceId, String), Diagnostic> {
     match loader.load(path) {
         Ok(text) => Ok((sources.add(path.display().to_string(), text.clone()), text)),
         Err(e) => {
@@ -93,8 +105,11 @@ fn read(loader: &dyn FileLoader, sources: &mut Sources, path: &Path, why: &str, 
                 LoadError::NotUtf8 { offset } => format!("not UTF-8 (bad byte at offset {offset})"),
                 LoadError::Io(m) => m,
             };
-            let d = Diagnostic::error(scenario::codes::E_FILE, format!("cannot read the {why} {}: {reason}", path.display()))
-                .with_help("paths in a scenario are relative to the scenario file");
+            let d = Diagnostic::error(
+                scenario::codes::E_FILE,
+                format!("cannot read the {why} {}: {reason}", path.display()),
+            )
+            .with_help("paths in a scenario are relative to the scenario file");
             Err(match span {
                 Some(s) => d.with_primary(s, "named here"),
                 None => d,
@@ -104,7 +119,11 @@ fn read(loader: &dyn FileLoader, sources: &mut Sources, path: &Path, why: &str, 
 }
 
 /// Loads a scenario and everything it names through `loader`.
-pub fn prepare(path: &Path, loader: &dyn FileLoader, sources: &mut Sources) -> (Option<Prepared>, Vec<Diagnostic>) {
+pub fn prepare(
+    path: &Path,
+    loader: &dyn FileLoader,
+    sources: &mut Sources,
+) -> (Option<Prepared>, Vec<Diagnostic>) {
     let (id, text) = match read(loader, sources, path, "scenario", None) {
         Ok(x) => x,
         Err(d) => return (None, vec![d]),
@@ -114,10 +133,16 @@ pub fn prepare(path: &Path, loader: &dyn FileLoader, sources: &mut Sources) -> (
         return (None, diagnostics);
     };
     if scenario.name.is_empty() {
-        scenario.name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        scenario.name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
     }
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let line_of = |needle: &str| text.find(needle).map(|at| Span::new(id, at, at + needle.len()));
+    let line_of = |needle: &str| {
+        text.find(needle)
+            .map(|at| Span::new(id, at, at + needle.len()))
+    };
     // The map, with the scenario's faults added.
     let map_path = base.join(&scenario.map);
     let model = match read(loader, sources, &map_path, "map", line_of(&scenario.map)) {
@@ -139,24 +164,55 @@ pub fn prepare(path: &Path, loader: &dyn FileLoader, sources: &mut Sources) -> (
     if let Some(domain) = &scenario.domain {
         // The executive plans with the USAR domain built into owq; the
         // file is read so a wrong path is reported.
-        if let Err(d) = read(loader, sources, &base.join(domain), "domain", line_of(domain)) {
+        if let Err(d) = read(
+            loader,
+            sources,
+            &base.join(domain),
+            "domain",
+            line_of(domain),
+        ) {
             diagnostics.push(d);
         }
     }
-    let (kb, beliefs) = load_kb(&base.join(&scenario.kb), loader, sources, &mut diagnostics, line_of(&scenario.kb));
+    let (kb, beliefs) = load_kb(
+        &base.join(&scenario.kb),
+        loader,
+        sources,
+        &mut diagnostics,
+        line_of(&scenario.kb),
+    );
     crate::diag::sort(&mut diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
     match (model, kb, beliefs) {
-        (Some(model), Some(kb), Some(beliefs)) => (Some(Prepared { scenario, model, kb, beliefs, domain: Domain::usar() }), diagnostics),
+        (Some(model), Some(kb), Some(beliefs)) => (
+            Some(Prepared {
+                scenario,
+                model,
+                kb,
+                beliefs,
+                domain: Domain::usar(),
+            }),
+            diagnostics,
+        ),
         _ => (None, diagnostics),
     }
 }
 
-fn load_kb(path: &Path, loader: &dyn FileLoader, sources: &mut Sources, diagnostics: &mut Vec<Diagnostic>, span: Option<Span>) -> (Option<DialogueKb>, Option<EngineBeliefs>) {
+fn load_kb(
+    path: &Path,
+    loader: &dyn FileLoader,
+    sources: &mut Sources,
+    diagnostics: &mut Vec<Diagnostic>,
+    span: Option<Span>,
+) -> (Option<DialogueKb>, Option<EngineBeliefs>) {
     let is_file = path.extension().is_some_and(|e| e == "kb");
-    let entry: PathBuf = if is_file { path.to_path_buf() } else { path.join("robot.kb") };
+    let entry: PathBuf = if is_file {
+        path.to_path_buf()
+    } else {
+        path.join("robot.kb")
+    };
     if let Err(d) = read(loader, sources, &entry, "knowledge base", span) {
         diagnostics.push(d.with_note("`kb` names a directory with robot.kb, or a .kb file"));
         return (None, None);
@@ -192,7 +248,10 @@ impl World for Interrupting<'_> {
 
     fn execute(&mut self, command: &Command) -> Step {
         let due = self.until.is_some_and(|t| self.world.now() >= t);
-        let woken = self.reports.iter().any(|(_, r)| self.wake_on.iter().any(|w| contains(r, w)));
+        let woken = self
+            .reports
+            .iter()
+            .any(|(_, r)| self.wake_on.iter().any(|w| contains(r, w)));
         if due || woken {
             self.interrupted = true;
             let now = self.world.now();
@@ -200,13 +259,21 @@ impl World for Interrupting<'_> {
                 command: command.clone(),
                 start: now,
                 end: now,
-                outcome: StepOutcome::Rejected { reason: "interrupted: a human turn is due".into() },
+                outcome: StepOutcome::Rejected {
+                    reason: "interrupted: a human turn is due".into(),
+                },
                 observations: Vec::new(),
             };
         }
         let step = self.world.execute(command);
         let model = self.world.model();
-        let type_of = |name: &str| model.items.iter().find(|i| i.name == name).map(|i| i.type_name.clone());
+        let type_of = |name: &str| {
+            model
+                .items
+                .iter()
+                .find(|i| i.name == name)
+                .map(|i| i.type_name.clone())
+        };
         for text in crate::goals::reports(&step, &type_of) {
             self.reports.push((step.end.seconds(), text));
         }
@@ -258,11 +325,22 @@ struct Loop<'k> {
 /// Runs a prepared scenario; returns the transcript and the real time per
 /// stage.
 pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
-    let Prepared { scenario, model, kb, beliefs, domain } = prepared;
+    let Prepared {
+        scenario,
+        model,
+        kb,
+        beliefs,
+        domain,
+    } = prepared;
     let places = NoMap;
     let knowledge = Knowledge::of_map(&model);
     let problem = problem_from_map(&scenario.name, &domain, &export(&model, &knowledge));
-    let sim = Simulator::new(model.clone(), SimConfig { seed: scenario.seed });
+    let sim = Simulator::new(
+        model.clone(),
+        SimConfig {
+            seed: scenario.seed,
+        },
+    );
     let mut timed = Vec::new();
     let mut waiting_after = Vec::new();
     for (k, t) in scenario.turns.iter().enumerate() {
@@ -271,7 +349,11 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
             Trigger::After { .. } => waiting_after.push((k, t.clone())),
         }
     }
-    timed.sort_by(|a, b| at_seconds(&a.1).total_cmp(&at_seconds(&b.1)).then(a.0.cmp(&b.0)));
+    timed.sort_by(|a, b| {
+        at_seconds(&a.1)
+            .total_cmp(&at_seconds(&b.1))
+            .then(a.0.cmp(&b.0))
+    });
     let mut l = Loop {
         dialogue: Dialogue::new(&kb, &places, beliefs),
         goals: GoalManager::new(),
@@ -280,7 +362,11 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
         sim,
         model: &model,
         knowledge,
-        transcript: Transcript { scenario: scenario.name.clone(), title: scenario.title.clone(), ..Transcript::default() },
+        transcript: Transcript {
+            scenario: scenario.name.clone(),
+            title: scenario.title.clone(),
+            ..Transcript::default()
+        },
         submitted: BTreeMap::new(),
         records: BTreeMap::new(),
         deadline: None,
@@ -346,7 +432,11 @@ impl Loop<'_> {
             return Some(self.due.remove(0));
         }
         let now = self.now();
-        if self.timed.first().is_some_and(|(_, t)| at_seconds(t) <= now + 1e-9) {
+        if self
+            .timed
+            .first()
+            .is_some_and(|(_, t)| at_seconds(t) <= now + 1e-9)
+        {
             return Some(self.timed.remove(0).1);
         }
         None
@@ -373,16 +463,30 @@ impl Loop<'_> {
     fn trace(&mut self, stage: &str, text: String) {
         if self.config.trace {
             let now = self.now();
-            self.transcript.push(now, EntryKind::Trace { stage: stage.into(), text });
+            self.transcript.push(
+                now,
+                EntryKind::Trace {
+                    stage: stage.into(),
+                    text,
+                },
+            );
         }
     }
 
     fn hear(&mut self, turn: &HumanTurn) {
         let now = self.now();
-        self.transcript.push(now, EntryKind::Human { speaker: turn.speaker.clone(), text: turn.text.clone() });
+        self.transcript.push(
+            now,
+            EntryKind::Human {
+                speaker: turn.speaker.clone(),
+                text: turn.text.clone(),
+            },
+        );
         let started = Instant::now();
         let source = self.sources.add("<turn>", turn.text.clone());
-        let report = self.dialogue.hear(&Sem::sym(&turn.speaker), &turn.text, source);
+        let report = self
+            .dialogue
+            .hear(&Sem::sym(&turn.speaker), &turn.text, source);
         self.times.dialogue += started.elapsed();
         let mut added = Vec::new();
         let mut removed = Vec::new();
@@ -408,7 +512,12 @@ impl Loop<'_> {
 
     fn decide(&mut self) {
         let decisions = {
-            let ctx = Context { model: self.model, knowledge: &self.knowledge, problem: &self.problem, now: self.now() };
+            let ctx = Context {
+                model: self.model,
+                knowledge: &self.knowledge,
+                problem: &self.problem,
+                now: self.now(),
+            };
             self.goals.decide(&ctx)
         };
         for d in decisions {
@@ -420,7 +529,12 @@ impl Loop<'_> {
         let now = self.now();
         match &decision {
             Decision::Ask(_) | Decision::Say(_) => {}
-            _ => self.transcript.push(now, EntryKind::Goal { text: decision.to_string() }),
+            _ => self.transcript.push(
+                now,
+                EntryKind::Goal {
+                    text: decision.to_string(),
+                },
+            ),
         }
         match decision {
             Decision::Ask(q) => {
@@ -435,13 +549,27 @@ impl Loop<'_> {
                     Submission::Goal { atom, reward } => {
                         // A handover supersedes the fetch goal on the same item.
                         if let [_, item] = atom.args.as_slice() {
-                            let fetch: Vec<GoalId> = self.problem.goals.iter().filter(|(_, g)| g.atom.predicate == "holding" && g.atom.args.get(1) == Some(item)).map(|(id, _)| *id).collect();
+                            let fetch: Vec<GoalId> = self
+                                .problem
+                                .goals
+                                .iter()
+                                .filter(|(_, g)| {
+                                    g.atom.predicate == "holding"
+                                        && g.atom.args.get(1) == Some(item)
+                                })
+                                .map(|(id, _)| *id)
+                                .collect();
                             for id in fetch {
                                 self.problem.remove_goal(id);
                                 self.records.remove(&id);
                             }
                         }
-                        let id = self.problem.add_goal(Goal { atom, reward: Some(reward), deadline: self.deadline, source: GoalSource::Given });
+                        let id = self.problem.add_goal(Goal {
+                            atom,
+                            reward: Some(reward),
+                            deadline: self.deadline,
+                            source: GoalSource::Given,
+                        });
                         entry.goals.push(id);
                     }
                     Submission::Owqg(mut o) => {
@@ -466,7 +594,9 @@ impl Loop<'_> {
             }
             Decision::Learn(atom) => {
                 let who = atom.args.first().cloned().unwrap_or_default();
-                self.problem.facts.retain(|a| !(a.predicate == "at" && a.args.first() == Some(&who)));
+                self.problem
+                    .facts
+                    .retain(|a| !(a.predicate == "at" && a.args.first() == Some(&who)));
                 self.problem.add_fact(atom);
                 self.dirty = true;
             }
@@ -491,7 +621,13 @@ impl Loop<'_> {
             self.problem.remove_goal(*id);
         }
         if let Some(k) = s.owqg {
-            let open: Vec<_> = self.problem.instances.iter().filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open).map(|(id, _)| *id).collect();
+            let open: Vec<_> = self
+                .problem
+                .instances
+                .iter()
+                .filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open)
+                .map(|(id, _)| *id)
+                .collect();
             for id in open {
                 self.problem.drop_instance(id, "the goal was withdrawn");
             }
@@ -511,7 +647,10 @@ impl Loop<'_> {
 
     /// Runs the executive until it is done or a human turn is due.
     fn act(&mut self) {
-        let until = self.timed.first().map(|(_, t)| Time::from_seconds(at_seconds(t)));
+        let until = self
+            .timed
+            .first()
+            .map(|(_, t)| Time::from_seconds(at_seconds(t)));
         let wake_on: Vec<String> = self
             .waiting_after
             .iter()
@@ -523,8 +662,19 @@ impl Loop<'_> {
             .collect();
         self.dirty_again = false;
         let started = Instant::now();
-        let mut world = Interrupting { world: &mut self.sim, until, wake_on, interrupted: false, reports: Vec::new() };
-        let execution = execute(&mut world, &mut self.grounder, &mut self.problem, &self.config.exec);
+        let mut world = Interrupting {
+            world: &mut self.sim,
+            until,
+            wake_on,
+            interrupted: false,
+            reports: Vec::new(),
+        };
+        let execution = execute(
+            &mut world,
+            &mut self.grounder,
+            &mut self.problem,
+            &self.config.exec,
+        );
         let interrupted = world.interrupted;
         let mut reports = std::mem::take(&mut world.reports);
         self.times.executive += started.elapsed();
@@ -539,7 +689,12 @@ impl Loop<'_> {
             self.records.insert(id, r);
         }
         let decisions = {
-            let ctx = Context { model: self.model, knowledge: &self.knowledge, problem: &self.problem, now: self.now() };
+            let ctx = Context {
+                model: self.model,
+                knowledge: &self.knowledge,
+                problem: &self.problem,
+                now: self.now(),
+            };
             self.goals.after_execution(&ctx)
         };
         for d in decisions {
@@ -559,19 +714,48 @@ impl Loop<'_> {
     fn record(&mut self, event: &crate::executive::Event, reports: &mut Vec<(f64, String)>) {
         use crate::executive::Event;
         let (time, kind) = match event {
-            Event::Plan { at, reason, steps, skipped, .. } => {
-                (at.seconds(), EntryKind::Plan { reason: reason.to_string(), steps: steps.clone(), skipped: skipped.clone() })
-            }
-            Event::Result { at, command, outcome, observations } => {
+            Event::Plan {
+                at,
+                reason,
+                steps,
+                skipped,
+                ..
+            } => (
+                at.seconds(),
+                EntryKind::Plan {
+                    reason: reason.to_string(),
+                    steps: steps.clone(),
+                    skipped: skipped.clone(),
+                },
+            ),
+            Event::Result {
+                at,
+                command,
+                outcome,
+                observations,
+            } => {
                 if outcome.starts_with("rejected: interrupted") {
                     return;
                 }
-                (at.seconds(), EntryKind::Action { command: command.clone(), outcome: outcome.clone(), observations: observations.clone() })
+                (
+                    at.seconds(),
+                    EntryKind::Action {
+                        command: command.clone(),
+                        outcome: outcome.clone(),
+                        observations: observations.clone(),
+                    },
+                )
             }
             Event::Update { at, changes } => {
                 let text = changes.join("; ");
                 if self.config.trace {
-                    (at.seconds(), EntryKind::Trace { stage: "update".into(), text })
+                    (
+                        at.seconds(),
+                        EntryKind::Trace {
+                            stage: "update".into(),
+                            text,
+                        },
+                    )
                 } else {
                     return;
                 }
@@ -609,8 +793,12 @@ impl Loop<'_> {
         let mut failed = Vec::new();
         for e in &scenario.expect {
             let ok = match e {
-                Expectation::Has { human, item } => holdings.contains(&format!("{human} has {item}")),
-                Expectation::NobodyHas { item } => !holdings.iter().any(|h| h.ends_with(&format!(" has {item}"))),
+                Expectation::Has { human, item } => {
+                    holdings.contains(&format!("{human} has {item}"))
+                }
+                Expectation::NobodyHas { item } => !holdings
+                    .iter()
+                    .any(|h| h.ends_with(&format!(" has {item}"))),
                 Expectation::Said { text } => said.iter().any(|s| contains(s, text)),
                 Expectation::NotSaid { text } => !said.iter().any(|s| contains(s, text)),
             };

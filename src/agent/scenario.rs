@@ -152,7 +152,13 @@ pub struct Scenario {
 /// Parses a scenario file. Returns the scenario (when the required
 /// directives are there) and every problem found.
 pub fn parse_scenario(text: &str, source: SourceId) -> (Option<Scenario>, Vec<Diagnostic>) {
-    let mut p = Parser { source, diagnostics: Vec::new(), scenario: Scenario::empty(), map: None, kb: None };
+    let mut p = Parser {
+        source,
+        diagnostics: Vec::new(),
+        scenario: Scenario::empty(),
+        map: None,
+        kb: None,
+    };
     let mut fault_text = String::with_capacity(text.len());
     let mut offset = 0;
     for line in text.split_inclusive('\n') {
@@ -186,9 +192,19 @@ pub fn parse_scenario(text: &str, source: SourceId) -> (Option<Scenario>, Vec<Di
             for (what, missing) in [("map", map.is_none()), ("kb", kb.is_none())] {
                 if missing {
                     diagnostics.push(
-                        Diagnostic::error(codes::E_MISSING, format!("the scenario has no `{what}` line"))
-                            .with_primary(end, format!("expected a `{what} PATH` line"))
-                            .with_help(format!("add e.g. `{}`", if what == "map" { "map ../maps/s1.map" } else { "kb ../../../kb" })),
+                        Diagnostic::error(
+                            codes::E_MISSING,
+                            format!("the scenario has no `{what}` line"),
+                        )
+                        .with_primary(end, format!("expected a `{what} PATH` line"))
+                        .with_help(format!(
+                            "add e.g. `{}`",
+                            if what == "map" {
+                                "map ../maps/s1.map"
+                            } else {
+                                "kb ../../../kb"
+                            }
+                        )),
                     );
                 }
             }
@@ -229,7 +245,11 @@ impl Parser {
     }
 
     fn error(&mut self, code: &'static str, span: Span, message: String, label: &str, help: &str) {
-        self.diagnostics.push(Diagnostic::error(code, message).with_primary(span, label).with_help(help));
+        self.diagnostics.push(
+            Diagnostic::error(code, message)
+                .with_primary(span, label)
+                .with_help(help),
+        );
     }
 
     /// Handles one line; returns whether it is a fault line.
@@ -240,7 +260,9 @@ impl Parser {
         if trimmed.is_empty() || trimmed.starts_with('#') {
             return false;
         }
-        let (word, rest) = trimmed.split_once(char::is_whitespace).unwrap_or((trimmed, ""));
+        let (word, rest) = trimmed
+            .split_once(char::is_whitespace)
+            .unwrap_or((trimmed, ""));
         let rest = rest.trim();
         let rest_at = start + trimmed.len() - rest.len();
         let whole = self.span(start, trimmed.len());
@@ -308,11 +330,29 @@ impl Parser {
         false
     }
 
-    fn path(&mut self, word: &str, rest: &str, whole: Span, slot: fn(&mut Parser) -> &mut Option<String>) {
+    fn path(
+        &mut self,
+        word: &str,
+        rest: &str,
+        whole: Span,
+        slot: fn(&mut Parser) -> &mut Option<String>,
+    ) {
         if rest.is_empty() {
-            self.error(codes::E_ARGUMENT, whole, format!("`{word}` needs a path"), "expected a path after it", "paths are relative to the scenario file");
+            self.error(
+                codes::E_ARGUMENT,
+                whole,
+                format!("`{word}` needs a path"),
+                "expected a path after it",
+                "paths are relative to the scenario file",
+            );
         } else if slot(self).is_some() {
-            self.error(codes::E_DUPLICATE, whole, format!("a second `{word}` line"), "the first one counts", "remove one of them");
+            self.error(
+                codes::E_DUPLICATE,
+                whole,
+                format!("a second `{word}` line"),
+                "the first one counts",
+                "remove one of them",
+            );
         } else {
             *slot(self) = Some(rest.to_string());
         }
@@ -321,15 +361,30 @@ impl Parser {
     fn turn(&mut self, trigger: Trigger, turn: &str, at: usize, whole: Span) {
         let (speaker, text) = match turn.split_once(':') {
             Some(("H", text)) => ("cmdrX".to_string(), text.trim()),
-            Some((who, text)) if !who.is_empty() && who.chars().all(|c| c.is_ascii_alphanumeric()) => (who.to_string(), text.trim()),
+            Some((who, text))
+                if !who.is_empty() && who.chars().all(|c| c.is_ascii_alphanumeric()) =>
+            {
+                (who.to_string(), text.trim())
+            }
             _ => ("cmdrX".to_string(), turn),
         };
         if text.is_empty() {
-            self.error(codes::E_EMPTY_TURN, whole, "the turn says nothing".into(), "expected `H: what the human says`", "write the human's words after `H:`");
+            self.error(
+                codes::E_EMPTY_TURN,
+                whole,
+                "the turn says nothing".into(),
+                "expected `H: what the human says`",
+                "write the human's words after `H:`",
+            );
             return;
         }
         let span = self.span(at, turn.len());
-        self.scenario.turns.push(HumanTurn { trigger, speaker, text: text.to_string(), span });
+        self.scenario.turns.push(HumanTurn {
+            trigger,
+            speaker,
+            text: text.to_string(),
+            span,
+        });
     }
 
     fn expect(&mut self, rest: &str, at: usize, whole: Span) {
@@ -337,8 +392,13 @@ impl Parser {
         let words: Vec<&str> = args.split_whitespace().collect();
         let text = quoted(args.trim()).map(|(t, _)| t.to_string());
         let e = match (kind, words.as_slice(), text) {
-            ("has", [human, item], _) => Some(Expectation::Has { human: human.to_string(), item: item.to_string() }),
-            ("nobody-has", [item], _) => Some(Expectation::NobodyHas { item: item.to_string() }),
+            ("has", [human, item], _) => Some(Expectation::Has {
+                human: human.to_string(),
+                item: item.to_string(),
+            }),
+            ("nobody-has", [item], _) => Some(Expectation::NobodyHas {
+                item: item.to_string(),
+            }),
             ("said", _, Some(text)) => Some(Expectation::Said { text }),
             ("not-said", _, Some(text)) => Some(Expectation::NotSaid { text }),
             _ => None,
@@ -346,7 +406,11 @@ impl Parser {
         match e {
             Some(e) => self.scenario.expect.push(e),
             None => {
-                let span = if rest.is_empty() { whole } else { self.span(at, rest.len()) };
+                let span = if rest.is_empty() {
+                    whole
+                } else {
+                    self.span(at, rest.len())
+                };
                 self.error(codes::E_ARGUMENT, span, format!("cannot read the expectation `{rest}`"), "expected an expectation", "write `expect has HUMAN ITEM`, `expect nobody-has ITEM`, `expect said \"TEXT\"` or `expect not-said \"TEXT\"`");
             }
         }
@@ -388,9 +452,15 @@ mod tests {
 
     #[test]
     fn bad_lines_are_reported_and_parsing_goes_on() {
-        let (s, d) = parse_scenario("mapp x\nat soon H: hi\nafter nothing\nexpect has\n", SourceId(0));
+        let (s, d) = parse_scenario(
+            "mapp x\nat soon H: hi\nafter nothing\nexpect has\n",
+            SourceId(0),
+        );
         assert!(s.is_none());
         let codes: Vec<&str> = d.iter().map(|d| d.code).collect();
-        assert_eq!(codes, ["E1101", "E1102", "E1102", "E1102", "E1103", "E1103"]);
+        assert_eq!(
+            codes,
+            ["E1101", "E1102", "E1102", "E1102", "E1103", "E1103"]
+        );
     }
 }

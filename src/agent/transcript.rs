@@ -111,7 +111,8 @@ impl Transcript {
     /// The transcript without trace lines.
     pub fn without_trace(&self) -> Transcript {
         let mut t = self.clone();
-        t.entries.retain(|e| !matches!(e.kind, EntryKind::Trace { .. }));
+        t.entries
+            .retain(|e| !matches!(e.kind, EntryKind::Trace { .. }));
         t
     }
 }
@@ -132,10 +133,16 @@ impl fmt::Display for Entry {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let t = stamp(self.time);
         match &self.kind {
-            EntryKind::Human { speaker, text } => writeln!(f, "{t}  {}: {text}", speaker_name(speaker)),
+            EntryKind::Human { speaker, text } => {
+                writeln!(f, "{t}  {}: {text}", speaker_name(speaker))
+            }
             EntryKind::Robot { text } => writeln!(f, "{t}  Cindy: {text}"),
             EntryKind::Goal { text } => writeln!(f, "{t}    [goals] {text}"),
-            EntryKind::Plan { reason, steps, skipped } => {
+            EntryKind::Plan {
+                reason,
+                steps,
+                skipped,
+            } => {
                 if steps.is_empty() && skipped.is_empty() {
                     return writeln!(f, "{t}    [plan] {reason}: nothing left to do");
                 }
@@ -148,7 +155,11 @@ impl fmt::Display for Entry {
                 }
                 Ok(())
             }
-            EntryKind::Action { command, outcome, observations } => {
+            EntryKind::Action {
+                command,
+                outcome,
+                observations,
+            } => {
                 writeln!(f, "{t}    [act] {command} {outcome}")?;
                 for o in observations {
                     writeln!(f, "               sees {o}")?;
@@ -174,7 +185,11 @@ impl fmt::Display for Transcript {
 
 impl fmt::Display for Outcome {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "outcome after {:.1} s of simulated time ({}):", self.end, self.stop)?;
+        writeln!(
+            f,
+            "outcome after {:.1} s of simulated time ({}):",
+            self.end, self.stop
+        )?;
         writeln!(f, "  robot at {}", self.robot_at)?;
         if self.holdings.is_empty() {
             writeln!(f, "  nobody holds anything")?;

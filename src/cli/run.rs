@@ -31,7 +31,12 @@ pub struct Args {
 
 /// Loads and runs a scenario; `Err` carries the exit status after the
 /// diagnostics were printed.
-pub fn run_scenario(path: &Path, config: &RunConfig, seed: Option<u64>, format: Format) -> Result<(Transcript, agent::StageTimes), u8> {
+pub fn run_scenario(
+    path: &Path,
+    config: &RunConfig,
+    seed: Option<u64>,
+    format: Format,
+) -> Result<(Transcript, agent::StageTimes), u8> {
     let mut sources = Sources::new();
     let (prepared, diagnostics) = agent::prepare(path, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
@@ -48,7 +53,10 @@ pub fn run_scenario(path: &Path, config: &RunConfig, seed: Option<u64>, format: 
 
 /// Runs `cindy run`.
 pub fn run(args: Args) -> u8 {
-    let config = RunConfig { trace: args.trace, ..RunConfig::default() };
+    let config = RunConfig {
+        trace: args.trace,
+        ..RunConfig::default()
+    };
     let (transcript, times) = match run_scenario(&args.scenario, &config, args.seed, args.format) {
         Ok(t) => t,
         Err(code) => return code,
@@ -72,5 +80,9 @@ pub fn run(args: Args) -> u8 {
             times.rounds
         );
     }
-    if transcript.outcome.failed_expectations.is_empty() { EXIT_OK } else { EXIT_ERRORS }
+    if transcript.outcome.failed_expectations.is_empty() {
+        EXIT_OK
+    } else {
+        EXIT_ERRORS
+    }
 }

@@ -24,7 +24,8 @@ pub struct Args {
 
 /// The scenario files of `dir`, sorted.
 fn scenarios(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let entries =
+        std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())
@@ -74,7 +75,8 @@ pub fn run(args: Args) -> u8 {
     let (mut passed, mut failed, mut blessed) = (0, 0, 0);
     for path in &files {
         let name = path.display();
-        let Ok((transcript, _)) = run_scenario(path, &RunConfig::default(), None, Format::Human) else {
+        let Ok((transcript, _)) = run_scenario(path, &RunConfig::default(), None, Format::Human)
+        else {
             println!("FAIL {name}: the scenario does not load");
             failed += 1;
             continue;
@@ -96,7 +98,10 @@ pub fn run(args: Args) -> u8 {
         match expected {
             _ if broken => {
                 failed += 1;
-                println!("FAIL {name}: {}", transcript.outcome.failed_expectations.join("; "));
+                println!(
+                    "FAIL {name}: {}",
+                    transcript.outcome.failed_expectations.join("; ")
+                );
             }
             _ if args.bless => passed += 1,
             Some(e) if e == actual => {
@@ -105,14 +110,28 @@ pub fn run(args: Args) -> u8 {
             }
             Some(e) => {
                 failed += 1;
-                println!("FAIL {name}: the transcript differs from {}\n{}", expected_path.display(), diff(&e, &actual));
+                println!(
+                    "FAIL {name}: the transcript differs from {}\n{}",
+                    expected_path.display(),
+                    diff(&e, &actual)
+                );
             }
             None => {
                 failed += 1;
-                println!("FAIL {name}: no {} (run `cindy test --bless` to accept the output)", expected_path.display());
+                println!(
+                    "FAIL {name}: no {} (run `cindy test --bless` to accept the output)",
+                    expected_path.display()
+                );
             }
         }
     }
-    println!("{passed} passed, {failed} failed{}", if args.bless { format!(", {blessed} blessed") } else { String::new() });
+    println!(
+        "{passed} passed, {failed} failed{}",
+        if args.bless {
+            format!(", {blessed} blessed")
+        } else {
+            String::new()
+        }
+    );
     if failed == 0 { EXIT_OK } else { EXIT_ERRORS }
 }

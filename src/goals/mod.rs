@@ -23,9 +23,9 @@
 
 use crate::nl::sem::Sem;
 use crate::owq::{GoalTemplate, OpenProblem, Owqg, Quantifier, Template};
+use crate::sim::MapModel;
 use crate::sim::describe::{Place, Resolution, resolve};
 use crate::sim::export::Knowledge;
-use crate::sim::MapModel;
 use crate::world::{Atom, Observation, Outcome as StepOutcome, Step};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -176,7 +176,12 @@ impl GoalManager {
     /// Decides what to do now.
     pub fn decide(&mut self, ctx: &Context<'_>) -> Vec<Decision> {
         let mut out = Vec::new();
-        let gone: Vec<String> = self.goals.keys().filter(|k| !self.beliefs.contains_key(*k)).cloned().collect();
+        let gone: Vec<String> = self
+            .goals
+            .keys()
+            .filter(|k| !self.beliefs.contains_key(*k))
+            .cloned()
+            .collect();
         for text in gone {
             if let Some((key, GoalState::Submitted)) = self.goals.remove(&text) {
                 out.push(Decision::Withdraw { key });
@@ -184,14 +189,24 @@ impl GoalManager {
         }
         self.learn_places(ctx, &mut out);
         self.learn_deadline(ctx, &mut out);
-        let candidates: Vec<Sem> = self.beliefs.values().filter(|b| is_own_goal(b)).cloned().collect();
+        let candidates: Vec<Sem> = self
+            .beliefs
+            .values()
+            .filter(|b| is_own_goal(b))
+            .cloned()
+            .collect();
         for key in candidates {
-            if let Some((_, GoalState::Submitted | GoalState::Refused(_))) = self.goals.get(&key.to_string()) {
+            if let Some((_, GoalState::Submitted | GoalState::Refused(_))) =
+                self.goals.get(&key.to_string())
+            {
                 continue;
             }
             let state = match self.compile(&key, ctx) {
                 Ok(submission) => {
-                    out.push(Decision::Submit { key: key.clone(), submission });
+                    out.push(Decision::Submit {
+                        key: key.clone(),
+                        submission,
+                    });
                     GoalState::Submitted
                 }
                 Err(Blocked::Missing(question)) => {
@@ -220,27 +235,61 @@ impl GoalManager {
             .problem
             .facts
             .iter()
-            .filter(|a| a.predicate == "holding" && a.args.first().map(String::as_str) == Some(robot))
+            .filter(|a| {
+                a.predicate == "holding" && a.args.first().map(String::as_str) == Some(robot)
+            })
             .filter_map(|a| a.args.get(1).map(String::as_str))
             .collect();
-        let submitted: Vec<Sem> = self.goals.values().filter(|(_, st)| *st == GoalState::Submitted).map(|(k, _)| k.clone()).collect();
+        let submitted: Vec<Sem> = self
+            .goals
+            .values()
+            .filter(|(_, st)| *st == GoalState::Submitted)
+            .map(|(k, _)| k.clone())
+            .collect();
         for key in submitted {
-            let Some(("goal", [_, wanted, urgency])) = key.functor() else { continue };
-            let Some(("have", [human, thing])) = wanted.functor() else { continue };
-            let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else { continue };
-            let Some(item) = held.iter().find(|i| ctx.problem.objects.get(**i).is_some_and(|o| ctx.problem.is_subtype(&o.type_name, thing))) else {
+            let Some(("goal", [_, wanted, urgency])) = key.functor() else {
+                continue;
+            };
+            let Some(("have", [human, thing])) = wanted.functor() else {
+                continue;
+            };
+            let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else {
+                continue;
+            };
+            let Some(item) = held.iter().find(|i| {
+                ctx.problem
+                    .objects
+                    .get(**i)
+                    .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, thing))
+            }) else {
                 continue;
             };
             let has = Atom::new("has", &[human, item]);
             if ctx.problem.goals.values().any(|g| g.atom == has) {
                 continue;
             }
-            let located = ctx.problem.facts.iter().any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
+            let located =
+                ctx.problem.facts.iter().any(|a| {
+                    a.predicate == "at" && a.args.first().map(String::as_str) == Some(human)
+                });
             if located {
-                let reward = if urgency.as_sym() == Some("high") { HIGH_REWARD } else { NORMAL_REWARD };
-                out.push(Decision::Submit { key: key.clone(), submission: Submission::Goal { atom: has, reward } });
+                let reward = if urgency.as_sym() == Some("high") {
+                    HIGH_REWARD
+                } else {
+                    NORMAL_REWARD
+                };
+                out.push(Decision::Submit {
+                    key: key.clone(),
+                    submission: Submission::Goal { atom: has, reward },
+                });
             } else {
-                let question = Sem::app("itk", vec![Sem::sym("self"), Sem::app("location", vec![Sem::sym(human)])]);
+                let question = Sem::app(
+                    "itk",
+                    vec![
+                        Sem::sym("self"),
+                        Sem::app("location", vec![Sem::sym(human)]),
+                    ],
+                );
                 if self.asked.insert(question.to_string()) {
                     out.push(Decision::Ask(question));
                 }
@@ -255,15 +304,24 @@ impl GoalManager {
             .beliefs
             .values()
             .filter_map(|b| match b.functor() {
-                Some(("bel", [me, inner])) if me.as_sym() == Some("self") => match inner.functor() {
-                    Some(("at", [who, place])) => who.as_sym().map(|w| (w.to_string(), place.clone())),
-                    _ => None,
-                },
+                Some(("bel", [me, inner])) if me.as_sym() == Some("self") => {
+                    match inner.functor() {
+                        Some(("at", [who, place])) => {
+                            who.as_sym().map(|w| (w.to_string(), place.clone()))
+                        }
+                        _ => None,
+                    }
+                }
                 _ => None,
             })
             .collect();
         for (who, place) in places {
-            if !ctx.problem.objects.get(&who).is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "human")) {
+            if !ctx
+                .problem
+                .objects
+                .get(&who)
+                .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "human"))
+            {
                 continue;
             }
             if let Some([room]) = resolve_place(&place, ctx).as_deref() {
@@ -279,7 +337,9 @@ impl GoalManager {
     fn learn_deadline(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
         let found = self.beliefs.values().find_map(|b| match b.functor() {
             Some(("bel", [_, inner])) => match inner.functor() {
-                Some(("deadline", [amount, unit])) => Some((inner.to_string(), amount.clone(), unit.clone())),
+                Some(("deadline", [amount, unit])) => {
+                    Some((inner.to_string(), amount.clone(), unit.clone()))
+                }
                 _ => None,
             },
             _ => None,
@@ -310,7 +370,9 @@ impl GoalManager {
     /// The goal as a submission, or what blocks it.
     fn compile(&self, key: &Sem, ctx: &Context<'_>) -> Result<Submission, Blocked> {
         let Some(("goal", [_, wanted, urgency])) = key.functor() else {
-            return Err(Blocked::Refused(format!("I do not understand the goal {key}.")));
+            return Err(Blocked::Refused(format!(
+                "I do not understand the goal {key}."
+            )));
         };
         let reward = match urgency.as_sym() {
             Some("high") => HIGH_REWARD,
@@ -319,23 +381,48 @@ impl GoalManager {
         match wanted.functor() {
             Some(("have", [human, thing])) => self.delivery(key, human, thing, reward, ctx),
             Some(("found_all", [kind])) => self.find_all(kind, reward, ctx),
-            _ => Err(Blocked::Refused(format!("I do not know how to achieve {wanted}."))),
+            _ => Err(Blocked::Refused(format!(
+                "I do not know how to achieve {wanted}."
+            ))),
         }
     }
 
-    fn delivery(&self, key: &Sem, human: &Sem, thing: &Sem, reward: f64, ctx: &Context<'_>) -> Result<Submission, Blocked> {
+    fn delivery(
+        &self,
+        key: &Sem,
+        human: &Sem,
+        thing: &Sem,
+        reward: f64,
+        ctx: &Context<'_>,
+    ) -> Result<Submission, Blocked> {
         let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else {
-            return Err(Blocked::Refused("I cannot tell who should get what.".into()));
+            return Err(Blocked::Refused(
+                "I cannot tell who should get what.".into(),
+            ));
         };
-        if ctx.problem.objects.get(thing).is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "item")) {
-            return Ok(Submission::Goal { atom: Atom::new("has", &[human, thing]), reward });
+        if ctx
+            .problem
+            .objects
+            .get(thing)
+            .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "item"))
+        {
+            return Ok(Submission::Goal {
+                atom: Atom::new("has", &[human, thing]),
+                reward,
+            });
         }
-        let is_item_type = ctx.problem.types.contains_key(thing) && ctx.problem.is_subtype(thing, "item");
+        let is_item_type =
+            ctx.problem.types.contains_key(thing) && ctx.problem.is_subtype(thing, "item");
         if !is_item_type && !self.holds(&Sem::app("transportable", vec![Sem::sym(thing)])) {
-            return Err(Blocked::Refused(format!("I do not know a {thing} I could fetch, so I will not look for one.")));
+            return Err(Blocked::Refused(format!(
+                "I do not know a {thing} I could fetch, so I will not look for one."
+            )));
         }
         let facts = self.descriptor(thing)?;
-        let owqg = Sem::app("owqg", key.functor().map(|(_, a)| a.to_vec()).unwrap_or_default());
+        let owqg = Sem::app(
+            "owqg",
+            key.functor().map(|(_, a)| a.to_vec()).unwrap_or_default(),
+        );
         let place = self
             .beliefs
             .values()
@@ -347,10 +434,29 @@ impl GoalManager {
         // Where the recipient is matters only once the robot holds the
         // item: until then, the OWQG fetches it (`holding`), and
         // [`GoalManager::after_execution`] asks and hands it over.
-        let located = ctx.problem.facts.iter().any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
-        let template = if located { Template::parse("has", &[human, "?mk"]) } else { Template::parse("holding", &[&ctx.model.robot, "?mk"]) };
-        let goal = GoalTemplate { template, reward: Some(reward), deadline: None };
-        Ok(Submission::Owqg(open_goal(thing, place.as_ref(), facts, vec![goal], Quantifier::Exists, ctx)))
+        let located = ctx
+            .problem
+            .facts
+            .iter()
+            .any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
+        let template = if located {
+            Template::parse("has", &[human, "?mk"])
+        } else {
+            Template::parse("holding", &[&ctx.model.robot, "?mk"])
+        };
+        let goal = GoalTemplate {
+            template,
+            reward: Some(reward),
+            deadline: None,
+        };
+        Ok(Submission::Owqg(open_goal(
+            thing,
+            place.as_ref(),
+            facts,
+            vec![goal],
+            Quantifier::Exists,
+            ctx,
+        )))
     }
 
     fn find_all(&self, kind: &Sem, reward: f64, ctx: &Context<'_>) -> Result<Submission, Blocked> {
@@ -358,7 +464,11 @@ impl GoalManager {
             return Err(Blocked::Refused(format!("I do not know what {kind} is.")));
         };
         let facts = self.descriptor(thing)?;
-        let goal = GoalTemplate { template: Template::parse("found", &["?mk", "?r"]), reward: Some(reward), deadline: None };
+        let goal = GoalTemplate {
+            template: Template::parse("found", &["?mk", "?r"]),
+            reward: Some(reward),
+            deadline: None,
+        };
         let mut owqg = open_goal(thing, None, facts, vec![goal], Quantifier::Forall, ctx);
         owqg.quantifier = Quantifier::Forall;
         Ok(Submission::Owqg(owqg))
@@ -395,7 +505,10 @@ impl GoalManager {
             }
         }
         if facts.is_empty() {
-            return Err(Blocked::Missing(Sem::app("itk", vec![Sem::sym("self"), Sem::app("looks", vec![Sem::sym(thing)])])));
+            return Err(Blocked::Missing(Sem::app(
+                "itk",
+                vec![Sem::sym("self"), Sem::app("looks", vec![Sem::sym(thing)])],
+            )));
         }
         Ok(facts)
     }
@@ -412,11 +525,21 @@ fn is_own_goal(b: &Sem) -> bool {
 }
 
 /// An OWQG sensing for `thing` at `place` (or in every room).
-fn open_goal(thing: &str, place: Option<&Sem>, facts: Vec<Template>, goals: Vec<GoalTemplate>, quantifier: Quantifier, ctx: &Context<'_>) -> Owqg {
+fn open_goal(
+    thing: &str,
+    place: Option<&Sem>,
+    facts: Vec<Template>,
+    goals: Vec<GoalTemplate>,
+    quantifier: Quantifier,
+    ctx: &Context<'_>,
+) -> Owqg {
     let rooms = place.and_then(|p| resolve_place(p, ctx));
     let (over, closure) = match rooms.as_deref() {
         Some([room]) => (Vec::new(), Template::parse("lookedfor", &["?mk", room])),
-        _ => (vec![("r".to_string(), "room".to_string())], Template::parse("lookedfor", &["?mk", "?r"])),
+        _ => (
+            vec![("r".to_string(), "room".to_string())],
+            Template::parse("lookedfor", &["?mk", "?r"]),
+        ),
     };
     Owqg {
         quantifier,
@@ -431,7 +554,9 @@ fn open_goal(thing: &str, place: Option<&Sem>, facts: Vec<Template>, goals: Vec<
 /// The rooms a described place can be, by the robot's map; `None` when the
 /// map cannot tell.
 fn resolve_place(place: &Sem, ctx: &Context<'_>) -> Option<Vec<String>> {
-    let robot_at = ctx.problem.facts.iter().find(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(ctx.model.robot.as_str()))?;
+    let robot_at = ctx.problem.facts.iter().find(|a| {
+        a.predicate == "at" && a.args.first().map(String::as_str) == Some(ctx.model.robot.as_str())
+    })?;
     let here = ctx.model.topology.find(robot_at.args.get(1)?)?;
     let description = match place.functor() {
         Some(("described", [_, what])) => what,
@@ -441,7 +566,9 @@ fn resolve_place(place: &Sem, ctx: &Context<'_>) -> Option<Vec<String>> {
         Some(("contains", [who])) if who.as_sym() == Some("self") => Place::RobotIsIn,
         Some(("end_of", [_])) => Place::EndOfHallway { hallway: None },
         Some(("has", [door, colour])) if door.as_sym() == Some("door") => match colour.functor() {
-            Some(("hascolor", [c])) => Place::WithDoor { colour: c.as_sym()?.to_string() },
+            Some(("hascolor", [c])) => Place::WithDoor {
+                colour: c.as_sym()?.to_string(),
+            },
             _ => return None,
         },
         _ => return None,
@@ -469,12 +596,16 @@ pub fn reports(step: &Step, type_of: &dyn Fn(&str) -> Option<String>) -> Vec<Str
                 .observations
                 .iter()
                 .filter_map(|o| match o {
-                    Observation::NewObject { type_name, .. } if type_name == sought => Some(type_name.as_str()),
+                    Observation::NewObject { type_name, .. } if type_name == sought => {
+                        Some(type_name.as_str())
+                    }
                     _ => None,
                 })
                 .collect();
-            let seen_known = step.observations.iter().any(|o| matches!(o, Observation::Holds { atom } if atom.predicate == "found"
-                && atom.args.first().and_then(|x| type_of(x)).as_deref() == Some(sought)));
+            let seen_known = step.observations.iter().any(|o| {
+                matches!(o, Observation::Holds { atom } if atom.predicate == "found"
+                && atom.args.first().and_then(|x| type_of(x)).as_deref() == Some(sought))
+            });
             if found.is_empty() && !seen_known {
                 out.push(format!("There was no {sought} in this room."));
             }
