@@ -89,6 +89,8 @@ pub fn main() -> ExitCode {
         Command::Validate(args) => validate::run(args),
         Command::Run(args) => run::run(args),
         Command::Test(args) => test::run(args),
+        Command::Query(args) => query::run(args),
+        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }

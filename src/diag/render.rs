@@ -7,18 +7,54 @@ use serde::Serialize;
 
 /// Renders every diagnostic for a terminal (or, with `color == false`, for
 /// snapshots and pipes).
+///
+/// The ariadne source cache is built once for the whole batch, and only from
+/// the texts the diagnostics point into: a run with thousands of findings
+/// must not copy every loaded file once per finding.
 pub fn render(diagnostics: &[Diagnostic], sources: &Sources, color: bool) -> String {
+    let mut cache = source_cache(diagnostics, sources);
     diagnostics
         .iter()
-        .map(|d| render_one(d, sources, color))
+        .map(|d| render_with(d, sources, color, &mut cache))
         .collect()
 }
 
 /// Renders one diagnostic.
 pub fn render_one(diagnostic: &Diagnostic, sources: &Sources, color: bool) -> String {
+    let mut cache = source_cache(std::slice::from_ref(diagnostic), sources);
+    render_with(diagnostic, sources, color, &mut cache)
+}
+
+/// An ariadne cache of the texts that `diagnostics` label.
+fn source_cache(diagnostics: &[Diagnostic], sources: &Sources) -> impl ariadne::Cache<String> {
+    let mut wanted: Vec<_> = diagnostics
+        .iter()
+        .flat_map(|d| d.labels.iter().map(|l| l.span.source))
+        .collect();
+    wanted.sort();
+    wanted.dedup();
+    ariadne::sources(wanted.into_iter().map(|id| {
+        let file = sources.get(id);
+        (file.name.clone(), file.text.clone())
+    }))
+}
+
+fn render_with(
+    diagnostic: &Diagnostic,
+    sources: &Sources,
+    color: bool,
+    cache: &mut impl ariadne::Cache<String>,
+) -> String {
     let Some(primary) = diagnostic.primary_span() else {
         return render_without_span(diagnostic);
     };
+    if diagnostic
+        .labels
+        .iter()
+        .any(|l| labelled_line_len(l, sources) > MAX_SNIPPET_LINE)
+    {
+        return render_located(diagnostic, sources);
+    }
     let kind = match diagnostic.severity {
         Severity::Error => ReportKind::Error,
         Severity::Warning => ReportKind::Warning,
@@ -47,11 +83,6 @@ pub fn render_one(diagnostic: &Diagnostic, sources: &Sources, color: bool) -> St
     for note in &diagnostic.notes {
         report = report.with_note(note);
     }
-    let cache = ariadne::sources(
-        sources
-            .iter()
-            .map(|(_, f)| (f.name.clone(), f.text.clone())),
-    );
     let mut out = Vec::new();
     if report.finish().write(cache, &mut out).is_err() {
         return render_without_span(diagnostic);
@@ -66,6 +97,52 @@ fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
     let start = (label.span.start as usize).min(len);
     let end = (label.span.end as usize).clamp(start, len);
     start..end
+}
+
+/// Longest source line (in bytes) shown as a snippet. A diagnostic on a
+/// 10 MB single-line file must not print 10 MB: past this it is rendered
+/// with positions only.
+const MAX_SNIPPET_LINE: usize = 1000;
+
+/// Length in bytes of the longest line a label touches.
+fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
+    let text = &sources.get(label.span.source).text;
+    let range = clamp(label, sources);
+    let start = text[..range.start].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[range.end..]
+        .find('\n')
+        .map_or(text.len(), |i| range.end + i);
+    end - start
+}
+
+/// The compact form for labels on very long lines: `file:line:col` and the
+/// label's message, no snippet.
+fn render_located(d: &Diagnostic, sources: &Sources) -> String {
+    let kind = match d.severity {
+        Severity::Error => "Error",
+        Severity::Warning => "Warning",
+        Severity::Note => "Advice",
+    };
+    let mut out = format!("[{}] {kind}: {}\n", d.code, d.message);
+    for label in &d.labels {
+        let file = sources.get(label.span.source);
+        let (line, column) = file.line_col(label.span.start as usize);
+        out.push_str(&format!(
+            "   --> {}:{line}:{column} (line too long to show)",
+            file.name
+        ));
+        if !label.message.is_empty() {
+            out.push_str(&format!(": {}", label.message));
+        }
+        out.push('\n');
+    }
+    if let Some(help) = &d.help {
+        out.push_str(&format!("    help: {help}\n"));
+    }
+    for note in &d.notes {
+        out.push_str(&format!("    note: {note}\n"));
+    }
+    out
 }
 
 fn render_without_span(d: &Diagnostic) -> String {
@@ -170,6 +247,19 @@ mod tests {
         assert!(text.contains("E0001"), "{text}");
         assert!(text.contains("a.kb:1:11"), "{text}");
         assert!(text.contains("not bound in the body"), "{text}");
+    }
+
+    #[test]
+    fn a_label_on_a_huge_line_shows_its_position_not_the_line() {
+        let mut sources = Sources::new();
+        let text = format!("{} oops", "a".repeat(10_000));
+        let id = sources.add("big.kb", text);
+        let d =
+            Diagnostic::error("E0001", "bad").with_primary(Span::new(id, 10_001, 10_005), "here");
+        let out = render(&[d], &sources, false);
+        assert!(out.len() < 300, "{out}");
+        assert!(out.contains("big.kb:1:10002"), "{out}");
+        assert!(out.contains("here"), "{out}");
     }
 
     #[test]

@@ -24,10 +24,8 @@ pub enum View {
 /// One derivation found by a plan.
 #[derive(Clone, Debug)]
 pub struct Emission {
-    /// The derived fact (after adoption gating).
+    /// The derived fact.
     pub fact: TermId,
-    /// The head before gating (equal to `fact` unless gated into `itk`).
-    pub head: TermId,
     /// Confidence of the derivation.
     pub conf: Conf,
     /// Rule index.
@@ -60,10 +58,6 @@ pub struct RunCfg<'a> {
     pub gone: &'a FxHashSet<TermId>,
     /// The view.
     pub view: View,
-    /// Adoption threshold on belief; below it heads become `itk(self, P)`.
-    pub threshold: f64,
-    /// `itk` functor and `self` for gating.
-    pub itk: (super::term::Sym, TermId),
     /// Term depth limit.
     pub max_depth: u32,
     /// Term size limit.
@@ -109,6 +103,11 @@ struct Join<'a, 'b> {
 }
 
 impl Join<'_, '_> {
+    /// Visibility of a fact found in a relation or index (always stored).
+    fn visible_stored(&self, fact: TermId) -> bool {
+        self.cfg.view == View::Old || self.cfg.gone.is_empty() || !self.cfg.gone.contains(&fact)
+    }
+
     fn visible(&self, fact: TermId) -> bool {
         match self.db.get(fact) {
             None => false,
@@ -164,11 +163,11 @@ impl Join<'_, '_> {
             } => {
                 let db = self.db;
                 let facts = match index {
-                    Some((id, srcs)) => db.bucket(*id, &key(srcs, frame)),
+                    Some((id, srcs)) => db.bucket(self.store, *id, &key(srcs, frame)),
                     None => db.relation(*pred),
                 };
                 for &fact in facts {
-                    if !self.visible(fact) || !matches(self.store, pat, fact, frame) {
+                    if !self.visible_stored(fact) || !matches(self.store, pat, fact, frame) {
                         continue;
                     }
                     self.premises[*slot as usize] = fact;
@@ -221,18 +220,18 @@ impl Join<'_, '_> {
         index: &Option<(usize, Vec<KeySrc>)>,
         frame: &mut [TermId],
     ) -> bool {
-        if index.is_none() {
-            if let Some(t) = ground(self.store, pat, frame) {
-                return self.visible(t);
-            }
+        if index.is_none()
+            && let Some(t) = ground(self.store, pat, frame)
+        {
+            return self.visible(t);
         }
         let facts = match index {
-            Some((id, srcs)) => self.db.bucket(*id, &key(srcs, frame)),
+            Some((id, srcs)) => self.db.bucket(self.store, *id, &key(srcs, frame)),
             None => self.db.relation(pred),
         };
         facts
             .iter()
-            .any(|&f| self.visible(f) && matches(self.store, pat, f, frame))
+            .any(|&f| self.visible_stored(f) && matches(self.store, pat, f, frame))
     }
 
     fn emit(&mut self, frame: &mut [TermId], conf: Conf) -> Result<(), TermLimitHit> {
@@ -249,15 +248,8 @@ impl Join<'_, '_> {
                     term: head,
                 });
             }
-            let fact = if conf.lo < self.cfg.threshold {
-                let (itk, me) = self.cfg.itk;
-                self.store.intern(Term::App(itk, vec![me, head].into()))
-            } else {
-                head
-            };
             self.out.items.push(Emission {
-                fact,
-                head,
+                fact: head,
                 conf,
                 rule: self.rule_id,
                 start,
@@ -281,14 +273,19 @@ impl Join<'_, '_> {
                 Arg::Out(_) => None,
             });
         }
-        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i] {
+        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i]
+        {
             Arg::In(_) => vals[i] == Some(value),
             Arg::Out(p) => matches(store, p, value, frame),
         };
-        let Some(t) = vals.get(match b {
-            Builtin::Arg => 1,
-            _ => 0,
-        }).copied().flatten() else {
+        let Some(t) = vals
+            .get(match b {
+                Builtin::Arg => 1,
+                _ => 0,
+            })
+            .copied()
+            .flatten()
+        else {
             return false;
         };
         match b {
@@ -300,10 +297,12 @@ impl Join<'_, '_> {
                 let (name, arity) = match self.store.get(t).clone() {
                     Term::App(f, a) => (f, a.len()),
                     Term::Sym(s) => (s, 0),
-                    _ => return out(self.store, frame, 1, t) && {
-                        let zero = self.store.int(0);
-                        out(self.store, frame, 2, zero)
-                    },
+                    _ => {
+                        return out(self.store, frame, 1, t) && {
+                            let zero = self.store.int(0);
+                            out(self.store, frame, 2, zero)
+                        };
+                    }
                 };
                 let f = self.store.intern(Term::Sym(name));
                 let n = self.store.int(arity as i64);
@@ -387,11 +386,18 @@ pub fn eval(store: &mut TermStore, e: &Expr, frame: &[TermId]) -> Option<TermId>
         Expr::Var(v) => Some(frame[*v as usize]),
         Expr::Const(t) => Some(*t),
         Expr::App(f, args) => {
+            let mut small = [TermId(0); 8];
+            if args.len() <= small.len() {
+                for (slot, a) in small.iter_mut().zip(args.iter()) {
+                    *slot = eval(store, a, frame)?;
+                }
+                return Some(store.intern_app(*f, &small[..args.len()]));
+            }
             let mut ids = Vec::with_capacity(args.len());
             for a in args.iter() {
                 ids.push(eval(store, a, frame)?);
             }
-            Some(store.intern(Term::App(*f, ids.into())))
+            Some(store.intern_app(*f, &ids))
         }
         Expr::Arith(op, a, b) => {
             let x = eval(store, a, frame).and_then(|t| store.number(t))?;

@@ -258,7 +258,14 @@ impl<'a> RuleBuilder<'a> {
                 let (l, r) = (self.from_ast(lhs), self.from_ast(rhs));
                 Pat::Arith(*op, Box::new(l), Box::new(r))
             }
-            TermKind::Neg(a) => Pat::Neg(Box::new(self.from_ast(a))),
+            TermKind::Neg(a) => match a.kind {
+                TermKind::Integer(i) => match i.checked_neg() {
+                    Some(n) => self.int(n),
+                    None => Pat::Neg(Box::new(self.from_ast(a))),
+                },
+                TermKind::Decimal(d) => Pat::Const(self.store.float(-d)),
+                _ => Pat::Neg(Box::new(self.from_ast(a))),
+            },
             TermKind::Set(items) => {
                 let args = items.iter().map(|a| self.from_ast(a)).collect();
                 self.app("set", args)
@@ -277,12 +284,10 @@ impl<'a> RuleBuilder<'a> {
         let p = self.pat(text);
         let lit = match p {
             Pat::Var(v) => BodyLit::Holds(v),
-            p => match p.pred(self.store).map(|q| {
-                (
-                    Builtin::find(self.store.name(q.name), q.arity as usize),
-                    q,
-                )
-            }) {
+            p => match p
+                .pred(self.store)
+                .map(|q| (Builtin::find(self.store.name(q.name), q.arity as usize), q))
+            {
                 Some((Some(b), _)) => match p {
                     Pat::App(_, args) => BodyLit::Builtin(b, args),
                     _ => BodyLit::Pos(p),
