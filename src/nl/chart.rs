@@ -33,7 +33,12 @@ pub struct ChartLimits {
 
 impl Default for ChartLimits {
     fn default() -> ChartLimits {
-        ChartLimits { edges_per_cell: 24, max_tokens: 40, reduce_steps: 4000, max_category_size: 7 }
+        ChartLimits {
+            edges_per_cell: 24,
+            max_tokens: 40,
+            reduce_steps: 4000,
+            max_category_size: 7,
+        }
     }
 }
 
@@ -89,7 +94,15 @@ pub struct Edge {
 }
 
 impl Edge {
-    fn leaf(start: usize, end: usize, entry: &LexEntry, text: String, cost: u32, guesses: Vec<Sem>, guess: Option<String>) -> Edge {
+    fn leaf(
+        start: usize,
+        end: usize,
+        entry: &LexEntry,
+        text: String,
+        cost: u32,
+        guesses: Vec<Sem>,
+        guess: Option<String>,
+    ) -> Edge {
         Edge {
             start,
             end,
@@ -97,7 +110,12 @@ impl Edge {
             sem: entry.sem.clone(),
             cost,
             guesses,
-            derivation: Derivation::Leaf { text, guess, family: entry.family.clone(), proper: entry.proper },
+            derivation: Derivation::Leaf {
+                text,
+                guess,
+                family: entry.family.clone(),
+                proper: entry.proper,
+            },
         }
     }
 }
@@ -121,8 +139,14 @@ impl fmt::Display for Edge {
     /// A bracketed derivation: `(< Commander Z:np (> needs:(s[dcl]\np)/np medkit:np))`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.derivation {
-            Derivation::Leaf { text, guess: None, .. } => write!(f, "{text}:{}", self.category),
-            Derivation::Leaf { text, guess: Some(kind), .. } => write!(f, "{text}?{kind}:{}", self.category),
+            Derivation::Leaf {
+                text, guess: None, ..
+            } => write!(f, "{text}:{}", self.category),
+            Derivation::Leaf {
+                text,
+                guess: Some(kind),
+                ..
+            } => write!(f, "{text}?{kind}:{}", self.category),
             Derivation::Binary { rule, left, right } => write!(f, "({rule} {left} {right})"),
             Derivation::Unary { rule, child } => write!(f, "({rule} {child} => {})", self.category),
         }
@@ -153,7 +177,10 @@ pub enum ChartResult {
 pub fn parse(tokens: &[Token], lexicon: &Lexicon, limits: &ChartLimits) -> ChartResult {
     let n = tokens.len();
     if n == 0 {
-        return ChartResult::Failed { unusable: Vec::new(), reason: "empty sentence".into() };
+        return ChartResult::Failed {
+            unusable: Vec::new(),
+            reason: "empty sentence".into(),
+        };
     }
     if n > limits.max_tokens {
         return ChartResult::Failed {
@@ -183,11 +210,22 @@ struct Chart<'l> {
 
 impl<'l> Chart<'l> {
     fn new(n: usize, limits: &'l ChartLimits) -> Chart<'l> {
-        Chart { cells: vec![vec![Vec::new(); n + 1]; n + 1], limits, fresh: 0 }
+        Chart {
+            cells: vec![vec![Vec::new(); n + 1]; n + 1],
+            limits,
+            fresh: 0,
+        }
     }
 
     fn cell(&self, start: usize, end: usize) -> &[Rc<Edge>] {
         &self.cells[start][end]
+    }
+
+    /// Whether the cell already holds as many edges as it may, none dearer
+    /// than `cost` (so an edge of that cost would not get in).
+    fn is_full_for(&self, start: usize, end: usize, cost: u32) -> bool {
+        let cell = &self.cells[start][end];
+        cell.len() >= self.limits.edges_per_cell && cell.last().is_some_and(|e| e.cost <= cost)
     }
 
     /// Adds an edge unless an equal or cheaper one with the same category
@@ -195,7 +233,10 @@ impl<'l> Chart<'l> {
     fn add(&mut self, edge: Edge) -> bool {
         let limit = self.limits.edges_per_cell;
         let cell = &mut self.cells[edge.start][edge.end];
-        if let Some(pos) = cell.iter().position(|e| e.category == edge.category && e.sem == edge.sem) {
+        if let Some(pos) = cell
+            .iter()
+            .position(|e| e.category == edge.category && e.sem == edge.sem)
+        {
             if cell[pos].cost <= edge.cost {
                 return false;
             }
@@ -217,14 +258,31 @@ fn lexical_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>) {
     for start in 0..n {
         for len in 1..=lexicon.longest_form().min(n - start) {
             let words = &tokens[start..start + len];
-            if words.iter().any(|t| t.kind != TokenKind::Word && t.kind != TokenKind::Number) {
+            if words
+                .iter()
+                .any(|t| t.kind != TokenKind::Word && t.kind != TokenKind::Number)
+            {
                 break;
             }
             let form = words.iter().map(Token::lower).collect::<Vec<_>>().join(" ");
-            let text = words.iter().map(|t| t.text.as_str()).collect::<Vec<_>>().join(" ");
+            let text = words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
             for entry in lexicon.lookup(&form) {
-                chart.add(Edge::leaf(start, start + len, entry, text.clone(), 1, Vec::new(), None));
-                covered[start..start + len].iter_mut().for_each(|c| *c = true);
+                chart.add(Edge::leaf(
+                    start,
+                    start + len,
+                    entry,
+                    text.clone(),
+                    1,
+                    Vec::new(),
+                    None,
+                ));
+                covered[start..start + len]
+                    .iter_mut()
+                    .for_each(|c| *c = true);
             }
         }
         title_edges(tokens, start, lexicon, chart, &mut covered);
@@ -233,7 +291,13 @@ fn lexical_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>) {
 }
 
 /// "Commander Z": a title and a capitalised word make a name constant.
-fn title_edges(tokens: &[Token], start: usize, lexicon: &Lexicon, chart: &mut Chart<'_>, covered: &mut [bool]) {
+fn title_edges(
+    tokens: &[Token],
+    start: usize,
+    lexicon: &Lexicon,
+    chart: &mut Chart<'_>,
+    covered: &mut [bool],
+) {
     let (Some(title_tok), Some(name_tok)) = (tokens.get(start), tokens.get(start + 1)) else {
         return;
     };
@@ -250,7 +314,15 @@ fn title_edges(tokens: &[Token], start: usize, lexicon: &Lexicon, chart: &mut Ch
     ];
     let text = format!("{} {}", title_tok.text, name_tok.text);
     for entry in name_entries(lexicon, &constant) {
-        chart.add(Edge::leaf(start, start + 2, &entry, text.clone(), 1, guesses.clone(), Some("name".into())));
+        chart.add(Edge::leaf(
+            start,
+            start + 2,
+            &entry,
+            text.clone(),
+            1,
+            guesses.clone(),
+            Some("name".into()),
+        ));
     }
     covered[start] = true;
     covered[start + 1] = true;
@@ -285,17 +357,45 @@ fn guess_edges(tokens: &[Token], lexicon: &Lexicon, chart: &mut Chart<'_>, cover
                 continue;
             }
             let sem = guessed_meaning(token, &rule.kind);
-            add_guess(chart, lexicon, start, start + 1, token.text.clone(), sem, &rule.kind, &rule.family, rule.cost);
+            add_guess(
+                chart,
+                lexicon,
+                start,
+                start + 1,
+                token.text.clone(),
+                sem,
+                &rule.kind,
+                &rule.family,
+                rule.cost,
+            );
         }
         // Multi-word new nouns.
         let mut end = start + 1;
-        while end < n && !covered[end] && tokens[end].kind == TokenKind::Word && !tokens[end].is_capitalised() {
+        while end < n
+            && !covered[end]
+            && tokens[end].kind == TokenKind::Word
+            && !tokens[end].is_capitalised()
+        {
             end += 1;
             let words = &tokens[start..end];
             let name = words.iter().map(Token::lower).collect::<Vec<_>>().join("_");
-            let text = words.iter().map(|t| t.text.as_str()).collect::<Vec<_>>().join(" ");
+            let text = words
+                .iter()
+                .map(|t| t.text.as_str())
+                .collect::<Vec<_>>()
+                .join(" ");
             for rule in lexicon.guess_rules().iter().filter(|r| r.kind == "noun") {
-                add_guess(chart, lexicon, start, end, text.clone(), Sem::Sym(name.clone()), "noun", &rule.family, rule.cost);
+                add_guess(
+                    chart,
+                    lexicon,
+                    start,
+                    end,
+                    text.clone(),
+                    Sem::Sym(name.clone()),
+                    "noun",
+                    &rule.family,
+                    rule.cost,
+                );
             }
         }
     }
@@ -306,7 +406,10 @@ fn guessed_meaning(token: &Token, kind: &str) -> Sem {
         ("number", Ok(i)) => Sem::Int(i),
         ("name", _) => {
             let mut chars = token.text.chars();
-            let first = chars.next().map(|c| c.to_lowercase().to_string()).unwrap_or_default();
+            let first = chars
+                .next()
+                .map(|c| c.to_lowercase().to_string())
+                .unwrap_or_default();
             Sem::Sym(format!("{first}{}", chars.as_str()))
         }
         _ => Sem::Sym(token.lower().replace(['\'', '’', '-'], "_")),
@@ -314,94 +417,192 @@ fn guessed_meaning(token: &Token, kind: &str) -> Sem {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn add_guess(chart: &mut Chart<'_>, lexicon: &Lexicon, start: usize, end: usize, text: String, sem: Sem, kind: &str, family: &str, cost: u32) {
-    let guesses = vec![Sem::app("guessed", vec![sem.clone(), Sem::sym(kind)])];
+fn add_guess(
+    chart: &mut Chart<'_>,
+    lexicon: &Lexicon,
+    start: usize,
+    end: usize,
+    text: String,
+    sem: Sem,
+    kind: &str,
+    family: &str,
+    cost: u32,
+) {
+    // A number is what it says: nothing to record.
+    let record = |s: &Sem| {
+        if kind == "number" {
+            Vec::new()
+        } else {
+            vec![Sem::app("guessed", vec![s.clone(), Sem::sym(kind)])]
+        }
+    };
     for entry in lexicon.instantiate(&text, family, &sem, kind == "name") {
-        chart.add(Edge::leaf(start, end, &entry, text.clone(), cost, guesses.clone(), Some(kind.to_string())));
+        chart.add(Edge::leaf(
+            start,
+            end,
+            &entry,
+            text.clone(),
+            cost,
+            record(&sem),
+            Some(kind.to_string()),
+        ));
+    }
+    // "fire extinguishers": also the inflected form of a new noun
+    // "fire extinguisher", through the lexicon's inflection rules.
+    let Sem::Sym(name) = &sem else {
+        return;
+    };
+    for (from, suffix, to) in lexicon.inflections() {
+        if from != family {
+            continue;
+        }
+        if let Some(stem) = name.strip_suffix(suffix.as_str()).filter(|s| s.len() > 1) {
+            let stem = Sem::Sym(stem.to_string());
+            for entry in lexicon.instantiate(&text, to, &stem, false) {
+                chart.add(Edge::leaf(
+                    start,
+                    end,
+                    &entry,
+                    text.clone(),
+                    cost,
+                    record(&stem),
+                    Some(kind.to_string()),
+                ));
+            }
+        }
     }
 }
 
 fn combine_span(start: usize, end: usize, chart: &mut Chart<'_>) {
-    let mut new_edges = Vec::new();
-    let mut fresh = chart.fresh;
+    let mut candidates = Vec::new();
     for split in start + 1..end {
         for left in chart.cell(start, split) {
             for right in chart.cell(split, end) {
-                combine(left, right, chart.limits, &mut fresh, &mut new_edges);
+                combine(left, right, chart.limits, &mut candidates);
             }
         }
     }
-    chart.fresh = fresh;
-    for edge in new_edges {
-        chart.add(edge);
+    // Meanings are built cheapest first, and only while the cell has room:
+    // most combinations are never reduced.
+    candidates.sort_by_key(|c| c.cost);
+    for c in candidates {
+        if chart.is_full_for(start, end, c.cost) {
+            break;
+        }
+        chart.fresh += 1;
+        let sem = match c.rule {
+            ">" => Sem::Apply(Box::new(c.left.sem.clone()), Box::new(c.right.sem.clone())),
+            "<" => Sem::Apply(Box::new(c.right.sem.clone()), Box::new(c.left.sem.clone())),
+            ">B" => compose(&c.left.sem, &c.right.sem, chart.fresh),
+            _ => compose(&c.right.sem, &c.left.sem, chart.fresh),
+        };
+        let Ok(sem) = sem.into_normal(chart.limits.reduce_steps) else {
+            continue;
+        };
+        let mut guesses = c.left.guesses.clone();
+        guesses.extend(c.right.guesses.iter().cloned());
+        chart.add(Edge {
+            start,
+            end,
+            category: c.category,
+            sem,
+            cost: c.cost,
+            guesses,
+            derivation: Derivation::Binary {
+                rule: c.rule,
+                left: c.left,
+                right: c.right,
+            },
+        });
     }
 }
 
+/// A combination whose meaning is not built yet.
+struct Candidate {
+    rule: &'static str,
+    category: Category,
+    cost: u32,
+    left: Rc<Edge>,
+    right: Rc<Edge>,
+}
+
+/// Whether the edge was built by this binary rule.
+fn built_by(edge: &Edge, rule: &str) -> bool {
+    matches!(&edge.derivation, Derivation::Binary { rule: r, .. } if *r == rule)
+}
+
 /// Tries every binary rule on two adjacent edges.
-fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, fresh: &mut u32, out: &mut Vec<Edge>) {
+///
+/// Eisner's normal form keeps out derivations that only differ in
+/// bracketing: the result of a forward composition is never the functor of
+/// a further forward rule (and likewise backward), which loses no meaning
+/// and saves most of the work on long noun phrases. A type-raised subject
+/// applied to its verb phrase means what backward application already
+/// built, so raised edges only compose.
+fn combine(left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Vec<Candidate>) {
+    let cost = left.cost + right.cost;
+    let mut push = |rule, category: Category| {
+        out.push(Candidate {
+            rule,
+            category,
+            cost,
+            left: left.clone(),
+            right: right.clone(),
+        });
+    };
     let mut b = Bindings::new();
-    // Forward application: X/Y Y => X.
-    if let Category::Forward(x, y) = &left.category
-        && y.unify(&right.category, &mut b)
-    {
-        let sem = Sem::Apply(Box::new(left.sem.clone()), Box::new(right.sem.clone()));
-        push_binary(">", x.substitute(&b).ground(), sem, left, right, limits, out);
-    }
-    // Backward application: Y X\Y => X.
-    b.clear();
-    if let Category::Backward(x, y) = &right.category
-        && y.unify(&left.category, &mut b)
-    {
-        let sem = Sem::Apply(Box::new(right.sem.clone()), Box::new(left.sem.clone()));
-        push_binary("<", x.substitute(&b).ground(), sem, left, right, limits, out);
-    }
-    // Forward composition: X/Y Y/Z => X/Z.
-    b.clear();
-    if let (Category::Forward(x, y), Category::Forward(y2, z)) = (&left.category, &right.category)
-        && y.unify(y2, &mut b)
-    {
-        let cat = Category::Forward(Box::new(x.substitute(&b)), z.clone()).ground();
-        if cat.size() <= limits.max_category_size {
-            let sem = compose(&left.sem, &right.sem, fresh);
-            push_binary(">B", cat, sem, left, right, limits, out);
+    if !built_by(left, ">B") {
+        let raised = matches!(left.derivation, Derivation::Unary { .. })
+            && matches!(left.category, Category::Forward(..));
+        // Forward application: X/Y Y => X.
+        if let Category::Forward(x, y) = &left.category
+            && !raised
+            && y.unify(&right.category, &mut b)
+        {
+            push(">", x.substitute(&b).ground());
+        }
+        // Forward composition: X/Y Y/Z => X/Z.
+        b.clear();
+        if let (Category::Forward(x, y), Category::Forward(y2, z)) =
+            (&left.category, &right.category)
+            && y.unify(y2, &mut b)
+        {
+            let cat = Category::Forward(Box::new(x.substitute(&b)), z.clone()).ground();
+            if cat.size() <= limits.max_category_size {
+                push(">B", cat);
+            }
         }
     }
-    // Backward composition: Y\Z X\Y => X\Z.
-    b.clear();
-    if let (Category::Backward(y, z), Category::Backward(x, y2)) = (&left.category, &right.category)
-        && y2.unify(y, &mut b)
-    {
-        let cat = Category::Backward(Box::new(x.substitute(&b)), z.clone()).ground();
-        if cat.size() <= limits.max_category_size {
-            let sem = compose(&right.sem, &left.sem, fresh);
-            push_binary("<B", cat, sem, left, right, limits, out);
+    if !built_by(right, "<B") {
+        // Backward application: Y X\Y => X.
+        b.clear();
+        if let Category::Backward(x, y) = &right.category
+            && y.unify(&left.category, &mut b)
+        {
+            push("<", x.substitute(&b).ground());
+        }
+        // Backward composition: Y\Z X\Y => X\Z.
+        b.clear();
+        if let (Category::Backward(y, z), Category::Backward(x, y2)) =
+            (&left.category, &right.category)
+            && y2.unify(y, &mut b)
+        {
+            let cat = Category::Backward(Box::new(x.substitute(&b)), z.clone()).ground();
+            if cat.size() <= limits.max_category_size {
+                push("<B", cat);
+            }
         }
     }
 }
 
 /// `λz. f(g(z))`.
-fn compose(f: &Sem, g: &Sem, fresh: &mut u32) -> Sem {
-    *fresh += 1;
+fn compose(f: &Sem, g: &Sem, fresh: u32) -> Sem {
     let z = format!("C{fresh}");
     let inner = Sem::Apply(Box::new(g.clone()), Box::new(Sem::Var(z.clone())));
-    Sem::Lam(z, Box::new(Sem::Apply(Box::new(f.clone()), Box::new(inner))))
-}
-
-fn push_binary(rule: &'static str, category: Category, sem: Sem, left: &Rc<Edge>, right: &Rc<Edge>, limits: &ChartLimits, out: &mut Vec<Edge>) {
-    let Ok(sem) = sem.normalise(limits.reduce_steps) else {
-        return;
-    };
-    let mut guesses = left.guesses.clone();
-    guesses.extend(right.guesses.iter().cloned());
-    out.push(Edge {
-        start: left.start,
-        end: right.end,
-        category,
-        sem,
-        cost: left.cost + right.cost,
-        guesses,
-        derivation: Derivation::Binary { rule, left: left.clone(), right: right.clone() },
-    });
+    Sem::Lam(
+        z,
+        Box::new(Sem::Apply(Box::new(f.clone()), Box::new(inner))),
+    )
 }
 
 fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_>) {
@@ -416,7 +617,7 @@ fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_
                 continue;
             }
             let sem = Sem::Apply(Box::new(rule.sem.clone()), Box::new(edge.sem.clone()));
-            let Ok(sem) = sem.normalise(chart.limits.reduce_steps) else {
+            let Ok(sem) = sem.into_normal(chart.limits.reduce_steps) else {
                 continue;
             };
             new_edges.push(Edge {
@@ -426,7 +627,10 @@ fn apply_unary(start: usize, end: usize, lexicon: &Lexicon, chart: &mut Chart<'_
                 sem,
                 cost: edge.cost + 1,
                 guesses: edge.guesses.clone(),
-                derivation: Derivation::Unary { rule: rule.name.clone(), child: edge.clone() },
+                derivation: Derivation::Unary {
+                    rule: rule.name.clone(),
+                    child: edge.clone(),
+                },
             });
         }
     }
@@ -441,12 +645,22 @@ fn choose(tokens: &[Token], lexicon: &Lexicon, chart: &Chart<'_>) -> ChartResult
         .cell(0, n)
         .iter()
         .filter_map(|e| lexicon.mood_of(&e.category).map(|m| (e, m)))
-        .min_by(|(a, _), (b, _)| a.cost.cmp(&b.cost).then_with(|| a.sem.to_string().cmp(&b.sem.to_string())));
+        .min_by(|(a, _), (b, _)| {
+            a.cost
+                .cmp(&b.cost)
+                .then_with(|| a.sem.to_string().cmp(&b.sem.to_string()))
+        });
     match best {
-        Some((edge, mood)) => ChartResult::Parsed { edge: edge.clone(), mood: mood.to_string() },
+        Some((edge, mood)) => ChartResult::Parsed {
+            edge: edge.clone(),
+            mood: mood.to_string(),
+        },
         None => explain_failure(tokens, chart),
     }
 }
+
+/// A cover of a prefix of the sentence: how many pieces, and which.
+type Cover = (usize, Vec<(usize, usize)>);
 
 /// Finds what to name in "I did not understand …": tokens no entry or guess
 /// covers; otherwise the pieces left over beside the largest piece that
@@ -458,19 +672,22 @@ fn explain_failure(tokens: &[Token], chart: &Chart<'_>) -> ChartResult {
         .map(|i| (i, i + 1))
         .collect();
     if !uncovered.is_empty() {
-        return ChartResult::Failed { unusable: merge_ranges(uncovered), reason: "no lexicon entry or guess fits these words".into() };
+        return ChartResult::Failed {
+            unusable: merge_ranges(uncovered),
+            reason: "no lexicon entry or guess fits these words".into(),
+        };
     }
     // Cover the sentence with as few edges as possible; the largest one is
     // what was understood, the rest is what was not.
-    let mut best: Vec<Option<(usize, Vec<(usize, usize)>)>> = vec![None; n + 1];
+    let mut best: Vec<Option<Cover>> = vec![None; n + 1];
     best[0] = Some((0, Vec::new()));
     for end in 1..=n {
         let mut choice: BTreeMap<usize, Vec<(usize, usize)>> = BTreeMap::new();
-        for start in 0..end {
+        for (start, cover) in best.iter().enumerate().take(end) {
             if chart.cell(start, end).is_empty() {
                 continue;
             }
-            if let Some((count, pieces)) = &best[start] {
+            if let Some((count, pieces)) = cover {
                 let mut p = pieces.clone();
                 p.push((start, end));
                 choice.entry(count + 1).or_insert(p);
@@ -478,11 +695,24 @@ fn explain_failure(tokens: &[Token], chart: &Chart<'_>) -> ChartResult {
         }
         best[end] = choice.into_iter().next();
     }
-    let pieces = best[n].clone().map(|(_, p)| p).unwrap_or_else(|| vec![(0, n)]);
-    let largest = pieces.iter().copied().max_by_key(|(s, e)| (e - s, usize::MAX - s));
+    let pieces = best[n]
+        .clone()
+        .map(|(_, p)| p)
+        .unwrap_or_else(|| vec![(0, n)]);
+    let largest = pieces
+        .iter()
+        .copied()
+        .max_by_key(|(s, e)| (e - s, usize::MAX - s));
     let rest: Vec<(usize, usize)> = pieces.into_iter().filter(|p| Some(*p) != largest).collect();
-    let unusable = if rest.is_empty() { vec![(0, n)] } else { merge_ranges(rest) };
-    ChartResult::Failed { unusable, reason: "the words do not combine into a sentence".into() }
+    let unusable = if rest.is_empty() {
+        vec![(0, n)]
+    } else {
+        merge_ranges(rest)
+    };
+    ChartResult::Failed {
+        unusable,
+        reason: "the words do not combine into a sentence".into(),
+    }
 }
 
 fn merge_ranges(mut ranges: Vec<(usize, usize)>) -> Vec<(usize, usize)> {

@@ -64,7 +64,9 @@ impl Sem {
             TermKind::Integer(i) => Sem::Int(*i),
             TermKind::Decimal(d) => Sem::Num(*d),
             TermKind::String(s) => Sem::Str(s.clone()),
-            TermKind::Set(items) => Sem::Set(items.iter().map(Sem::from_ast).collect::<Option<_>>()?),
+            TermKind::Set(items) => {
+                Sem::Set(items.iter().map(Sem::from_ast).collect::<Option<_>>()?)
+            }
             TermKind::Compound { functor, args } => {
                 let args: Vec<Sem> = args.iter().map(Sem::from_ast).collect::<Option<_>>()?;
                 match (functor.name.as_str(), args.as_slice()) {
@@ -171,42 +173,96 @@ impl Sem {
         }
     }
 
-    /// Capture-avoiding substitution of `value` for free `var`.
-    fn substitute(&self, var: &str, value: &Sem, fresh: &mut u32) -> Sem {
+    /// Capture-avoiding substitution of `value` (whose free variables are
+    /// `value_free`) for free `var`, consuming the term.
+    fn substitute(
+        self,
+        var: &str,
+        value: &Sem,
+        value_free: &BTreeSet<String>,
+        fresh: &mut u32,
+    ) -> Sem {
         match self {
             Sem::Var(v) if v == var => value.clone(),
             Sem::App(g, args) => Sem::App(
-                g.clone(),
-                args.iter().map(|a| a.substitute(var, value, fresh)).collect(),
+                g,
+                args.into_iter()
+                    .map(|a| a.substitute(var, value, value_free, fresh))
+                    .collect(),
             ),
-            Sem::Set(items) => Sem::Set(items.iter().map(|a| a.substitute(var, value, fresh)).collect()),
+            Sem::Set(items) => Sem::Set(
+                items
+                    .into_iter()
+                    .map(|a| a.substitute(var, value, value_free, fresh))
+                    .collect(),
+            ),
             Sem::Apply(g, x) => Sem::Apply(
-                Box::new(g.substitute(var, value, fresh)),
-                Box::new(x.substitute(var, value, fresh)),
+                Box::new(g.substitute(var, value, value_free, fresh)),
+                Box::new(x.substitute(var, value, value_free, fresh)),
             ),
-            Sem::Lam(v, _) if v == var => self.clone(),
+            Sem::Lam(v, b) if v == var => Sem::Lam(v, b),
             Sem::Lam(v, b) => {
-                if value.free_vars().contains(v) {
+                if value_free.contains(&v) {
                     *fresh += 1;
                     let renamed = format!("{v}'{fresh}");
-                    let body = b.substitute(v, &Sem::Var(renamed.clone()), fresh);
-                    Sem::Lam(renamed, Box::new(body.substitute(var, value, fresh)))
+                    let renamed_var = Sem::Var(renamed.clone());
+                    let renamed_free = BTreeSet::from([renamed.clone()]);
+                    let body = b.substitute(&v, &renamed_var, &renamed_free, fresh);
+                    Sem::Lam(
+                        renamed,
+                        Box::new(body.substitute(var, value, value_free, fresh)),
+                    )
                 } else {
-                    Sem::Lam(v.clone(), Box::new(b.substitute(var, value, fresh)))
+                    Sem::Lam(v, Box::new(b.substitute(var, value, value_free, fresh)))
                 }
             }
-            other => other.clone(),
+            other => other,
+        }
+    }
+
+    /// Whether `var` occurs free.
+    fn mentions(&self, var: &str) -> bool {
+        match self {
+            Sem::Var(v) => v == var,
+            Sem::App(_, args) | Sem::Set(args) => args.iter().any(|a| a.mentions(var)),
+            Sem::Lam(v, b) => v != var && b.mentions(var),
+            Sem::Apply(g, x) => g.mentions(var) || x.mentions(var),
+            _ => false,
         }
     }
 
     /// β-reduces to normal form in at most `limit` steps.
     pub fn normalise(&self, limit: usize) -> Result<Sem, NormaliseLimit> {
+        self.clone().into_normal(limit)
+    }
+
+    /// β-reduces, consuming the term so unchanged subterms are moved, not
+    /// copied.
+    pub fn into_normal(self, limit: usize) -> Result<Sem, NormaliseLimit> {
         let mut steps = 0;
         let mut fresh = 0;
         self.reduce(&mut steps, limit, &mut fresh)
     }
 
-    fn reduce(&self, steps: &mut usize, limit: usize, fresh: &mut u32) -> Result<Sem, NormaliseLimit> {
+    /// Whether the term has an application left to reduce.
+    fn has_redex(&self) -> bool {
+        match self {
+            Sem::Apply(..) => true,
+            Sem::App(_, args) | Sem::Set(args) => args.iter().any(Sem::has_redex),
+            Sem::Lam(_, b) => b.has_redex(),
+            _ => false,
+        }
+    }
+
+    fn reduce(
+        self,
+        steps: &mut usize,
+        limit: usize,
+        fresh: &mut u32,
+    ) -> Result<Sem, NormaliseLimit> {
+        if !self.has_redex() {
+            return Ok(self);
+        }
         *steps += 1;
         if *steps > limit {
             return Err(NormaliseLimit { steps: limit });
@@ -216,24 +272,29 @@ impl Sem {
                 let g = g.reduce(steps, limit, fresh)?;
                 let x = x.reduce(steps, limit, fresh)?;
                 match g {
-                    Sem::Lam(v, body) => body.substitute(&v, &x, fresh).reduce(steps, limit, fresh)?,
+                    Sem::Lam(v, body) if !body.mentions(&v) => *body,
+                    Sem::Lam(v, body) => {
+                        let free = x.free_vars();
+                        body.substitute(&v, &x, &free, fresh)
+                            .reduce(steps, limit, fresh)?
+                    }
                     other => Sem::Apply(Box::new(other), Box::new(x)),
                 }
             }
             Sem::App(g, args) => Sem::App(
-                g.clone(),
-                args.iter()
+                g,
+                args.into_iter()
                     .map(|a| a.reduce(steps, limit, fresh))
                     .collect::<Result<_, _>>()?,
             ),
             Sem::Set(items) => Sem::Set(
                 items
-                    .iter()
+                    .into_iter()
                     .map(|a| a.reduce(steps, limit, fresh))
                     .collect::<Result<_, _>>()?,
             ),
-            Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(b.reduce(steps, limit, fresh)?)),
-            other => other.clone(),
+            Sem::Lam(v, b) => Sem::Lam(v, Box::new(b.reduce(steps, limit, fresh)?)),
+            other => other,
         })
     }
 
@@ -281,10 +342,15 @@ impl Sem {
             return to.clone();
         }
         match self {
-            Sem::App(g, args) => Sem::App(g.clone(), args.iter().map(|a| a.replace(from, to)).collect()),
+            Sem::App(g, args) => Sem::App(
+                g.clone(),
+                args.iter().map(|a| a.replace(from, to)).collect(),
+            ),
             Sem::Set(items) => Sem::Set(items.iter().map(|a| a.replace(from, to)).collect()),
             Sem::Lam(v, b) => Sem::Lam(v.clone(), Box::new(b.replace(from, to))),
-            Sem::Apply(g, x) => Sem::Apply(Box::new(g.replace(from, to)), Box::new(x.replace(from, to))),
+            Sem::Apply(g, x) => {
+                Sem::Apply(Box::new(g.replace(from, to)), Box::new(x.replace(from, to)))
+            }
             other => other.clone(),
         }
     }
@@ -292,7 +358,9 @@ impl Sem {
     /// Depth of nesting (for limits).
     pub fn depth(&self) -> usize {
         match self {
-            Sem::App(_, args) | Sem::Set(args) => 1 + args.iter().map(Sem::depth).max().unwrap_or(0),
+            Sem::App(_, args) | Sem::Set(args) => {
+                1 + args.iter().map(Sem::depth).max().unwrap_or(0)
+            }
             Sem::Lam(_, b) => 1 + b.depth(),
             Sem::Apply(g, x) => 1 + g.depth().max(x.depth()),
             _ => 1,
@@ -353,13 +421,19 @@ mod tests {
         let needs = lam("O", lam("S", Sem::app("needs", vec![var("S"), var("O")])));
         let vp = apply(needs, Sem::sym("medkit"));
         let s = apply(vp, Sem::sym("cmdrZ"));
-        assert_eq!(s.normalise(100).map(|t| t.to_string()), Ok("needs(cmdrZ, medkit)".into()));
+        assert_eq!(
+            s.normalise(100).map(|t| t.to_string()),
+            Ok("needs(cmdrZ, medkit)".into())
+        );
     }
 
     #[test]
     fn substitution_avoids_capture() {
         // (λX. λY. f(X, Y)) Y  must not capture the free Y.
-        let t = apply(lam("X", lam("Y", Sem::app("f", vec![var("X"), var("Y")]))), var("Y"));
+        let t = apply(
+            lam("X", lam("Y", Sem::app("f", vec![var("X"), var("Y")]))),
+            var("Y"),
+        );
         let n = t.normalise(100).map(|t| t.to_string());
         assert_eq!(n, Ok("lam(Y'1, f(Y, Y'1))".into()));
     }
@@ -367,12 +441,18 @@ mod tests {
     #[test]
     fn looping_terms_hit_the_limit() {
         let w = lam("X", apply(var("X"), var("X")));
-        assert_eq!(apply(w.clone(), w).normalise(50), Err(NormaliseLimit { steps: 50 }));
+        assert_eq!(
+            apply(w.clone(), w).normalise(50),
+            Err(NormaliseLimit { steps: 50 })
+        );
     }
 
     #[test]
     fn placeholder_takes_the_word() {
         let family = lam("O", lam("S", Sem::app("sem", vec![var("S"), var("O")])));
-        assert_eq!(family.fill_placeholder(&Sem::sym("needs")).to_string(), "lam(O, lam(S, needs(S, O)))");
+        assert_eq!(
+            family.fill_placeholder(&Sem::sym("needs")).to_string(),
+            "lam(O, lam(S, needs(S, O)))"
+        );
     }
 }
