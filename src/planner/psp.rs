@@ -125,8 +125,11 @@ pub fn select(task: &GroundTask, relaxed: &Relaxed, init: &State) -> Selection {
             _ => break,
         }
     }
-    sel.ruled_out
-        .extend(candidates.into_iter().map(|i| (i, SkipReason::Unprofitable)));
+    sel.ruled_out.extend(
+        candidates
+            .into_iter()
+            .map(|i| (i, SkipReason::Unprofitable)),
+    );
     sel.ruled_out.sort_by_key(|(i, _)| *i);
     sel
 }
@@ -160,7 +163,9 @@ pub(super) fn plan_soft(
 ) -> StopReason {
     let task = driver.dynamics.task;
     if !selection.chosen.is_empty() {
-        let stop = driver.run(&goal_with(task, &selection.chosen), None, 0.5, on_improve);
+        // A fifth of the time: a plan for the hard goals alone is the
+        // fallback, and anytime mode adds goals back afterwards.
+        let stop = driver.run(&goal_with(task, &selection.chosen), None, 0.2, on_improve);
         if stop.is_limit() && driver.remaining().is_some_and(|r| r.is_zero()) {
             return stop;
         }
@@ -173,6 +178,14 @@ pub(super) fn plan_soft(
     }
     if !anytime {
         return StopReason::Solved;
+    }
+    if !selection.chosen.is_empty() {
+        // The chosen goals were estimated profitable; check against the
+        // plan for the hard goals alone, by the real metric.
+        let stop = driver.run(&task.goal, None, 0.2, on_improve);
+        if stop.is_limit() && driver.remaining().is_some_and(|r| r.is_zero()) {
+            return stop;
+        }
     }
     let unreachable: Vec<usize> = selection
         .ruled_out

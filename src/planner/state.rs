@@ -126,6 +126,10 @@ pub struct Dynamics<'t> {
     ever_added: Vec<bool>,
     /// Actions adding each fact (at start or end, conditionally or not).
     achievers: Vec<Vec<ActionId>>,
+    /// Per action, the facts that must hold (and must not hold) for it to
+    /// start now: its at-start condition plus the part of its invariant its
+    /// own start does not establish.
+    start_needs: Vec<(Vec<FactId>, Vec<FactId>)>,
     /// Whether sequential (classical) steps are 1 time unit apart.
     pub sequential: bool,
 }
@@ -145,7 +149,35 @@ impl<'t> Dynamics<'t> {
             sequential: !task.is_temporal(),
             ever_added: ever_added(task),
             achievers: achievers(task),
+            start_needs: task
+                .actions
+                .iter()
+                .map(|a| {
+                    let mut pos = a.start.pre.pos.clone();
+                    pos.extend(
+                        a.over_all
+                            .pos
+                            .iter()
+                            .filter(|f| !a.start.eff.add.contains(f)),
+                    );
+                    let mut neg = a.start.pre.neg.clone();
+                    neg.extend(
+                        a.over_all
+                            .neg
+                            .iter()
+                            .filter(|f| !a.start.eff.del.contains(f)),
+                    );
+                    (pos, neg)
+                })
+                .collect(),
         }
+    }
+
+    /// Whether `a` may start in `s` as far as facts go (a cheap filter
+    /// before [`Dynamics::start`]).
+    pub fn may_start(&self, s: &State, a: ActionId) -> bool {
+        let (pos, neg) = &self.start_needs[a.0 as usize];
+        pos.iter().all(|f| s.facts.contains(*f)) && !neg.iter().any(|f| s.facts.contains(*f))
     }
 
     /// Whether `f`, false (or about to be deleted), could be made true again
@@ -175,7 +207,13 @@ impl<'t> Dynamics<'t> {
         for r in &s.running {
             let other = self.task.action(r.action);
             if r.end() < end - SAME_TIME {
-                if other.end.eff.del.iter().any(|f| needs(f) && !self.re_addable(s, *f)) {
+                if other
+                    .end
+                    .eff
+                    .del
+                    .iter()
+                    .any(|f| needs(f) && !self.re_addable(s, *f))
+                {
                     return true;
                 }
             } else if r.end() > end + SAME_TIME
@@ -258,11 +296,7 @@ impl<'t> Dynamics<'t> {
     /// The time of the next pending event (action end or timed literal).
     pub fn next_event(&self, s: &State) -> Option<f64> {
         let end = s.running.first().map(Running::end);
-        let til = self
-            .task
-            .timed_literals
-            .get(s.next_literal)
-            .map(|t| t.time);
+        let til = self.task.timed_literals.get(s.next_literal).map(|t| t.time);
         match (end, til) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
@@ -291,9 +325,14 @@ impl<'t> Dynamics<'t> {
 
     /// Starts `a` in `s`, or `None` when it is not applicable now (its
     /// condition fails, its duration is undefined, it would break an
-    /// invariant, or its end would collide with another event).
-    pub fn start(&self, s: &State, a: ActionId) -> Option<(State, Step)> {
+    /// invariant, or its end would collide with another event). Without
+    /// `concurrent`, an action starts only when no other one runs (plans
+    /// are sequences; the scheduler compresses them afterwards).
+    pub fn start(&self, s: &State, a: ActionId, concurrent: bool) -> Option<(State, Step)> {
         let act = self.task.action(a);
+        if !concurrent && !s.running.is_empty() && !act.artificial {
+            return None;
+        }
         let h = s.now;
         if let Some(next) = self.next_event(s)
             && next < h + EPSILON - SAME_TIME
@@ -361,15 +400,17 @@ impl<'t> Dynamics<'t> {
         let mine = &self.end_touch[a.0 as usize];
         for r in &s.running {
             let e = r.end();
-            if (e - end).abs() < EPSILON - SAME_TIME {
-                if (e - end).abs() > SAME_TIME
-                    || mutex(mine, &self.end_touch[r.action.0 as usize])
-                {
-                    return false;
-                }
+            if (e - end).abs() < EPSILON - SAME_TIME
+                && ((e - end).abs() > SAME_TIME
+                    || mutex(mine, &self.end_touch[r.action.0 as usize]))
+            {
+                return false;
             }
         }
-        for (i, t) in self.task.timed_literals[s.next_literal..].iter().enumerate() {
+        for (i, t) in self.task.timed_literals[s.next_literal..]
+            .iter()
+            .enumerate()
+        {
             if (t.time - end).abs() < EPSILON - SAME_TIME
                 && ((t.time - end).abs() > SAME_TIME
                     || mutex(mine, &self.literal_touch[s.next_literal + i]))
