@@ -15,6 +15,12 @@ mod why;
 mod plan;
 mod run;
 mod test;
+mod execute;
+mod fs;
+mod ground;
+mod output;
+mod plan;
+mod sim;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -48,6 +54,8 @@ enum Command {
     Check(check::Args),
     /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
     Fmt(fmt::Args),
+    /// Run the executive against a scripted observation file.
+    Execute(execute::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
     /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
@@ -81,6 +89,7 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Execute(args) => execute::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Dialogue(args) => dialogue::run(args),
         Command::Query(args) => query::run(args),
