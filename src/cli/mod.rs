@@ -16,11 +16,6 @@ mod plan;
 mod run;
 mod test;
 mod execute;
-mod fs;
-mod ground;
-mod output;
-mod plan;
-mod sim;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -99,8 +94,6 @@ pub fn main() -> ExitCode {
         Command::Validate(args) => validate::run(args),
         Command::Run(args) => run::run(args),
         Command::Test(args) => test::run(args),
-        Command::Query(args) => query::run(args),
-        Command::Why(args) => why::run(args),
     };
     ExitCode::from(status)
 }
