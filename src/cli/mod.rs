@@ -12,7 +12,9 @@ mod ground;
 mod output;
 mod plan;
 mod query;
+mod run;
 mod sim;
+mod test;
 mod validate;
 mod why;
 
@@ -47,6 +49,8 @@ enum Command {
     Check(check::Args),
     /// Print knowledge base files (.kb) in canonical form (`--write` rewrites them).
     Fmt(fmt::Args),
+    /// Run the executive against a scripted observation file.
+    Execute(execute::Args),
     /// Run a plan open-loop in the grid-world simulator.
     Sim(sim::Args),
     /// Talk to the robot: read human turns, print its replies (and with --trace every stage).
@@ -55,14 +59,16 @@ enum Command {
     Query(query::Args),
     /// Explain how each fact matching a pattern is derived (rules, premises, origins).
     Why(why::Args),
-    /// Run the executive against a scripted observation file.
-    Execute(execute::Args),
     /// Ground a planning task by relaxed reachability and print it.
     Ground(ground::Args),
     /// Plan: print a temporal plan in the IPC format.
     Plan(plan::Args),
     /// Validate a plan with PDDL 2.1 semantics (exit 0 when valid).
     Validate(validate::Args),
+    /// Run a scenario end to end: dialogue, goals, plans, the simulated world.
+    Run(run::Args),
+    /// Run every scenario of a directory and compare with the stored expectations.
+    Test(test::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -78,14 +84,16 @@ pub fn main() -> ExitCode {
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),
+        Command::Execute(args) => execute::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Dialogue(args) => dialogue::run(args),
         Command::Query(args) => query::run(args),
         Command::Why(args) => why::run(args),
-        Command::Execute(args) => execute::run(args),
         Command::Ground(args) => ground::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Validate(args) => validate::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Test(args) => test::run(args),
     };
     ExitCode::from(status)
 }
