@@ -204,3 +204,15 @@ fn the_stored_expectations_match() {
         );
     }
 }
+
+#[test]
+fn a_scenario_plans_with_its_own_domain_file_and_reports_its_mistakes() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/scenarios/broken-domain.scenario");
+    let mut sources = Sources::new();
+    let (prepared, diagnostics) = agent::prepare(&path, &DiskLoader, &mut sources);
+    assert!(prepared.is_none(), "a broken domain must stop the run");
+    let rendered = cindy::diag::render(&diagnostics, &sources, false);
+    assert!(rendered.contains("nowhere"), "{rendered}");
+    assert!(rendered.contains("broken-domain.pddl:9"), "{rendered}");
+}

@@ -161,18 +161,24 @@ pub fn prepare(
             None
         }
     };
+    // The executive plans with the scenario's own domain file, lowered
+    // through the typed task model; without a `domain` line, the USAR
+    // domain the planner ships with.
+    let mut planning_domain = Some(Domain::usar());
     if let Some(domain) = &scenario.domain {
-        // The executive plans with the USAR domain built into owq; the
-        // file is read so a wrong path is reported.
-        if let Err(d) = read(
+        planning_domain = match read(
             loader,
             sources,
             &base.join(domain),
             "domain",
             line_of(domain),
         ) {
-            diagnostics.push(d);
-        }
+            Ok((id, text)) => load_planning_domain(&text, id, &mut diagnostics),
+            Err(d) => {
+                diagnostics.push(d);
+                None
+            }
+        };
     }
     let (kb, beliefs) = load_kb(
         &base.join(&scenario.kb),
@@ -185,18 +191,38 @@ pub fn prepare(
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
     }
-    match (model, kb, beliefs) {
-        (Some(model), Some(kb), Some(beliefs)) => (
+    match (model, kb, beliefs, planning_domain) {
+        (Some(model), Some(kb), Some(beliefs), Some(domain)) => (
             Some(Prepared {
                 scenario,
                 model,
                 kb,
                 beliefs,
-                domain: Domain::usar(),
+                domain,
             }),
             diagnostics,
         ),
         _ => (None, diagnostics),
+    }
+}
+
+/// The planning domain of a domain file: PDDL → typed task → the
+/// open-world planner's domain. Errors are the front end's diagnostics.
+fn load_planning_domain(
+    text: &str,
+    id: SourceId,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Domain> {
+    let (task, found) = crate::pddl::load_domain(text, id);
+    // Lints of the domain on its own (e.g. predicates only problems use)
+    // are `cindy check`'s business; a run reports what stops it.
+    diagnostics.extend(found.into_iter().filter(Diagnostic::is_error));
+    match crate::owq::from_task(&task?) {
+        Ok((domain, _)) => Some(domain),
+        Err(errors) => {
+            diagnostics.extend(errors);
+            None
+        }
     }
 }
 
