@@ -162,26 +162,13 @@ pub fn search(
         &mut counter,
         stats,
     );
-    let node_bytes = std::mem::size_of::<Node>()
-        + nodes[0].state.facts.bytes() * 2
-        + nodes[0].state.values.len() * 8
-        + 64;
+    let node_bytes = estimated_node_bytes(&nodes[0]);
     let mut turn = 0u64;
     loop {
         turn += 1;
-        if turn.is_multiple_of(64) {
-            if query.deadline.is_some_and(|d| Instant::now() >= d) {
-                return (None, StopReason::TimeLimit);
-            }
-            if query
-                .memory_bytes
-                .is_some_and(|m| nodes.len() * node_bytes + regular.len() * 32 > m)
-            {
-                return (None, StopReason::MemoryLimit);
-            }
-        }
-        if query.nodes.is_some_and(|n| stats.expanded >= n) {
-            return (None, StopReason::NodeLimit);
+        let used = nodes.len() * node_bytes + regular.len() * 32;
+        if let Some(stop) = limit_hit(query, turn, used, stats) {
+            return (None, stop);
         }
         let use_pref =
             !preferred.is_empty() && (boost > 0 || turn.is_multiple_of(2) || regular.is_empty());
@@ -284,26 +271,13 @@ fn eager(
     let mut counter = 0u64;
     let mut best_h = h0.value;
     let mut boost = 0i64;
-    let node_bytes = std::mem::size_of::<Node>()
-        + nodes[0].state.facts.bytes() * 2
-        + nodes[0].state.values.len() * 8
-        + 64;
+    let node_bytes = estimated_node_bytes(&nodes[0]);
     let mut turn = 0u64;
     loop {
         turn += 1;
-        if turn.is_multiple_of(64) {
-            if query.deadline.is_some_and(|d| Instant::now() >= d) {
-                return (None, StopReason::TimeLimit);
-            }
-            if query
-                .memory_bytes
-                .is_some_and(|m| nodes.len() * node_bytes > m)
-            {
-                return (None, StopReason::MemoryLimit);
-            }
-        }
-        if query.nodes.is_some_and(|n| stats.expanded >= n) {
-            return (None, StopReason::NodeLimit);
+        let used = nodes.len() * node_bytes;
+        if let Some(stop) = limit_hit(query, turn, used, stats) {
+            return (None, stop);
         }
         let use_pref =
             !preferred.is_empty() && (boost > 0 || turn.is_multiple_of(2) || regular.is_empty());
@@ -542,4 +516,33 @@ impl Keyer {
         }
         k.into_boxed_slice()
     }
+}
+
+/// Rough bytes one stored node costs: the node, its fact bit sets (state
+/// and a copy in the closed list) and numeric values.
+fn estimated_node_bytes(first: &Node) -> usize {
+    std::mem::size_of::<Node>() + first.state.facts.bytes() * 2 + first.state.values.len() * 8 + 64
+}
+
+/// The limit a search loop has hit, if any. The clock and memory are looked
+/// at every 64th turn (they cost a system call and a multiplication); the
+/// node count at every turn, so node-limited runs are deterministic.
+fn limit_hit(
+    query: &Query,
+    turn: u64,
+    used_bytes: usize,
+    stats: &SearchStats,
+) -> Option<StopReason> {
+    if turn.is_multiple_of(64) {
+        if query.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Some(StopReason::TimeLimit);
+        }
+        if query.memory_bytes.is_some_and(|m| used_bytes > m) {
+            return Some(StopReason::MemoryLimit);
+        }
+    }
+    if query.nodes.is_some_and(|n| stats.expanded >= n) {
+        return Some(StopReason::NodeLimit);
+    }
+    None
 }
