@@ -18,6 +18,14 @@
 //! not installed). External timings include process start and parsing
 //! their input files; ours include building the facts in memory. Each
 //! peer's answer count is checked against ours.
+//!
+//! Each run is timed twice: wall clock, and CPU time (user + system). The
+//! machine is shared, so CPU time is the figure to compare: cindy and crepe
+//! run in this thread (`/proc/thread-self/schedstat`, nanoseconds on CPU),
+//! peers as children (`cutime + cstime` of `/proc/self/stat`, which count
+//! every waited-for descendant). A peer's timeout is scaled from cindy's
+//! own wall time on the workload, so a peer is never stopped before it had
+//! as long as cindy took.
 
 use cindy::logic::{Conf, Config, Engine, Limits, Origin, Program, RuleBuilder, TermId, TermStore};
 use std::fmt::Write as _;
@@ -64,6 +72,68 @@ fn median(mut xs: Vec<Duration>) -> Duration {
     xs[xs.len() / 2]
 }
 
+/// Wall-clock and CPU time of one run.
+#[derive(Clone, Copy, Debug)]
+struct Times {
+    wall: Duration,
+    cpu: Duration,
+}
+
+/// Medians of wall and CPU times, each taken on its own.
+fn median_times(xs: &[Times]) -> Times {
+    Times {
+        wall: median(xs.iter().map(|t| t.wall).collect()),
+        cpu: median(xs.iter().map(|t| t.cpu).collect()),
+    }
+}
+
+/// CPU time this thread has used (the scheduler's own count, in ns).
+fn thread_cpu() -> Duration {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    let ns = text
+        .split_whitespace()
+        .next()
+        .and_then(|w| w.parse().ok())
+        .unwrap_or(0);
+    Duration::from_nanos(ns)
+}
+
+/// User + system CPU time of every child (and their descendants) this
+/// process has waited for, from `/proc/self/stat` in clock ticks
+/// (`USER_HZ`, 100 on Linux).
+fn children_cpu() -> Duration {
+    let text = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the command name (which may hold spaces, inside
+    // parentheses): state is field 3, cutime and cstime fields 16 and 17.
+    let rest = text.rsplit_once(')').map_or("", |(_, r)| r);
+    let fields: Vec<u64> = rest
+        .split_whitespace()
+        .skip(1)
+        .map(|w| w.parse().unwrap_or(0))
+        .collect();
+    let ticks = fields.get(12).copied().unwrap_or(0) + fields.get(13).copied().unwrap_or(0);
+    Duration::from_millis(ticks * 10)
+}
+
+/// Times `f` in this thread: wall clock and thread CPU.
+fn timed<T>(f: impl FnOnce() -> T) -> (Times, T) {
+    let (wall, cpu) = (Instant::now(), thread_cpu());
+    let value = f();
+    let times = Times {
+        wall: wall.elapsed(),
+        cpu: thread_cpu().saturating_sub(cpu),
+    };
+    (times, value)
+}
+
+/// The machine's one-minute load average.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "?".into())
+}
+
 /// Deterministic pseudo-random numbers (no dependency, same graph every run).
 struct Lcg(u64);
 
@@ -97,7 +167,7 @@ fn tree(n: u32) -> Vec<(u32, u32)> {
     (1..n).map(|c| (c, (c - 1) / 2)).collect()
 }
 
-fn ours_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
+fn ours_tc(edges: &[(u32, u32)]) -> (Times, usize) {
     let mut store = TermStore::new();
     let rules = vec![
         RuleBuilder::new(&mut store, "base")
@@ -110,22 +180,22 @@ fn ours_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
             .then("path(X, Z)")
             .build(),
     ];
-    let start = Instant::now();
-    let mut e = new_engine(store, rules);
-    let facts = edges
-        .iter()
-        .map(|&(a, b)| {
-            let s = e.store_mut();
-            let (x, y) = (s.int(a as i64), s.int(b as i64));
-            (s.app("edge", &[x, y]), Conf::ONE, origin())
-        })
-        .collect();
-    load(&mut e, facts);
-    let t = start.elapsed();
-    (t, e.count("path", 2))
+    timed(|| {
+        let mut e = new_engine(store, rules);
+        let facts = edges
+            .iter()
+            .map(|&(a, b)| {
+                let s = e.store_mut();
+                let (x, y) = (s.int(a as i64), s.int(b as i64));
+                (s.app("edge", &[x, y]), Conf::ONE, origin())
+            })
+            .collect();
+        load(&mut e, facts);
+        e.count("path", 2)
+    })
 }
 
-fn ours_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
+fn ours_sg(par: &[(u32, u32)], nodes: u32) -> (Times, usize) {
     let mut store = TermStore::new();
     let rules = vec![
         RuleBuilder::new(&mut store, "self")
@@ -139,22 +209,22 @@ fn ours_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
             .then("sg(X, Y)")
             .build(),
     ];
-    let start = Instant::now();
-    let mut e = new_engine(store, rules);
-    let mut facts = Vec::new();
-    for &(c, p) in par {
-        let s = e.store_mut();
-        let (x, y) = (s.int(c as i64), s.int(p as i64));
-        facts.push((s.app("par", &[x, y]), Conf::ONE, origin()));
-    }
-    for i in 0..nodes {
-        let s = e.store_mut();
-        let x = s.int(i as i64);
-        facts.push((s.app("node", &[x]), Conf::ONE, origin()));
-    }
-    load(&mut e, facts);
-    let t = start.elapsed();
-    (t, e.count("sg", 2))
+    timed(|| {
+        let mut e = new_engine(store, rules);
+        let mut facts = Vec::new();
+        for &(c, p) in par {
+            let s = e.store_mut();
+            let (x, y) = (s.int(c as i64), s.int(p as i64));
+            facts.push((s.app("par", &[x, y]), Conf::ONE, origin()));
+        }
+        for i in 0..nodes {
+            let s = e.store_mut();
+            let x = s.int(i as i64);
+            facts.push((s.app("node", &[x]), Conf::ONE, origin()));
+        }
+        load(&mut e, facts);
+        e.count("sg", 2)
+    })
 }
 
 fn origin() -> Origin {
@@ -184,21 +254,23 @@ fn load(e: &mut Engine, facts: Vec<(TermId, Conf, Origin)>) {
     }
 }
 
-fn crepe_tc(edges: &[(u32, u32)]) -> (Duration, usize) {
-    let start = Instant::now();
-    let mut rt = peers::Crepe::new();
-    rt.extend(edges.iter().map(|&(a, b)| peers::Edge(a, b)));
-    let (paths,) = rt.run();
-    (start.elapsed(), paths.len())
+fn crepe_tc(edges: &[(u32, u32)]) -> (Times, usize) {
+    timed(|| {
+        let mut rt = peers::Crepe::new();
+        rt.extend(edges.iter().map(|&(a, b)| peers::Edge(a, b)));
+        let (paths,) = rt.run();
+        paths.len()
+    })
 }
 
-fn crepe_sg(par: &[(u32, u32)], nodes: u32) -> (Duration, usize) {
-    let start = Instant::now();
-    let mut rt = peers::sg::Crepe::new();
-    rt.extend(par.iter().map(|&(a, b)| peers::sg::Par(a, b)));
-    rt.extend((0..nodes).map(peers::sg::Node));
-    let (sg,) = rt.run();
-    (start.elapsed(), sg.len())
+fn crepe_sg(par: &[(u32, u32)], nodes: u32) -> (Times, usize) {
+    timed(|| {
+        let mut rt = peers::sg::Crepe::new();
+        rt.extend(par.iter().map(|&(a, b)| peers::sg::Par(a, b)));
+        rt.extend((0..nodes).map(peers::sg::Node));
+        let (sg,) = rt.run();
+        sg.len()
+    })
 }
 
 fn have(tool: &str) -> bool {
@@ -209,9 +281,13 @@ fn have(tool: &str) -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-/// Seconds a peer may run (`LOGIC_BENCH_PEER_TIMEOUT`, default 600).
-fn peer_timeout() -> u64 {
-    env_num("LOGIC_BENCH_PEER_TIMEOUT", 600)
+/// Seconds a peer may run on a workload where cindy took `ours` (wall):
+/// `LOGIC_BENCH_PEER_SCALE` (default 5) times that, at least
+/// `LOGIC_BENCH_PEER_TIMEOUT` (default 120) — never less than cindy's own
+/// time, so a stopped peer is conclusively slower.
+fn peer_timeout(ours: Duration) -> u64 {
+    let scaled = (ours.as_secs_f64() * env_num("LOGIC_BENCH_PEER_SCALE", 5) as f64).ceil() as u64;
+    scaled.max(env_num("LOGIC_BENCH_PEER_TIMEOUT", 120))
 }
 
 fn env_num(name: &str, default: u64) -> u64 {
@@ -221,36 +297,49 @@ fn env_num(name: &str, default: u64) -> u64 {
         .unwrap_or(default)
 }
 
-/// How one peer run ended.
+/// How one run ended.
 enum Outcome {
-    /// Finished: wall time and answer count.
-    Done(Duration, usize),
-    /// Killed after [`peer_timeout`] seconds.
-    Timeout,
+    /// Finished: times and answer count.
+    Done(Times, usize),
+    /// Killed after the timeout (wall); the CPU time it had used by then.
+    Timeout(Times),
     /// Crashed, ran out of memory, or printed no count.
     Failed,
 }
 
+/// Where peers write their input files and how long they may run.
+struct PeerRun<'a> {
+    dir: &'a Path,
+    timeout: u64,
+}
+
 /// Runs an external tool under `timeout` and a memory limit
 /// (`LOGIC_BENCH_PEER_MEM_GB`, default 10: the machine is shared), returning
-/// its wall time and stdout.
-fn run(tool: &str, args: &[&std::ffi::OsStr]) -> Result<(Duration, String), Outcome> {
+/// its wall and CPU time and stdout.
+fn run(
+    ctx: &PeerRun<'_>,
+    tool: &str,
+    args: &[&std::ffi::OsStr],
+) -> Result<(Times, String), Outcome> {
     let mem_kb = env_num("LOGIC_BENCH_PEER_MEM_GB", 10) * 1024 * 1024;
     let mut cmd = Command::new("sh");
     cmd.arg("-c")
         .arg(format!(
             "ulimit -v {mem_kb}; exec timeout {} \"$0\" \"$@\"",
-            peer_timeout()
+            ctx.timeout
         ))
         .arg(tool)
         .args(args);
-    let start = Instant::now();
+    let (start, cpu) = (Instant::now(), children_cpu());
     let out = cmd.output().map_err(|_| Outcome::Failed)?;
-    let t = start.elapsed();
+    let t = Times {
+        wall: start.elapsed(),
+        cpu: children_cpu().saturating_sub(cpu),
+    };
     // clingo exits with 10/20/30 (satisfiable/unsatisfiable/optimum).
     match out.status.code() {
         Some(0 | 10 | 20 | 30) => Ok((t, String::from_utf8_lossy(&out.stdout).into_owned())),
-        Some(124) => Err(Outcome::Timeout),
+        Some(124) => Err(Outcome::Timeout(t)),
         code => {
             let err = String::from_utf8_lossy(&out.stderr);
             let tail: String = err
@@ -283,7 +372,7 @@ fn facts_text(rel: &str, pairs: &[(u32, u32)]) -> String {
     s
 }
 
-fn done(t: Duration, n: Option<usize>) -> Outcome {
+fn done(t: Times, n: Option<usize>) -> Outcome {
     match n {
         Some(n) => Outcome::Done(t, n),
         None => Outcome::Failed,
@@ -291,9 +380,10 @@ fn done(t: Duration, n: Option<usize>) -> Outcome {
 }
 
 /// clingo: the answer count from `#count`.
-fn clingo(dir: &Path, name: &str, program: &str, data: &str) -> Outcome {
-    let file = write(dir, &format!("{name}.lp"), &format!("{data}{program}"));
+fn clingo(ctx: &PeerRun<'_>, name: &str, program: &str, data: &str) -> Outcome {
+    let file = write(ctx.dir, &format!("{name}.lp"), &format!("{data}{program}"));
     match run(
+        ctx,
         "clingo",
         &[file.as_os_str(), "--outf=0".as_ref(), "-V0".as_ref()],
     ) {
@@ -310,8 +400,8 @@ fn clingo(dir: &Path, name: &str, program: &str, data: &str) -> Outcome {
 }
 
 /// SWI-Prolog with tabling: prints the answer count.
-fn swipl(dir: &Path, name: &str, program: &str, data: &str, goal: &str) -> Outcome {
-    let file = write(dir, &format!("{name}.pl"), &format!("{program}{data}"));
+fn swipl(ctx: &PeerRun<'_>, name: &str, program: &str, data: &str, goal: &str) -> Outcome {
+    let file = write(ctx.dir, &format!("{name}.pl"), &format!("{program}{data}"));
     let args = [
         "-q".as_ref(),
         "-g".as_ref(),
@@ -320,7 +410,7 @@ fn swipl(dir: &Path, name: &str, program: &str, data: &str, goal: &str) -> Outco
         "halt".as_ref(),
         file.as_os_str(),
     ];
-    match run("swipl", &args) {
+    match run(ctx, "swipl", &args) {
         Ok((t, out)) => done(t, out.trim().parse().ok()),
         Err(o) => o,
     }
@@ -329,14 +419,14 @@ fn swipl(dir: &Path, name: &str, program: &str, data: &str, goal: &str) -> Outco
 /// CLIPS (forward chaining, RETE): ordered facts in a `deffacts`, rules as
 /// `defrule`s (CLIPS drops duplicate facts, so recursion stops), the answer
 /// count from a fact-set query.
-fn clips(dir: &Path, name: &str, rules: &str, facts: &str, rel: &str) -> Outcome {
+fn clips(ctx: &PeerRun<'_>, name: &str, rules: &str, facts: &str, rel: &str) -> Outcome {
     let text = format!(
         "{rules}(deffacts data\n{facts})\n(defglobal ?*n* = 0)\n(reset)\n(run)\n\
          (do-for-all-facts ((?p {rel})) TRUE (bind ?*n* (+ ?*n* 1)))\n\
          (printout t ?*n* crlf)\n(exit)\n"
     );
-    let file = write(dir, &format!("{name}.clp"), &text);
-    match run("clips", &["-f2".as_ref(), file.as_os_str()]) {
+    let file = write(ctx.dir, &format!("{name}.clp"), &text);
+    match run(ctx, "clips", &["-f2".as_ref(), file.as_os_str()]) {
         Ok((t, out)) => done(
             t,
             out.split_whitespace().last().and_then(|w| w.parse().ok()),
@@ -358,11 +448,15 @@ struct Row {
     workload: String,
     answers: usize,
     repeats: usize,
-    ours: Duration,
+    ours: Times,
+    /// Peer timeout on this workload (seconds).
+    timeout: u64,
+    /// Load average when the row started and ended.
+    load: (String, String),
     peers: Vec<(String, Outcome)>,
 }
 
-/// The median of `repeats` runs; a timeout or failure ends the series.
+/// The medians of `repeats` runs; a timeout or failure ends the series.
 fn measure<F: FnMut() -> Outcome>(repeats: usize, mut f: F) -> Outcome {
     let mut times = Vec::new();
     let mut n = 0;
@@ -375,10 +469,10 @@ fn measure<F: FnMut() -> Outcome>(repeats: usize, mut f: F) -> Outcome {
             other => return other,
         }
     }
-    Outcome::Done(median(times), n)
+    Outcome::Done(median_times(&times), n)
 }
 
-fn ours(r: (Duration, usize)) -> Outcome {
+fn ours(r: (Times, usize)) -> Outcome {
     Outcome::Done(r.0, r.1)
 }
 
@@ -396,31 +490,36 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
         if !only.is_empty() && !name.contains(&only) {
             continue;
         }
+        let load_start = load_average();
         let file = name.replace([' ', '/'], "_");
         let data = facts_text("edge", &edges);
         let n = repeat();
         let Outcome::Done(ours_t, answers) = measure(n, || ours(ours_tc(&edges))) else {
             continue;
         };
+        let ctx = PeerRun {
+            dir,
+            timeout: peer_timeout(ours_t.wall),
+        };
         let mut peers = vec![("crepe".to_string(), measure(n, || ours(crepe_tc(&edges))))];
         if have("clingo") {
             peers.push((
                 "clingo".into(),
-                measure(n, || clingo(dir, &file, tc_lp, &data)),
+                measure(n, || clingo(&ctx, &file, tc_lp, &data)),
             ));
         }
         if have("swipl") {
             let goal = "aggregate_all(count, path(_,_), N), write(N), nl";
             peers.push((
                 "swipl".into(),
-                measure(n, || swipl(dir, &file, tc_pl, &data, goal)),
+                measure(n, || swipl(&ctx, &file, tc_pl, &data, goal)),
             ));
         }
         if have("clips") {
             let facts = clips_facts("edge", &edges);
             peers.push((
                 "clips".into(),
-                measure(n, || clips(dir, &file, tc_clp, &facts, "path")),
+                measure(n, || clips(&ctx, &file, tc_clp, &facts, "path")),
             ));
         }
         rows.push(Row {
@@ -428,12 +527,15 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
             answers,
             repeats: n,
             ours: ours_t,
+            timeout: ctx.timeout,
+            load: (load_start, load_average()),
             peers,
         });
     }
     if !only.is_empty() && !"sg".contains(&only) {
         return;
     }
+    let load_start = load_average();
     let nodes = env_num("LOGIC_BENCH_TREE_NODES", 10_000) as u32;
     let par = tree(nodes);
     let mut data = facts_text("par", &par);
@@ -449,6 +551,10 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
     // Tens of millions of answers: one run each unless asked for more.
     let n = env_num("LOGIC_BENCH_SG_REPEAT", 1) as usize;
     if let Outcome::Done(ours_t, answers) = measure(n, || ours(ours_sg(&par, nodes))) {
+        let ctx = PeerRun {
+            dir,
+            timeout: peer_timeout(ours_t.wall),
+        };
         let mut peers = vec![(
             "crepe".to_string(),
             measure(n, || ours(crepe_sg(&par, nodes))),
@@ -456,20 +562,20 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
         if have("clingo") {
             peers.push((
                 "clingo".into(),
-                measure(n, || clingo(dir, "sg", sg_lp, &data)),
+                measure(n, || clingo(&ctx, "sg", sg_lp, &data)),
             ));
         }
         if have("swipl") {
             let goal = "aggregate_all(count, sg(_,_), N), write(N), nl";
             peers.push((
                 "swipl".into(),
-                measure(n, || swipl(dir, "sg", sg_pl, &data, goal)),
+                measure(n, || swipl(&ctx, "sg", sg_pl, &data, goal)),
             ));
         }
         if have("clips") {
             peers.push((
                 "clips".into(),
-                measure(n, || clips(dir, "sg", sg_clp, &cfacts, "sg")),
+                measure(n, || clips(&ctx, "sg", sg_clp, &cfacts, "sg")),
             ));
         }
         rows.push(Row {
@@ -477,6 +583,8 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
             answers,
             repeats: n,
             ours: ours_t,
+            timeout: ctx.timeout,
+            load: (load_start, load_average()),
             peers,
         });
     }
@@ -647,6 +755,60 @@ fn latency(out: &mut String) {
     );
 }
 
+/// A peer's cell pair for the report: its wall and CPU time as text, and
+/// the two ratios peer / cindy (a lower bound when it was stopped).
+fn peer_cells(row: &Row, result: &Outcome) -> [String; 4] {
+    let (ow, oc) = (row.ours.wall.as_secs_f64(), row.ours.cpu.as_secs_f64());
+    match result {
+        Outcome::Done(t, n) => {
+            let check = if *n == row.answers {
+                String::new()
+            } else {
+                format!(" (answer count {n} differs!)")
+            };
+            [
+                format!("{:.3} s{check}", t.wall.as_secs_f64()),
+                format!("{:.3} s", t.cpu.as_secs_f64()),
+                format!("{:.2}", t.wall.as_secs_f64() / ow),
+                format!("{:.2}", t.cpu.as_secs_f64() / oc),
+            ]
+        }
+        Outcome::Timeout(t) => [
+            format!("stopped at {} s", row.timeout),
+            format!("{:.3} s by then", t.cpu.as_secs_f64()),
+            format!("> {:.2}", t.wall.as_secs_f64() / ow),
+            format!("> {:.2}", t.cpu.as_secs_f64() / oc),
+        ],
+        Outcome::Failed => ["failed".into(), "-".into(), "-".into(), "-".into()],
+    }
+}
+
+fn graph_report(report: &mut String, rows: &[Row]) {
+    let _ = writeln!(
+        report,
+        "| workload | answers | runs | load | timeout | cindy wall | cindy CPU | peer | peer wall | peer CPU | wall ratio | CPU ratio |"
+    );
+    let _ = writeln!(report, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for row in rows {
+        for (peer, result) in &row.peers {
+            let [wall, cpu, wr, cr] = peer_cells(row, result);
+            let _ = writeln!(
+                report,
+                "| {} | {} | {} | {}–{} | {} s | {:.3} s | {:.3} s | {peer} | {wall} | {cpu} | {wr} | {cr} |",
+                row.workload,
+                row.answers,
+                row.repeats,
+                row.load.0,
+                row.load.1,
+                row.timeout,
+                row.ours.wall.as_secs_f64(),
+                row.ours.cpu.as_secs_f64(),
+            );
+        }
+    }
+    report.push('\n');
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; ignore arguments.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/logic-bench");
@@ -656,7 +818,11 @@ fn main() {
     let only = std::env::var("LOGIC_BENCH_ONLY").unwrap_or_default();
     if only == "profile" {
         let (t, n) = ours_tc(&chain(2000));
-        println!("tc chain: {n} answers in {:.3} s", t.as_secs_f64());
+        println!(
+            "tc chain: {n} answers in {:.3} s wall, {:.3} s CPU",
+            t.wall.as_secs_f64(),
+            t.cpu.as_secs_f64()
+        );
         return;
     }
     let mut report = String::new();
@@ -664,44 +830,17 @@ fn main() {
     if only.is_empty() || only == "graphs" {
         let mut rows = Vec::new();
         graph_rows(&dir, &mut rows);
-        let _ = writeln!(
-            report,
-            "| workload | answers | runs | cindy | peer | peer time | peer / cindy |"
-        );
-        let _ = writeln!(report, "|---|---|---|---|---|---|---|");
-        for row in &rows {
-            let ours_s = row.ours.as_secs_f64();
-            for (peer, result) in &row.peers {
-                let (t, ratio) = match result {
-                    Outcome::Done(t, n) => (
-                        format!(
-                            "{:.3} s{}",
-                            t.as_secs_f64(),
-                            if *n == row.answers {
-                                String::new()
-                            } else {
-                                format!(" (answer count {n} differs!)")
-                            }
-                        ),
-                        format!("{:.2}", t.as_secs_f64() / ours_s),
-                    ),
-                    Outcome::Timeout => (
-                        format!("timeout > {} s", peer_timeout()),
-                        format!("> {:.1}", peer_timeout() as f64 / ours_s),
-                    ),
-                    Outcome::Failed => ("failed".into(), "-".into()),
-                };
-                let _ = writeln!(
-                    report,
-                    "| {} | {} | {} | {ours_s:.3} s | {peer} | {t} | {ratio} |",
-                    row.workload, row.answers, row.repeats
-                );
-            }
-        }
-        report.push('\n');
+        graph_report(&mut report, &rows);
+        // Print as soon as the graphs are done: the belief rows take a while.
+        print!("{report}");
+        report.clear();
     }
     if only.is_empty() || only == "beliefs" {
-        let _ = writeln!(report, "| belief workload | total | per update |");
+        let _ = writeln!(
+            report,
+            "| belief workload (load {}) | total | per update |",
+            load_average()
+        );
         let _ = writeln!(report, "|---|---|---|");
         belief_workload(&mut report);
         latency(&mut report);

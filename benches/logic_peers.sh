@@ -4,14 +4,18 @@
 # Installs the peers from Debian (SWI-Prolog for tabling, gringo for the
 # `clingo` binary, CLIPS), then runs `cargo bench --bench logic_bench`,
 # which also runs crepe (compiled Rust Datalog, a dev-dependency) in
-# process. Prints one markdown table with medians and peer/cindy ratios.
+# process. Prints one markdown table with medians of wall and CPU time
+# (user + system; cindy and crepe per thread, peers as waited-for children)
+# and peer/cindy ratios of both.
 #
 #   LOGIC_BENCH_REPEAT=5 benches/logic_peers.sh        # more repeats
 #   LOGIC_BENCH_ONLY=graphs|beliefs benches/logic_peers.sh
 #   LOGIC_BENCH_WORKLOAD=chain|random|sg               # one graph workload
 #   LOGIC_BENCH_TREE_NODES=2047 benches/logic_peers.sh  # sg tree size (10000)
 #   LOGIC_BENCH_SG_REPEAT=3                             # sg runs (default 1)
-#   LOGIC_BENCH_PEER_TIMEOUT=600 LOGIC_BENCH_PEER_MEM_GB=10  # per peer run
+#   LOGIC_BENCH_PEER_SCALE=5      # peer timeout: this many times cindy's wall time
+#   LOGIC_BENCH_PEER_TIMEOUT=120   # ... but at least this many seconds
+#   LOGIC_BENCH_PEER_MEM_GB=10     # memory limit per peer run
 set -eu
 cd "$(dirname "$0")/.."
 need=""
