@@ -2,8 +2,10 @@
 //! relations by predicate, and the hash indexes the compiled plans probe.
 //!
 //! A relation is a vector of fact ids (with each fact's position kept, so
-//! removal is a swap); index buckets are insertion-ordered sets, so
-//! removing a fact is O(1) and scanning a bucket walks contiguous memory.
+//! removal is a swap); an index bucket holds one fact inline, a few in a
+//! short vector, or many in an insertion-ordered set, so a probe of a flat
+//! relation's index (mostly one or a few facts per key) reads one small
+//! hash slot, removal is a swap, and scanning walks contiguous memory.
 //! Entries are small and fixed-size: the premises of each fact's best
 //! derivation live in one shared array.
 
@@ -62,12 +64,85 @@ impl Entry {
     }
 }
 
+/// Most facts a [`Bucket::Few`] holds before it becomes a set.
+const FEW: usize = 32;
+
+/// The facts of one index key, in insertion order with swap-removal
+/// (every form removes the same way, so the order never depends on the
+/// form).
+#[derive(Clone, Debug)]
+enum Bucket {
+    /// One fact, inline in the index's hash slot.
+    One(TermId),
+    /// Up to [`FEW`] facts; removal finds the fact by a scan.
+    Few(Vec<TermId>),
+    /// More: removal by hash.
+    Many(Box<FactSet>),
+}
+
+impl Bucket {
+    fn facts(&self) -> Facts<'_> {
+        match self {
+            Bucket::One(f) => Facts::Slice(std::slice::from_ref(f)),
+            Bucket::Few(v) => Facts::Slice(v),
+            Bucket::Many(s) => Facts::Set(s),
+        }
+    }
+
+    /// Adds a fact not in the bucket yet.
+    fn push(&mut self, fact: TermId) {
+        match self {
+            Bucket::One(f) => *self = Bucket::Few(vec![*f, fact]),
+            Bucket::Few(v) if v.len() < FEW => v.push(fact),
+            Bucket::Few(v) => {
+                let mut set: FactSet = v.drain(..).collect();
+                set.insert(fact);
+                *self = Bucket::Many(Box::new(set));
+            }
+            Bucket::Many(s) => {
+                s.insert(fact);
+            }
+        }
+    }
+
+    /// Removes a fact (the last one takes its place); returns whether the
+    /// bucket is empty now.
+    fn remove(&mut self, fact: TermId) -> bool {
+        match self {
+            Bucket::One(f) => *f == fact,
+            Bucket::Few(v) => {
+                if let Some(i) = v.iter().position(|&f| f == fact) {
+                    v.swap_remove(i);
+                }
+                v.is_empty()
+            }
+            Bucket::Many(s) => {
+                s.swap_remove(&fact);
+                s.is_empty()
+            }
+        }
+    }
+}
+
+/// One index: buckets by key.
+type Index = FxHashMap<Key, Bucket>;
+
+/// Adds a fact to its key's bucket.
+fn index_insert(index: &mut Index, key: Key, fact: TermId) {
+    match index.entry(key) {
+        std::collections::hash_map::Entry::Occupied(mut o) => o.get_mut().push(fact),
+        std::collections::hash_map::Entry::Vacant(v) => {
+            v.insert(Bucket::One(fact));
+        }
+    }
+}
+
 /// The facts a plan step walks: a whole relation or one index bucket.
 #[derive(Clone, Copy)]
 pub enum Facts<'a> {
-    /// A relation's facts.
+    /// A relation's facts, or a small bucket.
     Slice(&'a [TermId]),
-    /// An index bucket.
+    /// A large index bucket.
     Set(&'a FactSet),
 }
 
@@ -140,10 +215,9 @@ pub struct Db {
     npremises: Vec<u32>,
     /// Built on first probe of a non-empty relation: an index no plan has
     /// used yet costs nothing to maintain.
-    indexes: Vec<OnceCell<FxHashMap<Key, FactSet>>>,
+    indexes: Vec<OnceCell<Index>>,
     specs: Vec<IndexSpec>,
     indexes_of: FxHashMap<Pred, Vec<IndexId>>,
-    empty: FactSet,
 }
 
 impl Db {
@@ -226,18 +300,18 @@ impl Db {
     pub fn bucket(&self, store: &TermStore, index: IndexId, key: &Key) -> Facts<'_> {
         let spec = &self.specs[index];
         if self.indexes[index].get().is_none() && self.relation(spec.pred).is_empty() {
-            return Facts::Set(&self.empty);
+            return Facts::Slice(&[]);
         }
         let built = self.indexes[index].get_or_init(|| {
-            let mut map: FxHashMap<Key, FactSet> = FxHashMap::default();
+            let mut map = Index::default();
             for &fact in self.relation(spec.pred) {
                 if let Some(k) = key_of(store, fact, &spec.paths) {
-                    map.entry(k).or_default().insert(fact);
+                    index_insert(&mut map, k, fact);
                 }
             }
             map
         });
-        Facts::Set(built.get(key).unwrap_or(&self.empty))
+        built.get(key).map_or(Facts::Slice(&[]), Bucket::facts)
     }
 
     /// Stores a new fact (it must not be stored yet) and indexes it.
@@ -264,7 +338,7 @@ impl Db {
                     continue;
                 };
                 if let Some(key) = key_of(store, fact, &self.specs[id].paths) {
-                    index.entry(key).or_default().insert(fact);
+                    index_insert(index, key, fact);
                 }
             }
         }
@@ -293,11 +367,9 @@ impl Db {
                     };
                     if let Some(key) = key_of(store, fact, &self.specs[id].paths)
                         && let Some(bucket) = index.get_mut(&key)
+                        && bucket.remove(fact)
                     {
-                        bucket.swap_remove(&fact);
-                        if bucket.is_empty() {
-                            index.remove(&key);
-                        }
+                        index.remove(&key);
                     }
                 }
             }

@@ -236,11 +236,14 @@ impl Join<'_, '_> {
 
     fn emit(&mut self, frame: &mut [TermId], conf: Conf) -> Result<(), TermLimitHit> {
         let start = self.out.premises.len() as u32;
-        self.out.premises.extend_from_slice(self.premises);
+        let mut kept = false;
         for h in 0..self.rule.heads.len() {
             let Some(head) = self.eval(&self.rule.heads[h], frame) else {
                 continue;
             };
+            if self.known(head, conf) {
+                continue;
+            }
             let shape = self.store.shape(head);
             if shape.depth > self.cfg.max_depth || shape.size > self.cfg.max_size {
                 return Err(TermLimitHit {
@@ -254,8 +257,24 @@ impl Join<'_, '_> {
                 rule: self.rule_id,
                 start,
             });
+            kept = true;
+        }
+        if kept {
+            self.out.premises.extend_from_slice(self.premises);
         }
         Ok(())
+    }
+
+    /// Whether deriving `fact` with `conf` cannot change the new state: the
+    /// fact is stored, visible and at least as believed already, so
+    /// applying the derivation would do nothing. Such derivations (most of
+    /// them in a dense transitive closure) are dropped before they are
+    /// recorded. Never in the old view, where every derivation marks its
+    /// head.
+    fn known(&self, fact: TermId, conf: Conf) -> bool {
+        self.cfg.view == View::New
+            && self.db.get(fact).is_some_and(|e| !conf.improves(e.conf))
+            && (self.cfg.gone.is_empty() || !self.cfg.gone.contains(&fact))
     }
 
     fn eval(&mut self, e: &Expr, frame: &[TermId]) -> Option<TermId> {
