@@ -531,6 +531,7 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
             load: (load_start, load_average()),
             peers,
         });
+        progress(rows);
     }
     if !only.is_empty() && !"sg".contains(&only) {
         return;
@@ -587,6 +588,7 @@ fn graph_rows(dir: &Path, rows: &mut Vec<Row>) {
             load: (load_start, load_average()),
             peers,
         });
+        progress(rows);
     }
 }
 
@@ -781,6 +783,15 @@ fn peer_cells(row: &Row, result: &Outcome) -> [String; 4] {
         ],
         Outcome::Failed => ["failed".into(), "-".into(), "-".into(), "-".into()],
     }
+}
+
+/// Prints the row just measured to stderr, so a run stopped early (the
+/// same-generation row can take most of an hour on a loaded machine)
+/// keeps the rows it finished.
+fn progress(rows: &[Row]) {
+    let mut text = String::new();
+    graph_report(&mut text, &rows[rows.len().saturating_sub(1)..]);
+    eprint!("{text}");
 }
 
 fn graph_report(report: &mut String, rows: &[Row]) {
