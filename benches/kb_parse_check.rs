@@ -150,6 +150,20 @@ fn main() {
         ms(t),
         ms(tc)
     );
+    println!("peak memory:      {} (whole process)", peak_rss());
+}
+
+/// The process's peak resident set (`VmHWM` of `/proc/self/status`): the
+/// text, its copies and the largest loaded KB with its lint index.
+fn peak_rss() -> String {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+            let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(format!("{:.0} MB", kb / 1024.0))
+        })
+        .unwrap_or_else(|| "unknown".to_string())
 }
 
 /// CPU time of this (single) thread so far, from `/proc/thread-self/schedstat`:

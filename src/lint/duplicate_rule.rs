@@ -14,102 +14,137 @@ use super::program::Program;
 use crate::diag::Diagnostic;
 use crate::source::Span;
 use crate::syntax::kb::ast::*;
-use rustc_hash::{FxBuildHasher, FxHashMap};
+use rustc_hash::{FxHashMap, FxHasher};
 use std::collections::hash_map::Entry;
-use std::fmt::Write as _;
-use std::hash::BuildHasher as _;
+use std::hash::{Hash, Hasher};
 
 /// The code.
 pub const CODE: &str = "W0208";
 
-/// Runs the lint. Keys are written one after another into one arena and
-/// found again by their hash, so the lint allocates nothing per item.
+/// Runs the lint. Each item is reduced to a stream of [`Token`]s (its
+/// structure with its name removed and its variables numbered in order of
+/// appearance); the stream is hashed as it is produced, so no key is
+/// written or allocated. Only items whose hashes meet are compared, by
+/// producing both streams again.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
-    let mut arena = String::new();
+    let items: Vec<&Item> = program.kb.items().collect();
+    // Hash of a stream → the first item with it, and the next item (in a
+    // chain through `next`) with the same hash and a different stream.
+    let mut first: FxHashMap<u64, usize> = FxHashMap::default();
+    let mut next: FxHashMap<usize, usize> = FxHashMap::default();
     let mut variables = Vec::new();
-    // Hash of a key → where the first item with it is (its key in `arena`).
-    let mut first: FxHashMap<u64, (usize, usize, Span)> = FxHashMap::default();
-    // Items whose key shares its hash with a different key (rare).
-    let mut collided: FxHashMap<String, Span> = FxHashMap::default();
     let mut out = Vec::new();
-    for item in program.kb.items() {
-        let start = arena.len();
-        let mut key = Key {
-            out: &mut arena,
-            variables: &mut variables,
-        };
-        let Some((what, span)) = canonical(item, &mut key) else {
+    for (index, item) in items.iter().enumerate() {
+        let mut hasher = FxHasher::default();
+        let Some((what, span)) = tokens(item, &mut variables, &mut |t| t.hash(&mut hasher)) else {
             continue;
         };
-        variables.clear();
-        let hash = FxBuildHasher.hash_one(&arena[start..]);
-        let earlier = match first.entry(hash) {
+        let mut at = match first.entry(hasher.finish()) {
             Entry::Vacant(v) => {
-                v.insert((start, arena.len(), span));
+                v.insert(index);
                 continue;
             }
-            Entry::Occupied(o) => {
-                let (s, e, earlier) = *o.get();
-                if arena[s..e] == arena[start..] {
-                    Some(earlier)
-                } else {
-                    let key = arena[start..].to_string();
-                    match collided.entry(key) {
-                        Entry::Vacant(v) => {
-                            v.insert(span);
-                            None
-                        }
-                        Entry::Occupied(o) => Some(*o.get()),
-                    }
-                }
+            Entry::Occupied(o) => *o.get(),
+        };
+        let earlier = loop {
+            if same(items[at], item, &mut variables) {
+                break Some(at);
+            }
+            match next.get(&at) {
+                Some(&n) => at = n,
+                None => break None,
             }
         };
-        arena.truncate(start);
-        if let Some(earlier) = earlier {
-            out.push(
-                Diagnostic::warning(CODE, format!("this {what} repeats an earlier one"))
-                    .with_primary(span, "a repeat")
-                    .with_secondary(earlier, "first stated here")
-                    .with_help(format!("delete one of the two copies of this {what}")),
-            );
-        }
+        let Some(earlier) = earlier else {
+            next.insert(at, index);
+            continue;
+        };
+        let Some((_, earlier)) = tokens(items[earlier], &mut variables, &mut |_| {}) else {
+            continue;
+        };
+        out.push(
+            Diagnostic::warning(CODE, format!("this {what} repeats an earlier one"))
+                .with_primary(span, "a repeat")
+                .with_secondary(earlier, "first stated here")
+                .with_help(format!("delete one of the two copies of this {what}")),
+        );
     }
     out
 }
 
-/// Writes the key of `item` (its structure with its name removed and its
-/// variables numbered in order of appearance) and says what it is.
-fn canonical<'a>(item: &'a Item, key: &mut Key<'_, 'a>) -> Option<(&'static str, Span)> {
+/// Whether two items produce the same token stream.
+fn same<'a>(a: &'a Item, b: &'a Item, variables: &mut Vec<&'a str>) -> bool {
+    let mut left = Vec::new();
+    let mut right = Vec::new();
+    tokens(a, variables, &mut |t| left.push(t));
+    tokens(b, variables, &mut |t| right.push(t));
+    left == right
+}
+
+/// One piece of an item's key. Every node is tagged and every list closed,
+/// so two different items never produce the same stream.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Token<'a> {
+    /// A node kind or a list end.
+    Tag(u8),
+    /// A predicate, functor or symbol name.
+    Name(&'a str),
+    /// The number of a variable, in order of first appearance.
+    Variable(usize),
+    /// An integer.
+    Integer(i64),
+    /// A decimal or a confidence bound, by its bits.
+    Bits(u64),
+    /// A string literal.
+    Text(&'a str),
+    /// A comparison.
+    Compare(CompareOp),
+    /// An arithmetic operator.
+    Arith(ArithOp),
+}
+
+/// Produces the key of `item` and says what it is; `None` for items that
+/// cannot repeat one another (includes, declarations, sections).
+fn tokens<'a>(
+    item: &'a Item,
+    variables: &mut Vec<&'a str>,
+    emit: &mut dyn FnMut(Token<'a>),
+) -> Option<(&'static str, Span)> {
+    variables.clear();
+    let mut key = Key { emit, variables };
     match item {
         Item::Fact(f) => {
+            key.tag(b'F');
             key.atom(&f.atom);
             key.confidence(&f.confidence);
             Some(("fact", f.span))
         }
         Item::Rule(r) => {
+            key.tag(b'R');
             key.confidence(&r.confidence);
             r.body.iter().for_each(|l| key.literal(l));
-            key.out.push_str("=>");
+            key.tag(b'>');
             r.head.iter().for_each(|a| key.atom(a));
             Some(("rule", r.span))
         }
         Item::Pragmatic(p) => {
             let u = &p.utterance;
-            key.out.push_str(&u.kind.name);
+            key.tag(b'P');
+            (key.emit)(Token::Name(&u.kind.name));
             for t in [&u.speaker, &u.listener, &u.semantics] {
                 key.term(t);
             }
-            key.out.push_str(if u.modifiers.open { "{|" } else { "{" });
+            key.tag(if u.modifiers.open { b'|' } else { b'{' });
             u.modifiers.items.iter().for_each(|t| key.term(t));
-            key.out.push_str("when");
+            key.tag(b'w');
             p.context.iter().for_each(|l| key.literal(l));
-            key.out.push_str(":=");
+            key.tag(b'=');
             for e in &p.effects {
                 let (Effect::Assert { term } | Effect::Retract { term }) = e;
-                key.out.push_str(if matches!(e, Effect::Retract { .. }) {
-                    "-"
+                key.tag(if matches!(e, Effect::Retract { .. }) {
+                    b'-'
                 } else {
-                    "+"
+                    b'+'
                 });
                 key.term(term);
             }
@@ -119,42 +154,47 @@ fn canonical<'a>(item: &'a Item, key: &mut Key<'_, 'a>) -> Option<(&'static str,
     }
 }
 
-/// Writes an unambiguous key: every node is tagged and every list closed.
+/// Walks an item, handing its tokens to `emit`.
 struct Key<'k, 'a> {
-    out: &'k mut String,
+    emit: &'k mut dyn FnMut(Token<'a>),
     variables: &'k mut Vec<&'a str>,
 }
 
 impl<'a> Key<'_, 'a> {
+    fn tag(&mut self, tag: u8) {
+        (self.emit)(Token::Tag(tag));
+    }
+
     fn confidence(&mut self, c: &Option<Confidence>) {
         if let Some(c) = c {
-            let _ = write!(self.out, "[{:?},{:?}]", c.lo, c.hi);
+            self.tag(b'[');
+            (self.emit)(Token::Bits(c.lo.to_bits()));
+            (self.emit)(Token::Bits(c.hi.to_bits()));
         }
     }
 
     fn atom(&mut self, atom: &'a Atom) {
-        self.out.push('a');
-        self.out.push_str(&atom.predicate.name);
-        self.out.push('(');
+        self.tag(b'a');
+        (self.emit)(Token::Name(&atom.predicate.name));
         atom.args.iter().for_each(|t| self.term(t));
-        self.out.push(')');
+        self.tag(b')');
     }
 
     fn literal(&mut self, literal: &'a Literal) {
         match literal {
             Literal::Positive(a) => self.atom(a),
             Literal::Negative { atom, .. } => {
-                self.out.push('!');
+                self.tag(b'!');
                 self.atom(atom);
             }
             Literal::Compare { op, lhs, rhs, .. } => {
-                let _ = write!(self.out, "c{op}");
+                (self.emit)(Token::Compare(*op));
                 self.term(lhs);
                 self.term(rhs);
             }
             Literal::Variable(t) => self.term(t),
         }
-        self.out.push(';');
+        self.tag(b';');
     }
 
     fn term(&mut self, term: &'a Term) {
@@ -167,45 +207,35 @@ impl<'a> Key<'_, 'a> {
                         self.variables.len() - 1
                     }
                 };
-                let _ = write!(self.out, "V{index} ");
+                (self.emit)(Token::Variable(index));
             }
-            TermKind::Wildcard => self.out.push_str("_ "),
+            TermKind::Wildcard => self.tag(b'_'),
             TermKind::Symbol(s) => {
-                self.out.push('s');
-                self.out.push_str(s);
-                self.out.push(' ');
+                self.tag(b's');
+                (self.emit)(Token::Name(s));
             }
-            TermKind::Integer(n) => {
-                let _ = write!(self.out, "i{n} ");
-            }
-            TermKind::Decimal(x) => {
-                let _ = write!(self.out, "d{x:?} ");
-            }
-            TermKind::String(s) => {
-                let _ = write!(self.out, "q{s:?} ");
-            }
+            TermKind::Integer(n) => (self.emit)(Token::Integer(*n)),
+            TermKind::Decimal(x) => (self.emit)(Token::Bits(x.to_bits())),
+            TermKind::String(s) => (self.emit)(Token::Text(s)),
             TermKind::Compound { functor, args } => {
-                self.out.push('f');
-                self.out.push_str(&functor.name);
-                self.out.push('(');
+                self.tag(b'f');
+                (self.emit)(Token::Name(&functor.name));
                 args.iter().for_each(|t| self.term(t));
-                self.out.push(')');
+                self.tag(b')');
             }
             TermKind::Set(items) => {
-                self.out.push('{');
+                self.tag(b'{');
                 items.iter().for_each(|t| self.term(t));
-                self.out.push('}');
+                self.tag(b'}');
             }
             TermKind::Arith { op, lhs, rhs } => {
-                let _ = write!(self.out, "o{op}(");
+                (self.emit)(Token::Arith(*op));
                 self.term(lhs);
                 self.term(rhs);
-                self.out.push(')');
             }
             TermKind::Neg(t) => {
-                self.out.push_str("n(");
+                self.tag(b'n');
                 self.term(t);
-                self.out.push(')');
             }
         }
     }

@@ -102,8 +102,11 @@ pub struct RuleVars<'a> {
     pub conclusions: Vec<(&'a str, Span)>,
     /// Every `_` in the heads or effects.
     pub conclusion_wildcards: Vec<Span>,
-    /// What the positive conditions bind, with what `=` binds from them.
-    pub bound: BTreeSet<&'a str>,
+    /// What the positive conditions bind, with what `=` binds from them:
+    /// sorted and without repeats (a rule has few variables, so a sorted
+    /// list is cheaper to build and search than a tree); see
+    /// [`RuleVars::binds`].
+    pub bound: Vec<&'a str>,
     /// What the conclusions are called: `head` or `effect`.
     pub place: &'static str,
 }
@@ -230,6 +233,11 @@ impl<'a> Program<'a> {
 }
 
 impl<'a> RuleVars<'a> {
+    /// Whether the rule's positive conditions bind variable `name`.
+    pub fn binds(&self, name: &str) -> bool {
+        self.bound.binary_search(&name).is_ok()
+    }
+
     fn of_rule(rule: &'a BeliefRule) -> RuleVars<'a> {
         let mut vars = RuleVars::new(&rule.body, "head", Vec::new());
         for atom in &rule.head {
@@ -280,9 +288,11 @@ impl<'a> RuleVars<'a> {
 }
 
 /// The variables bound by `positive` occurrences and by `=` conditions
-/// whose other side is bound.
-fn bound_vars<'t>(positive: &[(&'t str, Span)], conditions: &'t [Literal]) -> BTreeSet<&'t str> {
-    let mut bound: BTreeSet<&str> = positive.iter().map(|(n, _)| *n).collect();
+/// whose other side is bound, sorted and without repeats.
+fn bound_vars<'t>(positive: &[(&'t str, Span)], conditions: &'t [Literal]) -> Vec<&'t str> {
+    let mut bound: Vec<&str> = positive.iter().map(|(n, _)| *n).collect();
+    bound.sort_unstable();
+    bound.dedup();
     let equations: Vec<(&Term, &Term)> = conditions
         .iter()
         .filter_map(|literal| match literal {
@@ -298,18 +308,21 @@ fn bound_vars<'t>(positive: &[(&'t str, Span)], conditions: &'t [Literal]) -> BT
     if equations.is_empty() {
         return bound;
     }
+    let is_bound = |bound: &[&str], name: &str| bound.binary_search(&name).is_ok();
     loop {
         let before = bound.len();
         for (lhs, rhs) in &equations {
             let (mut l, mut r) = (Vec::new(), Vec::new());
             term_vars(lhs, &mut l);
             term_vars(rhs, &mut r);
-            if r.iter().all(|(n, _)| bound.contains(n)) {
+            if r.iter().all(|(n, _)| is_bound(&bound, n)) {
                 bound.extend(l.iter().map(|(n, _)| *n));
             }
-            if l.iter().all(|(n, _)| bound.contains(n)) {
+            if l.iter().all(|(n, _)| is_bound(&bound, n)) {
                 bound.extend(r.iter().map(|(n, _)| *n));
             }
+            bound.sort_unstable();
+            bound.dedup();
         }
         if bound.len() == before {
             return bound;

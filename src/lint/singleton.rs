@@ -13,7 +13,6 @@
 use super::program::Program;
 use crate::diag::Diagnostic;
 use crate::source::Span;
-use rustc_hash::FxHashMap;
 
 /// The code.
 pub const CODE: &str = "W0203";
@@ -21,10 +20,12 @@ pub const CODE: &str = "W0203";
 /// Runs the lint.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
     let mut out = Vec::new();
+    let mut names = Vec::new();
     for vars in &program.rule_vars {
         report(
             &vars.positive,
             vars.other_conditions.iter().chain(&vars.conclusions),
+            &mut names,
             &mut out,
         );
     }
@@ -33,18 +34,22 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
 
 /// Reports variables of `conditions` that occur once in both lists together.
 /// Variables only in `conclusions` (heads, `not`, comparisons) are left to
-/// the unsafe-variable lint, which says more.
+/// the unsafe-variable lint, which says more. `names` is a buffer reused
+/// across rules: every occurrence's name, sorted, so that counting one is
+/// two binary searches and no rule allocates.
 fn report<'a>(
     conditions: &'a [(&'a str, Span)],
     conclusions: impl Iterator<Item = &'a (&'a str, Span)>,
+    names: &mut Vec<&'a str>,
     out: &mut Vec<Diagnostic>,
 ) {
-    let mut counts: FxHashMap<&str, usize> = FxHashMap::default();
-    for (name, _) in conditions.iter().chain(conclusions) {
-        *counts.entry(name).or_insert(0) += 1;
-    }
+    names.clear();
+    names.extend(conditions.iter().chain(conclusions).map(|(name, _)| *name));
+    names.sort_unstable();
+    let count =
+        |name: &str| names.partition_point(|n| *n <= name) - names.partition_point(|n| *n < name);
     for (name, span) in conditions {
-        if name.starts_with('_') || counts[name] != 1 {
+        if name.starts_with('_') || count(name) != 1 {
             continue;
         }
         out.push(

@@ -21,11 +21,14 @@ pub const CODE: &str = "W0205";
 
 /// Runs the lint, once per predicate (at its first unproduced use).
 pub fn check(program: &Program) -> Vec<Diagnostic> {
+    // Hash sets for the lookups (one per use); the ordered set stays for
+    // the suggestions, whose choice must not depend on hashing.
+    let produced: FxHashSet<&PredicateKey> = program.produced.iter().collect();
     let produced_names: FxHashSet<&str> = program.produced.iter().map(|k| k.name).collect();
     let mut reported = FxHashSet::default();
     let mut out = Vec::new();
     for u in &program.uses {
-        if u.role.produces() || program.produced.contains(&u.key) || !reported.insert(&u.key) {
+        if u.role.produces() || produced.contains(&u.key) || !reported.insert(&u.key) {
             continue;
         }
         if produced_names.contains(u.key.name) {

@@ -16,7 +16,7 @@
 //! **Example.** `rank: commander(A) => outranks(A, B).` — `B` is unsafe; add
 //! `crewman(B)` to the body.
 
-use super::program::{Program, literal_vars};
+use super::program::{Program, RuleVars, literal_vars};
 use crate::diag::Diagnostic;
 use crate::source::Span;
 use crate::syntax::kb::ast::*;
@@ -33,7 +33,7 @@ pub fn check_heads(program: &Program) -> Vec<Diagnostic> {
     for vars in &program.rule_vars {
         report_unbound(
             &vars.conclusions,
-            &vars.bound,
+            vars,
             &vars.conclusion_wildcards,
             vars.place,
             &mut out,
@@ -44,14 +44,14 @@ pub fn check_heads(program: &Program) -> Vec<Diagnostic> {
 
 fn report_unbound(
     used: &[(&str, Span)],
-    bound: &BTreeSet<&str>,
+    bound: &RuleVars,
     wildcards: &[Span],
     place: &str,
     out: &mut Vec<Diagnostic>,
 ) {
     let mut reported = BTreeSet::new();
     for (name, span) in used {
-        if bound.contains(name) || !reported.insert(*name) {
+        if bound.binds(name) || !reported.insert(*name) {
             continue;
         }
         out.push(
@@ -77,15 +77,22 @@ fn report_unbound(
 /// `E0202`: unbound variables under `not`, in comparisons, or alone.
 pub fn check_conditions(program: &Program) -> Vec<Diagnostic> {
     let mut out = Vec::new();
+    let mut vars_buffer = Vec::new();
     for vars in &program.rule_vars {
-        report_conditions(vars.conditions, &vars.bound, &mut out);
+        report_conditions(vars, &mut vars_buffer, &mut out);
     }
     out
 }
 
-fn report_conditions(literals: &[Literal], bound: &BTreeSet<&str>, out: &mut Vec<Diagnostic>) {
+/// Reports the unbound variables of `bound`'s other conditions; `vars` is
+/// a buffer reused across literals and rules.
+fn report_conditions<'a>(
+    bound: &RuleVars<'a>,
+    vars: &mut Vec<(&'a str, Span)>,
+    out: &mut Vec<Diagnostic>,
+) {
     let mut reported = BTreeSet::new();
-    for literal in literals {
+    for literal in bound.conditions {
         let (what, help) = match literal {
             Literal::Positive(_) => continue,
             Literal::Negative { .. } => (
@@ -101,10 +108,10 @@ fn report_conditions(literals: &[Literal], bound: &BTreeSet<&str>, out: &mut Vec
                 "bind it to a whole term first, e.g. `itk(self, G), G`",
             ),
         };
-        let mut vars = Vec::new();
-        literal_vars(literal, &mut vars);
-        for (name, span) in vars {
-            if bound.contains(name) || !reported.insert(name) {
+        vars.clear();
+        literal_vars(literal, vars);
+        for &(name, span) in vars.iter() {
+            if bound.binds(name) || !reported.insert(name) {
                 continue;
             }
             out.push(

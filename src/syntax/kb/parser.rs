@@ -18,7 +18,8 @@ use super::scan;
 use crate::diag::Diagnostic;
 use crate::source::{SourceId, Span};
 use pest::Parser as _;
-use pest::iterators::Pair;
+use pest::iterators::{Pair, Pairs};
+use std::iter::Peekable;
 
 mod named {
     //! The parser whose errors name every token.
@@ -90,6 +91,7 @@ kinds!(
     condition,
     atom,
     expr,
+    group,
     compound,
     set,
     symbol,
@@ -272,6 +274,28 @@ fn parse_chunk(
 
 type Built<T> = Result<T, Diagnostic>;
 
+/// A child of a node, as [`Builder::child`] reads it: a whole term (with
+/// its height), or another pair.
+enum Child<'i, R: Syntax> {
+    Term(Term, usize),
+    Pair(Pair<'i, R>),
+}
+
+/// Whether a pair of this kind begins a term's pieces: a prefix `-` or a
+/// primary (a `group` is a parenthesised term of the fast parser).
+fn starts_operand(kind: Kind) -> bool {
+    matches!(
+        kind,
+        Kind::neg
+            | Kind::compound
+            | Kind::variable
+            | Kind::numeral
+            | Kind::string
+            | Kind::set
+            | Kind::group
+    )
+}
+
 /// Words the grammar uses as keywords; never names.
 const RESERVED: [&str; 8] = [
     "not", "mod", "include", "external", "from", "section", "when", "retract",
@@ -377,11 +401,14 @@ impl Builder {
         let span = self.span(&pair);
         let mut name = None;
         let mut entries = Vec::new();
-        for p in pair.into_inner() {
-            match p.as_rule().kind() {
-                Kind::symbol => name = Some(self.ident(&p)?),
-                Kind::expr => entries.push(self.expr(p)?),
-                _ => {}
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            match child? {
+                Child::Term(t, _) => entries.push(t),
+                Child::Pair(p) if p.as_rule().kind() == Kind::symbol => {
+                    name = Some(self.ident(&p)?)
+                }
+                Child::Pair(_) => {}
             }
         }
         let name = name.ok_or_else(|| {
@@ -505,8 +532,16 @@ impl Builder {
             .filter(|p| p.as_rule().kind() == Kind::number)
         {
             let s = self.span(&p);
-            let text: String = p.as_str().chars().filter(|c| !c.is_whitespace()).collect();
-            let value: f64 = text.parse().map_err(|_| number_range(s))?;
+            // `- 0.5` may have spaces after its sign; most numbers have none
+            // and are read without a copy.
+            let text = p.as_str();
+            let value: f64 = if text.contains(' ') {
+                let joined: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+                joined.parse()
+            } else {
+                text.parse()
+            }
+            .map_err(|_| number_range(s))?;
             if !value.is_finite() {
                 return Err(number_range(s));
             }
@@ -522,10 +557,17 @@ impl Builder {
         let mut kind = None;
         let mut terms = Vec::new();
         let mut modifiers = None;
-        for p in pair.into_inner() {
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            let p = match child? {
+                Child::Term(t, _) => {
+                    terms.push(t);
+                    continue;
+                }
+                Child::Pair(p) => p,
+            };
             match p.as_rule().kind() {
                 Kind::pred_name => kind = Some(self.ident(&p)?),
-                Kind::expr => terms.push(self.expr(p)?),
                 Kind::modifiers => modifiers = Some(self.modifiers(p)?),
                 _ => {}
             }
@@ -559,11 +601,11 @@ impl Builder {
         let span = self.span(&pair);
         let mut items = Vec::new();
         let mut open = false;
-        for p in pair.into_inner() {
-            match p.as_rule().kind() {
-                Kind::expr => items.push(self.expr(p)?),
-                Kind::wildcard => open = true,
-                _ => {}
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            match child? {
+                Child::Term(t, _) => items.push(t),
+                Child::Pair(p) => open |= p.as_rule().kind() == Kind::wildcard,
             }
         }
         Ok(ModifierSet { items, open, span })
@@ -572,11 +614,11 @@ impl Builder {
     fn effect<R: Syntax>(&mut self, pair: Pair<R>) -> Built<Effect> {
         let mut retract = false;
         let mut term = None;
-        for p in pair.into_inner() {
-            match p.as_rule().kind() {
-                Kind::kw_retract => retract = true,
-                Kind::expr => term = Some(self.expr(p)?),
-                _ => {}
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            match child? {
+                Child::Term(t, _) => term = Some(t),
+                Child::Pair(p) => retract |= p.as_rule().kind() == Kind::kw_retract,
             }
         }
         let Some(term) = term else {
@@ -620,9 +662,16 @@ impl Builder {
         let span = self.span(&pair);
         let mut sides = Vec::new();
         let mut op = None;
-        for p in pair.into_inner() {
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            let p = match child? {
+                Child::Term(t, _) => {
+                    sides.push(t);
+                    continue;
+                }
+                Child::Pair(p) => p,
+            };
             match p.as_rule().kind() {
-                Kind::expr => sides.push(self.expr(p)?),
                 Kind::cmp_op => {
                     op = Some(match p.as_str() {
                         "!=" => CompareOp::Ne,
@@ -650,11 +699,14 @@ impl Builder {
         let span = self.span(&pair);
         let mut predicate = None;
         let mut args = Vec::new();
-        for p in pair.into_inner() {
-            match p.as_rule().kind() {
-                Kind::pred_name => predicate = Some(self.ident(&p)?),
-                Kind::expr => args.push(self.expr(p)?),
-                _ => {}
+        let mut inner = pair.into_inner().peekable();
+        while let Some(child) = self.child(&mut inner) {
+            match child? {
+                Child::Term(t, _) => args.push(t),
+                Child::Pair(p) if p.as_rule().kind() == Kind::pred_name => {
+                    predicate = Some(self.ident(&p)?)
+                }
+                Child::Pair(_) => {}
             }
         }
         let predicate = predicate.ok_or_else(|| {
@@ -702,41 +754,55 @@ impl Builder {
         }
     }
 
-    /// `expr`: products joined by `+`/`-`, folded to the left.
-    fn expr<R: Syntax>(&mut self, pair: Pair<R>) -> Built<Term> {
-        Ok(self.expr_with_height(pair)?.0)
-    }
-
-    /// A flat `expr` (operands with prefix `-`s, joined by operators) with
-    /// precedence applied: `* / mod` first, then `+ -`, each to the left.
+    /// An `expr` pair: see [`Builder::flat_expr`].
     fn expr_with_height<R: Syntax>(&mut self, pair: Pair<R>) -> Built<(Term, usize)> {
         let span = self.span(&pair);
-        let inner = pair.into_inner();
-        // Most terms are a single operand: no lists to build.
-        if inner.len() == 1
-            && let Some(only) = inner.clone().next()
-            && only.as_rule().kind() != Kind::neg
-        {
-            return self.negated(Vec::new(), only);
+        self.flat_expr(&mut pair.into_inner().peekable(), span)
+    }
+
+    /// The next child of a node: a whole term, or any other pair. A term is
+    /// one `expr` pair from [`KbParser`]; [`FastKbParser`]'s `expr` is
+    /// silent, so there its pieces (operands, prefix `-`s, operators) lie
+    /// flat among the node's other children, and one term ends at an
+    /// operand that no operator follows.
+    fn child<'i, R: Syntax>(
+        &mut self,
+        inner: &mut Peekable<Pairs<'i, R>>,
+    ) -> Option<Built<Child<'i, R>>> {
+        let next = inner.peek()?;
+        let kind = next.as_rule().kind();
+        if kind == Kind::expr {
+            let pair = inner.next()?;
+            return Some(self.expr_with_height(pair).map(|(t, h)| Child::Term(t, h)));
         }
-        let mut operands: Vec<(Term, usize)> = Vec::new();
+        if !starts_operand(kind) {
+            return inner.next().map(|p| Ok(Child::Pair(p)));
+        }
+        let span = self.span(next);
+        Some(self.flat_expr(inner, span).map(|(t, h)| Child::Term(t, h)))
+    }
+
+    /// One term from `inner` (an `expr` pair's children, a `group`'s, or
+    /// the fast parser's flat pieces among a node's children): operands
+    /// with prefix `-`s, joined by operators, with precedence applied:
+    /// `* / mod` first, then `+ -`, each to the left. `span` is where the
+    /// term starts, for the (internal) error when it is malformed.
+    fn flat_expr<R: Syntax>(
+        &mut self,
+        inner: &mut Peekable<Pairs<'_, R>>,
+        span: Span,
+    ) -> Built<(Term, usize)> {
+        let first = self.operand(inner, span)?;
         let mut ops: Vec<ArithOp> = Vec::new();
-        let mut negs: Vec<Span> = Vec::new();
-        for p in inner {
-            match p.as_rule().kind() {
-                Kind::neg => negs.push(self.span(&p)),
-                Kind::Other => {}
-                Kind::bin_op => ops.push(match p.as_str() {
-                    "+" => ArithOp::Add,
-                    "-" => ArithOp::Sub,
-                    "*" => ArithOp::Mul,
-                    "/" => ArithOp::Div,
-                    _ => ArithOp::Mod,
-                }),
-                _ => {
-                    let operand = self.negated(std::mem::take(&mut negs), p)?;
-                    operands.push(operand);
-                }
+        // Most terms are a single operand: no lists to build.
+        if !self.operator(inner, &mut ops) {
+            return Ok(first);
+        }
+        let mut operands = vec![first];
+        loop {
+            operands.push(self.operand(inner, span)?);
+            if !self.operator(inner, &mut ops) {
+                break;
             }
         }
         if operands.len() != ops.len() + 1 {
@@ -765,6 +831,50 @@ impl Builder {
             acc = self.arith(op, acc, operand)?;
         }
         Ok(acc)
+    }
+
+    /// One operand under its prefix `-`s. Punctuation pairs (the named
+    /// parser's parentheses around a nested `expr`) are skipped.
+    fn operand<R: Syntax>(
+        &mut self,
+        inner: &mut Peekable<Pairs<'_, R>>,
+        span: Span,
+    ) -> Built<(Term, usize)> {
+        let mut negs = Vec::new();
+        for p in inner.by_ref() {
+            match p.as_rule().kind() {
+                Kind::Other => {}
+                Kind::neg => negs.push(self.span(&p)),
+                _ => return self.negated(negs, p),
+            }
+        }
+        Err(Diagnostic::error(codes::SYNTAX, "expected a term").with_primary(span, ""))
+    }
+
+    /// Takes the operator after an operand, if one follows (skipping the
+    /// named parser's closing parenthesis of a nested `expr`).
+    fn operator<R: Syntax>(
+        &mut self,
+        inner: &mut Peekable<Pairs<'_, R>>,
+        ops: &mut Vec<ArithOp>,
+    ) -> bool {
+        while inner
+            .peek()
+            .is_some_and(|p| p.as_rule().kind() == Kind::Other)
+        {
+            inner.next();
+        }
+        let Some(p) = inner.next_if(|p| p.as_rule().kind() == Kind::bin_op) else {
+            return false;
+        };
+        ops.push(match p.as_str() {
+            "+" => ArithOp::Add,
+            "-" => ArithOp::Sub,
+            "*" => ArithOp::Mul,
+            "/" => ArithOp::Div,
+            _ => ArithOp::Mod,
+        });
+        true
     }
 
     fn arith(&self, op: ArithOp, lhs: (Term, usize), rhs: (Term, usize)) -> Built<(Term, usize)> {
@@ -837,19 +947,25 @@ impl Builder {
             Kind::wildcard => leaf(TermKind::Wildcard),
             Kind::variable => Ok((self.variable(&pair), 1)),
             Kind::expr => self.expr_with_height(pair),
+            Kind::group => {
+                let span = self.span(&pair);
+                self.flat_expr(&mut pair.into_inner().peekable(), span)
+            }
             Kind::compound => {
                 let mut functor = None;
                 let mut args = Vec::new();
                 let mut height = 0;
-                for p in pair.into_inner() {
-                    match p.as_rule().kind() {
-                        Kind::symbol => functor = Some(self.ident(&p)?),
-                        Kind::expr => {
-                            let (t, h) = self.expr_with_height(p)?;
+                let mut inner = pair.into_inner().peekable();
+                while let Some(child) = self.child(&mut inner) {
+                    match child? {
+                        Child::Term(t, h) => {
                             height = height.max(h);
                             args.push(t);
                         }
-                        _ => {}
+                        Child::Pair(p) if p.as_rule().kind() == Kind::symbol => {
+                            functor = Some(self.ident(&p)?)
+                        }
+                        Child::Pair(_) => {}
                     }
                 }
                 let Some(functor) = functor else {
@@ -873,13 +989,12 @@ impl Builder {
             Kind::set => {
                 let mut items = Vec::new();
                 let mut height = 0;
-                for p in pair
-                    .into_inner()
-                    .filter(|p| p.as_rule().kind() == Kind::expr)
-                {
-                    let (t, h) = self.expr_with_height(p)?;
-                    height = height.max(h);
-                    items.push(t);
+                let mut inner = pair.into_inner().peekable();
+                while let Some(child) = self.child(&mut inner) {
+                    if let Child::Term(t, h) = child? {
+                        height = height.max(h);
+                        items.push(t);
+                    }
                 }
                 self.check_depth(height + 1, span)?;
                 Ok((
