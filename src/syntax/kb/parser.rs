@@ -664,15 +664,9 @@ impl Builder {
         let mut op = None;
         let mut inner = pair.into_inner().peekable();
         while let Some(child) = self.child(&mut inner) {
-            let p = match child? {
-                Child::Term(t, _) => {
-                    sides.push(t);
-                    continue;
-                }
-                Child::Pair(p) => p,
-            };
-            match p.as_rule().kind() {
-                Kind::cmp_op => {
+            match child? {
+                Child::Term(t, _) => sides.push(t),
+                Child::Pair(p) if p.as_rule().kind() == Kind::cmp_op => {
                     op = Some(match p.as_str() {
                         "!=" => CompareOp::Ne,
                         "<=" => CompareOp::Le,
@@ -682,7 +676,7 @@ impl Builder {
                         _ => CompareOp::Eq,
                     })
                 }
-                _ => {}
+                Child::Pair(_) => {}
             }
         }
         let mut sides = sides.into_iter();
