@@ -462,3 +462,88 @@ fn node_limits_are_reported() {
     assert_eq!(out.stop, StopReason::NodeLimit);
     assert!(out.best.is_none());
 }
+
+#[test]
+fn the_makespan_estimate_runs_independent_actions_in_parallel() {
+    use cindy::planner::heuristic::Relaxed;
+    use cindy::planner::state::Dynamics;
+    // Two robots moving at once finish at 5; one robot's two legs chain
+    // (4 then 3); an unreachable goal has no estimate.
+    let mut b = Builder::default();
+    b.init(&["(at r1 a)", "(at r2 a)"]);
+    for r in ["r1", "r2"] {
+        let from = format!("(at {r} a)");
+        let to = format!("(at {r} b)");
+        b.durative(
+            &format!("move {r} a b"),
+            5.0,
+            &[&from],
+            &[],
+            &[&from],
+            &[],
+            &[&to],
+            &[],
+        );
+    }
+    let mut goal = b.facts(&["(at r1 b)", "(at r2 b)"]);
+    goal.sort();
+    let relaxed = Relaxed::new(&b.task);
+    let dynamics = Dynamics::new(&b.task);
+    let init = dynamics.initial();
+    assert_eq!(relaxed.makespan_left(&b.task, &init, &goal), Some(5.0));
+    // Once r1 has started, its pending end arrives 5 - ε later.
+    let (started, _) = dynamics
+        .start(&init, ActionId(0), true)
+        .expect("move r1 starts");
+    let left = relaxed.makespan_left(&b.task, &started, &goal);
+    assert!(left.is_some_and(|l| (l - 4.999).abs() < 1e-9), "{left:?}");
+
+    let mut c = corridor();
+    let r2 = c.facts(&["(at cindy r2)"]);
+    let nowhere = c.facts(&["(at cindy r9)"]);
+    let relaxed = Relaxed::new(&c.task);
+    let dynamics = Dynamics::new(&c.task);
+    let init = dynamics.initial();
+    assert_eq!(relaxed.makespan_left(&c.task, &init, &r2), Some(7.0));
+    assert_eq!(relaxed.makespan_left(&c.task, &init, &nowhere), None);
+}
+
+#[test]
+fn both_guidances_find_the_parallel_plan_in_anytime_mode() {
+    // One job per worker runs in parallel (makespan 5); chaining both jobs
+    // on one worker takes 10. Whatever the first plan, anytime improvement
+    // (which cycles through evaluations and guidances) reaches 5.
+    let mut b = Builder::default();
+    b.init(&["(free w1)", "(free w2)"]);
+    for w in ["w1", "w2"] {
+        for j in ["x", "y"] {
+            let free = format!("(free {w})");
+            let done = format!("(done {j})");
+            b.durative(
+                &format!("work {w} {j}"),
+                5.0,
+                &[&free],
+                &[],
+                &[&free],
+                &[],
+                &[&done, &free],
+                &[],
+            );
+        }
+    }
+    b.goal(&["(done x)", "(done y)"]);
+    for guidance in [
+        planner::search::Guidance::Makespan,
+        planner::search::Guidance::Length,
+    ] {
+        let mut config = quick();
+        config.anytime = true;
+        config.guidance = guidance;
+        let (plan, out) = solve(&b.task, &config);
+        let makespan = out.best.as_ref().map(|f| f.value.makespan);
+        assert!(
+            makespan.is_some_and(|m| m <= 5.001 + 1e-9),
+            "{guidance:?}: {plan}"
+        );
+    }
+}

@@ -35,6 +35,10 @@ pub struct Args {
     /// Evaluate successors eagerly (when generated) instead of lazily.
     #[arg(long)]
     eager: bool,
+    /// Break ties between equally long relaxed plans by insertion order
+    /// only, instead of by the temporal makespan estimate.
+    #[arg(long)]
+    length_only: bool,
     /// Also write the best plan (IPC format only) to this file.
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -120,6 +124,11 @@ pub fn run(args: Args) -> u8 {
             planner::search::Evaluation::Eager
         } else {
             planner::search::Evaluation::Lazy
+        },
+        guidance: if args.length_only {
+            planner::search::Guidance::Length
+        } else {
+            planner::search::Guidance::Makespan
         },
     };
     let human = args.format == Format::Human;

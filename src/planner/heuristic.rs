@@ -28,7 +28,23 @@ pub struct Relaxed {
     by_pre: Vec<Vec<u32>>,
     /// Facts each action's end adds (pending-end achievers).
     end_adds: Vec<Vec<u32>>,
+    /// The same actions split at their start and end, for the makespan
+    /// estimate.
+    timed: Vec<TimedOp>,
+    timed_by_pre: Vec<Vec<u32>>,
     n_facts: usize,
+}
+
+/// A relaxed action for the makespan estimate: it may start once its
+/// at-start and over-all conditions hold (the part its own start does not
+/// establish); its start effects hold at once, its end effects after its
+/// duration.
+#[derive(Clone, Debug)]
+struct TimedOp {
+    pre: Vec<u32>,
+    start_add: Vec<u32>,
+    end_add: Vec<u32>,
+    action: ActionId,
 }
 
 /// Per-operator costs for [`Relaxed::evaluate`].
@@ -123,12 +139,97 @@ impl Relaxed {
                 by_pre[p as usize].push(o as u32);
             }
         }
+        let timed = timed_ops(task);
+        let mut timed_by_pre = vec![Vec::new(); n_facts];
+        for (o, op) in timed.iter().enumerate() {
+            for &p in &op.pre {
+                timed_by_pre[p as usize].push(o as u32);
+            }
+        }
         Relaxed {
             ops,
             by_pre,
             end_adds,
+            timed,
+            timed_by_pre,
             n_facts,
         }
+    }
+
+    /// A temporal relaxed estimate of how long after `s.now` the last goal
+    /// of `goal` can hold at the earliest (h_max over time: each fact's
+    /// earliest time is the earliest end of an achiever whose conditions
+    /// hold by its start; pending ends of running actions arrive when they
+    /// end). Durations are those chosen in `s`, so it is a lower bound only
+    /// where durations do not shrink later; deletes, mutexes and numeric
+    /// conditions are ignored. `goal` must be sorted. `None` when a goal is
+    /// relaxed-unreachable.
+    pub fn makespan_left(&self, task: &GroundTask, s: &State, goal: &[FactId]) -> Option<f64> {
+        let mut time = vec![f64::INFINITY; self.n_facts];
+        let mut heap = BinaryHeap::new();
+        let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
+            if t < time[f as usize] {
+                time[f as usize] = t;
+                heap.push(Reverse((Cost(t), f)));
+            }
+        };
+        for f in s.facts.iter() {
+            reach(f.0, 0.0, &mut time, &mut heap);
+        }
+        for r in &s.running {
+            let left = (r.end() - s.now).max(0.0);
+            for &f in &self.end_adds[r.action.0 as usize] {
+                reach(f, left, &mut time, &mut heap);
+            }
+        }
+        let mut unsat: Vec<u32> = self.timed.iter().map(|o| o.pre.len() as u32).collect();
+        let mut ready = vec![0.0f64; self.timed.len()];
+        let fire = |o: usize, at: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
+            let op = &self.timed[o];
+            let a = task.action(op.action);
+            let d = match &a.duration {
+                Some(b) => b.choose(&s.values).unwrap_or(0.0),
+                None => 0.0,
+            };
+            for &f in &op.start_add {
+                reach(f, at, time, heap);
+            }
+            for &f in &op.end_add {
+                reach(f, at + d, time, heap);
+            }
+        };
+        for o in 0..self.timed.len() {
+            if self.timed[o].pre.is_empty() {
+                fire(o, 0.0, &mut time, &mut heap);
+            }
+        }
+        let mut goals_left = goal.len();
+        let is_goal = |f: u32| goal.binary_search(&FactId(f)).is_ok();
+        let mut done = vec![false; self.n_facts];
+        let mut latest = 0.0f64;
+        while let Some(Reverse((Cost(t), f))) = heap.pop() {
+            let fi = f as usize;
+            if done[fi] || t > time[fi] {
+                continue;
+            }
+            done[fi] = true;
+            if is_goal(f) {
+                latest = latest.max(t);
+                goals_left -= 1;
+                if goals_left == 0 {
+                    return Some(latest);
+                }
+            }
+            for &o in &self.timed_by_pre[fi] {
+                let o = o as usize;
+                ready[o] = ready[o].max(t);
+                unsat[o] -= 1;
+                if unsat[o] == 0 {
+                    fire(o, ready[o], &mut time, &mut heap);
+                }
+            }
+        }
+        (goals_left == 0).then_some(latest)
     }
 
     /// The relaxed plan estimate for reaching `goal` from `s`, or `None`
@@ -299,4 +400,56 @@ impl Relaxed {
         est.helpful.dedup();
         est
     }
+}
+
+/// Splits each action (and each of its conditional effects) into a
+/// [`TimedOp`].
+fn timed_ops(task: &GroundTask) -> Vec<TimedOp> {
+    let ids = |fs: &[FactId]| -> Vec<u32> { fs.iter().map(|f| f.0).collect() };
+    let mut out = Vec::new();
+    for (i, a) in task.actions.iter().enumerate() {
+        let own = &a.start.eff.add;
+        let mut pre = ids(&a.start.pre.pos);
+        pre.extend(
+            a.over_all
+                .pos
+                .iter()
+                .filter(|f| !own.contains(f))
+                .map(|f| f.0),
+        );
+        pre.sort_unstable();
+        pre.dedup();
+        let action = ActionId(i as u32);
+        out.push(TimedOp {
+            pre: pre.clone(),
+            start_add: ids(own),
+            end_add: ids(&a.end.eff.add),
+            action,
+        });
+        for (ce, at_end) in a
+            .start
+            .cond_eff
+            .iter()
+            .map(|c| (c, false))
+            .chain(a.end.cond_eff.iter().map(|c| (c, true)))
+        {
+            let mut p = pre.clone();
+            p.extend(ce.when.pos.iter().map(|f| f.0));
+            p.sort_unstable();
+            p.dedup();
+            let add = ids(&ce.effect.add);
+            let (start_add, end_add) = if at_end {
+                (Vec::new(), add)
+            } else {
+                (add, Vec::new())
+            };
+            out.push(TimedOp {
+                pre: p,
+                start_add,
+                end_add,
+                action,
+            });
+        }
+    }
+    out
 }

@@ -55,6 +55,9 @@ pub struct PlanConfig {
     pub anytime: bool,
     /// Lazy or eager evaluation of successors.
     pub evaluation: search::Evaluation,
+    /// Tie-breaking among states with equally long relaxed plans (the
+    /// first search's; anytime improvement cycles through all of them).
+    pub guidance: search::Guidance,
 }
 
 /// A plan with its value.
@@ -101,6 +104,14 @@ struct Driver<'t> {
     deadline: Option<Instant>,
     limits: Limits,
     evaluation: search::Evaluation,
+    guidance: search::Guidance,
+    /// Makespan in the search's own timeline (before rescheduling) of the
+    /// plan found last, and of the best plan.
+    last_raw: Option<f64>,
+    best_raw: Option<f64>,
+    /// Whether a search stopped because its share of the time ran out
+    /// (reported as exhausted, but the space was not).
+    share_ran_out: bool,
     stats: SearchStats,
     best: Option<FoundPlan>,
     improvements: Vec<FoundPlan>,
@@ -115,7 +126,8 @@ impl Driver<'_> {
     /// Searches for `goal` with a share of the remaining time: a
     /// concurrent search first; if it finds nothing in 30% of the share, a
     /// sequential one (much smaller space; its plan is compressed by the
-    /// scheduler) for half of what is left; then concurrent again. Bounded
+    /// scheduler) for half of what is left; then concurrent again, with the
+    /// other evaluation (eager after lazy, lazy after eager). Bounded
     /// (anytime) searches are concurrent only.
     fn run(
         &mut self,
@@ -144,7 +156,17 @@ impl Driver<'_> {
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
             return stop;
         }
-        self.run_one(goal, None, Some(end), true, on_improve).0
+        // The last phase searches with the other evaluation: the two
+        // order successors differently, and where one is stuck on a plateau
+        // (sokoban) the other often is not.
+        let saved = self.evaluation;
+        self.evaluation = match saved {
+            search::Evaluation::Lazy => search::Evaluation::Eager,
+            search::Evaluation::Eager => search::Evaluation::Lazy,
+        };
+        let stop = self.run_one(goal, None, Some(end), true, on_improve).0;
+        self.evaluation = saved;
+        stop
     }
 
     /// A concurrent search that also stops after `cap` expansions.
@@ -187,16 +209,22 @@ impl Driver<'_> {
             deadline,
             memory_bytes: self.limits.memory_bytes,
             nodes,
+            guidance: self.guidance,
         };
         let mut stats = SearchStats::default();
         let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
         self.stats.absorb(&stats);
         let got = found.is_some();
         if let Some(found) = found {
-            self.offer(&found.steps, on_improve);
+            let raw = found.last.makespan;
+            self.last_raw = Some(raw);
+            if self.offer(&found.steps, on_improve) {
+                self.best_raw = Some(raw);
+            }
         }
         if stop == StopReason::TimeLimit && self.remaining().is_some_and(|r| !r.is_zero()) {
             // Only this search's share ran out.
+            self.share_ran_out = true;
             return (StopReason::Exhausted, got);
         }
         (stop, got)
@@ -324,6 +352,10 @@ pub fn plan_with(
         deadline: config.limits.time.map(|t| started + t),
         limits: config.limits.clone(),
         evaluation: config.evaluation,
+        guidance: config.guidance,
+        last_raw: None,
+        best_raw: None,
+        share_ran_out: false,
         stats: SearchStats::default(),
         best: None,
         improvements: Vec::new(),
@@ -379,8 +411,25 @@ fn plan_hard(
     improve_makespan(driver, &goal, on_improve)
 }
 
-/// Searches for plans shorter than the best one until none exists or a
-/// limit is hit.
+/// The search configurations anytime improvement cycles through: one
+/// search that fails under a bound (its share of the time runs out, or its
+/// pruned space is exhausted) hands over to the next, since a different
+/// ordering often reaches a shorter plan that the first one misses.
+const IMPROVERS: [(search::Evaluation, search::Guidance); 4] = [
+    (search::Evaluation::Lazy, search::Guidance::Makespan),
+    (search::Evaluation::Eager, search::Guidance::Makespan),
+    (search::Evaluation::Lazy, search::Guidance::Length),
+    (search::Evaluation::Eager, search::Guidance::Length),
+];
+
+/// The share of the remaining time one bounded improvement search gets.
+const IMPROVER_SHARE: f64 = 0.25;
+
+/// Searches for plans shorter than the best one, cycling through
+/// [`IMPROVERS`] under the best plan's makespan, until every configuration
+/// in a row has exhausted its space without a shorter plan, or a limit is
+/// hit (a search whose share of the time ran out is tried again on the
+/// next cycle, with a share of what is left).
 fn improve_makespan(
     driver: &mut Driver<'_>,
     goal: &Condition,
@@ -389,17 +438,45 @@ fn improve_makespan(
     if !driver.dynamics.task.is_temporal() {
         return StopReason::Solved;
     }
-    loop {
-        let Some(bound) = driver.best.as_ref().map(|b| b.value.makespan) else {
-            return StopReason::Exhausted;
+    let saved = (driver.evaluation, driver.guidance);
+    let mut which = IMPROVERS
+        .iter()
+        .position(|&c| c == saved)
+        .unwrap_or_default();
+    let mut exhausted_in_a_row = 0;
+    // The bound is on the search's own timeline: the best plan was
+    // rescheduled after it was found, so its raw makespan is the one a
+    // search must beat; a raw-shorter plan may or may not reschedule to a
+    // shorter one (`offer` decides), but the bound keeps falling.
+    let mut bound = driver
+        .best_raw
+        .or(driver.best.as_ref().map(|b| b.value.makespan));
+    let stop = loop {
+        let Some(b) = bound else {
+            break StopReason::Exhausted;
         };
-        let before = driver.improvements.len();
-        let stop = driver.run(goal, Some(bound), 1.0, on_improve);
+        (driver.evaluation, driver.guidance) = IMPROVERS[which];
+        driver.last_raw = None;
+        driver.share_ran_out = false;
+        let stop = driver.run(goal, Some(b), IMPROVER_SHARE, on_improve);
         if stop.is_limit() {
-            return stop;
+            break stop;
         }
-        if driver.improvements.len() == before {
-            return StopReason::Exhausted;
+        if let Some(raw) = driver.last_raw.filter(|&r| r < b) {
+            bound = Some(raw);
+            exhausted_in_a_row = 0;
+            continue;
         }
-    }
+        if driver.share_ran_out {
+            exhausted_in_a_row = 0;
+        } else {
+            exhausted_in_a_row += 1;
+        }
+        if exhausted_in_a_row == IMPROVERS.len() {
+            break StopReason::Exhausted;
+        }
+        which = (which + 1) % IMPROVERS.len();
+    };
+    (driver.evaluation, driver.guidance) = saved;
+    stop
 }

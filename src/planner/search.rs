@@ -13,7 +13,7 @@ use super::heuristic::{CostModel, Relaxed};
 use super::limits::StopReason;
 use super::state::{Dynamics, EPSILON, State, Step};
 use crate::ground::{ActionId, Condition, FactId};
-use rustc_hash::FxHashSet;
+use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -56,6 +56,19 @@ pub enum Evaluation {
     Eager,
 }
 
+/// What orders states with equally long relaxed plans.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Guidance {
+    /// A temporal relaxed estimate of the makespan (see
+    /// [`Relaxed::makespan_left`]): plans that start actions in parallel
+    /// rather than chaining them come first. With a makespan bound, it also
+    /// prunes states whose estimate reaches the bound.
+    #[default]
+    Makespan,
+    /// Insertion order only (relaxed-plan length alone guides).
+    Length,
+}
+
 /// What one search is asked to do.
 pub struct Query<'a> {
     /// Lazy or eager evaluation.
@@ -73,6 +86,9 @@ pub struct Query<'a> {
     pub memory_bytes: Option<usize>,
     /// Node budget for this search.
     pub nodes: Option<u64>,
+    /// Tie-breaking (and pruning under a bound) among equal relaxed-plan
+    /// lengths.
+    pub guidance: Guidance,
 }
 
 /// The result of one search.
@@ -95,7 +111,49 @@ enum Op {
     Advance,
 }
 
-type Queue = BinaryHeap<Reverse<(u64, u64, u32, Op)>>;
+/// Open list entries: relaxed-plan length, makespan tie-breaker, insertion
+/// counter (FIFO among equals), parent node, operator.
+type Queue = BinaryHeap<Reverse<(u64, u64, u64, u32, Op)>>;
+
+/// Fixed-point key of a time or heuristic value (1/1000 resolution).
+fn key_of(x: f64) -> u64 {
+    (x * 1000.0).round().max(0.0) as u64
+}
+
+/// When `state` would end if no further action started: the later of the
+/// last happening so far and the end of the last running action.
+fn eventual_end(state: &State) -> f64 {
+    state
+        .running
+        .last()
+        .map_or(state.makespan, |r| r.end().max(state.makespan))
+}
+
+/// The estimated makespan of the best plan through `state`, when the query
+/// asks for makespan guidance; `Err(())` when the state is a dead end or
+/// cannot beat the makespan bound.
+fn makespan_estimate(
+    query: &Query<'_>,
+    relaxed: &Relaxed,
+    dynamics: &Dynamics<'_>,
+    state: &State,
+    goal_facts: &[FactId],
+) -> Result<Option<f64>, ()> {
+    if query.guidance != Guidance::Makespan || !dynamics.task.is_temporal() {
+        return Ok(None);
+    }
+    let left = relaxed
+        .makespan_left(dynamics.task, state, goal_facts)
+        .ok_or(())?;
+    let estimate = eventual_end(state).max(state.now + left);
+    if query
+        .makespan_bound
+        .is_some_and(|b| estimate >= b - EPSILON / 2.0)
+    {
+        return Err(());
+    }
+    Ok(Some(estimate))
+}
 
 /// Runs one lazy greedy best-first search.
 pub fn search(
@@ -124,9 +182,15 @@ pub fn search(
             StopReason::Solved,
         );
     }
+    let Ok(t0) = makespan_estimate(query, relaxed, dynamics, &root, &goal_facts) else {
+        return (None, StopReason::Exhausted);
+    };
     let keyer = Keyer::new(dynamics);
-    let mut closed: FxHashSet<Box<[u64]>> = FxHashSet::default();
-    closed.insert(keyer.key(&root));
+    let mut closed = Closed {
+        seen: FxHashMap::default(),
+        by_time: query.makespan_bound.is_some(),
+    };
+    closed.admit(keyer.key(&root), &root);
     if query.evaluation == Evaluation::Eager {
         return eager(
             dynamics,
@@ -136,6 +200,7 @@ pub fn search(
             &goal_facts,
             root,
             h0,
+            t0,
             keyer,
             closed,
         );
@@ -154,7 +219,7 @@ pub fn search(
         dynamics,
         0,
         &nodes[0].state,
-        h0.value,
+        (h0.value, t0),
         &h0.helpful,
         h0.needs_pending_end,
         &mut regular,
@@ -171,7 +236,7 @@ pub fn search(
             return (None, stop);
         }
         let entry = pop_alternating(&mut preferred, &mut regular, &mut boost, turn);
-        let Some(Reverse((_, _, parent, op))) = entry else {
+        let Some(Reverse((_, _, _, parent, op))) = entry else {
             return (None, StopReason::Exhausted);
         };
         let parent_state = &nodes[parent as usize].state;
@@ -185,7 +250,7 @@ pub fn search(
         if over_bound(query, &state) {
             continue;
         }
-        if !closed.insert(keyer.key(&state)) {
+        if !closed.admit(keyer.key(&state), &state) {
             continue;
         }
         stats.expanded += 1;
@@ -203,6 +268,10 @@ pub fn search(
             stats.dead_ends += 1;
             continue;
         };
+        let Ok(t) = makespan_estimate(query, relaxed, dynamics, &state, &goal_facts) else {
+            stats.dead_ends += 1;
+            continue;
+        };
         if est.value < best_h {
             best_h = est.value;
             boost += 1000;
@@ -211,7 +280,7 @@ pub fn search(
             dynamics,
             id,
             &state,
-            est.value,
+            (est.value, t),
             &est.helpful,
             est.needs_pending_end,
             &mut regular,
@@ -228,13 +297,9 @@ pub fn search(
 }
 
 fn over_bound(query: &Query<'_>, state: &State) -> bool {
-    query.makespan_bound.is_some_and(|bound| {
-        let eventual = state
-            .running
-            .last()
-            .map_or(state.makespan, |r| r.end().max(state.makespan));
-        eventual >= bound - EPSILON / 2.0
-    })
+    query
+        .makespan_bound
+        .is_some_and(|bound| eventual_end(state) >= bound - EPSILON / 2.0)
 }
 
 /// Takes the next entry of the two open lists: the preferred list every
@@ -267,8 +332,9 @@ fn eager(
     goal_facts: &[FactId],
     root: State,
     h0: super::heuristic::Estimate,
+    t0: Option<f64>,
     keyer: Keyer,
-    mut closed: FxHashSet<Box<[u64]>>,
+    mut closed: Closed,
 ) -> (Option<Found>, StopReason) {
     let task = dynamics.task;
     let mut nodes = vec![Node {
@@ -277,9 +343,9 @@ fn eager(
         step: Step::Advance,
     }];
     let mut helpful_of = vec![(h0.helpful, h0.needs_pending_end)];
-    type Q = BinaryHeap<Reverse<(u64, u64, u32)>>;
+    type Q = BinaryHeap<Reverse<(u64, u64, u64, u32)>>;
     let (mut regular, mut preferred): (Q, Q) = (BinaryHeap::new(), BinaryHeap::new());
-    regular.push(Reverse((0, 0, 0)));
+    regular.push(Reverse((0, t0.map_or(0, key_of), 0, 0)));
     let mut counter = 0u64;
     let mut best_h = h0.value;
     let mut boost = 0i64;
@@ -292,7 +358,7 @@ fn eager(
             return (None, stop);
         }
         let entry = pop_alternating(&mut preferred, &mut regular, &mut boost, turn);
-        let Some(Reverse((_, _, id))) = entry else {
+        let Some(Reverse((_, _, _, id))) = entry else {
             return (None, StopReason::Exhausted);
         };
         stats.expanded += 1;
@@ -311,7 +377,7 @@ fn eager(
             };
             let Some((state, step)) = child else { continue };
             stats.generated += 1;
-            if over_bound(query, &state) || !closed.insert(keyer.key(&state)) {
+            if over_bound(query, &state) || !closed.admit(keyer.key(&state), &state) {
                 continue;
             }
             let child_id = nodes.len() as u32;
@@ -328,20 +394,25 @@ fn eager(
                 stats.dead_ends += 1;
                 continue;
             };
+            let Ok(t) = makespan_estimate(query, relaxed, dynamics, &state, goal_facts) else {
+                stats.dead_ends += 1;
+                continue;
+            };
             if est.value < best_h {
                 best_h = est.value;
                 boost += 1000;
             }
             counter += 1;
-            let key = (est.value * 1000.0).round().max(0.0) as u64;
+            let key = key_of(est.value);
+            let tie = t.map_or(0, key_of);
             let is_pref = match op {
                 Op::Start(a) => helpful.binary_search(&a).is_ok(),
                 Op::Advance => needs_end || helpful.is_empty(),
             };
             if is_pref {
-                preferred.push(Reverse((key, counter, child_id)));
+                preferred.push(Reverse((key, tie, counter, child_id)));
             }
-            regular.push(Reverse((key, counter, child_id)));
+            regular.push(Reverse((key, tie, counter, child_id)));
             nodes.push(Node {
                 state,
                 parent: id,
@@ -357,7 +428,7 @@ fn push_successors(
     dynamics: &Dynamics<'_>,
     id: u32,
     state: &State,
-    h: f64,
+    (h, time): (f64, Option<f64>),
     helpful: &[ActionId],
     needs_end: bool,
     regular: &mut Queue,
@@ -365,8 +436,21 @@ fn push_successors(
     counter: &mut u64,
     stats: &mut SearchStats,
 ) {
-    let key = (h * 1000.0).round().max(0.0) as u64;
+    let key = key_of(h);
     let task = dynamics.task;
+    // A start that ends after the state's makespan estimate pushes it out:
+    // among equal relaxed-plan lengths, starts that fit come first.
+    let tie = |a: ActionId| {
+        time.map_or(0, |t| {
+            let d = task
+                .action(a)
+                .duration
+                .as_ref()
+                .and_then(|b| b.choose(&state.values))
+                .unwrap_or(0.0);
+            key_of(t.max(state.now + d))
+        })
+    };
     for i in 0..task.actions.len() {
         let aid = ActionId(i as u32);
         if !dynamics.may_start(state, aid) {
@@ -374,7 +458,7 @@ fn push_successors(
         }
         *counter += 1;
         stats.generated += 1;
-        let entry = Reverse((key, *counter, id, Op::Start(aid)));
+        let entry = Reverse((key, tie(aid), *counter, id, Op::Start(aid)));
         if helpful.binary_search(&aid).is_ok() {
             preferred.push(entry);
         }
@@ -383,7 +467,7 @@ fn push_successors(
     if dynamics.next_event(state).is_some() {
         *counter += 1;
         stats.generated += 1;
-        let entry = Reverse((key, *counter, id, Op::Advance));
+        let entry = Reverse((key, time.map_or(0, key_of), *counter, id, Op::Advance));
         if needs_end || helpful.is_empty() {
             preferred.push(entry);
         }
@@ -423,6 +507,37 @@ fn unreachable_state() -> State {
         next_literal: 0,
         makespan: 0.0,
         lost_soft: Vec::new(),
+    }
+}
+
+/// Duplicate detection. Keys leave absolute time out (see [`Keyer`]), so
+/// a search for any plan keeps the first arrival at a situation. A search
+/// under a makespan bound wants the earliest arrival instead: there a state
+/// is admitted again when it is reached earlier than before (reopening, as
+/// in A*), else the later, first-found path would hide a shorter plan.
+struct Closed {
+    seen: FxHashMap<Box<[u64]>, f64>,
+    by_time: bool,
+}
+
+impl Closed {
+    /// Records `state` under `key`; whether it is new (or, by time, earlier).
+    fn admit(&mut self, key: Box<[u64]>, state: &State) -> bool {
+        let now = state.now;
+        match self.seen.entry(key) {
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(now);
+                true
+            }
+            std::collections::hash_map::Entry::Occupied(mut o) => {
+                if self.by_time && now < *o.get() - EPSILON / 2.0 {
+                    o.insert(now);
+                    true
+                } else {
+                    false
+                }
+            }
+        }
     }
 }
 
