@@ -491,11 +491,15 @@ fn the_makespan_estimate_runs_independent_actions_in_parallel() {
     let dynamics = Dynamics::new(&b.task);
     let init = dynamics.initial();
     assert_eq!(relaxed.makespan_left(&b.task, &init, &goal), Some(5.0));
-    // Once r1 has started, its pending end arrives 5 - ε later.
+    // Once r1 has started (the clock is ε later), r1's pending end arrives
+    // in 5 - ε and r2 can still start now: 5 more.
     let (started, _) = dynamics
         .start(&init, ActionId(0), true)
         .expect("move r1 starts");
-    let left = relaxed.makespan_left(&b.task, &started, &goal);
+    assert_eq!(relaxed.makespan_left(&b.task, &started, &goal), Some(5.0));
+    // Without r2's move only the pending end is left.
+    let r1_goal = b.facts(&["(at r1 b)"]);
+    let left = relaxed.makespan_left(&b.task, &started, &r1_goal);
     assert!(left.is_some_and(|l| (l - 4.999).abs() < 1e-9), "{left:?}");
 
     let mut c = corridor();
