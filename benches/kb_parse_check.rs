@@ -71,10 +71,10 @@ fn main() {
     for _ in 0..runs {
         let mut sources = Sources::new();
         let id = sources.add("bench.kb", text.clone());
-        let (start, cpu_start) = (Instant::now(), cpu());
+        let (start, cpu_start) = (Instant::now(), process_cpu());
         let (file, diags) = parse(&text, id, &ParseOptions::default());
         parse_times.push(start.elapsed());
-        parse_cpu.push(cpu() - cpu_start);
+        parse_cpu.push(process_cpu() - cpu_start);
         assert!(diags.is_empty(), "{diags:?}");
         assert_eq!(file.items.len(), rules + 2 * PREDICATES + 50 + 1);
     }
@@ -83,30 +83,37 @@ fn main() {
     loader
         .files
         .insert(PathBuf::from("kb/bench.kb"), text.clone());
-    let mut check_times = Vec::new();
-    let mut total_times = Vec::new();
-    let mut total_cpu = Vec::new();
-    for _ in 0..runs {
-        let mut sources = Sources::new();
-        let (start, cpu_start) = (Instant::now(), cpu());
-        let (kb, diags) = load(
-            &[PathBuf::from("kb/bench.kb")],
-            &loader,
-            &mut sources,
-            &LoadOptions::with_root("kb"),
-        );
-        let loaded = start.elapsed();
-        let lints = cindy::lint::check(&kb);
-        let total = start.elapsed();
-        assert!(
-            diags.is_empty() && lints.is_empty(),
-            "{diags:?} {:?}",
-            lints.first()
-        );
-        check_times.push(total - loaded);
-        total_times.push(total);
-        total_cpu.push(cpu() - cpu_start);
-    }
+    let check = |threads: usize| {
+        let mut check_times = Vec::new();
+        let mut total_times = Vec::new();
+        let mut total_cpu = Vec::new();
+        for _ in 0..runs {
+            let mut sources = Sources::new();
+            let mut options = LoadOptions::with_root("kb");
+            options.parse.threads = threads;
+            let (start, cpu_start) = (Instant::now(), process_cpu());
+            let (kb, diags) = load(
+                &[PathBuf::from("kb/bench.kb")],
+                &loader,
+                &mut sources,
+                &options,
+            );
+            let loaded = start.elapsed();
+            let lints = cindy::lint::check_on(&kb, threads);
+            let total = start.elapsed();
+            assert!(
+                diags.is_empty() && lints.is_empty(),
+                "{diags:?} {:?}",
+                lints.first()
+            );
+            check_times.push(total - loaded);
+            total_times.push(total);
+            total_cpu.push(process_cpu() - cpu_start);
+        }
+        (median(check_times), median(total_times), median(total_cpu))
+    };
+    let (c1, t1, tc1) = check(1);
+    let (c, t, tc) = check(0);
     // Each lint on its own, on the last loaded KB.
     let mut sources = Sources::new();
     let (kb, _) = load(
@@ -128,28 +135,27 @@ fn main() {
             found.len()
         );
     }
-    let (p, c, t) = (
-        median(parse_times),
-        median(check_times),
-        median(total_times),
-    );
-    let (pc, tc) = (median(parse_cpu), median(total_cpu));
+    let (p, pc) = (median(parse_times), median(parse_cpu));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!(
-        "parse:            {:>8.1} ms wall {:>8.1} ms cpu  ({:.0} rules per cpu second)",
+        "parse ({cores} cores): {:>8.1} ms wall {:>8.1} ms cpu  ({:.0} rules per cpu second)",
         ms(p),
         ms(pc),
         rules as f64 / pc.as_secs_f64()
     );
-    println!(
-        "lint (all {:>2}):    {:>8.1} ms wall",
-        cindy::lint::REGISTRY.len(),
-        ms(c)
-    );
-    println!(
-        "load+parse+lint:  {:>8.1} ms wall {:>8.1} ms cpu  (target < 1000 ms)",
-        ms(t),
-        ms(tc)
-    );
+    for (label, c, t, tc) in [("one thread", c1, t1, tc1), ("all cores", c, t, tc)] {
+        println!("{label}:");
+        println!(
+            "  lint (all {:>2}):    {:>8.1} ms wall",
+            cindy::lint::REGISTRY.len(),
+            ms(c)
+        );
+        println!(
+            "  load+parse+lint:  {:>8.1} ms wall {:>8.1} ms cpu  (target < 1000 ms)",
+            ms(t),
+            ms(tc)
+        );
+    }
     println!("peak memory:      {} (whole process)", peak_rss());
 }
 
@@ -173,6 +179,22 @@ fn cpu() -> Duration {
         .ok()
         .and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok())
         .map_or(Duration::ZERO, Duration::from_nanos)
+}
+
+/// CPU time of the whole process so far (user + system of every thread,
+/// finished ones included), from `/proc/self/stat` in clock ticks of 10 ms.
+fn process_cpu() -> Duration {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // Fields after the command name, which is in parentheses.
+            let rest = &s[s.rfind(')')? + 2..];
+            let fields: Vec<&str> = rest.split_whitespace().collect();
+            let ticks =
+                fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+            Some(Duration::from_millis(ticks * 10))
+        })
+        .unwrap_or(Duration::ZERO)
 }
 
 fn ms(d: Duration) -> f64 {

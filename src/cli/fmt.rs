@@ -38,6 +38,7 @@ pub fn run(args: Args) -> u8 {
     let mut status = EXIT_OK;
     let options = ParseOptions {
         max_depth: args.max_depth,
+        ..ParseOptions::default()
     };
     for path in &args.files {
         let loader = Utf8ReportingLoader::default();

@@ -121,11 +121,46 @@ pub const REGISTRY: &[Lint] = &[
 /// Runs every lint over a loaded knowledge base. The result is unsorted;
 /// callers sort with [`crate::diag::sort`].
 pub fn check(kb: &LoadedKb) -> Vec<Diagnostic> {
+    check_on(kb, 0)
+}
+
+/// [`check`] with a say in threading: 1 runs every lint on the calling
+/// thread; any other number lets a large KB's lints run on one scoped thread
+/// each (0 only when the machine has more than one core). The result is the
+/// same either way.
+pub fn check_on(kb: &LoadedKb, threads: usize) -> Vec<Diagnostic> {
     let program = Program::new(kb);
-    REGISTRY
-        .iter()
-        .flat_map(|lint| (lint.run)(&program))
-        .collect()
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads == 1 || threads == 0 && cores < 2 || program.uses.len() < PARALLEL_MIN_USES {
+        return REGISTRY
+            .iter()
+            .flat_map(|lint| (lint.run)(&program))
+            .collect();
+    }
+    run_in_parallel(&program)
+}
+
+/// Below this many predicate uses the lints run on the calling thread: the
+/// shipped KB checks in well under a millisecond, a thread costs more.
+const PARALLEL_MIN_USES: usize = 50_000;
+
+/// Runs every lint of [`REGISTRY`] on its own scoped thread (the lints only
+/// read the shared index) and returns their findings in registry order, as
+/// the sequential loop does, so the output does not depend on scheduling.
+fn run_in_parallel(program: &Program) -> Vec<Diagnostic> {
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = REGISTRY
+            .iter()
+            .map(|lint| scope.spawn(move || (lint.run)(program)))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|handle| match handle.join() {
+                Ok(found) => found,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    })
 }
 
 /// The lint with code `code`, if any.

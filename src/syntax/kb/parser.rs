@@ -117,6 +117,10 @@ pub struct ParseOptions {
     /// check runs before the recursive parser, so deeper input gets a
     /// diagnostic instead of overflowing the stack.
     pub max_depth: usize,
+    /// Threads that parse runs of items at once in a large text (0: one per
+    /// core). Items and diagnostics come out in text order whatever the
+    /// number, so the result does not depend on it.
+    pub threads: usize,
 }
 
 impl ParseOptions {
@@ -129,6 +133,7 @@ impl Default for ParseOptions {
     fn default() -> ParseOptions {
         ParseOptions {
             max_depth: ParseOptions::DEFAULT_MAX_DEPTH,
+            threads: 0,
         }
     }
 }
@@ -144,23 +149,20 @@ pub fn parse(text: &str, source: SourceId, options: &ParseOptions) -> (KbFile, V
         original: text,
         parsed: &blanked,
     };
-    let mut items = Vec::new();
-    let mut builder = Builder {
-        source,
-        offset: 0,
-        max_depth: options.max_depth,
-    };
     let parseable: Vec<&scan::Chunk> = chunks
         .iter()
         .filter(|c| c.has_content && !c.broken)
         .collect();
-    for run in runs(&parseable) {
-        if run.len() > 1 && parse_run(&texts, run, &mut builder, &mut items, &mut diagnostics) {
-            continue;
-        }
-        for chunk in run {
-            parse_chunk(&texts, chunk, &mut builder, &mut items, &mut diagnostics);
-        }
+    let runs = runs(&parseable);
+    let builder = Builder {
+        source,
+        offset: 0,
+        max_depth: options.max_depth,
+    };
+    let mut items = Vec::new();
+    for (part_items, part_diagnostics) in parse_runs_in_parallel(&texts, &runs, &builder, options) {
+        items.extend(part_items);
+        diagnostics.extend(part_diagnostics);
     }
     if items.is_empty() && diagnostics.is_empty() {
         diagnostics.push(
@@ -170,6 +172,63 @@ pub fn parse(text: &str, source: SourceId, options: &ParseOptions) -> (KbFile, V
         );
     }
     (KbFile { source, items }, diagnostics)
+}
+
+/// Below this many runs of items a text is parsed on the calling thread: a
+/// thread costs more than the few items it would take over.
+const PARALLEL_MIN_RUNS: usize = 256;
+
+/// Parses `runs` split into one contiguous share per thread and returns each
+/// share's items and diagnostics in text order. Runs are independent (each
+/// one is a separate pest call), so splitting them changes nothing but the
+/// wall time of a large file.
+fn parse_runs_in_parallel(
+    texts: &Texts,
+    runs: &[&[&scan::Chunk]],
+    builder: &Builder,
+    options: &ParseOptions,
+) -> Vec<(Vec<Item>, Vec<Diagnostic>)> {
+    let threads = match options.threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    if threads < 2 || runs.len() < PARALLEL_MIN_RUNS {
+        return vec![parse_share(texts, runs, builder.clone())];
+    }
+    let share = runs.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = runs
+            .chunks(share)
+            .map(|part| scope.spawn(|| parse_share(texts, part, builder.clone())))
+            .collect();
+        handles
+            .into_iter()
+            .map(|handle| match handle.join() {
+                Ok(parsed) => parsed,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    })
+}
+
+/// Parses consecutive runs: each in one fast call, or item by item (for the
+/// diagnostics) when the fast parser rejects it.
+fn parse_share(
+    texts: &Texts,
+    runs: &[&[&scan::Chunk]],
+    mut builder: Builder,
+) -> (Vec<Item>, Vec<Diagnostic>) {
+    let mut items = Vec::new();
+    let mut diagnostics = Vec::new();
+    for run in runs {
+        if run.len() > 1 && parse_run(texts, run, &mut builder, &mut items, &mut diagnostics) {
+            continue;
+        }
+        for chunk in run.iter() {
+            parse_chunk(texts, chunk, &mut builder, &mut items, &mut diagnostics);
+        }
+    }
+    (items, diagnostics)
 }
 
 /// The author's text, for diagnostics, and the text pest parses (comments
@@ -303,6 +362,7 @@ const RESERVED: [&str; 8] = [
 
 /// Walks the pairs of one item. `offset` is where the item starts in the
 /// whole text, so spans point into the author's file.
+#[derive(Clone)]
 struct Builder {
     source: SourceId,
     offset: usize,
