@@ -6,7 +6,13 @@
 //! cargo bench --bench planners -- --track temporal --problems p01,p02,p03,p04,p05 \
 //!     --engines cindy,kairos --timeout 60 --memory 4096
 //! cargo bench --bench planners -- --grounding            # classical track, vs FD translator
+//! cargo bench --bench planners -- --revalidate /tmp/cindy-bench,/tmp/other-run
 //! ```
+//!
+//! `--revalidate DIR[,DIR…]` runs no planner: it checks every stored plan
+//! of earlier runs (the rows of each `DIR/results-*.tsv` with a plan) again
+//! with VAL, with `cindy validate` (VAL's reading) and with `cindy validate
+//! --strict`, and writes `OUT/revalidate.tsv` and the agreement counts.
 //!
 //! Every plan of every engine is checked by VAL (`validate.sh`, `Validate -t
 //! 0.001`) and by `cindy validate`; a plan counts as solved only when VAL
@@ -37,6 +43,8 @@ struct Opts {
     venv: PathBuf,
     /// Print the summary of an earlier (possibly interrupted) run's TSV.
     summarize: Option<PathBuf>,
+    /// Check the stored plans of these earlier runs' output folders again.
+    revalidate: Vec<PathBuf>,
 }
 
 fn parse_opts() -> Opts {
@@ -52,6 +60,7 @@ fn parse_opts() -> Opts {
         out: PathBuf::from("/tmp/cindy-bench"),
         grounding: false,
         summarize: None,
+        revalidate: Vec::new(),
         venv: PathBuf::from(std::env::var("PEERS_VENV").unwrap_or("/tmp/peers-venv".into())),
     };
     let args: Vec<String> = std::env::args()
@@ -71,6 +80,7 @@ fn parse_opts() -> Opts {
             "--memory" => o.memory_mb = v.parse().unwrap_or(4096),
             "--out" => o.out = PathBuf::from(v),
             "--summarize" => o.summarize = Some(PathBuf::from(v)),
+            "--revalidate" => o.revalidate = list(&v).into_iter().map(PathBuf::from).collect(),
             "--grounding" => {
                 o.grounding = true;
                 i += 1;
@@ -152,13 +162,7 @@ fn problems(o: &Opts, track: &str) -> Vec<(String, String, PathBuf, PathBuf)> {
             if !pf.exists() {
                 continue;
             }
-            let own = d.join(format!("domain-{p}.pddl"));
-            let df = if own.exists() {
-                own
-            } else {
-                d.join("domain.pddl")
-            };
-            out.push((name.clone(), p.clone(), df, pf));
+            out.push((name.clone(), p.clone(), domain_file(&d, p), pf));
         }
     }
     out
@@ -316,6 +320,17 @@ fn run_engine(
     });
     let text = text.unwrap_or_default();
     (has_plan, secs, text, note)
+}
+
+/// A problem's domain file: `domain-pNN.pddl` when the problem has its own,
+/// else the domain folder's `domain.pddl`.
+fn domain_file(dir: &Path, problem: &str) -> PathBuf {
+    let own = dir.join(format!("domain-{problem}.pddl"));
+    if own.exists() {
+        own
+    } else {
+        dir.join("domain.pddl")
+    }
 }
 
 fn validate(
@@ -869,9 +884,157 @@ fn read_tsv(path: &Path) -> Vec<Run> {
         .collect()
 }
 
+/// One stored plan checked again by the three validators.
+struct Recheck {
+    run: Run,
+    folder: String,
+    val: bool,
+    cindy: bool,
+    cindy_strict: bool,
+}
+
+/// The stored plans of the runs in `dirs`: every row with a plan of each
+/// `DIR/results-TRACK.tsv`, with its plan file and its track.
+fn stored_plans(dirs: &[PathBuf]) -> Vec<(String, String, Run, PathBuf)> {
+    let mut out = Vec::new();
+    for dir in dirs {
+        let mut tsvs: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map(|r| r.filter_map(Result::ok).map(|e| e.path()).collect())
+            .unwrap_or_default();
+        tsvs.retain(|p| {
+            p.file_name()
+                .map(|n| n.to_string_lossy().to_string())
+                .is_some_and(|n| n.starts_with("results-") && n.ends_with(".tsv"))
+        });
+        tsvs.sort();
+        for tsv in tsvs {
+            let name = tsv
+                .file_stem()
+                .map(|n| n.to_string_lossy().to_string())
+                .unwrap_or_default();
+            let track = name.trim_start_matches("results-").to_string();
+            for r in read_tsv(&tsv).into_iter().filter(|r| r.plan) {
+                let plan = dir
+                    .join("runs")
+                    .join(&track)
+                    .join(&r.domain)
+                    .join(format!("{}.{}", r.problem, r.engine))
+                    .join("plan");
+                out.push((dir.display().to_string(), track.clone(), r, plan));
+            }
+        }
+    }
+    out
+}
+
+/// `--revalidate`: every stored plan of earlier runs, checked again by VAL
+/// and by `cindy validate` in both readings.
+fn revalidate(o: &Opts) {
+    let plans = stored_plans(&o.revalidate);
+    let bar = ProgressBar::new(plans.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut checks = Vec::new();
+    let mut missing = 0;
+    for (folder, track, run, plan) in plans {
+        bar.set_message(format!("{} {} {}", run.engine, run.domain, run.problem));
+        bar.inc(1);
+        if !plan.exists() {
+            missing += 1;
+            continue;
+        }
+        let dir = Path::new(BENCH).join(&track).join(&run.domain);
+        let pf = dir.join(format!("{}.pddl", run.problem));
+        let df = domain_file(&dir, &run.problem);
+        let (d, p, f) = (df.display(), pf.display(), plan.display());
+        let (val, _, _) = sh(
+            &format!("{PEERS}/validate.sh {d} {p} {f} > /dev/null"),
+            120.0,
+        );
+        let cindy = |extra: &str| {
+            let cmd = format!(
+                "{} validate {d} {p} {f} {extra} > /dev/null 2>&1",
+                cindy_bin().display()
+            );
+            sh(&cmd, 120.0).0 == 0
+        };
+        checks.push(Recheck {
+            val: val == 0,
+            cindy: cindy(""),
+            cindy_strict: cindy("--strict"),
+            run,
+            folder,
+        });
+    }
+    bar.finish_with_message("done");
+    let mut tsv = String::from("folder\tengine\tdomain\tproblem\tval\tcindy\tcindy_strict\n");
+    for c in &checks {
+        let _ = writeln!(
+            tsv,
+            "{}\t{}\t{}\t{}\t{}\t{}\t{}",
+            c.folder, c.run.engine, c.run.domain, c.run.problem, c.val, c.cindy, c.cindy_strict
+        );
+    }
+    let _ = std::fs::write(o.out.join("revalidate.tsv"), tsv);
+    println!("{}", revalidate_summary(&checks, missing));
+}
+
+/// Agreement counts of a revalidation, overall and per engine, and the
+/// disagreements of cindy's default (VAL) reading.
+fn revalidate_summary(checks: &[Recheck], missing: usize) -> String {
+    let n = checks.len();
+    let agree = |f: &dyn Fn(&Recheck) -> bool| checks.iter().filter(|c| f(c) == c.val).count();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{n} stored plans ({missing} listed but missing); VAL accepts {}.\n",
+        checks.iter().filter(|c| c.val).count()
+    );
+    let _ = writeln!(
+        s,
+        "| engine | plans | VAL valid | agree: cindy validate | agree: cindy validate --strict |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    let mut engines: Vec<&str> = checks.iter().map(|c| c.run.engine.as_str()).collect();
+    engines.sort();
+    engines.dedup();
+    for e in engines {
+        let mine: Vec<&Recheck> = checks.iter().filter(|c| c.run.engine == e).collect();
+        let _ = writeln!(
+            s,
+            "| {e} | {} | {} | {} | {} |",
+            mine.len(),
+            mine.iter().filter(|c| c.val).count(),
+            mine.iter().filter(|c| c.cindy == c.val).count(),
+            mine.iter().filter(|c| c.cindy_strict == c.val).count()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| **all** | **{n}** | **{}** | **{}/{n}** | **{}/{n}** |",
+        checks.iter().filter(|c| c.val).count(),
+        agree(&|c| c.cindy),
+        agree(&|c| c.cindy_strict)
+    );
+    for c in checks.iter().filter(|c| c.cindy != c.val) {
+        let _ = writeln!(
+            s,
+            "\ndisagreement: {} {} {} {} (VAL {}, cindy {})",
+            c.folder, c.run.engine, c.run.domain, c.run.problem, c.val, c.cindy
+        );
+    }
+    s
+}
+
 fn main() {
     let mut o = parse_opts();
     let _ = std::fs::create_dir_all(&o.out);
+    if !o.revalidate.is_empty() {
+        revalidate(&o);
+        return;
+    }
     if let Some(path) = o.summarize.clone() {
         let runs = read_tsv(&path);
         let mut engines: Vec<String> = Vec::new();

@@ -1,12 +1,14 @@
-//! `cindy validate DOMAIN PROBLEM PLAN [--format json]` — check a plan with
-//! PDDL 2.1 semantics; exit 0 when it is valid.
+//! `cindy validate DOMAIN PROBLEM PLAN [--tolerance T] [--strict] [--format json]`
+//! — check a plan with PDDL 2.1 semantics, reading close happenings as VAL
+//! does (or strictly, ε-separated); exit 0 when it is valid.
 
 use super::ground::{load_and_ground, read_source};
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK};
 use crate::diag::Diagnostic;
 use crate::ground::expr::fmt_num;
-use crate::planner::{self, PlanStep, plan::fmt_time};
+use crate::planner::validate::{DEFAULT_TOLERANCE, ValidateOptions, validate_with};
+use crate::planner::{PlanStep, plan::fmt_time};
 use std::path::PathBuf;
 
 /// Diagnostic code of an invalid plan.
@@ -21,9 +23,29 @@ pub struct Args {
     problem: PathBuf,
     /// The plan file (IPC format).
     plan: PathBuf,
+    /// Tolerance: durations may miss their constraint by this much; as in
+    /// VAL's `-t`, happenings within a tenth of it are simultaneous (with
+    /// `--strict`: interfering happenings must be at least this far apart).
+    #[arg(long, default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance)]
+    tolerance: f64,
+    /// Strict PDDL 2.1 reading: interfering happenings at different times
+    /// must be at least the tolerance (ε) apart, as the planner's own plans
+    /// are; without it, close happenings are read as VAL reads them.
+    #[arg(long)]
+    strict: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     format: Format,
+}
+
+/// A tolerance must be a positive finite number of seconds.
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        _ => Err(format!(
+            "expected a positive number of seconds, e.g. 0.001 (got `{s}`)"
+        )),
+    }
 }
 
 /// Classical planners print bare steps, `(a x)` one per line; give each the
@@ -82,7 +104,15 @@ pub fn run(args: Args) -> u8 {
             }
         })
         .collect();
-    match planner::validate(&loaded.task, &steps) {
+    let options = if args.strict {
+        ValidateOptions::strict(args.tolerance)
+    } else {
+        ValidateOptions {
+            tolerance: args.tolerance,
+            ..ValidateOptions::default()
+        }
+    };
+    match validate_with(&loaded.task, &steps, &options) {
         Ok(v) => {
             match args.format {
                 Format::Human => {

@@ -13,9 +13,12 @@
 //! - [`ground`]`(task: &pddl::Task, &GroundOptions) -> Result<(GroundTask,
 //!   GroundStats, Vec<Diagnostic>), Diagnostic>`: relaxed-reachability
 //!   grounding with counts and phase times; warnings for ignored parts.
+//! - [`earliest_times`]`(&GroundTask) -> Vec<f64>`: per fact, a lower bound
+//!   on the time any plan can make it true (temporal relaxed reachability).
 
 pub mod constraints;
 mod dump;
+pub mod earliest;
 pub mod expr;
 pub mod grounder;
 mod mutex;
@@ -25,6 +28,7 @@ mod task;
 pub use constraints::{
     ConstraintOutcome, Formula, GroundConstraint, StateAt, evaluate, unenforced_constraints,
 };
+pub use earliest::earliest_times;
 pub use grounder::{GroundOptions, GroundStats, ground};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};

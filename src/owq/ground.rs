@@ -15,7 +15,7 @@
 //!   `(total-time) + Σ reward·(is-violated goal)`.
 //!
 //! Goals whose deadline the temporal relaxation proves unmeetable
-//! ([`super::deadline`]) are left out and reported.
+//! ([`crate::ground::earliest`]) are left out and reported.
 //!
 //! Replanning reuses grounding ([`Grounder::ground`]): when the update since
 //! the last grounding only removed objects or closed OWQG instances, changed
@@ -24,10 +24,10 @@
 //! new state can only reach less), so they are kept, minus those of the
 //! retired objects and closures, and only init and goals are rebuilt.
 
-use super::deadline::earliest_times;
 use super::domain::Domain;
 use super::problem::{Goal, GoalId, InstanceId, OpenProblem, Origin};
 use crate::diag::Diagnostic;
+use crate::ground::earliest_times;
 use crate::ground::{
     self, Condition, FactId, GoalDeadline, GroundOptions, GroundTask, Metric, MetricExpr, SoftGoal,
 };

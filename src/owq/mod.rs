@@ -8,7 +8,7 @@
 //! 2. [`Grounder::ground`] lowers the problem to a typed task and grounds
 //!    it with [`crate::ground::ground`] (the one grounder), or reuses the
 //!    previous round's ground actions where they are still valid; goals
-//!    whose deadline cannot be met ([`deadline`]) are left out.
+//!    whose deadline cannot be met ([`crate::ground::earliest`]) are left out.
 //! 3. [`replan`] plans with [`crate::planner::plan`] and [`cut_after_sensing`]
 //!    keeps the plan only up to the first closing sensing action.
 //! 4. [`apply_observations`] applies the world's answer: closed instances
@@ -22,7 +22,6 @@
 //! [`usar_domain`], parsed from `domains/usar/domain.pddl`).
 
 pub mod cut;
-pub mod deadline;
 pub mod domain;
 pub mod from_map;
 pub mod ground;

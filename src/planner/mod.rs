@@ -354,6 +354,12 @@ pub fn plan_with(
             .collect();
         return outcome(driver, StopReason::Unsolvable, reasons, Vec::new());
     }
+    // Deadlines (and timed literals) by temporal relaxed reachability.
+    let late = crate::ground::earliest::late_goals(task);
+    if !late.is_empty() {
+        let reasons = late.iter().map(|l| l.describe(task)).collect();
+        return outcome(driver, StopReason::Unsolvable, reasons, Vec::new());
+    }
     let selection = psp::select(task, &driver.relaxed, &init);
     let stop = if task.soft_goals.is_empty() {
         plan_hard(&mut driver, config.anytime, on_improve)

@@ -96,7 +96,7 @@ pub fn select(task: &GroundTask, relaxed: &Relaxed, init: &State) -> Selection {
         .soft_goals
         .iter()
         .any(|g| g.deadline.is_some())
-        .then(|| earliest_times(task, init));
+        .then(|| crate::ground::earliest_times(task));
     for (i, g) in task.soft_goals.iter().enumerate() {
         let reached_by = |times: &Vec<f64>| {
             g.condition
@@ -157,100 +157,6 @@ pub fn select(task: &GroundTask, relaxed: &Relaxed, init: &State) -> Selection {
     );
     sel.ruled_out.sort_by_key(|(i, _)| *i);
     sel
-}
-
-/// The earliest time each fact can hold, ignoring deletes, mutexes and
-/// numeric conditions (a lower bound; infinite when unreachable): an action
-/// starts once its start condition holds, its start effects hold then, its
-/// end effects a minimal duration later (and not before its invariant and
-/// end condition can hold). Durations that read fluents some action changes
-/// count as 0, so the bound stays a bound.
-fn earliest_times(task: &GroundTask, init: &State) -> Vec<f64> {
-    let mut written = vec![false; task.fluents.len()];
-    for a in &task.actions {
-        for snap in [&a.start, &a.end] {
-            let effects = std::iter::once(&snap.eff).chain(snap.cond_eff.iter().map(|c| &c.effect));
-            for e in effects {
-                for n in &e.num {
-                    written[n.fluent.0 as usize] = true;
-                }
-            }
-        }
-    }
-    let min_duration: Vec<f64> = task
-        .actions
-        .iter()
-        .map(|a| {
-            let Some(expr) = a.duration.as_ref().and_then(|d| d.min.as_ref()) else {
-                return 0.0;
-            };
-            let mut changes = false;
-            expr.for_each_fluent(&mut |f| changes |= written[f.0 as usize]);
-            if changes {
-                0.0
-            } else {
-                expr.eval(&init.values, 0.0).max(0.0)
-            }
-        })
-        .collect();
-    let mut t = vec![f64::INFINITY; task.facts.len()];
-    for f in init.facts.iter() {
-        t[f.0 as usize] = 0.0;
-    }
-    for l in &task.timed_literals {
-        if l.value {
-            let slot = &mut t[l.fact.0 as usize];
-            *slot = slot.min(l.time);
-        }
-    }
-    let at =
-        |t: &[f64], facts: &[FactId]| facts.iter().map(|f| t[f.0 as usize]).fold(0.0, f64::max);
-    // Bellman-Ford passes until nothing gets earlier (each pass settles at
-    // least one more fact, so at most one pass per fact).
-    for _ in 0..=task.facts.len() {
-        let mut changed = false;
-        let mut lower = |t: &mut Vec<f64>, facts: &[FactId], when: f64| {
-            for f in facts {
-                if when < t[f.0 as usize] - 1e-9 {
-                    t[f.0 as usize] = when;
-                    changed = true;
-                }
-            }
-        };
-        for (i, a) in task.actions.iter().enumerate() {
-            let start = at(&t, &a.start.pre.pos);
-            if !start.is_finite() {
-                continue;
-            }
-            lower(&mut t, &a.start.eff.add, start);
-            for ce in &a.start.cond_eff {
-                let when = start.max(at(&t, &ce.when.pos));
-                lower(&mut t, &ce.effect.add, when);
-            }
-            let own = &a.start.eff.add;
-            let needed: Vec<FactId> = a
-                .over_all
-                .pos
-                .iter()
-                .chain(&a.end.pre.pos)
-                .filter(|f| !own.contains(f))
-                .copied()
-                .collect();
-            let end = (start + min_duration[i]).max(at(&t, &needed));
-            if !end.is_finite() {
-                continue;
-            }
-            lower(&mut t, &a.end.eff.add, end);
-            for ce in &a.end.cond_eff {
-                let when = end.max(at(&t, &ce.when.pos));
-                lower(&mut t, &ce.effect.add, when);
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    t
 }
 
 /// The hard goal plus the soft goals `soft`, as one condition.

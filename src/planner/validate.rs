@@ -4,8 +4,13 @@
 //! actions, timed initial literals) sorted by time. Happenings at the same
 //! time point form one step: none may be mutex with another, all conditions
 //! are checked in the state before the step, and all effects are computed
-//! from that state. Mutex happenings at different times must be at least ε
-//! apart. Over-all conditions are checked in every state strictly inside
+//! from that state. Which happenings share a time point, and whether
+//! interfering happenings at different times need a minimum separation,
+//! is set by [`ValidateOptions`]: by default VAL's reading (happenings
+//! within a tenth of the tolerance of a step's first happening join that
+//! step; steps at different times apply in order, however close), or the
+//! strict PDDL 2.1 reading (interfering happenings at least ε apart) that
+//! the planner's own plans satisfy. Over-all conditions are checked in every state strictly inside
 //! an action's interval, durations against their constraints in the state
 //! where the action starts, deadlines against the states they span, and the
 //! goal in the final state. The first failure is reported with the
@@ -20,8 +25,68 @@ use super::state::{EPSILON, SAME_TIME};
 use crate::ground::{ActionId, Condition, Effect, GroundTask, Snap};
 use std::fmt;
 
-/// Numeric tolerance for durations, like VAL's `-t 0.001`.
-pub const DURATION_TOLERANCE: f64 = 0.001;
+/// The default tolerance, as the benchmarks run VAL (`Validate -t 0.001`):
+/// durations may miss their constraint by this much, and (VAL semantics)
+/// happenings within a tenth of it are simultaneous. VAL's own default is
+/// 0.01, which rejects plans whose happenings are 0.001 apart.
+pub const DEFAULT_TOLERANCE: f64 = 0.001;
+
+/// How happenings close in time are read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Separation {
+    /// VAL's reading (KCL-Planning/VAL, `Plan::Plan` in
+    /// `libraries/VAL/src/Plan.cpp` with `struct after` in
+    /// `libraries/VAL/include/Plan.h`): the sorted happenings are cut into
+    /// steps; a happening joins the current step when its time is at most
+    /// `tolerance / 10` after the step's *first* happening (not chained),
+    /// and the step takes that first time. Mutex is checked only inside a
+    /// step (`Happening::applyTo`); steps at different times are applied
+    /// one after the other however close they are.
+    Val,
+    /// The strict PDDL 2.1 reading: happenings at the same time (within
+    /// 1e-7) form a step, and interfering happenings at different times
+    /// must be at least ε = `tolerance` apart.
+    Strict,
+}
+
+/// How the validator reads a plan's times.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ValidateOptions {
+    /// Duration tolerance; with [`Separation::Val`] a tenth of it is the
+    /// simultaneity window, with [`Separation::Strict`] it is ε.
+    pub tolerance: f64,
+    /// Which reading of close happenings.
+    pub separation: Separation,
+}
+
+impl Default for ValidateOptions {
+    /// VAL's semantics with the benchmarks' tolerance 0.001.
+    fn default() -> Self {
+        ValidateOptions {
+            tolerance: DEFAULT_TOLERANCE,
+            separation: Separation::Val,
+        }
+    }
+}
+
+impl ValidateOptions {
+    /// The strict reading with ε = `tolerance`.
+    pub fn strict(tolerance: f64) -> Self {
+        ValidateOptions {
+            tolerance,
+            separation: Separation::Strict,
+        }
+    }
+
+    /// How far after a step's first happening another one still joins it.
+    fn window(&self) -> f64 {
+        match self.separation {
+            Separation::Val => self.tolerance / 10.0,
+            Separation::Strict => SAME_TIME,
+        }
+    }
+}
 
 /// What a valid plan achieves.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -151,11 +216,24 @@ impl Checker<'_> {
     }
 }
 
-/// Checks `steps` against `task`. Step names are matched to ground actions
-/// case-insensitively; a name that is not a ground action is reported (the
-/// grounder keeps every action whose static conditions hold and that is
-/// reachable, so such an action can never be applied).
+/// Checks `steps` against `task` with the strict reading and the planner's
+/// ε ([`EPSILON`]): the guarantee the planner gives its own plans (and what
+/// it checks its rescheduled and compressed plans against), valid under
+/// VAL's reading too. Plans from elsewhere are checked with
+/// [`validate_with`] and [`ValidateOptions::default`] (VAL's reading).
 pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Invalid> {
+    validate_with(task, steps, &ValidateOptions::strict(EPSILON))
+}
+
+/// Checks `steps` against `task` under `options`. Step names are matched to
+/// ground actions case-insensitively; a name that is not a ground action is
+/// reported (the grounder keeps every action whose static conditions hold
+/// and that is reachable, so such an action can never be applied).
+pub fn validate_with(
+    task: &GroundTask,
+    steps: &[PlanStep],
+    options: &ValidateOptions,
+) -> Result<Valuation, Invalid> {
     // The name index is built only when some step is not already resolved
     // to a ground action (the planner's own plans are; compression
     // validates them thousands of times).
@@ -246,7 +324,7 @@ pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Inva
         checker.facts[f.0 as usize] = true;
     }
     checker.record_state(0.0);
-    run(&mut checker, &mut happenings, &candidates, steps)?;
+    run(&mut checker, &mut happenings, &candidates, steps, options)?;
     finish(&checker, &happenings)
 }
 
@@ -262,6 +340,7 @@ fn run(
     hs: &mut [Happening],
     candidates: &[Vec<ActionId>],
     steps: &[PlanStep],
+    options: &ValidateOptions,
 ) -> Result<(), Invalid> {
     let fail = |c: &Checker<'_>, h: &Happening, reason: String| Invalid {
         step: (h.step != usize::MAX).then_some(h.step),
@@ -270,17 +349,19 @@ fn run(
         reason,
     };
     let touches: Vec<Touch> = hs.iter().map(|h| c.touch_of(h)).collect();
-    let mut i = 0;
-    while i < hs.len() {
+    let groups = group_happenings(hs, options.window());
+    let step_group = step_groups(hs, &groups, steps.len());
+    let epsilon = options.tolerance;
+    for (g, range) in groups.iter().enumerate() {
+        let (i, j) = (range.start, range.end);
         let t = hs[i].time;
-        let mut j = i;
-        while j < hs.len() && hs[j].time - t <= SAME_TIME {
-            j += 1;
-        }
-        // ε-separation from earlier happenings that interfere.
+        // Strict reading: ε-separation from earlier happenings that interfere.
         for a in i..j {
+            if options.separation == Separation::Val {
+                break;
+            }
             for b in (0..i).rev() {
-                if t - hs[b].time >= EPSILON - SAME_TIME {
+                if t - hs[b].time >= epsilon - SAME_TIME {
                     break;
                 }
                 if mutex(&touches[a], &touches[b]) {
@@ -293,11 +374,13 @@ fn run(
                             c.describe(&hs[b], steps),
                             fmt_time(hs[b].time),
                             fmt_time(t - hs[b].time),
-                            fmt_time(EPSILON)
+                            fmt_time(epsilon)
                         ),
                     ));
                 }
             }
+        }
+        for a in i..j {
             for b in i..a {
                 if mutex(&touches[a], &touches[b]) {
                     return Err(fail(
@@ -332,14 +415,16 @@ fn run(
                 c.lost_soft[k] = true;
             }
         }
-        choose_variants(c, hs, i..j, candidates);
-        check_group(c, &hs[i..j]).map_err(|(k, reason)| fail(c, &hs[i + k], reason))?;
+        choose_variants(c, hs, i..j, candidates, options.tolerance);
+        check_group(c, &hs[i..j], options.tolerance)
+            .map_err(|(k, reason)| fail(c, &hs[i + k], reason))?;
         apply_group(c, &hs[i..j]);
         c.record_state(t);
-        // Invariants of every action running across the state just reached.
+        // Invariants of every action running across the state just reached:
+        // started in this step or before, ending in a later one.
         for h in hs.iter().filter(|h| h.kind == Kind::Start) {
-            let end = h.time + h.duration;
-            if h.time <= t + SAME_TIME && end > t + SAME_TIME {
+            let (started, ended) = step_group[h.step];
+            if started <= g && ended > g {
                 let act = c.task.action(h.action.unwrap_or(ActionId(0)));
                 if let Some(why) = c.failure(&act.over_all, h.duration) {
                     let at = &hs[(i..j).last().unwrap_or(i)];
@@ -355,9 +440,51 @@ fn run(
                 }
             }
         }
-        i = j;
     }
     Ok(())
+}
+
+/// Cuts the sorted happenings into steps: a happening joins the current
+/// step when it is at most `window` after the step's first happening. The
+/// test is VAL's own float expression (`!(time > first + window)`), so the
+/// boundary falls where VAL's does.
+fn group_happenings(hs: &[Happening], window: f64) -> Vec<std::ops::Range<usize>> {
+    let mut groups = Vec::new();
+    let mut i = 0;
+    while i < hs.len() {
+        let first = hs[i].time;
+        let mut j = i + 1;
+        while j < hs.len() && !(hs[j].time > first + window) {
+            j += 1;
+        }
+        groups.push(i..j);
+        i = j;
+    }
+    groups
+}
+
+/// For each plan step, the steps (groups) of its start and of its end (the
+/// same for an instantaneous action).
+fn step_groups(
+    hs: &[Happening],
+    groups: &[std::ops::Range<usize>],
+    n_steps: usize,
+) -> Vec<(usize, usize)> {
+    let mut out = vec![(0, 0); n_steps];
+    for (g, range) in groups.iter().enumerate() {
+        for h in &hs[range.clone()] {
+            let Some(slot) = out.get_mut(h.step) else {
+                continue;
+            };
+            match h.kind {
+                Kind::Start => slot.0 = g,
+                Kind::End => slot.1 = g,
+                Kind::Instant => *slot = (g, g),
+                Kind::Literal(_) => {}
+            }
+        }
+    }
+    out
 }
 
 /// For steps whose name has several ground variants (a split disjunctive
@@ -368,6 +495,7 @@ fn choose_variants(
     hs: &mut [Happening],
     group: std::ops::Range<usize>,
     candidates: &[Vec<ActionId>],
+    tolerance: f64,
 ) {
     for k in group {
         let h = &hs[k];
@@ -380,7 +508,7 @@ fn choose_variants(
             c.failure(&a.start.pre, d).is_none()
                 && a.duration
                     .as_ref()
-                    .is_none_or(|b| b.admits(&c.values, d, DURATION_TOLERANCE))
+                    .is_none_or(|b| b.admits(&c.values, d, tolerance))
         });
         if let Some(id) = pick {
             for h in hs.iter_mut().filter(|h| h.step == step) {
@@ -390,13 +518,17 @@ fn choose_variants(
     }
 }
 
-fn check_group(c: &Checker<'_>, group: &[Happening]) -> Result<(), (usize, String)> {
+fn check_group(
+    c: &Checker<'_>,
+    group: &[Happening],
+    tolerance: f64,
+) -> Result<(), (usize, String)> {
     for (k, h) in group.iter().enumerate() {
         let Some(id) = h.action else { continue };
         let act = c.task.action(id);
         if h.kind == Kind::Start
             && let Some(bounds) = &act.duration
-            && !bounds.admits(&c.values, h.duration, DURATION_TOLERANCE)
+            && !bounds.admits(&c.values, h.duration, tolerance)
         {
             return Err((
                 k,
