@@ -271,7 +271,14 @@ fn goal_deadlines_are_met_or_the_task_fails() {
     });
     let out = planner::plan(&b.task, &quick());
     assert!(out.best.is_none(), "r2 cannot be reached by time 6");
-    assert_eq!(out.stop, StopReason::Exhausted);
+    // Temporal relaxed reachability proves it before any search.
+    assert_eq!(out.stop, StopReason::Unsolvable);
+    assert_eq!(out.stats.expanded, 0);
+    assert!(
+        out.unsolvable_reasons[0].starts_with("goal (at cindy r2) must hold by its deadline 6"),
+        "{:?}",
+        out.unsolvable_reasons
+    );
     b.task.goal_deadlines[0].deadline = 8.0;
     solve(&b.task, &quick());
 }

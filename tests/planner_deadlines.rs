@@ -18,8 +18,8 @@ fn load(problem: &str) -> GroundTask {
     let mut sources = Sources::new();
     let dt = std::fs::read_to_string(root.join(DOMAIN)).expect("domain file");
     let pt = std::fs::read_to_string(root.join(problem)).expect("problem file");
-    let did = sources.add(DOMAIN.into(), dt.clone());
-    let pid = sources.add(problem.into(), pt.clone());
+    let did = sources.add(DOMAIN, dt.clone());
+    let pid = sources.add(problem, pt.clone());
     let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
     let task = task.unwrap_or_else(|| panic!("{problem} does not load: {diagnostics:?}"));
     ground(&task, &GroundOptions::default()).expect("grounds").0

@@ -26,8 +26,8 @@ fn timing_task_of(problem: &str) -> GroundTask {
     let mut sources = Sources::new();
     let dt = std::fs::read_to_string(dir.join("domain.pddl")).expect("domain file");
     let pt = std::fs::read_to_string(dir.join(problem)).expect("problem file");
-    let did = sources.add("domain.pddl".into(), dt.clone());
-    let pid = sources.add(problem.into(), pt.clone());
+    let did = sources.add("domain.pddl", dt.clone());
+    let pid = sources.add(problem, pt.clone());
     let (task, diagnostics) = cindy::pddl::load(&dt, did, &pt, pid);
     let task = task.unwrap_or_else(|| panic!("the timing fixture does not load: {diagnostics:?}"));
     ground(&task, &GroundOptions::default()).expect("grounds").0
@@ -141,7 +141,7 @@ fn validate_cli_reads_close_happenings_as_val_does() {
         ("within-window.plan", &[][..]),
         ("apart-epsilon.plan", &["--tolerance", "0.01"][..]),
         ("anchored.plan", &[][..]),
-        ("apart-epsilon.plan", &["--tolerance", "-1"][..]),
+        ("apart-epsilon.plan", &["--tolerance=0"][..]),
     ] {
         let problem = if plan == "anchored.plan" {
             "problem-c.pddl"
