@@ -446,15 +446,16 @@ fn run(
 
 /// Cuts the sorted happenings into steps: a happening joins the current
 /// step when it is at most `window` after the step's first happening. The
-/// test is VAL's own float expression (`!(time > first + window)`), so the
-/// boundary falls where VAL's does.
+/// test is VAL's own float expression (it ends a step when `time > first +
+/// window`; times are finite, so that is `time <= first + window` here),
+/// so the boundary falls where VAL's does.
 fn group_happenings(hs: &[Happening], window: f64) -> Vec<std::ops::Range<usize>> {
     let mut groups = Vec::new();
     let mut i = 0;
     while i < hs.len() {
         let first = hs[i].time;
         let mut j = i + 1;
-        while j < hs.len() && !(hs[j].time > first + window) {
+        while j < hs.len() && hs[j].time <= first + window {
             j += 1;
         }
         groups.push(i..j);
