@@ -9,9 +9,15 @@
 //!   leave), grounding (reusing the previous round's ground actions) plus
 //!   planning plus cutting;
 //! - `replan/cold-ground/n`: the same round with the grounding redone
-//!   from scratch (what reuse saves).
+//!   from scratch (what reuse saves);
+//! - `replan/warm/n`: the same round warm-started from the first plan's
+//!   uncommitted suffix (`owq::replan_warm`);
+//! - `ground/new-object/incremental/n` and `ground/new-object/cold/n`:
+//!   grounding after the first sensing action found a real medkit (the
+//!   runtime object leaves, `mk-real` enters), continuing the first
+//!   round's fixpoint (`ground::extend`) or from scratch.
 //!
-//! Run: `cargo bench --bench owq_replan`. Figures go in benches/README.md.
+//! Run: `cargo bench --bench owq_replan` (`OWQ_ROOMS=10,50` for some sizes). Figures go in benches/README.md.
 
 use cindy::owq::{
     GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template, apply_observations,
@@ -57,23 +63,46 @@ fn problem(rooms: usize) -> OpenProblem {
     p
 }
 
-/// The problem after the first round's sensing action found nothing.
-fn after_one_observation(rooms: usize) -> (Grounder, OpenProblem) {
+/// The problem after the first round's sensing action found nothing (or,
+/// with `found`, a real medkit), and the first plan's uncommitted suffix.
+fn after_one_observation(rooms: usize, found: bool) -> (Grounder, OpenProblem, WarmStart) {
     let mut p = problem(rooms);
     let mut grounder = Grounder::new(usar_domain().expect("the bundled USAR domain loads"));
     let first = replan(&mut grounder, &p, &PlanConfig::default());
-    let sensing = first.cut.sensing.expect("the first plan senses");
+    let sensing = first.cut.sensing.clone().expect("the first plan senses");
+    let plan = first.outcome.best.expect("a first plan").plan;
+    let warm = WarmStart {
+        steps: plan
+            .steps
+            .into_iter()
+            .filter(|s| !first.cut.prefix.steps.contains(s))
+            .collect(),
+    };
     let args: Vec<&str> = sensing.name.split_whitespace().collect();
     p.remove_fact(&Atom::new("at", &["cindy", "hall"]));
     p.add_fact(Atom::new("at", &["cindy", args[3]]));
-    p.add_fact(Atom::new("lookedfor", &[args[2], args[3]]));
-    apply_observations(
-        &mut p,
-        &[Observation::Holds {
-            atom: Atom::new("lookedfor", &[args[2], args[3]]),
-        }],
-    );
-    (grounder, p)
+    let mut observed = vec![Observation::Holds {
+        atom: Atom::new("lookedfor", &[args[2], args[3]]),
+    }];
+    if found {
+        observed.splice(
+            0..0,
+            [
+                Observation::NewObject {
+                    name: "mk-real".into(),
+                    type_name: "medkit".into(),
+                },
+                Observation::Holds {
+                    atom: Atom::new("at", &["mk-real", args[3]]),
+                },
+                Observation::Holds {
+                    atom: Atom::new("hascolor", &["mk-real", "white"]),
+                },
+            ],
+        );
+    }
+    apply_observations(&mut p, &observed);
+    (grounder, p, warm)
 }
 
 fn bench(c: &mut Criterion) {
@@ -82,12 +111,17 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
     let domain = usar_domain().expect("the bundled USAR domain loads");
-    for rooms in [10, 50, 100, 1000] {
+    // OWQ_ROOMS=10,50 limits the sizes (default: 10, 50, 100, 1,000).
+    let sizes: Vec<usize> = std::env::var("OWQ_ROOMS")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![10, 50, 100, 1000]);
+    for rooms in sizes {
         let p = problem(rooms);
         g.bench_function(format!("ground/cold/{rooms}"), |b| {
             b.iter(|| Grounder::new(domain.clone()).ground(&p))
         });
-        let (grounder, p) = after_one_observation(rooms);
+        let (grounder, p, warm) = after_one_observation(rooms, false);
         g.bench_function(format!("replan/after-one-observation/{rooms}"), |b| {
             b.iter_batched(
                 || grounder.clone(),
@@ -103,6 +137,34 @@ fn bench(c: &mut Criterion) {
                     gr
                 },
                 |mut gr| replan(&mut gr, &p, &PlanConfig::default()),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+        g.bench_function(format!("replan/warm/{rooms}"), |b| {
+            b.iter_batched(
+                || grounder.clone(),
+                |mut gr| replan_warm(&mut gr, &p, &PlanConfig::default(), &warm),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+        let (grounder, p, _) = after_one_observation(rooms, true);
+        let check = grounder.clone().ground(&p).stats;
+        assert!(check.regrounded && check.incremental, "{check:?}");
+        g.bench_function(format!("ground/new-object/incremental/{rooms}"), |b| {
+            b.iter_batched(
+                || grounder.clone(),
+                |mut gr| gr.ground(&p),
+                criterion::BatchSize::SmallInput,
+            )
+        });
+        g.bench_function(format!("ground/new-object/cold/{rooms}"), |b| {
+            b.iter_batched(
+                || {
+                    let mut gr = grounder.clone();
+                    gr.clear_cache();
+                    gr
+                },
+                |mut gr| gr.ground(&p),
                 criterion::BatchSize::SmallInput,
             )
         });

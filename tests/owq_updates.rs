@@ -189,10 +189,14 @@ fn replanning_reuses_the_ground_actions_while_they_stay_valid() {
             .all(|n| !n.contains("medkit!1"))
     );
     // A real medkit is found in r2: a new object, so the task is regrounded
-    // with the goal on it.
+    // with the goal on it — incrementally, continuing the first grounding
+    // (medkit!1 and medkit!2 left, mk1 came): the same actions as cold.
     apply_observations(&mut p, &found("mk1", "r2", "medkit!2"));
     let after = grounder.ground(&p);
     assert!(after.stats.regrounded);
+    assert!(after.stats.incremental);
+    let cold = Grounder::new(usar_domain().expect("the bundled USAR domain loads")).ground(&p);
+    assert_eq!(action_names(&after), action_names(&cold));
     assert_eq!(after.soft.len(), 1, "{}", after.task.dump());
     p.remove_object("r2");
     assert!(!p.objects.contains_key("medkit!2"), "{p}");

@@ -103,6 +103,20 @@ pub struct GroundStats {
     pub mutex_skipped: bool,
     /// Phase name and seconds, in order.
     pub phases: Vec<(String, f64)>,
+    /// Whether this grounding continued a previous one
+    /// ([`super::extend`]).
+    pub incremental: bool,
+    /// Why [`super::extend`] grounded from scratch instead.
+    pub fallback: Option<String>,
+    /// Reached bindings carried over from the previous grounding.
+    pub bindings_reused: usize,
+    /// Carried-over bindings instantiated again (something their
+    /// instantiation looked up changed).
+    pub reinstantiated: usize,
+    /// Whether the reached set may over-approximate what the new initial
+    /// state reaches (objects left, or facts of the previous initial state
+    /// no longer hold); the mutex analysis then prunes from the real one.
+    pub over_approximate: bool,
 }
 
 /// A simplified ground formula (negation normal form).
@@ -162,21 +176,58 @@ enum Mode {
     Goal,
 }
 
-struct Grounder<'t> {
-    task: &'t Task,
-    options: GroundOptions,
-    static_pred: Vec<bool>,
-    static_func: Vec<bool>,
-    static_atoms: FxHashSet<GroundAtom>,
-    reached: FxHashSet<GroundAtom>,
-    by_pred: Vec<Vec<Vec<ObjectId>>>,
-    facts: FxHashMap<GroundAtom, FactId>,
-    fact_names: Vec<String>,
-    fluents: FxHashMap<GroundFluent, FluentId>,
-    fluent_keys: Vec<GroundFluent>,
-    static_values: FxHashMap<GroundFluent, f64>,
-    out: GroundTask,
-    warnings: Vec<Diagnostic>,
+pub(super) struct Grounder<'t> {
+    pub(super) task: &'t Task,
+    pub(super) options: GroundOptions,
+    pub(super) static_pred: Vec<bool>,
+    pub(super) static_func: Vec<bool>,
+    pub(super) static_atoms: FxHashSet<GroundAtom>,
+    pub(super) reached: FxHashSet<GroundAtom>,
+    pub(super) by_pred: Vec<Vec<Vec<ObjectId>>>,
+    pub(super) facts: FxHashMap<GroundAtom, FactId>,
+    pub(super) fact_names: Vec<String>,
+    pub(super) fluents: FxHashMap<GroundFluent, FluentId>,
+    pub(super) fluent_keys: Vec<GroundFluent>,
+    pub(super) static_values: FxHashMap<GroundFluent, f64>,
+    pub(super) out: GroundTask,
+    pub(super) warnings: Vec<Diagnostic>,
+    /// Bindings the fixpoint reached, in the order it reached them.
+    pub(super) order: Vec<(usize, Vec<ObjectId>)>,
+    pub(super) seen: FxHashSet<(usize, Vec<ObjectId>)>,
+    /// Per schema: the length of each join atom's tuple list when the
+    /// schema was last joined (`None`: never joined). A later join of a
+    /// conjunctive schema only enumerates bindings using a newer tuple.
+    pub(super) joined: Vec<Option<Vec<usize>>>,
+    /// Objects added since the previous grounding (by id; empty when
+    /// grounding cold): a conjunctive schema's first join after an
+    /// extension also tries them in parameters no join atom binds.
+    pub(super) new_objects: Vec<bool>,
+    /// Per schema: whether that object pass is still due.
+    pub(super) object_pass: Vec<bool>,
+    /// The instantiated bindings, in `order`'s order.
+    pub(super) instances: Vec<Instance>,
+    /// Facts in `fact_names` over objects that left (extensions only).
+    pub(super) stale_facts: usize,
+    recording: bool,
+    misses: Vec<Miss>,
+}
+
+/// Something instantiation looked up and did not find: an atom that was
+/// neither reached nor statically true, or a missing static value. An
+/// instantiation stays valid while all of its misses stay missing.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(super) enum Miss {
+    Atom(GroundAtom),
+    Value(GroundFluent),
+}
+
+/// One reached binding with its ground actions (before relevance).
+#[derive(Clone, Debug)]
+pub(super) struct Instance {
+    pub(super) schema: usize,
+    pub(super) args: Vec<ObjectId>,
+    pub(super) actions: Vec<GroundAction>,
+    pub(super) misses: Vec<Miss>,
 }
 
 /// Grounds `task`. Returns the ground task, its statistics and warnings,
@@ -186,11 +237,24 @@ pub fn ground(
     task: &Task,
     options: &GroundOptions,
 ) -> Result<(GroundTask, GroundStats, Vec<Diagnostic>), Diagnostic> {
-    let started = Instant::now();
-    let mut stats = GroundStats {
-        schemas: task.actions.len(),
-        ..GroundStats::default()
-    };
+    let (out, stats, warnings, _) = ground_keeping(task, options)?;
+    Ok((out, stats, warnings))
+}
+
+/// [`ground`], also returning the grounder's state after instantiation
+/// ([`super::Reusable`]), from which [`super::extend`] continues.
+pub fn ground_keeping(
+    task: &Task,
+    options: &GroundOptions,
+) -> Result<(GroundTask, GroundStats, Vec<Diagnostic>, super::Reusable), Diagnostic> {
+    check_supported(task)?;
+    let g = Grounder::new(task, *options);
+    run(g, GroundStats::default(), |g, stats| {
+        g.instantiate(0, stats)
+    })
+}
+
+pub(super) fn check_supported(task: &Task) -> Result<(), Diagnostic> {
     if !task.axioms.is_empty() {
         return Err(Diagnostic::error(
             codes::E_UNSUPPORTED,
@@ -198,7 +262,20 @@ pub fn ground(
         )
         .with_help("compile the axioms into actions or preconditions"));
     }
-    let mut g = Grounder::new(task, *options);
+    Ok(())
+}
+
+/// The phases after the grounder `g` is set up: reachability (continued
+/// from whatever `g` already reached), instantiation by `instantiate`,
+/// goals, metric, relevance and mutexes.
+pub(super) fn run(
+    mut g: Grounder<'_>,
+    mut stats: GroundStats,
+    instantiate: impl FnOnce(&mut Grounder<'_>, &mut GroundStats) -> Result<(), Diagnostic>,
+) -> Result<(GroundTask, GroundStats, Vec<Diagnostic>, super::Reusable), Diagnostic> {
+    let started = Instant::now();
+    let task = g.task;
+    stats.schemas = task.actions.len();
     stats.static_predicates = (0..task.predicates.len())
         .filter(|&p| g.static_pred[p])
         .map(|p| task.predicates[p].name.clone())
@@ -215,10 +292,14 @@ pub fn ground(
         phase = Instant::now();
     };
     lap("static analysis", &mut stats);
-    let bindings = g.reach(&mut stats)?;
+    g.reach(&mut stats)?;
     stats.reachable_atoms = g.reached.len();
     lap("reachability", &mut stats);
-    g.instantiate(&bindings)?;
+    instantiate(&mut g, &mut stats)?;
+    g.assemble()?;
+    let kept_facts = g.fact_names.len();
+    let kept_fluents = g.fluent_keys.len();
+    let kept_warnings = g.warnings.len();
     lap("instantiation", &mut stats);
     g.init_and_goals();
     g.constraints()?;
@@ -226,19 +307,14 @@ pub fn ground(
     g.set_costs();
     lap("goals and metric", &mut stats);
 
-    let Grounder {
-        mut out,
-        fact_names,
-        fluent_keys,
-        warnings,
-        ..
-    } = g;
-    out.facts = fact_names;
-    out.fluents = fluent_keys.iter().map(|k| show_fluent(task, k)).collect();
+    let mut out = std::mem::take(&mut g.out);
+    out.facts = g.fact_names.clone();
+    out.fluents = g.fluent_keys.iter().map(|k| show_fluent(task, k)).collect();
+    let warnings = g.warnings.clone();
     stats.instantiated = out.actions.len();
     super::relevance::simplify(&mut out);
     lap("relevance", &mut stats);
-    let mutex = super::mutex::prune(&mut out, options.mutex_max_facts);
+    let mutex = super::mutex::prune(&mut out, g.options.mutex_max_facts);
     stats.mutex_pruned = mutex.pruned_actions;
     stats.mutex_pairs = mutex.mutex_pairs;
     stats.unreachable_facts = mutex.unreachable_facts;
@@ -254,7 +330,15 @@ pub fn ground(
     stats
         .phases
         .push(("total".into(), started.elapsed().as_secs_f64()));
-    Ok((out, stats, warnings))
+    // What goals, constraints and the metric added is theirs alone: the
+    // state kept for an extension is the one right after instantiation.
+    g.fact_names.truncate(kept_facts);
+    g.facts.retain(|_, id| (id.0 as usize) < kept_facts);
+    g.fluent_keys.truncate(kept_fluents);
+    g.fluents.retain(|_, id| (id.0 as usize) < kept_fluents);
+    g.warnings.truncate(kept_warnings);
+    let reusable = super::extend::Reusable::keep(g);
+    Ok((out, stats, warnings, reusable))
 }
 
 fn show_atom(task: &Task, a: &GroundAtom) -> String {
@@ -297,7 +381,7 @@ fn conjunct_atoms<'c>(c: &'c pddl::Condition, out: &mut Vec<&'c Atom>) {
 type Binding = Vec<Option<ObjectId>>;
 
 impl<'t> Grounder<'t> {
-    fn new(task: &'t Task, options: GroundOptions) -> Grounder<'t> {
+    pub(super) fn new(task: &'t Task, options: GroundOptions) -> Grounder<'t> {
         let mut static_pred = vec![true; task.predicates.len()];
         let mut static_func = vec![true; task.functions.len()];
         for a in &task.actions {
@@ -369,10 +453,19 @@ impl<'t> Grounder<'t> {
                 ..GroundTask::default()
             },
             warnings: Vec::new(),
+            order: Vec::new(),
+            seen: FxHashSet::default(),
+            joined: vec![None; task.actions.len()],
+            new_objects: Vec::new(),
+            object_pass: vec![false; task.actions.len()],
+            instances: Vec::new(),
+            stale_facts: 0,
+            recording: false,
+            misses: Vec::new(),
         }
     }
 
-    fn fact(&mut self, a: GroundAtom) -> FactId {
+    pub(super) fn fact(&mut self, a: GroundAtom) -> FactId {
         if let Some(&id) = self.facts.get(&a) {
             return id;
         }
@@ -443,6 +536,9 @@ impl<'t> Grounder<'t> {
                 };
                 if self.static_pred[a.predicate.index()] {
                     let holds = self.static_atoms.contains(&g);
+                    if self.recording && !holds {
+                        self.misses.push(Miss::Atom(g.clone()));
+                    }
                     if mode == Mode::Goal && positive && !holds {
                         let f = self.fact(g);
                         return Gf::Lit(f, positive);
@@ -463,11 +559,10 @@ impl<'t> Grounder<'t> {
                         }
                     }
                     Mode::Exact if !reached => {
-                        if positive {
-                            Gf::False
-                        } else {
-                            Gf::True
+                        if self.recording {
+                            self.misses.push(Miss::Atom(g));
                         }
+                        if positive { Gf::False } else { Gf::True }
                     }
                     _ => Gf::Lit(self.fact(g), positive),
                 }
@@ -585,7 +680,11 @@ impl<'t> Grounder<'t> {
                     args,
                 };
                 if self.static_func[r.function.index()] {
-                    NumExpr::Const(self.static_values.get(&key).copied().unwrap_or(f64::NAN))
+                    let value = self.static_values.get(&key).copied();
+                    if value.is_none() && self.recording {
+                        self.misses.push(Miss::Value(key));
+                    }
+                    NumExpr::Const(value.unwrap_or(f64::NAN))
                 } else {
                     NumExpr::Fluent(self.fluent(key))
                 }
@@ -656,7 +755,7 @@ impl<'t> Grounder<'t> {
 
     // ----- reachability ---------------------------------------------------
 
-    fn join_atoms(a: &Action) -> Vec<&Atom> {
+    pub(super) fn join_atoms(a: &Action) -> Vec<&Atom> {
         let mut atoms = Vec::new();
         match &a.body {
             ActionBody::Instant { precondition, .. } => conjunct_atoms(precondition, &mut atoms),
@@ -712,13 +811,8 @@ impl<'t> Grounder<'t> {
         }
     }
 
-    fn reach(
-        &mut self,
-        stats: &mut GroundStats,
-    ) -> Result<Vec<(usize, Vec<ObjectId>)>, Diagnostic> {
+    fn reach(&mut self, stats: &mut GroundStats) -> Result<(), Diagnostic> {
         let task = self.task;
-        let mut seen: FxHashSet<(usize, Vec<ObjectId>)> = FxHashSet::default();
-        let mut order = Vec::new();
         let mut dirty = vec![true; task.actions.len()];
         let join_preds: Vec<Vec<usize>> = task
             .actions
@@ -730,6 +824,7 @@ impl<'t> Grounder<'t> {
                     .collect()
             })
             .collect();
+        let conjunctive: Vec<bool> = task.actions.iter().map(conjunctive_schema).collect();
         // Schemas whose conditions mention no predicate at all are only
         // dirty once; others when a predicate they read changes.
         let reads: Vec<Vec<usize>> = task
@@ -737,11 +832,7 @@ impl<'t> Grounder<'t> {
             .iter()
             .map(|a| {
                 let mut p = Vec::new();
-                let conds: Vec<&pddl::Condition> = match &a.body {
-                    ActionBody::Instant { precondition, .. } => vec![precondition],
-                    ActionBody::Durative(d) => vec![&d.at_start, &d.over_all, &d.at_end],
-                };
-                for c in conds {
+                for c in schema_conditions(a) {
                     predicates_in(c, &mut p);
                 }
                 p
@@ -757,11 +848,28 @@ impl<'t> Grounder<'t> {
                 }
                 dirty[ai] = false;
                 let atoms = Self::join_atoms(a);
-                let mut found = Vec::new();
-                let mut b: Binding = vec![None; a.vars.len()];
-                self.join(a, &atoms, &mut vec![false; atoms.len()], &mut b, &mut found);
+                let lengths: Vec<usize> = atoms
+                    .iter()
+                    .map(|at| self.by_pred[at.predicate.index()].len())
+                    .collect();
+                let found = match (&self.joined[ai], conjunctive[ai]) {
+                    (Some(before), true) => {
+                        let pass = std::mem::take(&mut self.object_pass[ai]);
+                        self.join_delta(a, &atoms, before, &lengths, pass)
+                    }
+                    _ => {
+                        let ranges: Vec<(usize, usize)> = lengths.iter().map(|&n| (0, n)).collect();
+                        let mut found = Vec::new();
+                        let mut b: Binding = vec![None; a.vars.len()];
+                        let mut used = vec![false; atoms.len()];
+                        self.join(a, &atoms, &ranges, &mut used, &mut b, false, &mut found);
+                        self.object_pass[ai] = false;
+                        found
+                    }
+                };
+                self.joined[ai] = Some(lengths);
                 for args in found {
-                    if seen.contains(&(ai, args.clone())) {
+                    if self.seen.contains(&(ai, args.clone())) {
                         continue;
                     }
                     let mut b: Binding = vec![None; a.vars.len()];
@@ -771,9 +879,9 @@ impl<'t> Grounder<'t> {
                     if !self.relaxed_applicable(a, &mut b) {
                         continue;
                     }
-                    seen.insert((ai, args.clone()));
-                    order.push((ai, args));
-                    if order.len() > self.options.max_actions {
+                    self.seen.insert((ai, args.clone()));
+                    self.order.push((ai, args));
+                    if self.order.len() > self.options.max_actions {
                         return Err(Diagnostic::error(
                             codes::E_TOO_LARGE,
                             format!("grounding exceeds {} actions", self.options.max_actions),
@@ -808,17 +916,58 @@ impl<'t> Grounder<'t> {
                 break;
             }
         }
-        Ok(order)
+        Ok(())
+    }
+
+    /// The bindings of a conjunctive schema that use at least one join
+    /// tuple newer than `before` (semi-naive evaluation: for each atom k,
+    /// atom k takes only new tuples, atoms before it only old ones), and,
+    /// when `object_pass`, those over old tuples only that put a new object
+    /// in a parameter no join atom binds.
+    fn join_delta(
+        &self,
+        a: &Action,
+        atoms: &[&Atom],
+        before: &[usize],
+        now: &[usize],
+        object_pass: bool,
+    ) -> Vec<Vec<ObjectId>> {
+        let mut found = Vec::new();
+        let mut b: Binding = vec![None; a.vars.len()];
+        let mut used = vec![false; atoms.len()];
+        for k in 0..atoms.len() {
+            if before[k] >= now[k] {
+                continue;
+            }
+            let ranges: Vec<(usize, usize)> = (0..atoms.len())
+                .map(|j| match j.cmp(&k) {
+                    std::cmp::Ordering::Less => (0, before[j]),
+                    std::cmp::Ordering::Equal => (before[j], now[j]),
+                    std::cmp::Ordering::Greater => (0, now[j]),
+                })
+                .collect();
+            self.join(a, atoms, &ranges, &mut used, &mut b, false, &mut found);
+        }
+        if object_pass && self.new_objects.iter().any(|n| *n) {
+            let ranges: Vec<(usize, usize)> = before.iter().map(|&n| (0, n)).collect();
+            self.join(a, atoms, &ranges, &mut used, &mut b, true, &mut found);
+        }
+        found
     }
 
     /// Enumerates parameter bindings that satisfy the join atoms against
-    /// reached (and static) atoms, then fills unbound parameters by type.
+    /// reached (and static) atoms — atom `i` against the tuples in
+    /// `ranges[i]` — then fills unbound parameters by type (when
+    /// `new_object`, keeping only bindings with a new object).
+    #[allow(clippy::too_many_arguments)]
     fn join(
         &self,
         a: &Action,
         atoms: &[&Atom],
+        ranges: &[(usize, usize)],
         used: &mut [bool],
         b: &mut Binding,
+        new_object: bool,
         out: &mut Vec<Vec<ObjectId>>,
     ) {
         // Pick the unused atom with the most bound arguments, then the
@@ -833,7 +982,7 @@ impl<'t> Grounder<'t> {
                 .iter()
                 .filter(|t| Self::resolve(t, b).is_some())
                 .count();
-            let size = self.by_pred[at.predicate.index()].len();
+            let size = ranges[i].1 - ranges[i].0;
             let better = match best {
                 None => true,
                 Some((_, bb, bs)) => bound > bb || (bound == bb && size < bs),
@@ -843,12 +992,21 @@ impl<'t> Grounder<'t> {
             }
         }
         let Some((i, _, _)) = best else {
-            self.fill_params(a, 0, b, out);
+            let mut params = Vec::new();
+            self.fill_params(a, 0, b, &mut params);
+            if new_object {
+                params.retain(|args| {
+                    args.iter()
+                        .any(|o| self.new_objects.get(o.index()).copied().unwrap_or(false))
+                });
+            }
+            out.extend(params);
             return;
         };
         used[i] = true;
         let at = atoms[i];
-        for tuple in &self.by_pred[at.predicate.index()] {
+        let (lo, hi) = ranges[i];
+        for tuple in &self.by_pred[at.predicate.index()][lo..hi] {
             let mut newly = Vec::new();
             let mut ok = true;
             for (t, &o) in at.args.iter().zip(tuple) {
@@ -877,7 +1035,7 @@ impl<'t> Grounder<'t> {
                 }
             }
             if ok {
-                self.join(a, atoms, used, b, out);
+                self.join(a, atoms, ranges, used, b, new_object, out);
             }
             for v in newly {
                 b[v] = None;
@@ -905,10 +1063,68 @@ impl<'t> Grounder<'t> {
 
     // ----- instantiation --------------------------------------------------
 
-    fn instantiate(&mut self, bindings: &[(usize, Vec<ObjectId>)]) -> Result<(), Diagnostic> {
+    /// Instantiates the reached bindings from `order[from..]`.
+    pub(super) fn instantiate(
+        &mut self,
+        from: usize,
+        _stats: &mut GroundStats,
+    ) -> Result<(), Diagnostic> {
+        for k in from..self.order.len() {
+            let (ai, args) = self.order[k].clone();
+            let instance = self.instantiate_one(ai, args)?;
+            self.instances.push(instance);
+        }
+        Ok(())
+    }
+
+    /// The ground actions of schema `ai` under `args`, with what their
+    /// instantiation looked up and did not find.
+    pub(super) fn instantiate_one(
+        &mut self,
+        ai: usize,
+        args: Vec<ObjectId>,
+    ) -> Result<Instance, Diagnostic> {
+        self.recording = true;
+        self.misses.clear();
+        let actions = self.ground_binding(ai, &args);
+        self.recording = false;
+        let mut misses = std::mem::take(&mut self.misses);
+        misses.sort_by(|x, y| format!("{x:?}").cmp(&format!("{y:?}")));
+        misses.dedup();
+        Ok(Instance {
+            schema: ai,
+            args,
+            actions: actions?,
+            misses,
+        })
+    }
+
+    /// Puts the instances' actions into the output task, in order.
+    pub(super) fn assemble(&mut self) -> Result<(), Diagnostic> {
+        let total: usize = self.instances.iter().map(|i| i.actions.len()).sum();
+        if total > self.options.max_actions {
+            return Err(Diagnostic::error(
+                codes::E_TOO_LARGE,
+                format!("grounding exceeds {} actions", self.options.max_actions),
+            ));
+        }
+        self.out.actions = self
+            .instances
+            .iter()
+            .flat_map(|i| i.actions.iter().cloned())
+            .collect();
+        Ok(())
+    }
+
+    fn ground_binding(
+        &mut self,
+        ai: usize,
+        args: &[ObjectId],
+    ) -> Result<Vec<GroundAction>, Diagnostic> {
         let task = self.task;
-        for (ai, args) in bindings {
-            let a = &task.actions[*ai];
+        let mut actions = Vec::new();
+        {
+            let a = &task.actions[ai];
             let mut b: Binding = vec![None; a.vars.len()];
             for (k, p) in a.params.iter().enumerate() {
                 b[p.index()] = Some(args[k]);
@@ -926,11 +1142,11 @@ impl<'t> Grounder<'t> {
                     let g = self.cond(precondition, &a.vars, &mut b, Mode::Exact, true);
                     let pres = self.dnf(g)?;
                     if pres.is_empty() {
-                        continue;
+                        return Ok(actions);
                     }
                     let (eff, cond_eff) = self.effects(effects, a, &mut b)?;
                     for pre in pres {
-                        self.out.actions.push(GroundAction {
+                        actions.push(GroundAction {
                             name: name.clone(),
                             duration: None,
                             start: Snap {
@@ -951,7 +1167,7 @@ impl<'t> Grounder<'t> {
                     let ge = self.cond(&d.at_end, &a.vars, &mut b, Mode::Exact, true);
                     let (s, o, e) = (self.dnf(gs)?, self.dnf(go)?, self.dnf(ge)?);
                     if s.is_empty() || o.is_empty() || e.is_empty() {
-                        continue;
+                        return Ok(actions);
                     }
                     let duration = self.duration(&d.duration, &b);
                     let (start_eff, start_cond) = self.effects(&d.start_effects, a, &mut b)?;
@@ -959,7 +1175,7 @@ impl<'t> Grounder<'t> {
                     for sp in &s {
                         for op in &o {
                             for ep in &e {
-                                self.out.actions.push(GroundAction {
+                                actions.push(GroundAction {
                                     name: name.clone(),
                                     duration: Some(duration.clone()),
                                     start: Snap {
@@ -981,14 +1197,8 @@ impl<'t> Grounder<'t> {
                     }
                 }
             }
-            if self.out.actions.len() > self.options.max_actions {
-                return Err(Diagnostic::error(
-                    codes::E_TOO_LARGE,
-                    format!("grounding exceeds {} actions", self.options.max_actions),
-                ));
-            }
         }
-        Ok(())
+        Ok(actions)
     }
 
     fn duration(
@@ -1038,10 +1248,12 @@ impl<'t> Grounder<'t> {
                         }
                     }
                     EffectKind::Delete(at) => {
-                        if let Some(ga) = Self::ground_atom(at, b)
-                            && g.reached.contains(&ga)
-                        {
-                            one.del.push(g.fact(ga));
+                        if let Some(ga) = Self::ground_atom(at, b) {
+                            if g.reached.contains(&ga) {
+                                one.del.push(g.fact(ga));
+                            } else if g.recording {
+                                g.misses.push(Miss::Atom(ga));
+                            }
                         }
                     }
                     EffectKind::Numeric { op, fluent, value } => {
@@ -1421,6 +1633,32 @@ fn balanced_sum(mut terms: Vec<MetricExpr>) -> MetricExpr {
             MetricExpr::Add(Box::new(balanced_sum(terms)), Box::new(balanced_sum(right)))
         }
     }
+}
+
+/// The conditions of a schema (precondition, or at start, over all, at end).
+pub(super) fn schema_conditions(a: &Action) -> Vec<&pddl::Condition> {
+    match &a.body {
+        ActionBody::Instant { precondition, .. } => vec![precondition],
+        ActionBody::Durative(d) => vec![&d.at_start, &d.over_all, &d.at_end],
+    }
+}
+
+/// Whether a schema's conditions are conjunctions of literals, equalities
+/// and comparisons: then whether a binding passes the relaxed check
+/// depends only on its join atoms and static parts, so a later join need
+/// only look at new tuples (semi-naive evaluation).
+fn conjunctive_schema(a: &Action) -> bool {
+    fn literal(c: &pddl::Condition) -> bool {
+        use pddl::Condition as C;
+        match c {
+            C::True | C::Atom(_) | C::Equal(..) | C::Compare(..) | C::Preference(..) => true,
+            C::Not(inner) => matches!(**inner, C::Atom(_) | C::Equal(..)),
+            C::And(parts) => parts.iter().all(literal),
+            C::Timed(_, inner) => literal(inner),
+            C::Or(_) | C::Imply(..) | C::Forall(..) | C::Exists(..) => false,
+        }
+    }
+    schema_conditions(a).into_iter().all(literal)
 }
 
 fn merge(into: &mut Condition, c: &Condition) {

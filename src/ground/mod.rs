@@ -13,10 +13,15 @@
 //! - [`ground`]`(task: &pddl::Task, &GroundOptions) -> Result<(GroundTask,
 //!   GroundStats, Vec<Diagnostic>), Diagnostic>`: relaxed-reachability
 //!   grounding with counts and phase times; warnings for ignored parts.
+//! - [`ground_keeping`]: the same, also keeping the grounder's state
+//!   ([`Reusable`]); [`extend`]`(previous: Reusable, task, &GroundOptions)`
+//!   continues that grounding for a task that adds objects and facts
+//!   (incremental grounding; from scratch, with the reason, otherwise).
 
 pub mod constraints;
 mod dump;
 pub mod expr;
+mod extend;
 pub mod grounder;
 mod mutex;
 mod relevance;
@@ -25,7 +30,8 @@ mod task;
 pub use constraints::{
     ConstraintOutcome, Formula, GroundConstraint, StateAt, evaluate, unenforced_constraints,
 };
-pub use grounder::{GroundOptions, GroundStats, ground};
+pub use extend::{Reusable, extend};
+pub use grounder::{GroundOptions, GroundStats, ground, ground_keeping};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use task::{

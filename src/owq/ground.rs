@@ -104,9 +104,13 @@ impl AtomAction {
 /// Counters of grounding work, for reports and benchmarks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct GroundStats {
-    /// Whether [`crate::ground::ground`] ran (else the previous round's
-    /// ground actions were reused).
+    /// Whether [`crate::ground`] ran (else the previous round's ground
+    /// actions were reused).
     pub regrounded: bool,
+    /// Whether that grounding continued the previous one's relaxed
+    /// fixpoint ([`crate::ground::extend`]: new objects and facts only
+    /// ground the bindings they make reachable).
+    pub incremental: bool,
     /// Ground actions kept from the previous round.
     pub actions_reused: u32,
     /// Ground actions of the previous round dropped with retired objects
@@ -209,6 +213,8 @@ pub struct Grounder {
     options: GroundOptions,
     gated: Option<Gated>,
     cache: Option<Cache>,
+    /// The last full grounding's state, for [`crate::ground::extend`].
+    reusable: Option<ground::Reusable>,
 }
 
 /// A ground task with its actions in atoms and its fact ids by name.
@@ -231,6 +237,7 @@ impl Grounder {
             options: GroundOptions::default(),
             gated: None,
             cache: None,
+            reusable: None,
         }
     }
 
@@ -243,11 +250,13 @@ impl Grounder {
     pub fn set_options(&mut self, options: GroundOptions) {
         self.options = options;
         self.cache = None;
+        self.reusable = None;
     }
 
     /// Forgets the previous grounding, so the next one starts cold.
     pub fn clear_cache(&mut self) {
         self.cache = None;
+        self.reusable = None;
     }
 
     /// Grounds `problem` as it stands; a grounding the grounder refuses
@@ -285,7 +294,10 @@ impl Grounder {
             }
             None => {
                 stats.regrounded = true;
-                self.ground_cold(problem, &closure_predicates, &open, &closures, &goals)?
+                let (ground, incremental) =
+                    self.ground_cold(problem, &closure_predicates, &open, &closures, &goals)?;
+                stats.incremental = incremental;
+                ground
             }
         };
         task.problem = problem.name.clone();
@@ -418,8 +430,11 @@ impl Grounder {
             .collect()
     }
 
-    /// Lowers and grounds `problem` with [`crate::ground::ground`], and
-    /// remembers what the grounding was made from.
+    /// Lowers and grounds `problem` with [`crate::ground`] — continuing
+    /// the previous grounding ([`crate::ground::extend`]) when there is
+    /// one, which grounds from scratch itself when the new task is not an
+    /// extension — and remembers what the grounding was made from. Also
+    /// says whether the grounding was incremental.
     fn ground_cold(
         &mut self,
         problem: &OpenProblem,
@@ -427,7 +442,7 @@ impl Grounder {
         open: &BTreeMap<Atom, InstanceId>,
         closures: &BTreeMap<String, String>,
         goals: &[(GoalId, Goal)],
-    ) -> Result<Ground, Diagnostic> {
+    ) -> Result<(Ground, bool), Diagnostic> {
         if self
             .gated
             .as_ref()
@@ -445,7 +460,11 @@ impl Grounder {
             ));
         };
         let lowered = lower_problem(&gated.task, problem, open, goals);
-        let (task, _, _) = ground::ground(&lowered, &self.options)?;
+        let (task, ground_stats, _, reusable) = match self.reusable.take() {
+            Some(previous) => ground::extend(previous, &lowered, &self.options)?,
+            None => ground::ground_keeping(&lowered, &self.options)?,
+        };
+        self.reusable = Some(reusable);
         let facts: BTreeMap<String, FactId> = task
             .facts
             .iter()
@@ -464,7 +483,7 @@ impl Grounder {
             facts: facts.clone(),
             actions: actions.clone(),
         });
-        Ok((task, actions, facts))
+        Ok(((task, actions, facts), ground_stats.incremental))
     }
 }
 

@@ -18,7 +18,7 @@
 //! Public API: [`OpenProblem`] (update methods `add_object`, `remove_object`,
 //! `add_fact`, `remove_fact`, `set_value`, `add_goal`, `remove_goal`,
 //! `set_reward`, `set_deadline`, `advance_to`, `add_owqg`), [`Grounder`],
-//! [`replan`], [`apply_observations`], [`Domain`] (built-in:
+//! [`replan`], [`replan_warm`], [`apply_observations`], [`Domain`] (built-in:
 //! [`usar_domain`], parsed from `domains/usar/domain.pddl`).
 
 pub mod cut;
@@ -41,7 +41,7 @@ pub use problem::{
 };
 pub use sense::{SenseReport, apply_observations};
 
-use crate::planner::{self, PlanConfig, PlanOutcome};
+use crate::planner::{self, PlanConfig, PlanOutcome, WarmStart};
 
 /// One planning round on the problem as it stands.
 #[derive(Clone, Debug)]
@@ -63,9 +63,31 @@ pub struct Replan {
 /// OWQG after the other, each choice fixed before the next). Without this,
 /// the planner would count the reward of "the one medkit" once per room.
 pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfig) -> Replan {
+    replan_from(grounder, problem, config, None)
+}
+
+/// [`replan`], warm-started from the previous round's uncommitted plan
+/// suffix ([`planner::plan_warm`]: mapped into the new ground task by
+/// action name, repaired, validated, and kept unless a short search finds
+/// a better plan).
+pub fn replan_warm(
+    grounder: &mut Grounder,
+    problem: &OpenProblem,
+    config: &PlanConfig,
+    warm: &WarmStart,
+) -> Replan {
+    replan_from(grounder, problem, config, Some(warm))
+}
+
+fn replan_from(
+    grounder: &mut Grounder,
+    problem: &OpenProblem,
+    config: &PlanConfig,
+    warm: Option<&WarmStart>,
+) -> Replan {
     let groups = existential_groups(problem);
     if groups.is_empty() {
-        return plan_once(grounder, problem, config);
+        return plan_once(grounder, problem, config, warm);
     }
     let mut fixed = problem.clone();
     let mut chosen = None;
@@ -74,7 +96,7 @@ pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfi
         for &keep in &group {
             let mut candidate = fixed.clone();
             suppress_goals(&mut candidate, &group, keep);
-            let round = plan_once(grounder, &candidate, config);
+            let round = plan_once(grounder, &candidate, config, warm);
             let value = round
                 .outcome
                 .best
@@ -89,7 +111,7 @@ pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfi
             chosen = Some(round);
         }
     }
-    chosen.unwrap_or_else(|| plan_once(grounder, problem, config))
+    chosen.unwrap_or_else(|| plan_once(grounder, problem, config, warm))
 }
 
 /// Open instances of each existential OWQG that has more than one.
@@ -116,10 +138,18 @@ fn suppress_goals(problem: &mut OpenProblem, group: &[InstanceId], keep: Instanc
     });
 }
 
-fn plan_once(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfig) -> Replan {
+fn plan_once(
+    grounder: &mut Grounder,
+    problem: &OpenProblem,
+    config: &PlanConfig,
+    warm: Option<&WarmStart>,
+) -> Replan {
     let (grounded, outcome) = match grounder.try_ground(problem) {
         Ok(grounded) => {
-            let outcome = planner::plan(&grounded.task, config);
+            let outcome = match warm {
+                Some(w) => planner::plan_warm(&grounded.task, config, w, &mut |_| {}).0,
+                None => planner::plan(&grounded.task, config),
+            };
             (grounded, outcome)
         }
         Err(refused) => (grounder.ground_failed(problem), refused_outcome(&refused)),

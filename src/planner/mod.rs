@@ -30,12 +30,14 @@ pub mod schedule;
 pub mod search;
 pub mod state;
 pub mod validate;
+pub mod warm;
 
 pub use limits::{Limits, StopReason};
 pub use plan::{Plan, PlanStep};
 pub use psp::{SkipReason, SkippedGoal};
 pub use search::SearchStats;
 pub use validate::{Invalid, Valuation, validate};
+pub use warm::{WarmReport, WarmStart, plan_warm};
 
 use crate::ground::{Condition, GroundTask};
 use heuristic::Relaxed;
