@@ -1,5 +1,5 @@
 //! S1–S4 through the open-world planner with the ADL variant of the USAR
-//! domain (domains/usar/variants/quantified.pddl: disjunctive and
+//! domain (tests/fixtures/owq/usar-adl.domain.pddl: disjunctive and
 //! quantified preconditions, conditional effects). The executive drives
 //! the simulator; every round's plan prefix is validated against the task
 //! it was made for, and each timeline must be the one the base domain
@@ -13,11 +13,11 @@ use cindy::sim::export::{Knowledge, export};
 use cindy::sim::{SimConfig, Simulator, load_map};
 use cindy::source::{SourceId, Sources};
 
-const VARIANT: &str = include_str!("../domains/usar/variants/quantified.pddl");
+const VARIANT: &str = include_str!("fixtures/owq/usar-adl.domain.pddl");
 
 fn variant() -> Domain {
     let mut sources = Sources::new();
-    let id = sources.add("domains/usar/variants/quantified.pddl", VARIANT);
+    let id = sources.add("tests/fixtures/owq/usar-adl.domain.pddl", VARIANT);
     let (task, diagnostics) = cindy::pddl::load_domain(VARIANT, id);
     let task = task.unwrap_or_else(|| panic!("the variant does not load: {diagnostics:?}"));
     assert!(diagnostics.iter().all(|d| !d.is_error()), "{diagnostics:?}");

@@ -1089,7 +1089,7 @@ impl<'t> Grounder<'t> {
         let actions = self.ground_binding(ai, &args);
         self.recording = false;
         let mut misses = std::mem::take(&mut self.misses);
-        misses.sort_by(|x, y| format!("{x:?}").cmp(&format!("{y:?}")));
+        misses.sort_by_key(|m| format!("{m:?}"));
         misses.dedup();
         Ok(Instance {
             schema: ai,
