@@ -17,13 +17,14 @@
 //!   runtime object leaves, `mk-real` enters), continuing the first
 //!   round's fixpoint (`ground::extend`) or from scratch.
 //!
-//! Run: `cargo bench --bench owq_replan` (`OWQ_ROOMS=10,50` for some sizes). Figures go in benches/README.md.
+//! Run: `cargo bench --bench owq_replan` (`OWQ_ROOMS=10,50` for some
+//! sizes). Figures go in benches/README.md.
 
 use cindy::owq::{
     GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template, apply_observations,
-    replan, usar_domain,
+    replan, replan_warm, usar_domain,
 };
-use cindy::planner::PlanConfig;
+use cindy::planner::{PlanConfig, WarmStart};
 use cindy::world::{Atom, Observation};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::time::Duration;
