@@ -15,11 +15,16 @@
 //!   grounding with counts and phase times; warnings for ignored parts.
 //! - [`earliest_times`]`(&GroundTask) -> Vec<f64>`: per fact, a lower bound
 //!   on the time any plan can make it true (temporal relaxed reachability).
+//! - [`ground_keeping`]: the same, also keeping the grounder's state
+//!   ([`Reusable`]); [`extend`]`(previous: Reusable, task, &GroundOptions)`
+//!   continues that grounding for a task that adds objects and facts
+//!   (incremental grounding; from scratch, with the reason, otherwise).
 
 pub mod constraints;
 mod dump;
 pub mod earliest;
 pub mod expr;
+mod extend;
 pub mod grounder;
 mod mutex;
 mod relevance;
@@ -29,7 +34,8 @@ pub use constraints::{
     ConstraintOutcome, Formula, GroundConstraint, StateAt, evaluate, unenforced_constraints,
 };
 pub use earliest::earliest_times;
-pub use grounder::{GroundOptions, GroundStats, ground};
+pub use extend::{Reusable, extend};
+pub use grounder::{GroundOptions, GroundStats, ground, ground_keeping};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use task::{
