@@ -2,82 +2,17 @@
 //! on the paper's maps; each timeline is snapshotted, and every plan prefix
 //! produced along the way is validated against the task it was made for.
 
-use cindy::executive::{ExecConfig, Execution, GoalStatus, execute, validate_round};
-use cindy::owq::{
-    GoalTemplate, Grounder, OpenProblem, Owqg, Quantifier, Template, problem_from_map, usar_domain,
-};
-use cindy::sim::export::{Knowledge, export};
-use cindy::sim::{SimConfig, Simulator, load_map};
-use cindy::source::SourceId;
+mod common;
 
-fn map(name: &str) -> cindy::sim::MapModel {
-    let path = format!(
-        "{}/domains/usar/maps/{name}.map",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let text = std::fs::read_to_string(&path).unwrap();
-    let (model, diags) = load_map(&text, SourceId(0));
-    assert!(diags.is_empty(), "{diags:?}");
-    model.unwrap()
-}
+use cindy::executive::{Execution, GoalStatus};
+use cindy::owq::{OpenProblem, Owqg, Quantifier, usar_domain};
+use common::owq::{medkit_owqg, run_validated, soft};
 
-fn medkit_owqg(
-    quantifier: Quantifier,
-    over: &[(&str, &str)],
-    closure_room: &str,
-    goals: Vec<GoalTemplate>,
-) -> Owqg {
-    Owqg {
-        quantifier,
-        over: over
-            .iter()
-            .map(|(v, t)| (v.to_string(), t.to_string()))
-            .collect(),
-        sense: ("mk".into(), "medkit".into()),
-        closure: Template::parse("lookedfor", &["?mk", closure_room]),
-        facts: vec![
-            Template::parse("hascolor", &["?mk", "white"]),
-            Template::parse("hassymbol", &["?mk", "redcross"]),
-        ],
-        goals,
-    }
-}
-
-fn soft(predicate: &str, args: &[&str], reward: f64) -> GoalTemplate {
-    GoalTemplate {
-        template: Template::parse(predicate, args),
-        reward: Some(reward),
-        deadline: None,
-    }
-}
-
-/// Runs the executive on `map_name` with `owqgs`; checks every round's
-/// prefix with the validator.
+/// Runs the executive on `map_name` with the bundled USAR domain and
+/// `owqgs`; every round's prefix is validated.
 fn run(map_name: &str, owqgs: Vec<Owqg>) -> (Execution, OpenProblem) {
-    let model = map(map_name);
     let domain = usar_domain().expect("the bundled USAR domain loads");
-    let mut problem = problem_from_map(
-        map_name,
-        &domain,
-        &export(&model, &Knowledge::of_map(&model)),
-    );
-    for o in owqgs {
-        problem.add_owqg(o);
-    }
-    let mut grounder = Grounder::new(domain);
-    let mut world = Simulator::new(model, SimConfig { seed: 0 });
-    let run = execute(
-        &mut world,
-        &mut grounder,
-        &mut problem,
-        &ExecConfig::default(),
-    );
-    for (k, round) in run.rounds.iter().enumerate() {
-        if let Err(e) = validate_round(round) {
-            panic!("round {} prefix is invalid: {e}\n{run}", k + 1);
-        }
-    }
-    (run, problem)
+    run_validated(map_name, domain, owqgs)
 }
 
 #[test]

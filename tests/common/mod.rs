@@ -4,6 +4,8 @@
 //! helper is used by every crate.
 #![allow(dead_code)]
 
+pub mod owq;
+
 use std::path::Path;
 use std::process::Command;
 
