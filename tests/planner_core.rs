@@ -339,10 +339,9 @@ fn soft_goals_are_chosen_by_net_benefit() {
     assert_eq!(reasons, vec!["at-c unprofitable", "have-y unreachable"]);
 }
 
-#[test]
-fn anytime_search_shortens_the_makespan() {
-    // Two robots; the first plan may serialise, the anytime one must not
-    // take longer than the parallel schedule.
+/// Two robots at `a`, each with a 5-second `move ri a b` that needs only
+/// its own robot: independent actions a plan can run in parallel.
+fn two_robots_moving_a_to_b() -> Builder {
     let mut b = Builder::default();
     b.init(&["(at r1 a)", "(at r2 a)"]);
     for r in ["r1", "r2"] {
@@ -359,6 +358,14 @@ fn anytime_search_shortens_the_makespan() {
             &[],
         );
     }
+    b
+}
+
+#[test]
+fn anytime_search_shortens_the_makespan() {
+    // Two robots; the first plan may serialise, the anytime one must not
+    // take longer than the parallel schedule.
+    let mut b = two_robots_moving_a_to_b();
     b.goal(&["(at r1 b)", "(at r2 b)"]);
     let mut config = quick();
     config.anytime = true;
@@ -476,22 +483,7 @@ fn the_makespan_estimate_runs_independent_actions_in_parallel() {
     use cindy::planner::state::Dynamics;
     // Two robots moving at once finish at 5; one robot's two legs chain
     // (4 then 3); an unreachable goal has no estimate.
-    let mut b = Builder::default();
-    b.init(&["(at r1 a)", "(at r2 a)"]);
-    for r in ["r1", "r2"] {
-        let from = format!("(at {r} a)");
-        let to = format!("(at {r} b)");
-        b.durative(
-            &format!("move {r} a b"),
-            5.0,
-            &[&from],
-            &[],
-            &[&from],
-            &[],
-            &[&to],
-            &[],
-        );
-    }
+    let mut b = two_robots_moving_a_to_b();
     let mut goal = b.facts(&["(at r1 b)", "(at r2 b)"]);
     goal.sort();
     let relaxed = Relaxed::new(&b.task);
