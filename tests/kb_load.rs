@@ -153,3 +153,45 @@ fn include_chains_have_a_depth_limit() {
     assert_eq!(codes(&diags), ["E0115"], "{text}");
     assert_eq!(kb.files.len(), 32);
 }
+
+/// A KB large enough that parsing and linting use threads (≥ 256 runs of
+/// items, ≥ 50,000 predicate uses), with a syntax error, an unknown
+/// predicate, a singleton and an arity clash scattered through it.
+fn large_kb_with_mistakes() -> String {
+    let mut text = String::new();
+    for i in 0..20_000 {
+        match i % 4_999 {
+            1_234 => text.push_str(&format!("broken{i}(a, => q(a).\n")),
+            2_345 => text.push_str(&format!("r{i}: p{}(X, Y), nowhere(X) => q(X).\n", i % 50)),
+            3_456 => text.push_str(&format!("r{i}: p{}(X, Lonely) => q(X, X, X).\n", i % 50)),
+            _ => text.push_str(&format!(
+                "p{}(c{i}, d{i}).\nr{i}: p{}(X, Y), p{}(Y, Z), not q(Z) => s(X, Z).\n",
+                i % 50,
+                i % 50,
+                (i + 1) % 50
+            )),
+        }
+    }
+    text.push_str("q(a).\n");
+    text
+}
+
+#[test]
+fn the_thread_count_never_changes_what_parsing_and_linting_report() {
+    let kb = tree(&[("kb/big.kb", &large_kb_with_mistakes())]);
+    let run = |threads: usize| {
+        let mut sources = Sources::new();
+        let mut options = LoadOptions::with_root("kb");
+        options.parse.threads = threads;
+        let (loaded, diagnostics) =
+            load(&[PathBuf::from("kb/big.kb")], &kb, &mut sources, &options);
+        let lints = cindy::lint::check_on(&loaded, threads);
+        (loaded, diagnostics, lints)
+    };
+    let one = run(1);
+    assert!(!one.1.is_empty(), "the syntax errors are reported");
+    assert!(!one.2.is_empty(), "the lints find the mistakes");
+    for threads in [2, 3, 0] {
+        assert!(run(threads) == one, "{threads} threads changed the result");
+    }
+}
