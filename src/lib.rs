@@ -29,4 +29,5 @@ pub mod planner;
 pub mod sim;
 pub mod source;
 pub mod syntax;
+mod threads;
 pub mod world;

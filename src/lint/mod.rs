@@ -130,7 +130,7 @@ pub fn check(kb: &LoadedKb) -> Vec<Diagnostic> {
 /// same either way.
 pub fn check_on(kb: &LoadedKb, threads: usize) -> Vec<Diagnostic> {
     let program = Program::new(kb);
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cores = crate::threads::cores();
     if threads == 1 || threads == 0 && cores < 2 || program.uses.len() < PARALLEL_MIN_USES {
         return REGISTRY
             .iter()
@@ -148,19 +148,10 @@ const PARALLEL_MIN_USES: usize = 50_000;
 /// read the shared index) and returns their findings in registry order, as
 /// the sequential loop does, so the output does not depend on scheduling.
 fn run_in_parallel(program: &Program) -> Vec<Diagnostic> {
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = REGISTRY
-            .iter()
-            .map(|lint| scope.spawn(move || (lint.run)(program)))
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|handle| match handle.join() {
-                Ok(found) => found,
-                Err(panic) => std::panic::resume_unwind(panic),
-            })
-            .collect()
-    })
+    crate::threads::map_in_order(REGISTRY, |lint| (lint.run)(program))
+        .into_iter()
+        .flatten()
+        .collect()
 }
 
 /// The lint with code `code`, if any.

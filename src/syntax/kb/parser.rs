@@ -189,26 +189,14 @@ fn parse_runs_in_parallel(
     options: &ParseOptions,
 ) -> Vec<(Vec<Item>, Vec<Diagnostic>)> {
     let threads = match options.threads {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        0 => crate::threads::cores(),
         n => n,
     };
     if threads < 2 || runs.len() < PARALLEL_MIN_RUNS {
         return vec![parse_share(texts, runs, builder.clone())];
     }
-    let share = runs.len().div_ceil(threads);
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = runs
-            .chunks(share)
-            .map(|part| scope.spawn(|| parse_share(texts, part, builder.clone())))
-            .collect();
-        handles
-            .into_iter()
-            .map(|handle| match handle.join() {
-                Ok(parsed) => parsed,
-                Err(panic) => std::panic::resume_unwind(panic),
-            })
-            .collect()
-    })
+    let shares: Vec<_> = runs.chunks(runs.len().div_ceil(threads)).collect();
+    crate::threads::map_in_order(&shares, |share| parse_share(texts, share, builder.clone()))
 }
 
 /// Parses consecutive runs: each in one fast call, or item by item (for the
