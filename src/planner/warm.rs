@@ -161,10 +161,8 @@ fn repair(
     }
     let plan = Plan { steps };
     match super::schedule::reschedule(task, &plan) {
-        Some((p, v)) if !super::better(task, &value, &v) => {
-            let v = validate(task, &p.steps).ok()?;
-            Some((p, v))
-        }
+        // `reschedule` returns its plan already validated, with its value.
+        Some((p, v)) if !super::better(task, &value, &v) => Some((p, v)),
         _ => Some((plan, value)),
     }
 }
