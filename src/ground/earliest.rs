@@ -21,15 +21,18 @@ use super::{FactId, GroundAction, GroundTask};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-#[derive(Clone, Copy, PartialEq)]
-struct At(f64);
-impl Eq for At {}
-impl PartialOrd for At {
+/// A time or cost with a total order (`f64::total_cmp`), so that it can
+/// key a binary heap: the Dijkstra here and the relaxed-plan heuristic of
+/// the planner use it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ordered(pub f64);
+impl Eq for Ordered {}
+impl PartialOrd for Ordered {
     fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
         Some(self.cmp(other))
     }
 }
-impl Ord for At {
+impl Ord for Ordered {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&other.0)
     }
@@ -91,7 +94,7 @@ pub fn earliest_times(task: &GroundTask) -> Vec<f64> {
         reach.fire(&all[i]);
     }
     let mut done = vec![false; n];
-    while let Some(Reverse((At(t), f))) = reach.heap.pop() {
+    while let Some(Reverse((Ordered(t), f))) = reach.heap.pop() {
         let k = f as usize;
         if done[k] || t > reach.time[k] {
             continue;
@@ -273,7 +276,7 @@ fn windows_of(task: &GroundTask, f: FactId) -> Vec<(f64, f64)> {
 
 struct Reach {
     time: Vec<f64>,
-    heap: BinaryHeap<Reverse<(At, u32)>>,
+    heap: BinaryHeap<Reverse<(Ordered, u32)>>,
     windows: Windows,
 }
 
@@ -283,7 +286,7 @@ impl Reach {
             && t < *slot
         {
             *slot = t;
-            self.heap.push(Reverse((At(t), f.0)));
+            self.heap.push(Reverse((Ordered(t), f.0)));
         }
     }
 

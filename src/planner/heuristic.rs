@@ -11,6 +11,7 @@
 //! layer gives the helpful actions (preferred operators).
 
 use super::state::State;
+use crate::ground::earliest::Ordered;
 use crate::ground::{ActionId, FactId, GroundTask};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -66,20 +67,6 @@ pub struct Estimate {
     pub helpful: Vec<ActionId>,
     /// Whether the relaxed plan relies on an end of a running action.
     pub needs_pending_end: bool,
-}
-
-#[derive(Clone, Copy, PartialEq)]
-struct Cost(f64);
-impl Eq for Cost {}
-impl PartialOrd for Cost {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Cost {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
-    }
 }
 
 const NO_SUPPORT: u32 = u32::MAX;
@@ -170,7 +157,7 @@ impl Relaxed {
         let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             if t < time[f as usize] {
                 time[f as usize] = t;
-                heap.push(Reverse((Cost(t), f)));
+                heap.push(Reverse((Ordered(t), f)));
             }
         };
         for f in s.facts.iter() {
@@ -207,7 +194,7 @@ impl Relaxed {
         let is_goal = |f: u32| goal.binary_search(&FactId(f)).is_ok();
         let mut done = vec![false; self.n_facts];
         let mut latest = 0.0f64;
-        while let Some(Reverse((Cost(t), f))) = heap.pop() {
+        while let Some(Reverse((Ordered(t), f))) = heap.pop() {
             let fi = f as usize;
             if done[fi] || t > time[fi] {
                 continue;
@@ -288,14 +275,14 @@ impl Relaxed {
         let mut heap = BinaryHeap::new();
         for f in s.facts.iter() {
             cost[f.0 as usize] = 0.0;
-            heap.push(Reverse((Cost(0.0), f.0)));
+            heap.push(Reverse((Ordered(0.0), f.0)));
         }
         for r in &s.running {
             for &f in &self.end_adds[r.action.0 as usize] {
                 if cost[f as usize] > 0.0 {
                     cost[f as usize] = 0.0;
                     support[f as usize] = PENDING;
-                    heap.push(Reverse((Cost(0.0), f)));
+                    heap.push(Reverse((Ordered(0.0), f)));
                 }
             }
         }
@@ -309,7 +296,7 @@ impl Relaxed {
                 if total < cost[f as usize] {
                     cost[f as usize] = total;
                     support[f as usize] = o as u32;
-                    heap.push(Reverse((Cost(total), f)));
+                    heap.push(Reverse((Ordered(total), f)));
                 }
             }
         };
@@ -320,7 +307,7 @@ impl Relaxed {
         }
         let mut goals_left = goal.map(|g| g.iter().filter(|f| cost[f.0 as usize] != 0.0).count());
         let mut done = vec![false; self.n_facts];
-        while let Some(Reverse((Cost(c), f))) = heap.pop() {
+        while let Some(Reverse((Ordered(c), f))) = heap.pop() {
             let fi = f as usize;
             if done[fi] || c > cost[fi] {
                 continue;
