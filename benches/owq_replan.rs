@@ -10,12 +10,20 @@
 //!   planning plus cutting;
 //! - `replan/cold-ground/n`: the same round with the grounding redone
 //!   from scratch (what reuse saves);
+//! - `replan/length-guidance/n`: the same round planned with
+//!   `Guidance::Length` (no temporal makespan estimate per state), to
+//!   measure what that estimate costs on these replans;
 //! - `replan/warm/n`: the same round warm-started from the first plan's
 //!   uncommitted suffix (`owq::replan_warm`);
 //! - `ground/new-object/incremental/n` and `ground/new-object/cold/n`:
 //!   grounding after the first sensing action found a real medkit (the
 //!   runtime object leaves, `mk-real` enters), continuing the first
 //!   round's fixpoint (`ground::extend`) or from scratch.
+//!
+//! Before the criterion cases, each size prints the after-one-observation
+//! replan split into grounding, heuristic set-up, search, schedule and
+//! validation (medians of 10; see `split`), and the same for the warm
+//! start.
 //!
 //! Run: `cargo bench --bench owq_replan` (`OWQ_ROOMS=10,50` for some
 //! sizes). Figures go in benches/README.md.
@@ -24,10 +32,11 @@ use cindy::owq::{
     GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template, apply_observations,
     replan, replan_warm, usar_domain,
 };
-use cindy::planner::{PlanConfig, WarmStart};
+use cindy::planner::search::Guidance;
+use cindy::planner::{self, PlanConfig, WarmStart, heuristic::Relaxed, psp, schedule, state};
 use cindy::world::{Atom, Observation};
 use criterion::{Criterion, criterion_group, criterion_main};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 fn problem(rooms: usize) -> OpenProblem {
     let mut p = OpenProblem::new(&format!("hall-{rooms}"));
@@ -106,6 +115,84 @@ fn after_one_observation(rooms: usize, found: bool) -> (Grounder, OpenProblem, W
     (grounder, p, warm)
 }
 
+/// Median of `runs` timings of `f`, in milliseconds.
+fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..runs)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// Prints where an after-one-observation replan's time goes: grounding
+/// (reusing the previous round's), the planner's set-up of its heuristic,
+/// dynamics and soft-goal choice, the search, plan compression and
+/// rescheduling, and one validation of the plan; "search" is the planning
+/// call's time minus the others, each measured apart on the same task and
+/// plan (the planner validates each candidate schedule too, which counts
+/// under "schedule"). Then the warm start's total.
+fn split(rooms: usize, grounder: &Grounder, p: &OpenProblem, warm: &WarmStart) {
+    const RUNS: usize = 10;
+    let config = PlanConfig::default();
+    // The grounder is cloned outside the timing (as in the criterion
+    // cases).
+    let mut clones: Vec<Grounder> = (0..RUNS).map(|_| grounder.clone()).collect();
+    let ground = median_ms(RUNS, || {
+        if let Some(mut g) = clones.pop() {
+            std::hint::black_box(g.ground(p));
+        }
+    });
+    let task = grounder.clone().ground(p).task;
+    let setup = median_ms(RUNS, || {
+        let relaxed = Relaxed::new(&task);
+        let dynamics = state::Dynamics::new(&task);
+        let init = dynamics.initial();
+        std::hint::black_box(psp::select(&task, &relaxed, &init));
+    });
+    let mut best = None;
+    let plan = median_ms(RUNS, || best = planner::plan(&task, &config).best);
+    let Some(best) = best else {
+        println!("split/{rooms}: no plan");
+        return;
+    };
+    let sched = median_ms(RUNS, || {
+        std::hint::black_box(schedule::reschedule(&task, &best.plan));
+        std::hint::black_box(schedule::compress(&task, &best.plan, None));
+    });
+    let validate = median_ms(RUNS, || {
+        std::hint::black_box(planner::validate(&task, &best.plan.steps).ok());
+    });
+    let search = (plan - setup - sched - validate).max(0.0);
+    let warm_plan = median_ms(RUNS, || {
+        std::hint::black_box(planner::plan_warm(&task, &config, warm, &mut |_| {}));
+    });
+    let (warm_outcome, report) = planner::plan_warm(&task, &config, warm, &mut |_| {});
+    println!(
+        "split/{rooms}: ground {ground:.3} ms | plan {plan:.3} ms = heuristic set-up {setup:.3} \
+         + search {search:.3} + schedule {sched:.3} + validate {validate:.3} | makespan {:.3} \
+         net benefit {:.3}",
+        best.value.makespan, best.value.net_benefit
+    );
+    println!(
+        "split/{rooms}: warm plan {warm_plan:.3} ms (searched: {}, repaired plan used: {}) | \
+         makespan {:.3} net benefit {:.3}",
+        report.searched,
+        report.used,
+        warm_outcome
+            .best
+            .as_ref()
+            .map_or(f64::NAN, |b| b.value.makespan),
+        warm_outcome
+            .best
+            .as_ref()
+            .map_or(f64::NAN, |b| b.value.net_benefit)
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("owq");
     g.sample_size(10)
@@ -123,6 +210,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| Grounder::new(domain.clone()).ground(&p))
         });
         let (grounder, p, warm) = after_one_observation(rooms, false);
+        split(rooms, &grounder, &p, &warm);
         g.bench_function(format!("replan/after-one-observation/{rooms}"), |b| {
             b.iter_batched(
                 || grounder.clone(),
@@ -141,6 +229,17 @@ fn bench(c: &mut Criterion) {
                 criterion::BatchSize::SmallInput,
             )
         });
+        let length = PlanConfig {
+            guidance: Guidance::Length,
+            ..PlanConfig::default()
+        };
+        g.bench_function(format!("replan/length-guidance/{rooms}"), |b| {
+            b.iter_batched(
+                || grounder.clone(),
+                |mut gr| replan(&mut gr, &p, &length),
+                criterion::BatchSize::SmallInput,
+            )
+        });
         g.bench_function(format!("replan/warm/{rooms}"), |b| {
             b.iter_batched(
                 || grounder.clone(),
@@ -149,8 +248,23 @@ fn bench(c: &mut Criterion) {
             )
         });
         let (grounder, p, _) = after_one_observation(rooms, true);
-        let check = grounder.clone().ground(&p).stats;
+        let mut probe = grounder.clone();
+        let check = probe.ground(&p).stats;
         assert!(check.regrounded && check.incremental, "{check:?}");
+        for (name, mut gr) in [("incremental", probe), ("cold", grounder.clone())] {
+            if name == "cold" {
+                gr.clear_cache();
+                gr.ground(&p);
+            }
+            if let Some(stats) = gr.last_ground_stats() {
+                let phases: Vec<String> = stats
+                    .phases
+                    .iter()
+                    .map(|(n, t)| format!("{n} {:.3}", t * 1e3))
+                    .collect();
+                println!("new-object/{name}/{rooms}: ms {}", phases.join(", "));
+            }
+        }
         g.bench_function(format!("ground/new-object/incremental/{rooms}"), |b| {
             b.iter_batched(
                 || grounder.clone(),

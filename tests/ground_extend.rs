@@ -12,9 +12,25 @@ use proptest::prelude::*;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
+/// The USAR domain files: the base one, and the ADL variant (`or`,
+/// `forall`, `exists`, `when`) the open-world tests also run.
+const DOMAINS: [&str; 2] = [
+    "domains/usar/domain.pddl",
+    "tests/fixtures/owq/usar-adl.domain.pddl",
+];
+
 fn usar(problem: &str) -> Task {
+    usar_in(DOMAINS[0], problem)
+}
+
+fn usar_in(domain: &str, problem: &str) -> Task {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dt = std::fs::read_to_string(manifest.join(domain)).expect("domain file");
+    usar_text(dt, problem)
+}
+
+fn usar_text(dt: String, problem: &str) -> Task {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar");
-    let dt = std::fs::read_to_string(root.join("domain.pddl")).expect("domain file");
     let pt = std::fs::read_to_string(root.join("problems").join(problem)).expect("problem file");
     let mut sources = Sources::new();
     let did = sources.add("domain.pddl", dt.clone());
@@ -229,7 +245,11 @@ fn with_goals(mut t: Task) -> Task {
 }
 
 fn base(problem: usize) -> Task {
-    let mut t = usar(PROBLEMS[problem % PROBLEMS.len()]);
+    base_in(DOMAINS[0], problem)
+}
+
+fn base_in(domain: &str, problem: usize) -> Task {
+    let mut t = usar_in(domain, PROBLEMS[problem % PROBLEMS.len()]);
     let medkit = t.type_id("medkit").expect("medkit type");
     t.add_object("mk0", medkit, Origin::Problem).expect("mk0");
     fact(&mut t, "at", &["mk0", "room2"]);
@@ -245,22 +265,19 @@ proptest! {
         before in proptest::collection::vec(addition(), 0..4),
         after in proptest::collection::vec(addition(), 1..6),
     ) {
-        let mut fresh = 0;
-        let mut old = base(problem);
-        for a in &before {
-            apply(&mut old, a, &mut fresh);
-        }
-        let mut new = old.clone();
-        for a in &after {
-            apply(&mut new, a, &mut fresh);
-        }
-        let options = GroundOptions::default();
-        let (_, _, _, kept) = ground_keeping(&old, &options).expect("grounds");
-        let (extended, stats, _, _) = extend(kept, &new, &options).expect("extends");
-        prop_assert!(stats.incremental, "fell back: {:?}", stats.fallback);
-        prop_assert!(!stats.over_approximate);
-        let (cold, _, _) = ground::ground(&new, &options).expect("grounds");
-        prop_assert_eq!(canonical(&extended), canonical(&cold));
+        extends_like_cold(DOMAINS[0], problem, &before, &after)?;
+    }
+
+    /// The ADL variant: pickup's `forall` over items and handover's
+    /// `exists` over locations range over the new medkits and rooms, and
+    /// the extension continues the fixpoint (no fallback) all the same.
+    #[test]
+    fn extending_the_adl_variant_equals_grounding_from_scratch(
+        problem in 0usize..5,
+        before in proptest::collection::vec(addition(), 0..4),
+        after in proptest::collection::vec(addition(), 1..6),
+    ) {
+        extends_like_cold(DOMAINS[1], problem, &before, &after)?;
     }
 
     #[test]
@@ -290,6 +307,35 @@ proptest! {
         let (e, c) = (action_names(&extended), action_names(&cold));
         prop_assert!(c.is_subset(&e), "missing: {:?}", c.difference(&e).collect::<Vec<_>>());
     }
+}
+
+/// Grounds `domain`'s `problem` with the `before` additions, extends that
+/// grounding with the `after` ones, and compares with grounding the
+/// result from scratch.
+fn extends_like_cold(
+    domain: &str,
+    problem: usize,
+    before: &[Addition],
+    after: &[Addition],
+) -> Result<(), TestCaseError> {
+    let mut fresh = 0;
+
+    let mut old = base_in(domain, problem);
+    for a in before {
+        apply(&mut old, a, &mut fresh);
+    }
+    let mut new = old.clone();
+    for a in after {
+        apply(&mut new, a, &mut fresh);
+    }
+    let options = GroundOptions::default();
+    let (_, _, _, kept) = ground_keeping(&old, &options).expect("grounds");
+    let (extended, stats, _, _) = extend(kept, &new, &options).expect("extends");
+    prop_assert!(stats.incremental, "fell back: {:?}", stats.fallback);
+    prop_assert!(!stats.over_approximate);
+    let (cold, _, _) = ground::ground(&new, &options).expect("grounds");
+    prop_assert_eq!(canonical(&extended), canonical(&cold));
+    Ok(())
 }
 
 #[test]
@@ -335,4 +381,31 @@ fn only_new_bindings_are_instantiated() {
         "{} of {carried} carried bindings instantiated again",
         stats.reinstantiated
     );
+}
+
+#[test]
+fn a_forall_a_new_object_could_falsify_grounds_from_scratch() {
+    // pickup needs the robot to hold every item: a new medkit adds a
+    // conjunct that nothing has reached, so the old bindings may not hold.
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dt = std::fs::read_to_string(manifest.join(DOMAINS[1])).expect("domain file");
+    let quantifier = "(forall (?j - item) (not (holding ?r ?j)))";
+    assert!(dt.contains(quantifier));
+    let dt = dt.replace(quantifier, "(forall (?j - item) (holding ?r ?j))");
+    let mut old = usar_text(dt, PROBLEMS[0]);
+    let medkit = old.type_id("medkit").expect("medkit type");
+    old.add_object("mk0", medkit, Origin::Problem).expect("mk0");
+    fact(&mut old, "at", &["mk0", "room2"]);
+    let old = with_goals(old);
+    let (_, _, _, kept) = ground_keeping(&old, &GroundOptions::default()).expect("grounds");
+    let mut new = old.clone();
+    let mut fresh = 0;
+    apply(&mut new, &Addition::Medkit { room: 0 }, &mut fresh);
+    let (g, stats, _, _) = extend(kept, &new, &GroundOptions::default()).expect("grounds");
+    assert_eq!(
+        stats.fallback.as_deref(),
+        Some("a universally quantified condition ranges over a new object")
+    );
+    let (cold, _, _) = ground::ground(&new, &GroundOptions::default()).expect("grounds");
+    assert_eq!(canonical(&g), canonical(&cold));
 }

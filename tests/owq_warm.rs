@@ -138,3 +138,41 @@ fn without_a_usable_suffix_it_plans_as_usual() {
         "the same search as without a warm start"
     );
 }
+
+#[test]
+fn a_repaired_plan_that_reaches_every_goal_is_kept_without_a_search() {
+    let mut p = hall(&["r1", "r2", "r3"]);
+    let mut grounder = Grounder::new(usar_domain().expect("domain"));
+    let first = replan(&mut grounder, &p, &config());
+    let plan = first.outcome.best.expect("a first plan").plan;
+    let sensing = first.cut.sensing.clone().expect("the first plan senses");
+    let args: Vec<&str> = sensing.name.split_whitespace().collect();
+    // The first room was sensed: nothing there; the rest of the plan
+    // still serves every goal left.
+    p.remove_fact(&Atom::new("at", &["cindy", "h"]));
+    p.add_fact(Atom::new("at", &["cindy", args[3]]));
+    apply_observations(
+        &mut p,
+        &[Observation::Holds {
+            atom: Atom::new("lookedfor", &[args[2], args[3]]),
+        }],
+    );
+    let warm = WarmStart {
+        steps: plan
+            .steps
+            .into_iter()
+            .filter(|s| !first.cut.prefix.steps.contains(s))
+            .collect(),
+    };
+    let grounded = grounder.ground(&p);
+    let (outcome, report) = plan_warm(&grounded.task, &config(), &warm, &mut |_| {});
+    assert!(report.used && !report.searched, "{report:?}");
+    let got = outcome.best.expect("a plan");
+    assert!(planner::validate(&grounded.task, &got.plan.steps).is_ok());
+    assert!(got.value.violated.is_empty(), "{:?}", got.value.violated);
+    let cold = planner::plan(&grounded.task, &config())
+        .best
+        .expect("a cold plan");
+    assert!(cold.value.violated.is_empty());
+    assert_eq!(outcome.stats.expanded, 0, "no search ran");
+}

@@ -12,10 +12,17 @@
 //! quantifies over a type whose objects changed. Goals, the metric,
 //! relevance and mutexes are computed afresh, so goals may change freely.
 //!
+//! Quantified conditions over new objects are extended, not refused: an
+//! `exists` only gains disjuncts, and a `forall` whose body the relaxation
+//! always allows (negated fluent atoms: the ADL pickup's "holds nothing")
+//! only gains conjuncts that hold; the schemas that quantify over a type
+//! with a new or departed object are instantiated again, so their exact
+//! conditions cover the new object.
+//!
 //! When the new task is not such an extension — another domain, a static
 //! fact or value removed or changed, a negated static condition or a
-//! quantified condition that new facts or objects could make false, timed
-//! literals — [`extend`] grounds from scratch and says why
+//! universally quantified condition that new facts or objects could make
+//! false, timed literals — [`extend`] grounds from scratch and says why
 //! ([`GroundStats::fallback`]).
 //!
 //! Two kinds of change are accepted as sound over-approximations rather
@@ -117,12 +124,11 @@ pub fn extend(
         stats.fallback = Some(reason);
         return Ok((out, stats, warnings, reusable));
     }
-    let quantified = quantifying_schemas(task);
-    let objects_changed = map.removed || g.new_objects.iter().any(|n| *n);
+    let requantify = requantified_schemas(task, &g.new_objects, map.removed);
     run(g, stats, move |g, stats| {
         let carried = g.instances.len();
         for k in 0..carried {
-            let stale = (objects_changed && quantified[g.instances[k].schema])
+            let stale = requantify[g.instances[k].schema]
                 || g.instances[k].misses.iter().any(|m| found_now(g, m));
             if stale {
                 let (schema, args) = (g.instances[k].schema, g.instances[k].args.clone());
@@ -267,26 +273,29 @@ fn carry_over(
             return Err("a static value was removed or changed".into());
         }
     }
+    let old_keys: FxHashSet<GroundFluent> = old_task
+        .init
+        .values
+        .keys()
+        .filter(|k| g.static_func[k.function.index()])
+        .filter_map(|k| map.fluent(k))
+        .collect();
     for k in g.static_values.keys() {
         let over_old = k.args.iter().all(|o| known[o.index()]);
-        let was = old_task
-            .init
-            .values
-            .keys()
-            .filter_map(|ok| map.fluent(ok))
-            .any(|ok| ok == *k);
-        if over_old && !was {
+        if over_old && !old_keys.contains(k) {
             return Err("a static value was added for known objects".into());
         }
     }
     if any_new
-        && quantified_condition_types(task).iter().any(|types| {
-            (0..task.objects.len())
-                .filter(|o| g.new_objects[*o])
-                .any(|o| task.object_has_type(ObjectId(o as u32), types))
-        })
+        && shrinking_quantifier_types(task, &g.static_pred)
+            .iter()
+            .any(|types| {
+                (0..task.objects.len())
+                    .filter(|o| g.new_objects[*o])
+                    .any(|o| task.object_has_type(ObjectId(o as u32), types))
+            })
     {
-        return Err("a quantified condition ranges over a new object".into());
+        return Err("a universally quantified condition ranges over a new object".into());
     }
     if previous.fluent_keys.iter().any(|k| map.fluent(k).is_none()) {
         return Err("a numeric fluent of a removed object".into());
@@ -452,48 +461,110 @@ fn negated_static_predicates(task: &Task, static_pred: &[bool]) -> Vec<bool> {
     out
 }
 
-/// The types quantified over in schema conditions.
-fn quantified_condition_types(task: &Task) -> Vec<Vec<TypeId>> {
-    fn walk(c: &pddl::Condition, vars: &[pddl::Variable], out: &mut Vec<Vec<TypeId>>) {
-        use pddl::Condition as C;
-        match c {
-            C::Forall(qs, x) | C::Exists(qs, x) => {
-                for q in qs {
-                    if let Some(v) = vars.get(q.index()) {
-                        out.push(v.types.clone());
+/// The types of the quantifiers in schema conditions whose relaxed truth a
+/// new object could make false.
+///
+/// Under the delete relaxation a new object only adds disjuncts to an
+/// `exists` (and to a negated `forall`), so those can only become true,
+/// and the joins of a quantified (non-conjunctive) schema run in full each
+/// time, so bindings they newly allow are found. A `forall` (or a negated
+/// `exists`) gains a conjunct per new object: harmless when its body is
+/// relaxed-true whatever is reached (only negated fluent atoms, which the
+/// relaxation always allows — the ADL pickup's `(forall (?j - item) (not
+/// (holding ?r ?j)))`), else a binding reached before might not be
+/// reachable any more, and the extension falls back.
+fn shrinking_quantifier_types(task: &Task, static_pred: &[bool]) -> Vec<Vec<TypeId>> {
+    struct Walk<'a> {
+        vars: &'a [pddl::Variable],
+        static_pred: &'a [bool],
+        out: Vec<Vec<TypeId>>,
+    }
+    impl Walk<'_> {
+        fn walk(&mut self, c: &pddl::Condition, positive: bool) {
+            use pddl::Condition as C;
+            match c {
+                C::Forall(qs, x) | C::Exists(qs, x) => {
+                    let conjunctive = matches!(c, C::Forall(..)) == positive;
+                    if conjunctive && !self.relaxed_true(x, positive) {
+                        for q in qs {
+                            if let Some(v) = self.vars.get(q.index()) {
+                                self.out.push(v.types.clone());
+                            }
+                        }
                     }
+                    self.walk(x, positive);
                 }
-                walk(x, vars, out);
+                C::Not(x) => self.walk(x, !positive),
+                C::Preference(_, x) | C::Timed(_, x) => self.walk(x, positive),
+                C::Imply(x, y) => {
+                    self.walk(x, !positive);
+                    self.walk(y, positive);
+                }
+                C::And(ps) | C::Or(ps) => ps.iter().for_each(|p| self.walk(p, positive)),
+                C::True | C::Atom(_) | C::Equal(..) | C::Compare(..) => {}
             }
-            C::Not(x) | C::Preference(_, x) | C::Timed(_, x) => walk(x, vars, out),
-            C::Imply(x, y) => {
-                walk(x, vars, out);
-                walk(y, vars, out);
+        }
+
+        /// Whether `c` (read with `positive`) holds under the relaxation
+        /// whatever is reached: built only from negated fluent atoms.
+        fn relaxed_true(&self, c: &pddl::Condition, positive: bool) -> bool {
+            use pddl::Condition as C;
+            match c {
+                C::True => positive,
+                C::Atom(a) => !positive && !self.static_pred[a.predicate.index()],
+                C::Not(x) => self.relaxed_true(x, !positive),
+                C::And(ps) | C::Or(ps) => ps.iter().all(|p| self.relaxed_true(p, positive)),
+                C::Imply(x, y) => self.relaxed_true(x, !positive) && self.relaxed_true(y, positive),
+                C::Forall(_, x) | C::Exists(_, x) | C::Timed(_, x) => {
+                    self.relaxed_true(x, positive)
+                }
+                C::Preference(..) | C::Equal(..) | C::Compare(..) => false,
             }
-            C::And(ps) | C::Or(ps) => ps.iter().for_each(|p| walk(p, vars, out)),
-            C::True | C::Atom(_) | C::Equal(..) | C::Compare(..) => {}
         }
     }
     let mut out = Vec::new();
     for a in &task.actions {
+        let mut w = Walk {
+            vars: &a.vars,
+            static_pred,
+            out: Vec::new(),
+        };
         for c in schema_conditions(a) {
-            walk(c, &a.vars, &mut out);
+            w.walk(c, true);
         }
+        out.extend(w.out);
     }
     out
 }
 
-/// Per schema: whether it quantifies anywhere (conditions, `forall`
-/// effects, effect conditions), so its instantiation depends on the set
-/// of objects.
-fn quantifying_schemas(task: &Task) -> Vec<bool> {
+/// Per schema: whether its carried instantiations must be redone because
+/// it quantifies (conditions, `forall` effects, effect conditions) and the
+/// objects its quantified variables range over changed — a new object of
+/// such a type, or any object removed — so that each quantifier's
+/// expansion covers exactly the objects there are now.
+fn requantified_schemas(task: &Task, new_objects: &[bool], removed: bool) -> Vec<bool> {
     task.actions
         .iter()
         .map(|a| {
-            schema_conditions(a).into_iter().any(has_quantifier)
+            let quantifies = schema_conditions(a).into_iter().any(has_quantifier)
                 || effects(a)
                     .iter()
-                    .any(|e| !e.forall.is_empty() || has_quantifier(&e.condition))
+                    .any(|e| !e.forall.is_empty() || has_quantifier(&e.condition));
+            if !quantifies {
+                return false;
+            }
+            if removed {
+                return true;
+            }
+            a.vars
+                .iter()
+                .enumerate()
+                .filter(|(v, _)| !a.params.iter().any(|p| p.index() == *v))
+                .any(|(_, var)| {
+                    new_objects.iter().enumerate().any(|(o, new)| {
+                        *new && task.object_has_type(ObjectId(o as u32), &var.types)
+                    })
+                })
         })
         .collect()
 }

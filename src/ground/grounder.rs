@@ -208,6 +208,10 @@ pub(super) struct Grounder<'t> {
     pub(super) instances: Vec<Instance>,
     /// Facts in `fact_names` over objects that left (extensions only).
     pub(super) stale_facts: usize,
+    /// Argument index over `by_pred`, synced before each join.
+    pub(super) index: super::tuples::ArgIndex,
+    /// Per schema and variable: whether each object has its type.
+    members: Vec<Vec<Vec<bool>>>,
     recording: bool,
     misses: Vec<Miss>,
 }
@@ -380,6 +384,26 @@ fn conjunct_atoms<'c>(c: &'c pddl::Condition, out: &mut Vec<&'c Atom>) {
 
 type Binding = Vec<Option<ObjectId>>;
 
+/// One join: schema `ai`'s join atoms, atom `i` against the tuples in
+/// `ranges[i]`; with `new_object`, only bindings with a new object in a
+/// parameter no atom binds.
+struct JoinQuery<'q> {
+    ai: usize,
+    atoms: &'q [&'q Atom],
+    ranges: &'q [(usize, usize)],
+    new_object: bool,
+}
+
+/// Whether some parameter of `a` occurs in none of its join atoms.
+fn has_free_parameter(a: &Action) -> bool {
+    let atoms = Grounder::join_atoms(a);
+    a.params.iter().any(|p| {
+        !atoms
+            .iter()
+            .any(|at| at.args.iter().any(|t| matches!(t, Term::Var(v) if v == p)))
+    })
+}
+
 impl<'t> Grounder<'t> {
     pub(super) fn new(task: &'t Task, options: GroundOptions) -> Grounder<'t> {
         let mut static_pred = vec![true; task.predicates.len()];
@@ -460,6 +484,8 @@ impl<'t> Grounder<'t> {
             object_pass: vec![false; task.actions.len()],
             instances: Vec::new(),
             stale_facts: 0,
+            index: super::tuples::ArgIndex::default(),
+            members: super::tuples::type_members(task),
             recording: false,
             misses: Vec::new(),
         }
@@ -825,6 +851,9 @@ impl<'t> Grounder<'t> {
             })
             .collect();
         let conjunctive: Vec<bool> = task.actions.iter().map(conjunctive_schema).collect();
+        // Schemas with a parameter no join atom binds: only they can gain
+        // bindings over old tuples from a new object alone.
+        let free: Vec<bool> = task.actions.iter().map(has_free_parameter).collect();
         // Schemas whose conditions mention no predicate at all are only
         // dirty once; others when a predicate they read changes.
         let reads: Vec<Vec<usize>> = task
@@ -852,17 +881,24 @@ impl<'t> Grounder<'t> {
                     .iter()
                     .map(|at| self.by_pred[at.predicate.index()].len())
                     .collect();
+                self.index.sync(&self.by_pred);
                 let found = match (&self.joined[ai], conjunctive[ai]) {
                     (Some(before), true) => {
-                        let pass = std::mem::take(&mut self.object_pass[ai]);
-                        self.join_delta(a, &atoms, before, &lengths, pass)
+                        let pass = std::mem::take(&mut self.object_pass[ai]) && free[ai];
+                        self.join_delta(ai, &atoms, before, &lengths, pass)
                     }
                     _ => {
                         let ranges: Vec<(usize, usize)> = lengths.iter().map(|&n| (0, n)).collect();
                         let mut found = Vec::new();
                         let mut b: Binding = vec![None; a.vars.len()];
                         let mut used = vec![false; atoms.len()];
-                        self.join(a, &atoms, &ranges, &mut used, &mut b, false, &mut found);
+                        let q = JoinQuery {
+                            ai,
+                            atoms: &atoms,
+                            ranges: &ranges,
+                            new_object: false,
+                        };
+                        self.join(&q, &mut used, &mut b, &mut found);
                         self.object_pass[ai] = false;
                         found
                     }
@@ -926,12 +962,13 @@ impl<'t> Grounder<'t> {
     /// in a parameter no join atom binds.
     fn join_delta(
         &self,
-        a: &Action,
+        ai: usize,
         atoms: &[&Atom],
         before: &[usize],
         now: &[usize],
         object_pass: bool,
     ) -> Vec<Vec<ObjectId>> {
+        let a = &self.task.actions[ai];
         let mut found = Vec::new();
         let mut b: Binding = vec![None; a.vars.len()];
         let mut used = vec![false; atoms.len()];
@@ -946,11 +983,23 @@ impl<'t> Grounder<'t> {
                     std::cmp::Ordering::Greater => (0, now[j]),
                 })
                 .collect();
-            self.join(a, atoms, &ranges, &mut used, &mut b, false, &mut found);
+            let q = JoinQuery {
+                ai,
+                atoms,
+                ranges: &ranges,
+                new_object: false,
+            };
+            self.join(&q, &mut used, &mut b, &mut found);
         }
         if object_pass && self.new_objects.iter().any(|n| *n) {
             let ranges: Vec<(usize, usize)> = before.iter().map(|&n| (0, n)).collect();
-            self.join(a, atoms, &ranges, &mut used, &mut b, true, &mut found);
+            let q = JoinQuery {
+                ai,
+                atoms,
+                ranges: &ranges,
+                new_object: true,
+            };
+            self.join(&q, &mut used, &mut b, &mut found);
         }
         found
     }
@@ -958,22 +1007,21 @@ impl<'t> Grounder<'t> {
     /// Enumerates parameter bindings that satisfy the join atoms against
     /// reached (and static) atoms — atom `i` against the tuples in
     /// `ranges[i]` — then fills unbound parameters by type (when
-    /// `new_object`, keeping only bindings with a new object).
-    #[allow(clippy::too_many_arguments)]
+    /// `new_object`, keeping only bindings with a new object). A join atom
+    /// with a bound argument visits only the tuples the argument index
+    /// lists for it, in tuple order, so the bindings come in the order a
+    /// full scan would find them.
     fn join(
         &self,
-        a: &Action,
-        atoms: &[&Atom],
-        ranges: &[(usize, usize)],
+        q: &JoinQuery<'_>,
         used: &mut [bool],
         b: &mut Binding,
-        new_object: bool,
         out: &mut Vec<Vec<ObjectId>>,
     ) {
         // Pick the unused atom with the most bound arguments, then the
         // smallest extension.
         let mut best: Option<(usize, usize, usize)> = None;
-        for (i, at) in atoms.iter().enumerate() {
+        for (i, at) in q.atoms.iter().enumerate() {
             if used[i] {
                 continue;
             }
@@ -982,7 +1030,7 @@ impl<'t> Grounder<'t> {
                 .iter()
                 .filter(|t| Self::resolve(t, b).is_some())
                 .count();
-            let size = ranges[i].1 - ranges[i].0;
+            let size = q.ranges[i].1 - q.ranges[i].0;
             let better = match best {
                 None => true,
                 Some((_, bb, bs)) => bound > bb || (bound == bb && size < bs),
@@ -993,8 +1041,8 @@ impl<'t> Grounder<'t> {
         }
         let Some((i, _, _)) = best else {
             let mut params = Vec::new();
-            self.fill_params(a, 0, b, &mut params);
-            if new_object {
+            self.fill_params(q.ai, 0, b, &mut params);
+            if q.new_object {
                 params.retain(|args| {
                     args.iter()
                         .any(|o| self.new_objects.get(o.index()).copied().unwrap_or(false))
@@ -1004,9 +1052,21 @@ impl<'t> Grounder<'t> {
             return;
         };
         used[i] = true;
-        let at = atoms[i];
-        let (lo, hi) = ranges[i];
-        for tuple in &self.by_pred[at.predicate.index()][lo..hi] {
+        let at = q.atoms[i];
+        let p = at.predicate.index();
+        let (lo, hi) = q.ranges[i];
+        let tuples = &self.by_pred[p];
+        // The bound argument with the fewest matching tuples, if any.
+        let mut narrowest: Option<&[u32]> = None;
+        for (pos, t) in at.args.iter().enumerate() {
+            if let Some(o) = Self::resolve(t, b) {
+                let m = self.index.matching(p, pos, o, lo, hi);
+                if narrowest.is_none_or(|n| m.len() < n.len()) {
+                    narrowest = Some(m);
+                }
+            }
+        }
+        let mut visit = |tuple: &Vec<ObjectId>, b: &mut Binding, used: &mut [bool]| {
             let mut newly = Vec::new();
             let mut ok = true;
             for (t, &o) in at.args.iter().zip(tuple) {
@@ -1024,7 +1084,7 @@ impl<'t> Grounder<'t> {
                         }
                         Some(_) => {}
                         None => {
-                            if !self.task.object_has_type(o, &a.vars[v.index()].types) {
+                            if !self.members[q.ai][v.index()][o.index()] {
                                 ok = false;
                                 break;
                             }
@@ -1035,28 +1095,43 @@ impl<'t> Grounder<'t> {
                 }
             }
             if ok {
-                self.join(a, atoms, ranges, used, b, new_object, out);
+                self.join(q, used, b, out);
             }
             for v in newly {
                 b[v] = None;
+            }
+        };
+        match narrowest {
+            Some(positions) => {
+                for &k in positions {
+                    visit(&tuples[k as usize], b, used);
+                }
+            }
+            None => {
+                for tuple in &tuples[lo..hi] {
+                    visit(tuple, b, used);
+                }
             }
         }
         used[i] = false;
     }
 
-    fn fill_params(&self, a: &Action, k: usize, b: &mut Binding, out: &mut Vec<Vec<ObjectId>>) {
+    fn fill_params(&self, ai: usize, k: usize, b: &mut Binding, out: &mut Vec<Vec<ObjectId>>) {
+        let a = &self.task.actions[ai];
         if k == a.params.len() {
             out.push(a.params.iter().filter_map(|p| b[p.index()]).collect());
             return;
         }
         let p = a.params[k].index();
         if b[p].is_some() {
-            self.fill_params(a, k + 1, b, out);
+            self.fill_params(ai, k + 1, b, out);
             return;
         }
-        for o in self.task.objects_of(&a.vars[p].types) {
-            b[p] = Some(o);
-            self.fill_params(a, k + 1, b, out);
+        for (o, member) in self.members[ai][p].iter().enumerate() {
+            if *member {
+                b[p] = Some(ObjectId(o as u32));
+                self.fill_params(ai, k + 1, b, out);
+            }
         }
         b[p] = None;
     }

@@ -29,6 +29,7 @@ pub mod grounder;
 mod mutex;
 mod relevance;
 mod task;
+mod tuples;
 
 pub use constraints::{
     ConstraintOutcome, Formula, GroundConstraint, StateAt, evaluate, unenforced_constraints,

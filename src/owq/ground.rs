@@ -215,6 +215,9 @@ pub struct Grounder {
     cache: Option<Cache>,
     /// The last full grounding's state, for [`crate::ground::extend`].
     reusable: Option<ground::Reusable>,
+    /// [`crate::ground`]'s counters and phase times of the last full
+    /// grounding (for benchmarks and reports).
+    last_stats: Option<ground::GroundStats>,
 }
 
 /// A ground task with its actions in atoms and its fact ids by name.
@@ -238,7 +241,15 @@ impl Grounder {
             gated: None,
             cache: None,
             reusable: None,
+            last_stats: None,
         }
+    }
+
+    /// [`crate::ground`]'s statistics (counts, phase times, whether it
+    /// continued the previous fixpoint and why not) of the last grounding
+    /// that ran it; `None` before the first.
+    pub fn last_ground_stats(&self) -> Option<&ground::GroundStats> {
+        self.last_stats.as_ref()
     }
 
     /// The domain.
@@ -465,6 +476,8 @@ impl Grounder {
             None => ground::ground_keeping(&lowered, &self.options)?,
         };
         self.reusable = Some(reusable);
+        let incremental = ground_stats.incremental;
+        self.last_stats = Some(ground_stats);
         let facts: BTreeMap<String, FactId> = task
             .facts
             .iter()
@@ -483,7 +496,7 @@ impl Grounder {
             facts: facts.clone(),
             actions: actions.clone(),
         });
-        Ok(((task, actions, facts), ground_stats.incremental))
+        Ok(((task, actions, facts), incremental))
     }
 }
 

@@ -7,11 +7,17 @@
 //! has, re-times the rest from "now" (0), keeps the longest prefix that
 //! validates, drops steps the plan does not need (a step whose removal
 //! leaves a valid plan that is not worse: e.g. one that served a goal that
-//! left), and reschedules it. The search then runs with a small node
-//! budget ([`WARM_SEARCH_NODES`]): its plan wins when better by the
-//! metric, else the repaired plan is returned. Every plan returned is
-//! validated against the task (the repaired plan by [`super::validate`]
-//! as the last step of the repair).
+//! left), and reschedules it. When the repaired plan reaches every goal of
+//! the task (no soft goal violated), it is returned without a search: a
+//! search could only find a shorter schedule for the same goals, and the
+//! repaired plan has just been rescheduled, so what a replan after an
+//! observation that changed nothing the plan relies on costs is the
+//! grounding plus the repair (a few validations), not the heuristic's
+//! set-up, a search and plan compression. Otherwise the search runs with
+//! a small node budget ([`WARM_SEARCH_NODES`]): its plan wins when better
+//! by the metric, else the repaired plan is returned. Every plan returned
+//! is validated against the task (the repaired plan by
+//! [`super::validate`] as the last step of the repair).
 //!
 //! What is sound to keep and what is not: the suffix is only a candidate —
 //! its steps are re-resolved by name and the whole plan is validated, so a
@@ -47,9 +53,12 @@ pub struct WarmReport {
     pub dropped: Vec<String>,
     /// The repaired plan's value, when one validated.
     pub repaired: Option<Valuation>,
-    /// Whether the repaired plan was returned (the search found nothing
-    /// better within its budget).
+    /// Whether the repaired plan was returned (it reached every goal, or
+    /// the search found nothing better within its budget).
     pub used: bool,
+    /// Whether a search ran (not when the repaired plan reached every
+    /// goal).
+    pub searched: bool,
 }
 
 /// Plans for `task` starting from `warm` (see the module docs).
@@ -65,6 +74,26 @@ pub fn plan_warm(
         return (plan_with(task, config, on_improve), report);
     };
     report.repaired = Some(value.clone());
+    if value.violated.is_empty() && !config.anytime {
+        let found = FoundPlan {
+            plan,
+            value,
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        on_improve(&found);
+        report.used = true;
+        let outcome = PlanOutcome {
+            best: Some(found.clone()),
+            improvements: vec![found],
+            stop: super::StopReason::Solved,
+            unsolvable_reasons: Vec::new(),
+            skipped: Vec::new(),
+            stats: super::SearchStats::default(),
+            seconds: started.elapsed().as_secs_f64(),
+        };
+        return (outcome, report);
+    }
+    report.searched = true;
     let mut small = config.clone();
     small.limits.nodes = Some(
         config
