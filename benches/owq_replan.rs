@@ -272,14 +272,15 @@ fn bench(c: &mut Criterion) {
                 criterion::BatchSize::SmallInput,
             )
         });
+        // Forgetting the previous state is timed too, as the incremental
+        // case pays for dropping what it does not carry over.
         g.bench_function(format!("ground/new-object/cold/{rooms}"), |b| {
             b.iter_batched(
-                || {
-                    let mut gr = grounder.clone();
+                || grounder.clone(),
+                |mut gr| {
                     gr.clear_cache();
-                    gr
+                    gr.ground(&p)
                 },
-                |mut gr| gr.ground(&p),
                 criterion::BatchSize::SmallInput,
             )
         });
