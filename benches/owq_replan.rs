@@ -17,9 +17,18 @@
 //!   runtime object leaves, `mk-real` enters), continuing the first
 //!   round's fixpoint (`ground::extend`) or from scratch.
 //!
+//! - `executive/cold/n` and `executive/warm/n`: the whole executive run
+//!   on that problem against a scripted world where every room is empty
+//!   (one round per sensed room, until the planner has nothing left to
+//!   do), replanning cold or warm-started from the previous round's
+//!   undispatched suffix (`ExecConfig::warm_start`); the bench prints each
+//!   run's rounds and whether both runs' timelines agree.
+//!
 //! Run: `cargo bench --bench owq_replan` (`OWQ_ROOMS=10,50` for some
 //! sizes). Figures go in benches/README.md.
 
+use cindy::executive::observed::ObservedWorld;
+use cindy::executive::{ExecConfig, Execution, execute};
 use cindy::owq::{
     GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template, apply_observations,
     replan, replan_warm, usar_domain,
@@ -106,6 +115,29 @@ fn after_one_observation(rooms: usize, found: bool) -> (Grounder, OpenProblem, W
     (grounder, p, warm)
 }
 
+/// The executive's whole run on `p` in a world where every command
+/// succeeds at its planned duration and no room holds a medkit.
+fn executive_run(p: &OpenProblem, warm_start: bool) -> Execution {
+    let domain = usar_domain().expect("the bundled USAR domain loads");
+    let mut problem = p.clone();
+    let values = problem.values.clone();
+    let timing = domain.clone();
+    let mut world = ObservedWorld::new(
+        Vec::new(),
+        Box::new(move |c| timing.duration_of(c, &values).unwrap_or(1.0)),
+    );
+    let config = ExecConfig {
+        warm_start,
+        ..ExecConfig::default()
+    };
+    execute(
+        &mut world,
+        &mut Grounder::new(domain),
+        &mut problem,
+        &config,
+    )
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("owq");
     g.sample_size(10)
@@ -148,6 +180,24 @@ fn bench(c: &mut Criterion) {
                 criterion::BatchSize::SmallInput,
             )
         });
+        let start = problem(rooms);
+        let (cold, warm) = (executive_run(&start, false), executive_run(&start, true));
+        eprintln!(
+            "executive at {rooms} rooms: {} rounds cold, {} warm; timelines {}",
+            cold.rounds.len(),
+            warm.rounds.len(),
+            if cold.to_string() == warm.to_string() {
+                "identical"
+            } else {
+                "differ"
+            }
+        );
+        for warm_start in [false, true] {
+            let name = if warm_start { "warm" } else { "cold" };
+            g.bench_function(format!("executive/{name}/{rooms}"), |b| {
+                b.iter(|| executive_run(&start, warm_start))
+            });
+        }
         let (grounder, p, _) = after_one_observation(rooms, true);
         let check = grounder.clone().ground(&p).stats;
         assert!(check.regrounded && check.incremental, "{check:?}");

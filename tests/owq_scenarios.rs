@@ -34,7 +34,7 @@ fn s1_medkit_in_the_current_room_is_found_and_delivered() {
     assert!(
         run.goals
             .values()
-            .any(|g| g.atom.to_string() == "(has cmdrZ mk1)"
+            .any(|g| g.goal.to_string() == "(has cmdrZ mk1)"
                 && matches!(g.status, GoalStatus::Achieved { .. })),
         "{run}"
     );
@@ -135,7 +135,7 @@ fn s4_existential_drops_the_other_rooms_once_the_medkit_is_found() {
     assert!(
         run.goals
             .values()
-            .any(|g| g.atom.to_string() == "(has cmdrZ mk1)"
+            .any(|g| g.goal.to_string() == "(has cmdrZ mk1)"
                 && matches!(g.status, GoalStatus::Achieved { .. })),
         "{run}"
     );

@@ -81,7 +81,7 @@ fn closure_replaces_the_runtime_object_by_what_was_sensed() {
     assert!(
         p.goals
             .values()
-            .any(|g| g.atom == Atom::new("found", &["mk1", "r1"]))
+            .any(|g| g.formula.as_atom() == Some(Atom::new("found", &["mk1", "r1"])))
     );
     assert!(
         p.objects.contains_key("medkit!2"),
@@ -130,7 +130,7 @@ fn existential_owqg_drops_the_other_instances_once_found() {
 fn goal_updates_change_the_ground_task() {
     let mut p = usar();
     let g = p.add_goal(Goal {
-        atom: Atom::new("at", &["cindy", "r1"]),
+        formula: GoalFormula::atom(&Atom::new("at", &["cindy", "r1"])),
         reward: Some(10.0),
         deadline: None,
         source: GoalSource::Given,

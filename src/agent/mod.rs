@@ -729,7 +729,9 @@ impl<'k> Session<'k> {
                         .goals
                         .iter()
                         .filter(|(_, g)| {
-                            g.atom.predicate == "holding" && g.atom.args.get(1) == Some(item)
+                            g.formula.as_atom().is_some_and(|a| {
+                                a.predicate == "holding" && a.args.get(1) == Some(item)
+                            })
                         })
                         .map(|(id, _)| *id)
                         .collect();
@@ -739,7 +741,7 @@ impl<'k> Session<'k> {
                     }
                 }
                 let id = self.problem.add_goal(Goal {
-                    atom,
+                    formula: crate::owq::GoalFormula::atom(&atom),
                     reward: Some(reward),
                     deadline: self.deadline,
                     source: GoalSource::Given,
@@ -806,7 +808,7 @@ impl<'k> Session<'k> {
                     .reward
                     .map_or_else(|| "hard".to_string(), |x| x.to_string());
                 self.withdrawn
-                    .push(format!("{} [{reward}]: withdrawn", r.atom));
+                    .push(format!("{} [{reward}]: withdrawn", r.goal));
             }
         }
     }

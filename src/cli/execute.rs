@@ -32,6 +32,10 @@ pub struct Args {
     /// At most this many planning rounds.
     #[arg(long, default_value_t = 50)]
     rounds: usize,
+    /// Replan cold: do not warm-start each round from the previous plan's
+    /// uncommitted suffix.
+    #[arg(long)]
+    cold: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     format: Format,
@@ -78,6 +82,7 @@ pub fn run(args: Args) -> u8 {
             ..PlanConfig::default()
         },
         max_rounds: args.rounds,
+        warm_start: !args.cold,
     };
     let mut updates = Updates::new(updates);
     let run = execute_with(

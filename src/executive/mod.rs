@@ -31,8 +31,8 @@ pub use status::{GoalRecord, GoalStatus, SkipCause};
 pub use timeline::{Event, ReplanReason, StopCause};
 pub use updates::{ProblemUpdate, TimedUpdate, Updates};
 
-use crate::owq::{GoalId, Grounder, OpenProblem, Replan, apply_observations, replan};
-use crate::planner::{self, Plan, PlanConfig};
+use crate::owq::{GoalId, Grounder, OpenProblem, Replan, apply_observations, replan, replan_warm};
+use crate::planner::{self, Plan, PlanConfig, WarmStart};
 use crate::world::{Command, Observation, Outcome, Time, World};
 use status::Statuses;
 use std::collections::BTreeMap;
@@ -44,6 +44,11 @@ pub struct ExecConfig {
     pub plan: PlanConfig,
     /// At most this many planning rounds (a guard against oscillation).
     pub max_rounds: usize,
+    /// Replan warm: hand the planner the previous round's uncommitted plan
+    /// suffix ([`crate::owq::replan_warm`]), repaired for the new task and
+    /// kept unless a short search finds better. Every plan is validated
+    /// either way.
+    pub warm_start: bool,
 }
 
 impl Default for ExecConfig {
@@ -51,6 +56,7 @@ impl Default for ExecConfig {
         ExecConfig {
             plan: PlanConfig::default(),
             max_rounds: 50,
+            warm_start: true,
         }
     }
 }
@@ -116,6 +122,7 @@ pub fn execute_with(
         events: Vec::new(),
         rounds: Vec::new(),
         statuses: Statuses::default(),
+        dispatched: 0,
     };
     let mut next = Next::Replan(ReplanReason::Start);
     let stop = loop {
@@ -174,6 +181,9 @@ struct Run {
     events: Vec<Event>,
     rounds: Vec<Round>,
     statuses: Statuses,
+    /// Steps of the last round's plan dispatched so far (its prefix runs
+    /// in time order, so these are its first steps).
+    dispatched: usize,
 }
 
 impl Run {
@@ -189,7 +199,11 @@ impl Run {
         reason: ReplanReason,
     ) {
         self.statuses.observe_problem(problem, at);
-        let round = replan(grounder, problem, &config.plan);
+        let round = match self.warm_start(config) {
+            Some(warm) => replan_warm(grounder, problem, &config.plan, &warm),
+            None => replan(grounder, problem, &config.plan),
+        };
+        self.dispatched = 0;
         self.statuses.observe_round(problem, &round);
         self.events.push(timeline::plan_event(
             at,
@@ -204,6 +218,19 @@ impl Run {
             reason,
             replan: round,
         });
+    }
+
+    /// The last round's plan steps not dispatched yet, when warm starts
+    /// are on and there are any: what the previous plan still meant to do.
+    fn warm_start(&self, config: &ExecConfig) -> Option<WarmStart> {
+        if !config.warm_start {
+            return None;
+        }
+        let best = self.rounds.last()?.replan.outcome.best.as_ref()?;
+        let mut steps = best.plan.steps.clone();
+        steps.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let steps: Vec<_> = steps.into_iter().skip(self.dispatched).collect();
+        (!steps.is_empty()).then_some(WarmStart { steps })
     }
 
     /// Applies the updates that arrived up to `at` (all of them at their
@@ -272,6 +299,7 @@ impl Run {
             };
             let command: Command = action.command.clone();
             let started = world.now();
+            self.dispatched += 1;
             self.events.push(Event::Dispatch {
                 at: started,
                 command: command.to_string(),
@@ -450,6 +478,7 @@ pub fn validate_round(round: &Round) -> Result<(), String> {
     if round.replan.cut.dropped > 0 || round.replan.cut.sensing.is_some() {
         task.goal = Default::default();
         task.goal_deadlines.clear();
+        task.goal_disjunctions.clear();
     }
     planner::validate(&task, &round.replan.cut.prefix.steps)
         .map(|_| ())

@@ -1,9 +1,11 @@
 //! Goal status bookkeeping: achieved, pursuing, skipped (with the reason),
 //! failed, or replaced by goals on a real object.
 
-use crate::owq::{Excluded, GoalId, GoalSource, InstanceState, OpenProblem, Replan, SenseReport};
+use crate::owq::{
+    Excluded, GoalFormula, GoalId, GoalSource, InstanceState, OpenProblem, Replan, SenseReport,
+};
 use crate::planner::psp::SkipReason;
-use crate::world::{Atom, Time};
+use crate::world::Time;
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -88,8 +90,8 @@ impl fmt::Display for GoalStatus {
 /// A goal and its status.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct GoalRecord {
-    /// The goal's atom.
-    pub atom: Atom,
+    /// The goal: its atom, or its formula (printed in PDDL syntax).
+    pub goal: GoalFormula,
     /// Its reward (`None`: hard).
     pub reward: Option<f64>,
     /// Its status.
@@ -99,8 +101,8 @@ pub struct GoalRecord {
 impl fmt::Display for GoalRecord {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.reward {
-            Some(r) => write!(f, "{} [{r}]: {}", self.atom, self.status),
-            None => write!(f, "{} [hard]: {}", self.atom, self.status),
+            Some(r) => write!(f, "{} [{r}]: {}", self.goal, self.status),
+            None => write!(f, "{} [hard]: {}", self.goal, self.status),
         }
     }
 }
@@ -112,9 +114,9 @@ pub(super) struct Statuses {
 }
 
 impl Statuses {
-    fn set(&mut self, id: GoalId, atom: &Atom, reward: Option<f64>, status: GoalStatus) {
+    fn set(&mut self, id: GoalId, goal: &GoalFormula, reward: Option<f64>, status: GoalStatus) {
         let r = self.goals.entry(id).or_insert_with(|| GoalRecord {
-            atom: atom.clone(),
+            goal: goal.clone(),
             reward,
             status: GoalStatus::Pursuing,
         });
@@ -125,14 +127,14 @@ impl Statuses {
     /// Goals that hold are achieved; new goals are recorded.
     pub(super) fn observe_problem(&mut self, problem: &OpenProblem, now: Time) {
         for (id, g) in &problem.goals {
-            let holds = problem.facts.contains(&g.atom);
+            let holds = g.formula.holds(problem);
             let was = self.goals.get(id).map(|r| r.status.clone());
             match (holds, was) {
                 (true, Some(GoalStatus::Achieved { .. })) => {}
-                (true, _) => self.set(*id, &g.atom, g.reward, GoalStatus::Achieved { at: now }),
-                (false, None) => self.set(*id, &g.atom, g.reward, GoalStatus::Pursuing),
+                (true, _) => self.set(*id, &g.formula, g.reward, GoalStatus::Achieved { at: now }),
+                (false, None) => self.set(*id, &g.formula, g.reward, GoalStatus::Pursuing),
                 (false, Some(GoalStatus::Achieved { .. })) => {
-                    self.set(*id, &g.atom, g.reward, GoalStatus::Pursuing)
+                    self.set(*id, &g.formula, g.reward, GoalStatus::Pursuing)
                 }
                 (false, Some(_)) => {}
             }
@@ -195,7 +197,7 @@ impl Statuses {
     fn runtime_goals(&self, runtime: &str) -> Vec<GoalId> {
         self.goals
             .iter()
-            .filter(|(_, g)| g.atom.args.iter().any(|a| a == runtime))
+            .filter(|(_, g)| g.goal.mentions(runtime))
             .map(|(id, _)| *id)
             .collect()
     }
@@ -227,7 +229,7 @@ impl Statuses {
                 };
                 GoalStatus::Skipped { cause }
             };
-            self.set(*id, &g.atom, g.reward, status);
+            self.set(*id, &g.formula, g.reward, status);
         }
         for id in &round.grounded.hard {
             let Some(g) = problem.goals.get(id) else {
@@ -245,7 +247,7 @@ impl Statuses {
                         .unwrap_or_else(|| format!("no plan ({})", round.outcome.stop)),
                 }
             };
-            self.set(*id, &g.atom, g.reward, status);
+            self.set(*id, &g.formula, g.reward, status);
         }
         for (id, why) in &round.grounded.excluded {
             let Some(g) = problem.goals.get(id) else {
@@ -272,8 +274,11 @@ impl Statuses {
                 Excluded::StaticFalse => GoalStatus::Skipped {
                     cause: SkipCause::Unreachable,
                 },
+                Excluded::Unsupported { why } => GoalStatus::Failed {
+                    reason: format!("not supported: {why}"),
+                },
             };
-            self.set(*id, &g.atom, g.reward, status);
+            self.set(*id, &g.formula, g.reward, status);
         }
     }
 

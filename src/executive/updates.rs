@@ -8,7 +8,7 @@
 //! taken at its own time, with the running action committed). Each update
 //! triggers a replan at its time.
 
-use crate::owq::{Goal, GoalId, GoalSource, OpenProblem, Owqg};
+use crate::owq::{Goal, GoalFormula, GoalId, GoalSource, OpenProblem, Owqg};
 use crate::world::{Atom, Time};
 use std::collections::VecDeque;
 use std::fmt;
@@ -71,7 +71,7 @@ impl ProblemUpdate {
             ProblemUpdate::DropGoal(atom) => problem
                 .goals
                 .iter()
-                .filter(|(_, g)| g.atom == *atom)
+                .filter(|(_, g)| g.formula.as_atom().as_ref() == Some(atom))
                 .map(|(id, _)| *id)
                 .collect(),
             _ => Vec::new(),
@@ -85,7 +85,7 @@ impl ProblemUpdate {
             problem
                 .goals
                 .iter()
-                .filter(|(_, g)| g.atom == *atom)
+                .filter(|(_, g)| g.formula.as_atom().as_ref() == Some(atom))
                 .map(|(id, _)| *id)
                 .collect()
         };
@@ -96,7 +96,7 @@ impl ProblemUpdate {
                 deadline,
             } => {
                 let id = problem.add_goal(Goal {
-                    atom: atom.clone(),
+                    formula: GoalFormula::atom(atom),
                     reward: *reward,
                     deadline: *deadline,
                     source: GoalSource::Given,

@@ -294,7 +294,12 @@ impl GoalManager {
                 continue;
             };
             let has = Atom::new("has", &[human, item]);
-            if ctx.problem.goals.values().any(|g| g.atom == has) {
+            if ctx
+                .problem
+                .goals
+                .values()
+                .any(|g| g.formula.as_atom().as_ref() == Some(&has))
+            {
                 continue;
             }
             let located =

@@ -25,6 +25,7 @@
 //! retired objects and closures, and only init and goals are rebuilt.
 
 use super::domain::Domain;
+use super::formula::{Dnf, Resolved};
 use super::problem::{Goal, GoalId, InstanceId, OpenProblem, Origin};
 use crate::diag::Diagnostic;
 use crate::ground::earliest_times;
@@ -140,8 +141,14 @@ pub enum Excluded {
         deadline: f64,
     },
     /// Nothing can make it true: a false static fact, or over a predicate
-    /// or object the domain does not have.
+    /// or object the domain does not have (for a compound goal: every
+    /// alternative needs such a fact, or is contradictory).
     StaticFalse,
+    /// The goal is beyond what the ground task can express.
+    Unsupported {
+        /// What, precisely.
+        why: String,
+    },
 }
 
 /// A grounded problem: the task and the maps back to the problem.
@@ -198,7 +205,9 @@ struct Cache {
     static_facts: BTreeSet<Atom>,
     values: BTreeMap<Atom, f64>,
     closures: BTreeSet<String>,
-    goals: BTreeSet<Atom>,
+    /// Goal literals the grounding was made for (relevance kept what
+    /// reaches them).
+    goals: BTreeSet<(Atom, bool)>,
     task: GroundTask,
     facts: BTreeMap<String, FactId>,
     actions: BTreeMap<String, AtomAction>,
@@ -301,7 +310,14 @@ impl Grounder {
             }
         };
         task.problem = problem.name.clone();
-        let (soft, hard) = set_goals(&mut task, &facts, problem, &goals, &mut excluded);
+        let (soft, hard) = set_goals(
+            &mut task,
+            &facts,
+            problem,
+            &goals,
+            &self.options,
+            &mut excluded,
+        );
         stats.actions = task.actions.len() as u32;
         stats.facts = task.facts.len() as u32;
         Ok(Grounded {
@@ -315,25 +331,50 @@ impl Grounder {
         })
     }
 
-    /// Goals that may be planned for, and those that cannot.
+    /// Goals that may be planned for, each expanded over the problem's
+    /// objects with its static literals decided, and those that cannot.
     fn candidate_goals(
         &self,
         problem: &OpenProblem,
-    ) -> (Vec<(GoalId, Goal)>, BTreeMap<GoalId, Excluded>) {
+    ) -> (Vec<Candidate>, BTreeMap<GoalId, Excluded>) {
         let task = self.domain.task();
         let mut excluded = BTreeMap::new();
         let mut goals = Vec::new();
         for (id, g) in &problem.goals {
-            let known = task.predicate_id(&g.atom.predicate).is_some()
-                && g.atom.args.iter().all(|a| problem.objects.contains_key(a));
-            if problem.facts.contains(&g.atom) {
+            // A literal nothing can change is decided by the facts now: a
+            // static predicate, one the domain does not have, or an atom
+            // over an object the problem does not have.
+            let decided = |a: &Atom| {
+                (self.statics.contains(&a.predicate)
+                    && !problem
+                        .timed
+                        .iter()
+                        .any(|t| t.atom.predicate == a.predicate))
+                    || task.predicate_id(&a.predicate).is_none()
+                    || !a.args.iter().all(|x| problem.objects.contains_key(x))
+            };
+            let ground = g.formula.expand(problem);
+            let reduced = ground
+                .map_literals(&mut |a, positive| {
+                    if decided(a) {
+                        Resolved::Const(problem.facts.contains(a) == positive)
+                    } else {
+                        Resolved::Lit((a.clone(), positive))
+                    }
+                })
+                .simplified();
+            if ground.eval(&|a: &Atom| problem.facts.contains(a)) {
                 excluded.insert(*id, Excluded::Holds);
             } else if g.deadline.is_some_and(|d| d <= problem.now) {
                 excluded.insert(*id, Excluded::DeadlinePassed);
-            } else if !known || self.statics.contains(&g.atom.predicate) {
+            } else if reduced == Dnf::False {
                 excluded.insert(*id, Excluded::StaticFalse);
             } else {
-                goals.push((*id, g.clone()));
+                goals.push(Candidate {
+                    id: *id,
+                    goal: g.clone(),
+                    ground: reduced,
+                });
             }
         }
         (goals, excluded)
@@ -346,12 +387,19 @@ impl Grounder {
         problem: &OpenProblem,
         closure_predicates: &BTreeSet<String>,
         closures: &BTreeMap<String, String>,
-        goals: &[(GoalId, Goal)],
+        goals: &[Candidate],
     ) -> Option<(Ground, u32)> {
         let cache = self.cache.as_ref()?;
+        // Timed facts are relative to `now`, which moved: ground again.
+        if !problem.timed.is_empty() {
+            return None;
+        }
         if cache.closure_predicates != *closure_predicates
             || !closures.keys().all(|c| cache.closures.contains(c))
-            || !goals.iter().all(|(_, g)| cache.goals.contains(&g.atom))
+            || !goals
+                .iter()
+                .flat_map(Candidate::literals)
+                .all(|l| cache.goals.contains(&l))
         {
             return None;
         }
@@ -441,7 +489,7 @@ impl Grounder {
         closure_predicates: &BTreeSet<String>,
         open: &BTreeMap<Atom, InstanceId>,
         closures: &BTreeMap<String, String>,
-        goals: &[(GoalId, Goal)],
+        goals: &[Candidate],
     ) -> Result<(Ground, bool), Diagnostic> {
         if self
             .gated
@@ -478,7 +526,7 @@ impl Grounder {
             static_facts: self.static_facts(problem),
             values: problem.values.clone(),
             closures: closures.keys().cloned().collect(),
-            goals: goals.iter().map(|(_, g)| g.atom.clone()).collect(),
+            goals: goals.iter().flat_map(Candidate::literals).collect(),
             task: task.clone(),
             facts: facts.clone(),
             actions: actions.clone(),
@@ -566,7 +614,7 @@ fn lower_problem(
     domain: &Task,
     problem: &OpenProblem,
     open: &BTreeMap<Atom, InstanceId>,
-    goals: &[(GoalId, Goal)],
+    goals: &[Candidate],
 ) -> Task {
     let mut t = domain.clone();
     t.problem_name = problem.name.clone();
@@ -618,6 +666,18 @@ fn lower_problem(
         }
     }
     t.init.facts = init;
+    for f in problem.timed.iter().filter(|f| f.at > problem.now) {
+        if let Some(g) = atom(&t, &f.atom.predicate, &f.atom.args) {
+            t.init.timed.push(m::TimedLiteral {
+                time: f.at - problem.now,
+                event: if f.value {
+                    m::TimedEvent::Add(g)
+                } else {
+                    m::TimedEvent::Delete(g)
+                },
+            });
+        }
+    }
     for (a, v) in &problem.values {
         let Some(function) = t.function_id(&a.predicate) else {
             continue;
@@ -632,32 +692,29 @@ fn lower_problem(
         };
         t.init.values.insert(m::GroundFluent { function, args }, *v);
     }
-    let mut metric = m::Expr::TotalTime;
-    for (k, (_, g)) in goals.iter().enumerate() {
-        let Some(ga) = atom(&t, &g.atom.predicate, &g.atom.args) else {
+    // One goal item per literal: the grounder makes a fact of each (an
+    // unreachable one is reported by name) and relevance keeps what can
+    // reach or delete it; the real goals are set on the ground task by
+    // [`set_goals`].
+    for (a, positive) in goals.iter().flat_map(Candidate::literals) {
+        let Some(ga) = atom(&t, &a.predicate, &a.args) else {
             continue;
         };
-        let condition = m::Condition::Atom(m::Atom {
+        let lit = m::Condition::Atom(m::Atom {
             predicate: ga.predicate,
             args: ga.args.iter().map(|o| m::Term::Object(*o)).collect(),
         });
-        if let Some(r) = g.reward {
-            metric = m::Expr::Op(
-                m::BinOp::Add,
-                Box::new(metric),
-                Box::new(m::Expr::Op(
-                    m::BinOp::Mul,
-                    Box::new(m::Expr::Number(r)),
-                    Box::new(m::Expr::IsViolated(format!("goal-{k}"))),
-                )),
-            );
-        }
         t.goals.items.push(m::GoalItem {
-            condition,
-            reward: g.reward,
-            deadline: g.deadline.map(|d| d - problem.now),
+            condition: if positive {
+                lit
+            } else {
+                m::Condition::Not(Box::new(lit))
+            },
+            reward: None,
+            deadline: None,
         });
     }
+    let metric = m::Expr::TotalTime;
     t.metric = Some(m::Metric {
         maximize: false,
         expr: metric,
@@ -669,11 +726,19 @@ fn lower_problem(
 /// `goals`, leaving out (into `excluded`) those whose deadline the temporal
 /// relaxation proves unmeetable. Returns the soft and hard goal ids in task
 /// order.
+///
+/// Each goal's ground formula becomes its disjunctive normal form over the
+/// task's facts: one alternative is a plain condition (merged into the
+/// hard goal, or a soft goal's condition); several are reached through an
+/// artificial fact `(gN-reached)` that one artificial action per
+/// alternative adds, as the grounder does for disjunctive PDDL goals
+/// (`goal_disjunctions` keeps the exact goal for the validator).
 fn set_goals(
     task: &mut GroundTask,
     facts: &BTreeMap<String, FactId>,
     problem: &OpenProblem,
-    goals: &[(GoalId, Goal)],
+    goals: &[Candidate],
+    limits: &GroundOptions,
     excluded: &mut BTreeMap<GoalId, Excluded>,
 ) -> (Vec<GoalId>, Vec<GoalId>) {
     task.goal = Condition::default();
@@ -683,15 +748,28 @@ fn set_goals(
     let earliest = earliest_times(task);
     let (mut soft, mut hard) = (Vec::new(), Vec::new());
     let mut metric = MetricExpr::TotalTime;
-    for (id, g) in goals {
-        let Some(&fact) = facts.get(&g.atom.to_string()) else {
-            excluded.insert(*id, Excluded::StaticFalse);
-            continue;
+    for c in goals {
+        let (id, g) = (c.id, &c.goal);
+        let alternatives = match c.alternatives(facts, problem, limits.max_alternatives) {
+            Ok(alts) if alts.is_empty() => {
+                excluded.insert(id, Excluded::StaticFalse);
+                continue;
+            }
+            Ok(alts) => alts,
+            Err(why) => {
+                excluded.insert(id, Excluded::Unsupported { why });
+                continue;
+            }
         };
-        let reached = earliest
-            .get(fact.0 as usize)
-            .copied()
-            .unwrap_or(f64::INFINITY);
+        let reached = alternatives
+            .iter()
+            .map(|alt| {
+                alt.pos
+                    .iter()
+                    .map(|f| earliest.get(f.0 as usize).copied().unwrap_or(f64::INFINITY))
+                    .fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min);
         // An unreachable goal is the planner's to report (unreachable);
         // a reachable one that cannot be reached in time is a deadline's.
         if let Some(d) = g.deadline
@@ -699,7 +777,7 @@ fn set_goals(
             && reached > d - problem.now + 1e-9
         {
             excluded.insert(
-                *id,
+                id,
                 Excluded::DeadlineUnmeetable {
                     earliest: reached + problem.now,
                     deadline: d,
@@ -717,24 +795,50 @@ fn set_goals(
                         Box::new(MetricExpr::Violated(soft.len())),
                     )),
                 );
+                let name = format!("g{}", id.0);
+                let (condition, alternatives) = match <[Condition; 1]>::try_from(alternatives) {
+                    Ok([one]) => (one, Vec::new()),
+                    Err(alts) => (reach_any(task, &name, &alts), alts),
+                };
                 task.soft_goals.push(SoftGoal {
-                    name: format!("g{}", id.0),
-                    condition: Condition {
-                        pos: vec![fact],
-                        ..Condition::default()
-                    },
-                    alternatives: Vec::new(),
+                    name,
+                    condition,
+                    alternatives,
                     reward,
                     deadline: relative,
                 });
-                soft.push(*id);
+                soft.push(id);
             }
             None => {
-                task.goal.pos.push(fact);
-                if let Some(deadline) = relative {
-                    task.goal_deadlines.push(GoalDeadline { fact, deadline });
+                match <[Condition; 1]>::try_from(alternatives) {
+                    Ok([one]) => {
+                        if let Some(deadline) = relative {
+                            if !one.neg.is_empty() {
+                                excluded.insert(id, Excluded::Unsupported {
+                                    why: "a deadline on a hard goal that needs a fact false (deadlines are checked on facts reached)".into(),
+                                });
+                                continue;
+                            }
+                            task.goal_deadlines.extend(
+                                one.pos.iter().map(|&fact| GoalDeadline { fact, deadline }),
+                            );
+                        }
+                        task.goal.pos.extend(&one.pos);
+                        task.goal.neg.extend(&one.neg);
+                    }
+                    Err(alts) => {
+                        if relative.is_some() {
+                            excluded.insert(id, Excluded::Unsupported {
+                                why: "a deadline on a hard goal with alternatives (deadlines are checked on facts, not on a choice of them)".into(),
+                            });
+                            continue;
+                        }
+                        let reached = reach_any(task, &format!("g{}", id.0), &alts);
+                        task.goal.pos.extend(&reached.pos);
+                        task.goal_disjunctions.push(alts);
+                    }
                 }
-                hard.push(*id);
+                hard.push(id);
             }
         }
     }
@@ -744,6 +848,93 @@ fn set_goals(
         expr: metric,
     });
     (soft, hard)
+}
+
+/// An artificial fact `(NAME-reached)` with one artificial action per
+/// alternative that adds it: the condition the search pursues for a goal
+/// with several alternatives.
+fn reach_any(task: &mut GroundTask, name: &str, alternatives: &[Condition]) -> Condition {
+    let fact = FactId(task.facts.len() as u32);
+    task.facts.push(format!("({name}-reached)"));
+    task.artificial_facts.push(fact);
+    for (k, alt) in alternatives.iter().enumerate() {
+        task.actions.push(ground::GroundAction {
+            name: format!("reach-{name}-{k}"),
+            duration: None,
+            start: ground::Snap {
+                pre: alt.clone(),
+                eff: ground::Effect {
+                    add: vec![fact],
+                    ..ground::Effect::default()
+                },
+                cond_eff: Vec::new(),
+            },
+            over_all: Condition::default(),
+            end: ground::Snap::default(),
+            cost: 0.0,
+            artificial: true,
+        });
+    }
+    Condition {
+        pos: vec![fact],
+        ..Condition::default()
+    }
+}
+
+/// A goal that may be planned for, expanded over the problem's objects
+/// (quantifiers instantiated, static literals decided).
+#[derive(Clone, Debug)]
+struct Candidate {
+    id: GoalId,
+    goal: Goal,
+    ground: Dnf<(Atom, bool)>,
+}
+
+impl Candidate {
+    /// The goal's literals.
+    fn literals(&self) -> Vec<(Atom, bool)> {
+        let mut out = Vec::new();
+        self.ground.for_each_literal(&mut |l| out.push(l.clone()));
+        out
+    }
+
+    /// The goal's alternatives over the task's facts: a literal without a
+    /// fact is decided by the facts now (nothing in the task changes it).
+    /// Contradictory alternatives are dropped; an error when there are too
+    /// many.
+    fn alternatives(
+        &self,
+        facts: &BTreeMap<String, FactId>,
+        problem: &OpenProblem,
+        limit: usize,
+    ) -> Result<Vec<Condition>, String> {
+        let resolved = self
+            .ground
+            .map(&mut |(a, positive)| match facts.get(&a.to_string()) {
+                Some(&f) => Resolved::Lit((f, *positive)),
+                None => Resolved::Const(problem.facts.contains(a) == *positive),
+            })
+            .simplified();
+        let alts = resolved.alternatives(limit).ok_or_else(|| {
+            format!("the goal has more than {limit} alternatives in disjunctive normal form")
+        })?;
+        let mut out: Vec<Condition> = Vec::new();
+        for lits in alts {
+            let mut c = Condition::default();
+            for (f, positive) in lits {
+                if positive {
+                    c.pos.push(f);
+                } else {
+                    c.neg.push(f);
+                }
+            }
+            c.normalize();
+            if !c.pos.iter().any(|f| c.neg.binary_search(f).is_ok()) && !out.contains(&c) {
+                out.push(c);
+            }
+        }
+        Ok(out)
+    }
 }
 
 /// `(at cindy r1)` → the atom.

@@ -23,6 +23,7 @@
 
 pub mod cut;
 pub mod domain;
+pub mod formula;
 pub mod from_map;
 pub mod ground;
 pub mod lower;
@@ -31,12 +32,13 @@ pub mod sense;
 
 pub use cut::{Cut, cut_after_sensing};
 pub use domain::{Domain, USAR_PDDL, usar_domain};
+pub use formula::{GoalExpr, GoalFormula, GroundGoal};
 pub use from_map::problem_from_map;
 pub use ground::{AtomAction, AtomPart, Excluded, GroundStats, Grounded, Grounder, WhenEffect};
 pub use lower::from_task;
 pub use problem::{
     Binding, Goal, GoalId, GoalSource, GoalTemplate, Instance, InstanceId, InstanceState, Object,
-    OpenProblem, Origin, Owqg, Quantifier, Template, Term,
+    OpenProblem, Origin, Owqg, Quantifier, Template, Term, TimedFact,
 };
 pub use sense::{SenseReport, apply_observations};
 

@@ -7,6 +7,7 @@
 //! (new runtime objects for newly known objects of a quantified type) never
 //! falls out of step with the objects.
 
+use super::formula::GoalFormula;
 use crate::world::Atom;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -127,8 +128,9 @@ pub enum GoalSource {
 /// A goal: hard (`reward: None`) or soft with a reward.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Goal {
-    /// What must hold.
-    pub atom: Atom,
+    /// What must hold: an atom, or a formula over the problem's objects
+    /// ([`GoalFormula`], quantifiers re-expanded every round).
+    pub formula: GoalFormula,
     /// The reward of a soft goal; `None` for a hard goal.
     pub reward: Option<f64>,
     /// Absolute deadline in seconds since the start of the run.
@@ -209,6 +211,18 @@ pub struct Instance {
     pub state: InstanceState,
 }
 
+/// A fact known to change at a fixed time (a PDDL timed initial literal:
+/// a door that closes, a window that opens).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedFact {
+    /// When, in seconds since the start of the run.
+    pub at: f64,
+    /// Which fact.
+    pub atom: Atom,
+    /// Made true (`true`) or false.
+    pub value: bool,
+}
+
 /// The problem as the executive believes it now.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct OpenProblem {
@@ -230,6 +244,9 @@ pub struct OpenProblem {
     pub instances: BTreeMap<InstanceId, Instance>,
     /// Current time in seconds since the start of the run.
     pub now: f64,
+    /// Facts that change at known future times, in time order; each is
+    /// applied when the clock passes it ([`OpenProblem::advance_to`]).
+    pub timed: Vec<TimedFact>,
     next_goal: u32,
     next_instance: u32,
     runtime_counter: BTreeMap<String, u32>,
@@ -316,7 +333,8 @@ impl OpenProblem {
         let mentions = |a: &Atom| a.args.iter().any(|x| x == name);
         self.facts.retain(|a| !mentions(a));
         self.values.retain(|a, _| !mentions(a));
-        self.goals.retain(|_, g| !mentions(&g.atom));
+        self.goals.retain(|_, g| !g.formula.mentions(name));
+        self.timed.retain(|t| !mentions(&t.atom));
         let quantified: Vec<InstanceId> = self
             .instances
             .iter()
@@ -371,11 +389,45 @@ impl OpenProblem {
             .is_some()
     }
 
-    /// Moves the clock forward to `time` (never backwards).
+    /// Moves the clock forward to `time` (never backwards), applying the
+    /// timed facts due by then.
     pub fn advance_to(&mut self, time: f64) {
         if time > self.now {
             self.now = time;
         }
+        let due = self.timed.partition_point(|t| t.at <= self.now + 1e-9);
+        for t in self.timed.drain(..due) {
+            if t.value {
+                self.facts.insert(t.atom);
+            } else {
+                self.facts.remove(&t.atom);
+            }
+        }
+    }
+
+    /// Adds a fact that becomes true (`value`) or false at absolute time
+    /// `at`; one already due applies at once.
+    pub fn add_timed(&mut self, at: f64, atom: Atom, value: bool) {
+        let k = self.timed.partition_point(|t| t.at <= at);
+        self.timed.insert(k, TimedFact { at, atom, value });
+        self.advance_to(self.now);
+    }
+
+    /// The timed facts still to come, for the dump.
+    fn fmt_timed(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.timed.is_empty() {
+            return Ok(());
+        }
+        writeln!(f, "timed:")?;
+        for t in &self.timed {
+            let lit = if t.value {
+                t.atom.to_string()
+            } else {
+                format!("(not {})", t.atom)
+            };
+            writeln!(f, "  at {:.3} {lit}", t.at)?;
+        }
+        Ok(())
     }
 
     /// Adds an OWQG and compiles it into instances over the objects known
@@ -476,7 +528,7 @@ impl OpenProblem {
         for g in &owqg.goals {
             if let Some(atom) = g.template.instantiate(binding) {
                 self.add_goal(Goal {
-                    atom,
+                    formula: GoalFormula::atom(&atom),
                     reward: g.reward,
                     deadline: g.deadline,
                     source: GoalSource::Owqg { instance: id },
@@ -494,7 +546,7 @@ impl OpenProblem {
         let mentions = |a: &Atom| a.args.contains(&runtime);
         self.facts.retain(|a| !mentions(a));
         self.values.retain(|a, _| !mentions(a));
-        self.goals.retain(|_, g| !mentions(&g.atom));
+        self.goals.retain(|_, g| !g.formula.mentions(&runtime));
     }
 
     /// Drops an open instance without sensing.
@@ -560,7 +612,7 @@ impl fmt::Display for OpenProblem {
         }
         writeln!(f, "goals:")?;
         for (id, g) in &self.goals {
-            write!(f, "  g{} {}", id.0, g.atom)?;
+            write!(f, "  g{} {}", id.0, g.formula)?;
             match g.reward {
                 Some(r) => write!(f, " [{r}] soft")?,
                 None => write!(f, " hard")?,
@@ -570,6 +622,7 @@ impl fmt::Display for OpenProblem {
             }
             writeln!(f)?;
         }
+        self.fmt_timed(f)?;
         writeln!(f, "owqg instances:")?;
         for (id, i) in &self.instances {
             let binding: Vec<String> = i.binding.iter().map(|(k, v)| format!("?{k}={v}")).collect();

@@ -1,0 +1,104 @@
+//! Problem goals beyond atoms through `cindy execute`: conjunctions,
+//! disjunctions, negations, implications, `exists` with a numeric
+//! comparison, a `forall` over medkits that covers each medkit found
+//! mid-task, a PDDL3 preference and a timed initial literal
+//! (tests/fixtures/owq/goals: `<name>.pddl` runs against `<name>.obs`).
+//! The command validates every round's prefix against the task it was made
+//! for (a failure prints `; invalid` and exits non-zero); each timeline,
+//! with the goals' final statuses, is snapshotted. What stays unsupported
+//! (tests/fixtures/owq/goals-unsupported) is diagnosed with E0860.
+
+mod common;
+use common::cindy;
+
+use std::path::{Path, PathBuf};
+
+fn fixtures(dir: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("fixture folder")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+#[test]
+fn compound_goals_run_to_valid_timelines() {
+    let files = fixtures("tests/fixtures/owq/goals");
+    assert!(files.len() >= 6);
+    for f in files {
+        let name = stem(&f);
+        let pddl = format!("tests/fixtures/owq/goals/{name}.pddl");
+        let obs = format!("tests/fixtures/owq/goals/{name}.obs");
+        let (code, out, err) = cindy(&[
+            "execute",
+            "domains/usar/domain.pddl",
+            &pddl,
+            "--observations",
+            &obs,
+        ]);
+        assert_eq!(code, 0, "{name}: {err}\n{out}");
+        assert!(!out.contains("; invalid"), "{name}\n{out}");
+        assert!(
+            out.contains("]: achieved at"),
+            "{name}: the compound goal is not achieved\n{out}"
+        );
+        insta::assert_snapshot!(name, out);
+    }
+}
+
+#[test]
+fn warm_and_cold_replanning_give_valid_timelines() {
+    // The forall fixture replans six times; both ways every prefix
+    // validates (the command checks) and every medkit is delivered.
+    for cold in [false, true] {
+        let mut args = vec![
+            "execute",
+            "domains/usar/domain.pddl",
+            "tests/fixtures/owq/goals/forall-found.pddl",
+            "--observations",
+            "tests/fixtures/owq/goals/forall-found.obs",
+        ];
+        if cold {
+            args.push("--cold");
+        }
+        let (code, out, err) = cindy(&args);
+        assert_eq!(code, 0, "cold={cold}: {err}\n{out}");
+        assert!(!out.contains("; invalid"), "{out}");
+        assert!(
+            out.contains("(forall (?m - medkit) (has cmdrZ ?m)) [300]: achieved"),
+            "{out}"
+        );
+    }
+}
+
+#[test]
+fn unsupported_goal_forms_are_diagnosed() {
+    let files = fixtures("tests/fixtures/owq/goals-unsupported");
+    assert!(files.len() >= 4);
+    for f in files {
+        let name = stem(&f);
+        let pddl = format!("tests/fixtures/owq/goals-unsupported/{name}.pddl");
+        let (code, out, err) = cindy(&[
+            "execute",
+            "domains/usar/domain.pddl",
+            &pddl,
+            "--observations",
+            "tests/fixtures/owq/goals-unsupported/none.obs",
+        ]);
+        assert_ne!(code, 0, "{name}: accepted\n{out}");
+        assert!(
+            err.contains("E0860") || out.contains("E0860"),
+            "{name}: {err}"
+        );
+        insta::assert_snapshot!(format!("unsupported-{name}"), format!("{out}{err}"));
+    }
+}
