@@ -70,7 +70,9 @@ pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfi
 /// [`replan`], warm-started from the previous round's uncommitted plan
 /// suffix ([`planner::plan_warm`]: mapped into the new ground task by
 /// action name, repaired, validated, and kept unless a short search finds
-/// a better plan).
+/// a better plan). For an existential OWQG the previous round's choice is
+/// carried over: the candidate whose runtime object the suffix names is
+/// planned warm, the others cold.
 pub fn replan_warm(
     grounder: &mut Grounder,
     problem: &OpenProblem,
@@ -94,10 +96,15 @@ fn replan_from(
     let mut chosen = None;
     for group in groups {
         let mut best: Option<(f64, OpenProblem, Replan)> = None;
+        let chosen_before = warm.and_then(|w| previous_choice(problem, &group, w));
         for &keep in &group {
             let mut candidate = fixed.clone();
             suppress_goals(&mut candidate, &group, keep);
-            let round = plan_once(grounder, &candidate, config, warm);
+            // The previous round's choice keeps its plan as the warm start;
+            // the other candidates, whose goals that plan did not pursue,
+            // are planned cold.
+            let start = warm.filter(|_| chosen_before.is_none_or(|c| c == keep));
+            let round = plan_once(grounder, &candidate, config, start);
             let value = round
                 .outcome
                 .best
@@ -113,6 +120,30 @@ fn replan_from(
         }
     }
     chosen.unwrap_or_else(|| plan_once(grounder, problem, config, warm))
+}
+
+/// The instance of `group` the previous plan pursued: the one whose
+/// runtime object its remaining steps name (none, or several: unknown).
+fn previous_choice(
+    problem: &OpenProblem,
+    group: &[InstanceId],
+    warm: &WarmStart,
+) -> Option<InstanceId> {
+    let named: Vec<InstanceId> = group
+        .iter()
+        .copied()
+        .filter(|id| {
+            problem.instances.get(id).is_some_and(|i| {
+                warm.steps
+                    .iter()
+                    .any(|s| s.name.split_whitespace().any(|w| w == i.runtime))
+            })
+        })
+        .collect();
+    match named.as_slice() {
+        [one] => Some(*one),
+        _ => None,
+    }
 }
 
 /// Open instances of each existential OWQG that has more than one.
