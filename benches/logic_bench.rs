@@ -169,17 +169,7 @@ fn tree(n: u32) -> Vec<(u32, u32)> {
 
 fn ours_tc(edges: &[(u32, u32)]) -> (Times, usize) {
     let mut store = TermStore::new();
-    let rules = vec![
-        RuleBuilder::new(&mut store, "base")
-            .when("edge(X, Y)")
-            .then("path(X, Y)")
-            .build(),
-        RuleBuilder::new(&mut store, "step")
-            .when("path(X, Y)")
-            .when("edge(Y, Z)")
-            .then("path(X, Z)")
-            .build(),
-    ];
+    let rules = cindy::logic::program::transitive_closure(&mut store);
     timed(|| {
         let mut e = new_engine(store, rules);
         let facts = edges

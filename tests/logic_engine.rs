@@ -128,17 +128,7 @@ fn the_papers_rules_derive_deference_and_helping() {
 #[test]
 fn transitive_closure_grows_and_shrinks_exactly() {
     let mut store = TermStore::new();
-    let rules = vec![
-        RuleBuilder::new(&mut store, "base")
-            .when("edge(X, Y)")
-            .then("path(X, Y)")
-            .build(),
-        RuleBuilder::new(&mut store, "step")
-            .when("path(X, Y)")
-            .when("edge(Y, Z)")
-            .then("path(X, Z)")
-            .build(),
-    ];
+    let rules = cindy::logic::program::transitive_closure(&mut store);
     let mut e = engine(store, rules, Config::default());
     load(
         &mut e,

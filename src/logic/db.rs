@@ -249,6 +249,15 @@ impl Db {
         self.entries.get(fact.0 as usize).and_then(Option::as_ref)
     }
 
+    /// A hint that the entry of `fact` will be read soon (see
+    /// [`super::term::prefetch`]).
+    #[inline]
+    pub fn touch(&self, fact: TermId) {
+        if let Some(e) = self.entries.get(fact.0 as usize) {
+            super::term::prefetch(e);
+        }
+    }
+
     /// The best derivation recorded in an entry.
     pub fn support(&self, entry: &Entry) -> Support<'_> {
         match entry.rule {

@@ -980,7 +980,7 @@ impl Engine {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::logic::{Program, RuleBuilder};
+    use crate::logic::Program;
 
     /// A fact and its best derivation's rule and premises (`None`: base).
     type Recorded = (TermId, Option<(u32, Vec<TermId>)>);
@@ -1003,17 +1003,7 @@ mod tests {
     #[test]
     fn compacting_premises_keeps_every_derivation() {
         let mut store = TermStore::new();
-        let rules = vec![
-            RuleBuilder::new(&mut store, "base")
-                .when("edge(X, Y)")
-                .then("path(X, Y)")
-                .build(),
-            RuleBuilder::new(&mut store, "step")
-                .when("path(X, Y)")
-                .when("edge(Y, Z)")
-                .then("path(X, Z)")
-                .build(),
-        ];
+        let rules = crate::logic::program::transitive_closure(&mut store);
         let mut e = match Engine::new(store, &Program { rules }, Config::default()) {
             Ok(e) => e,
             Err(d) => panic!("{d:?}"),

@@ -78,6 +78,7 @@ pub fn run_plan(
     out: &mut Emissions,
 ) -> Result<(), TermLimitHit> {
     let mut premises = vec![TermId(u32::MAX); rule.npremises];
+    let flat = flat_heads(rule);
     let mut join = Join {
         store,
         db,
@@ -87,9 +88,64 @@ pub fn run_plan(
         triggers,
         premises: &mut premises,
         out,
+        batch: Batch {
+            on: flat.is_some(),
+            heads: flat.unwrap_or_default(),
+            ..Batch::default()
+        },
     };
-    join.step(&plan.steps, 0, frame, rule.conf)
+    join.step(&plan.steps, 0, frame, rule.conf)?;
+    join.flush()
 }
+
+/// A head `f(X, c, …)` of one to three variables and constants.
+#[derive(Clone, Debug)]
+struct FlatHead {
+    functor: super::term::Sym,
+    /// Each argument: a variable's slot (`Ok`) or a constant (`Err`).
+    args: Vec<Result<u16, TermId>>,
+}
+
+/// The heads of a rule if every one is flat (see [`Batch`]).
+fn flat_heads(rule: &CRule) -> Option<Vec<FlatHead>> {
+    let arg = |a: &Expr| match a {
+        Expr::Var(v) => Some(Ok(*v)),
+        Expr::Const(t) => Some(Err(*t)),
+        _ => None,
+    };
+    rule.heads
+        .iter()
+        .map(|h| match h {
+            Expr::App(f, args) if (1..=3).contains(&args.len()) => Some(FlatHead {
+                functor: *f,
+                args: args.iter().map(arg).collect::<Option<_>>()?,
+            }),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Derivations of a rule with flat heads, held back so that their heads
+/// are interned in groups: each head's slot in the term table is touched
+/// when it is found and read when the group is full, so the cache misses
+/// of a group overlap instead of coming one after another (a derived head
+/// of a large relation is almost always a miss). Order is kept: the group
+/// is emitted as if each derivation had been emitted when found.
+#[derive(Default)]
+struct Batch {
+    /// Whether the rule's heads are all flat.
+    on: bool,
+    heads: Vec<FlatHead>,
+    /// Held derivations: head number, its arguments, confidence and the
+    /// start of its premises in `premises`.
+    items: Vec<(usize, [TermId; 3], Conf, usize)>,
+    premises: Vec<TermId>,
+    /// The interned heads of `items`, while they are emitted.
+    facts: Vec<TermId>,
+}
+
+/// Derivations held before their heads are interned.
+const BATCH: usize = 16;
 
 struct Join<'a, 'b> {
     store: &'a mut TermStore,
@@ -100,6 +156,7 @@ struct Join<'a, 'b> {
     triggers: &'a [TermId],
     premises: &'a mut Vec<TermId>,
     out: &'a mut Emissions,
+    batch: Batch,
 }
 
 impl Join<'_, '_> {
@@ -235,6 +292,9 @@ impl Join<'_, '_> {
     }
 
     fn emit(&mut self, frame: &mut [TermId], conf: Conf) -> Result<(), TermLimitHit> {
+        if self.batch.on {
+            return self.hold(frame, conf);
+        }
         let start = self.out.premises.len() as u32;
         let mut kept = false;
         for h in 0..self.rule.heads.len() {
@@ -262,6 +322,77 @@ impl Join<'_, '_> {
         if kept {
             self.out.premises.extend_from_slice(self.premises);
         }
+        Ok(())
+    }
+
+    /// Holds a derivation of a rule with flat heads (see [`Batch`]).
+    fn hold(&mut self, frame: &[TermId], conf: Conf) -> Result<(), TermLimitHit> {
+        let start = self.batch.premises.len();
+        self.batch.premises.extend_from_slice(self.premises);
+        for (h, head) in self.batch.heads.iter().enumerate() {
+            let mut args = [TermId(0); 3];
+            for (slot, a) in args.iter_mut().zip(&head.args) {
+                *slot = match a {
+                    Ok(v) => frame[*v as usize],
+                    Err(t) => *t,
+                };
+            }
+            self.store.touch_app(head.functor, &args[..head.args.len()]);
+            self.batch.items.push((h, args, conf, start));
+        }
+        if self.batch.items.len() >= BATCH {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Interns and emits the held derivations, in the order they were found.
+    fn flush(&mut self) -> Result<(), TermLimitHit> {
+        let n = self.rule.npremises;
+        let mut last = usize::MAX;
+        let mut out_start = 0;
+        // Intern every head first (their slots were touched when held),
+        // touching each head's entry, then look the entries up.
+        self.batch.facts.clear();
+        for &(h, args, _, _) in &self.batch.items {
+            let head = &self.batch.heads[h];
+            let fact = self
+                .store
+                .intern_app(head.functor, &args[..head.args.len()]);
+            self.db.touch(fact);
+            self.batch.facts.push(fact);
+        }
+        for i in 0..self.batch.items.len() {
+            let (_, _, conf, start) = self.batch.items[i];
+            let fact = self.batch.facts[i];
+            if self.known(fact, conf) {
+                continue;
+            }
+            let shape = self.store.shape(fact);
+            if shape.depth > self.cfg.max_depth || shape.size > self.cfg.max_size {
+                self.batch.items.clear();
+                self.batch.premises.clear();
+                return Err(TermLimitHit {
+                    rule: self.rule_id,
+                    term: fact,
+                });
+            }
+            if start != last {
+                last = start;
+                out_start = self.out.premises.len() as u32;
+                self.out
+                    .premises
+                    .extend_from_slice(&self.batch.premises[start..start + n]);
+            }
+            self.out.items.push(Emission {
+                fact,
+                conf,
+                rule: self.rule_id,
+                start: out_start,
+            });
+        }
+        self.batch.items.clear();
+        self.batch.premises.clear();
         Ok(())
     }
 

@@ -358,3 +358,22 @@ pub fn ground(store: &mut TermStore, text: &str) -> TermId {
         other => panic!("{text:?} is not ground: {other:?}"),
     }
 }
+
+/// The transitive-closure program `path(X, Y) :- edge(X, Y).` (rule
+/// `base`) and `path(X, Z) :- path(X, Y), edge(Y, Z).` (rule `step`): the
+/// one copy the engine's unit tests, the integration tests and the
+/// benchmark build their graphs on.
+#[doc(hidden)]
+pub fn transitive_closure(store: &mut TermStore) -> Vec<Rule> {
+    vec![
+        RuleBuilder::new(store, "base")
+            .when("edge(X, Y)")
+            .then("path(X, Y)")
+            .build(),
+        RuleBuilder::new(store, "step")
+            .when("path(X, Y)")
+            .when("edge(Y, Z)")
+            .then("path(X, Z)")
+            .build(),
+    ]
+}

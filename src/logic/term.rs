@@ -118,7 +118,7 @@ pub struct TermStore {
     /// arguments inline: the common flat atom `p(a, b)` is found with one
     /// probe that never dereferences a stored term, and growing the table
     /// never rehashes through `terms`.
-    small: FxHashMap<SmallKey, TermId>,
+    small: SmallTable,
 }
 
 /// Most arguments a compound keyed inline in [`TermStore`] has.
@@ -138,6 +138,117 @@ fn small_key(f: Sym, args: &[TermId]) -> Option<SmallKey> {
         *slot = a.0;
     }
     Some(key)
+}
+
+/// An open-addressing table from [`SmallKey`] to [`TermId`] whose slots
+/// hold key and id together. A probe for a new flat atom (the common case
+/// when a rule derives millions of facts) touches one cache line, where a
+/// table with a separate control array touches two: perf put the two misses
+/// at about a third of transitive-closure time.
+#[derive(Clone, Debug, Default)]
+struct SmallTable {
+    /// Power-of-two many slots; an empty slot has id `u32::MAX`.
+    slots: Vec<SmallSlot>,
+    len: usize,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct SmallSlot {
+    key: SmallKey,
+    id: u32,
+}
+
+const EMPTY_SLOT: SmallSlot = SmallSlot {
+    key: [u32::MAX; SMALL + 1],
+    id: u32::MAX,
+};
+
+impl SmallTable {
+    /// The home slot of a key: the high bits of its Fx hash (the low bits
+    /// of a multiplicative hash mix poorly).
+    #[inline]
+    fn home(&self, key: &SmallKey) -> usize {
+        let mut h = FxHasher::default();
+        for &k in key {
+            h.write_u32(k);
+        }
+        let bits = self.slots.len().trailing_zeros();
+        (h.finish() >> (64 - bits)) as usize
+    }
+
+    /// The slot holding `key`, or the empty slot where it would go.
+    #[inline]
+    fn find(&self, key: &SmallKey) -> usize {
+        let mask = self.slots.len() - 1;
+        let mut i = self.home(key);
+        loop {
+            let slot = &self.slots[i];
+            if slot.id == u32::MAX || slot.key == *key {
+                return i;
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    fn get(&self, key: &SmallKey) -> Option<TermId> {
+        if self.slots.is_empty() {
+            return None;
+        }
+        let slot = self.slots[self.find(key)];
+        (slot.id != u32::MAX).then_some(TermId(slot.id))
+    }
+
+    /// The id of `key`, storing `make()`'s id on first sight.
+    #[inline]
+    fn get_or_insert(&mut self, key: SmallKey, make: impl FnOnce() -> TermId) -> TermId {
+        // Keep the load at most 5/8 so probe runs stay short.
+        if (self.len + 1) * 8 > self.slots.len() * 5 {
+            self.grow();
+        }
+        let i = self.find(&key);
+        if self.slots[i].id != u32::MAX {
+            return TermId(self.slots[i].id);
+        }
+        let id = make();
+        self.slots[i] = SmallSlot { key, id: id.0 };
+        self.len += 1;
+        id
+    }
+
+    /// Starts loading the home slot of `key` without waiting for it, so
+    /// that a later [`SmallTable::get_or_insert`] finds it in cache: a
+    /// batch of touches overlaps the misses a loop of probes would take one
+    /// after another.
+    #[inline]
+    fn touch(&self, key: &SmallKey) {
+        if let Some(slot) = self.slots.get(self.home(key)) {
+            prefetch(slot);
+        }
+    }
+
+    fn grow(&mut self) {
+        let n = (self.slots.len() * 2).max(64);
+        let old = std::mem::replace(&mut self.slots, vec![EMPTY_SLOT; n]);
+        for slot in old.into_iter().filter(|s| s.id != u32::MAX) {
+            let i = self.find(&slot.key);
+            self.slots[i] = slot;
+        }
+    }
+}
+
+/// Asks the processor to start loading the cache line of `value`; a hint
+/// with no effect on the program's state (a no-op off x86-64).
+#[inline]
+pub(crate) fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and changes no memory; the pointer
+    // comes from a live reference anyway.
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>((value as *const T).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
 }
 
 fn hash_term(term: &Term) -> u64 {
@@ -217,12 +328,10 @@ impl TermStore {
         if let Term::App(f, args) = &term
             && let Some(key) = small_key(*f, args)
         {
-            return match self.small.entry(key) {
-                std::collections::hash_map::Entry::Occupied(o) => *o.get(),
-                std::collections::hash_map::Entry::Vacant(v) => {
-                    *v.insert(push_term(&mut self.terms, &mut self.shapes, term))
-                }
-            };
+            let (terms, shapes) = (&mut self.terms, &mut self.shapes);
+            return self
+                .small
+                .get_or_insert(key, || push_term(terms, shapes, term));
         }
         let hash = hash_term(&term);
         if let Some(&id) = self.ids.find(hash, |id| self.terms[id.0 as usize] == term) {
@@ -242,14 +351,10 @@ impl TermStore {
             return self.intern(Term::Sym(f));
         }
         if let Some(key) = small_key(f, args) {
-            return match self.small.entry(key) {
-                std::collections::hash_map::Entry::Occupied(o) => *o.get(),
-                std::collections::hash_map::Entry::Vacant(v) => *v.insert(push_term(
-                    &mut self.terms,
-                    &mut self.shapes,
-                    Term::App(f, args.into()),
-                )),
-            };
+            let (terms, shapes) = (&mut self.terms, &mut self.shapes);
+            return self
+                .small
+                .get_or_insert(key, || push_term(terms, shapes, Term::App(f, args.into())));
         }
         let hash = hash_app(f, args);
         let found = self.ids.find(hash, |id| match &self.terms[id.0 as usize] {
@@ -262,12 +367,21 @@ impl TermStore {
         }
     }
 
+    /// A hint that `f(args)` will be interned soon: starts loading where
+    /// its id is kept (see [`SmallTable::touch`]). Changes nothing.
+    #[inline]
+    pub fn touch_app(&self, f: Sym, args: &[TermId]) {
+        if let Some(key) = small_key(f, args) {
+            self.small.touch(&key);
+        }
+    }
+
     /// The id of `term` if it exists, without interning it.
     pub fn lookup(&self, term: &Term) -> Option<TermId> {
         if let Term::App(f, args) = term
             && let Some(key) = small_key(*f, args)
         {
-            return self.small.get(&key).copied();
+            return self.small.get(&key);
         }
         self.ids
             .find(hash_term(term), |id| self.terms[id.0 as usize] == *term)
@@ -280,7 +394,7 @@ impl TermStore {
             return self.lookup(&Term::Sym(f));
         }
         if let Some(key) = small_key(f, args) {
-            return self.small.get(&key).copied();
+            return self.small.get(&key);
         }
         self.ids
             .find(hash_app(f, args), |id| match &self.terms[id.0 as usize] {
@@ -507,6 +621,27 @@ mod tests {
         );
         assert_ne!(store.int(1), store.float(1.0));
         assert_eq!(store.lookup(&Term::Float(2f64.to_bits())), None);
+    }
+
+    #[test]
+    fn flat_atoms_keep_their_ids_across_table_growth() {
+        let mut store = TermStore::new();
+        let ns: Vec<TermId> = (0..300).map(|i| store.int(i)).collect();
+        let mut ids = Vec::new();
+        for &a in &ns {
+            for &b in ns.iter().step_by(7) {
+                ids.push(((a, b), store.app("edge", &[a, b])));
+            }
+        }
+        let distinct: std::collections::HashSet<TermId> = ids.iter().map(|x| x.1).collect();
+        assert_eq!(distinct.len(), ids.len());
+        let edge = store.sym("edge");
+        for &((a, b), id) in &ids {
+            assert_eq!(store.app("edge", &[a, b]), id);
+            assert_eq!(store.find_app(edge, &[a, b]), Some(id));
+            assert_eq!(store.args(id), &[a, b]);
+        }
+        assert_eq!(store.find_app(edge, &[ns[1], ns[1], ns[1]]), None);
     }
 
     #[test]
