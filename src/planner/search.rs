@@ -103,6 +103,7 @@ struct Node {
     state: State,
     parent: u32,
     step: Step,
+    depth: u32,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -111,9 +112,141 @@ enum Op {
     Advance,
 }
 
-/// Open list entries: relaxed-plan length, makespan tie-breaker, insertion
-/// counter (FIFO among equals), parent node, operator.
-type Queue = BinaryHeap<Reverse<(u64, u64, u64, u32, Op)>>;
+/// Open-list order, smallest first: four ranks (see [`Order`]) and the
+/// insertion counter (FIFO among equals).
+type Prio = [u64; 5];
+
+/// Lazy open-list entries: order, parent node, operator.
+type Queue = BinaryHeap<Reverse<(Prio, u32, Op)>>;
+
+/// How one search orders its open lists.
+#[derive(Clone, Copy, Debug, Default)]
+struct Order {
+    /// Novelty before the relaxed-plan length (else no novelty at all).
+    novelty_first: bool,
+}
+
+impl Order {
+    /// Concurrent searches order by relaxed-plan length, then the makespan
+    /// tie (the plans they find first are the ones worth scheduling).
+    /// Sequential searches are the fallback when that failed, mostly on
+    /// plateaus: there novel states come first (best-first width search's
+    /// order), then length; on depots p05 this finds a plan the length
+    /// order does not find in 60 s.
+    fn of(query: &Query<'_>) -> Order {
+        Order {
+            novelty_first: !query.concurrent,
+        }
+    }
+
+    /// The order of an entry with heuristic key `h`, novelty rank `nov`
+    /// (0 novel) and makespan tie `tie`.
+    fn rank(&self, h: u64, nov: u64, tie: u64, counter: u64) -> Prio {
+        if self.novelty_first {
+            [nov, h, tie, 0, counter]
+        } else {
+            [h, tie, 0, 0, counter]
+        }
+    }
+}
+
+/// Expansions without a better relaxed-plan length after which a search
+/// counts as stalled on a plateau and starts taking every third entry from
+/// its type-based queue (below it, the ordered lists alone decide, so the
+/// plans of searches that progress steadily do not change).
+const STALL_EXPANSIONS: u64 = 1000;
+
+/// Novelty of evaluated states within their heuristic value (the
+/// partitioned width-1 novelty of best-first width search): a state is
+/// novel when some fact of it was never seen in an evaluated state with an
+/// equal or lower heuristic value. On plateaus (sokoban) novel states
+/// first spreads the search over new situations instead of permutations
+/// of known ones.
+struct Novelty {
+    lowest_h: Vec<u64>,
+}
+
+impl Novelty {
+    fn new(n_facts: usize) -> Novelty {
+        Novelty {
+            lowest_h: vec![u64::MAX; n_facts],
+        }
+    }
+
+    /// 0 when `state` (with heuristic key `h`) is novel, else 1; records it.
+    fn rank(&mut self, state: &State, h: u64) -> u64 {
+        let mut novel = false;
+        for f in state.facts.iter() {
+            if let Some(slot) = self.lowest_h.get_mut(f.0 as usize)
+                && h < *slot
+            {
+                *slot = h;
+                novel = true;
+            }
+        }
+        u64::from(!novel)
+    }
+}
+
+/// Type-based exploration (Xie, Müller and Holte 2014): entries bucketed by
+/// their (heuristic, depth) type; a pop takes a random entry of a random
+/// bucket, so the search keeps sampling every plateau level instead of
+/// only the best one. Seeded, so runs are deterministic.
+struct TypeQueue<E> {
+    buckets: Vec<Vec<E>>,
+    index: FxHashMap<(u64, u32), usize>,
+    live: Vec<usize>,
+    rng: u64,
+    len: usize,
+}
+
+impl<E> TypeQueue<E> {
+    fn new() -> TypeQueue<E> {
+        TypeQueue {
+            buckets: Vec::new(),
+            index: FxHashMap::default(),
+            live: Vec::new(),
+            rng: 0x9E37_79B9_7F4A_7C15,
+            len: 0,
+        }
+    }
+
+    fn next_random(&mut self) -> u64 {
+        self.rng ^= self.rng << 13;
+        self.rng ^= self.rng >> 7;
+        self.rng ^= self.rng << 17;
+        self.rng
+    }
+
+    fn push(&mut self, kind: (u64, u32), e: E) {
+        let next = self.buckets.len();
+        let b = *self.index.entry(kind).or_insert(next);
+        if b == next {
+            self.buckets.push(Vec::new());
+        }
+        if self.buckets[b].is_empty() {
+            self.live.push(b);
+        }
+        self.buckets[b].push(e);
+        self.len += 1;
+    }
+
+    fn pop(&mut self) -> Option<E> {
+        if self.live.is_empty() {
+            return None;
+        }
+        let li = (self.next_random() % self.live.len() as u64) as usize;
+        let b = self.live[li];
+        let n = self.buckets[b].len() as u64;
+        let i = (self.next_random() % n) as usize;
+        let e = self.buckets[b].swap_remove(i);
+        if self.buckets[b].is_empty() {
+            self.live.swap_remove(li);
+        }
+        self.len -= 1;
+        Some(e)
+    }
+}
 
 /// Fixed-point key of a time or heuristic value (1/1000 resolution).
 fn key_of(x: f64) -> u64 {
@@ -205,44 +338,53 @@ pub fn search(
             closed,
         );
     }
+    let order = Order::of(query);
+    let mut novelty = Novelty::new(task.facts.len());
     let mut nodes = vec![Node {
         state: root,
         parent: u32::MAX,
         step: Step::Advance,
+        depth: 0,
     }];
-    let mut regular: Queue = BinaryHeap::new();
-    let mut preferred: Queue = BinaryHeap::new();
-    let mut counter = 0u64;
+    let mut open = LazyOpen {
+        regular: BinaryHeap::new(),
+        preferred: BinaryHeap::new(),
+        types: TypeQueue::new(),
+        counter: 0,
+    };
     let mut best_h = h0.value;
+    let mut progress_at = 0u64;
     let mut boost = 1000i64;
+    let nov0 = novelty.rank(&nodes[0].state, key_of(h0.value));
     push_successors(
         dynamics,
-        0,
+        &order,
+        (0, 0),
         &nodes[0].state,
-        (h0.value, t0),
+        (h0.value, nov0, t0),
         &h0.helpful,
         h0.needs_pending_end,
-        &mut regular,
-        &mut preferred,
-        &mut counter,
+        &mut open,
         stats,
     );
     let node_bytes = estimated_node_bytes(&nodes[0]);
     let mut turn = 0u64;
     loop {
         turn += 1;
-        let used = nodes.len() * node_bytes + regular.len() * 32;
+        let used = nodes.len() * node_bytes + open.len() * 48;
         if let Some(stop) = limit_hit(query, turn, used, stats) {
             return (None, stop);
         }
-        let entry = pop_alternating(&mut preferred, &mut regular, &mut boost, turn);
-        let Some(Reverse((_, _, _, parent, op))) = entry else {
+        let stalled = stats.expanded - progress_at >= STALL_EXPANSIONS;
+        let entry = open.pop(&mut boost, turn, stalled);
+        let Some((parent, op)) = entry else {
             return (None, StopReason::Exhausted);
         };
-        let parent_state = &nodes[parent as usize].state;
+        let parent_node = &nodes[parent as usize];
+        let depth = parent_node.depth + 1;
         let child = match op {
-            Op::Start(a) => dynamics.start(parent_state, a, query.concurrent),
-            Op::Advance => dynamics.advance(parent_state),
+            Op::Start(a) => dynamics.start(&parent_node.state, a, query.concurrent),
+            Op::Advance => dynamics.advance(&parent_node.state),
         };
         let Some((state, step)) = child else {
             continue;
@@ -260,6 +402,7 @@ pub fn search(
                 state,
                 parent,
                 step,
+                depth,
             });
             return (Some(extract(nodes, id)), StopReason::Solved);
         }
@@ -275,24 +418,67 @@ pub fn search(
         if est.value < best_h {
             best_h = est.value;
             boost += 1000;
+            progress_at = stats.expanded;
         }
+        let nov = if order.novelty_first {
+            novelty.rank(&state, key_of(est.value))
+        } else {
+            0
+        };
         push_successors(
             dynamics,
-            id,
+            &order,
+            (id, depth),
             &state,
-            (est.value, t),
+            (est.value, nov, t),
             &est.helpful,
             est.needs_pending_end,
-            &mut regular,
-            &mut preferred,
-            &mut counter,
+            &mut open,
             stats,
         );
         nodes.push(Node {
             state,
             parent,
             step,
+            depth,
         });
+    }
+}
+
+/// The open lists of the lazy search: regular, preferred (helpful
+/// actions), and type-based exploration (used only while stalled).
+struct LazyOpen {
+    regular: Queue,
+    preferred: Queue,
+    types: TypeQueue<(u32, Op)>,
+    counter: u64,
+}
+
+impl LazyOpen {
+    fn len(&self) -> usize {
+        self.regular.len() + self.preferred.len() + self.types.len
+    }
+
+    /// While `stalled`, every third turn from the type-based queue; else
+    /// as [`pop_alternating`].
+    fn pop(&mut self, boost: &mut i64, turn: u64, stalled: bool) -> Option<(u32, Op)> {
+        if stalled
+            && turn % 3 == 2
+            && let Some(e) = self.types.pop()
+        {
+            return Some(e);
+        }
+        pop_alternating(&mut self.preferred, &mut self.regular, boost, turn)
+            .map(|Reverse((_, p, op))| (p, op))
+    }
+
+    fn push(&mut self, order: Prio, kind: (u64, u32), parent: u32, op: Op, preferred: bool) {
+        let entry = Reverse((order, parent, op));
+        if preferred {
+            self.preferred.push(entry);
+        }
+        self.regular.push(entry);
+        self.types.push(kind, (parent, op));
     }
 }
 
@@ -337,17 +523,22 @@ fn eager(
     mut closed: Closed,
 ) -> (Option<Found>, StopReason) {
     let task = dynamics.task;
+    let order = Order::of(query);
+    let mut novelty = Novelty::new(task.facts.len());
     let mut nodes = vec![Node {
         state: root,
         parent: u32::MAX,
         step: Step::Advance,
+        depth: 0,
     }];
     let mut helpful_of = vec![(h0.helpful, h0.needs_pending_end)];
-    type Q = BinaryHeap<Reverse<(u64, u64, u64, u32)>>;
+    type Q = BinaryHeap<Reverse<(Prio, u32)>>;
     let (mut regular, mut preferred): (Q, Q) = (BinaryHeap::new(), BinaryHeap::new());
-    regular.push(Reverse((0, t0.map_or(0, key_of), 0, 0)));
+    let mut types: TypeQueue<u32> = TypeQueue::new();
+    regular.push(Reverse((order.rank(0, 0, t0.map_or(0, key_of), 0), 0)));
     let mut counter = 0u64;
     let mut best_h = h0.value;
+    let mut progress_at = 0u64;
     let mut boost = 0i64;
     let node_bytes = estimated_node_bytes(&nodes[0]);
     let mut turn = 0u64;
@@ -357,13 +548,29 @@ fn eager(
         if let Some(stop) = limit_hit(query, turn, used, stats) {
             return (None, stop);
         }
-        let entry = pop_alternating(&mut preferred, &mut regular, &mut boost, turn);
-        let Some(Reverse((_, _, _, id))) = entry else {
+        let stalled = stats.expanded - progress_at >= STALL_EXPANSIONS;
+        let from_types = if stalled && turn % 3 == 2 {
+            types.pop()
+        } else {
+            None
+        };
+        let entry = from_types.or_else(|| {
+            pop_alternating(&mut preferred, &mut regular, &mut boost, turn)
+                .map(|Reverse((_, id))| id)
+        });
+        let Some(id) = entry else {
             return (None, StopReason::Exhausted);
         };
-        stats.expanded += 1;
+        // An entry may sit in several queues: expand it once.
+        if nodes[id as usize].depth == u32::MAX {
+            continue;
+        }
         let (helpful, needs_end) = std::mem::take(&mut helpful_of[id as usize]);
+        stats.expanded += 1;
         let parent = nodes[id as usize].state.clone();
+        let depth = nodes[id as usize].depth + 1;
+        // Mark expanded (an entry may sit in several queues).
+        nodes[id as usize].depth = u32::MAX;
         let mut ops: Vec<Op> = (0..task.actions.len())
             .map(|i| ActionId(i as u32))
             .filter(|&a| dynamics.may_start(&parent, a))
@@ -386,6 +593,7 @@ fn eager(
                     state,
                     parent: id,
                     step,
+                    depth,
                 });
                 return (Some(extract(nodes, child_id)), StopReason::Solved);
             }
@@ -401,22 +609,30 @@ fn eager(
             if est.value < best_h {
                 best_h = est.value;
                 boost += 1000;
+                progress_at = stats.expanded;
             }
             counter += 1;
             let key = key_of(est.value);
-            let tie = t.map_or(0, key_of);
+            let nov = if order.novelty_first {
+                novelty.rank(&state, key)
+            } else {
+                0
+            };
+            let prio = order.rank(key, nov, t.map_or(0, key_of), counter);
             let is_pref = match op {
                 Op::Start(a) => helpful.binary_search(&a).is_ok(),
                 Op::Advance => needs_end || helpful.is_empty(),
             };
             if is_pref {
-                preferred.push(Reverse((key, tie, counter, child_id)));
+                preferred.push(Reverse((prio, child_id)));
             }
-            regular.push(Reverse((key, tie, counter, child_id)));
+            regular.push(Reverse((prio, child_id)));
+            types.push((key, depth), child_id);
             nodes.push(Node {
                 state,
                 parent: id,
                 step,
+                depth,
             });
             helpful_of.push((est.helpful, est.needs_pending_end));
         }
@@ -426,14 +642,13 @@ fn eager(
 #[allow(clippy::too_many_arguments)]
 fn push_successors(
     dynamics: &Dynamics<'_>,
-    id: u32,
+    order: &Order,
+    (id, depth): (u32, u32),
     state: &State,
-    (h, time): (f64, Option<f64>),
+    (h, nov, time): (f64, u64, Option<f64>),
     helpful: &[ActionId],
     needs_end: bool,
-    regular: &mut Queue,
-    preferred: &mut Queue,
-    counter: &mut u64,
+    open: &mut LazyOpen,
     stats: &mut SearchStats,
 ) {
     let key = key_of(h);
@@ -451,27 +666,23 @@ fn push_successors(
             key_of(t.max(state.now + d))
         })
     };
+    let kind = (key, depth + 1);
     for i in 0..task.actions.len() {
         let aid = ActionId(i as u32);
         if !dynamics.may_start(state, aid) {
             continue;
         }
-        *counter += 1;
+        open.counter += 1;
         stats.generated += 1;
-        let entry = Reverse((key, tie(aid), *counter, id, Op::Start(aid)));
-        if helpful.binary_search(&aid).is_ok() {
-            preferred.push(entry);
-        }
-        regular.push(entry);
+        let prio = order.rank(key, nov, tie(aid), open.counter);
+        let pref = helpful.binary_search(&aid).is_ok();
+        open.push(prio, kind, id, Op::Start(aid), pref);
     }
     if dynamics.next_event(state).is_some() {
-        *counter += 1;
+        open.counter += 1;
         stats.generated += 1;
-        let entry = Reverse((key, time.map_or(0, key_of), *counter, id, Op::Advance));
-        if needs_end || helpful.is_empty() {
-            preferred.push(entry);
-        }
-        regular.push(entry);
+        let prio = order.rank(key, nov, time.map_or(0, key_of), open.counter);
+        open.push(prio, kind, id, Op::Advance, needs_end || helpful.is_empty());
     }
 }
 
