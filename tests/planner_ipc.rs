@@ -150,3 +150,10 @@ snap!(usar_deliver, usar("deliver", true));
 snap!(usar_deadline, usar("deadline", true));
 snap!(usar_unprofitable, usar("unprofitable", true));
 snap!(usar_unreachable, usar("unreachable", false));
+snap!(
+    // A plateau with eight players: found once the stalled search draws
+    // from its type-based queue (it was not found in 500,000 expansions
+    // by the ordered lists alone).
+    sokoban_p05_plateau,
+    ipc("temporal", "sokoban-2008", "p05")
+);

@@ -13,6 +13,7 @@
 use super::state::State;
 use crate::ground::earliest::Ordered;
 use crate::ground::{ActionId, FactId, GroundTask};
+use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -33,7 +34,25 @@ pub struct Relaxed {
     /// estimate.
     timed: Vec<TimedOp>,
     timed_by_pre: Vec<Vec<u32>>,
+    /// Number of conditions of each timed operator (copied per call).
+    timed_pre_len: Vec<u32>,
+    /// Each action's duration when no numeric effect can change it (0 for
+    /// instantaneous actions); `None` when it must be read in the state.
+    fixed_duration: Vec<Option<f64>>,
+    /// Buffers of the makespan estimate, kept between calls (it runs once
+    /// per evaluated state).
+    scratch: RefCell<Scratch>,
     n_facts: usize,
+}
+
+/// Reused buffers of [`Relaxed::makespan_left`].
+#[derive(Default)]
+struct Scratch {
+    time: Vec<f64>,
+    unsat: Vec<u32>,
+    ready: Vec<f64>,
+    done: Vec<bool>,
+    heap: BinaryHeap<Reverse<(Ordered, u32)>>,
 }
 
 /// A relaxed action for the makespan estimate: it may start once its
@@ -137,10 +156,24 @@ impl Relaxed {
             ops,
             by_pre,
             end_adds,
+            timed_pre_len: timed.iter().map(|o| o.pre.len() as u32).collect(),
             timed,
             timed_by_pre,
+            fixed_duration: fixed_durations(task),
+            scratch: RefCell::new(Scratch::default()),
             n_facts,
         }
+    }
+
+    /// The duration of action `a` in state `s` (0 when undefined).
+    fn duration_in(&self, task: &GroundTask, a: ActionId, s: &State) -> f64 {
+        self.fixed_duration[a.0 as usize].unwrap_or_else(|| {
+            task.action(a)
+                .duration
+                .as_ref()
+                .and_then(|b| b.choose(&s.values))
+                .unwrap_or(0.0)
+        })
     }
 
     /// A temporal relaxed estimate of how long after `s.now` the last goal
@@ -152,32 +185,32 @@ impl Relaxed {
     /// conditions are ignored. `goal` must be sorted. `None` when a goal is
     /// relaxed-unreachable.
     pub fn makespan_left(&self, task: &GroundTask, s: &State, goal: &[FactId]) -> Option<f64> {
-        let mut time = vec![f64::INFINITY; self.n_facts];
-        let mut heap = BinaryHeap::new();
+        let mut scratch = self.scratch.borrow_mut();
+        let Scratch {
+            time,
+            unsat,
+            ready,
+            done,
+            heap,
+        } = &mut *scratch;
+        time.clear();
+        time.resize(self.n_facts, f64::INFINITY);
+        done.clear();
+        done.resize(self.n_facts, false);
+        unsat.clear();
+        unsat.extend_from_slice(&self.timed_pre_len);
+        ready.clear();
+        ready.resize(self.timed.len(), 0.0);
+        heap.clear();
         let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             if t < time[f as usize] {
                 time[f as usize] = t;
                 heap.push(Reverse((Ordered(t), f)));
             }
         };
-        for f in s.facts.iter() {
-            reach(f.0, 0.0, &mut time, &mut heap);
-        }
-        for r in &s.running {
-            let left = (r.end() - s.now).max(0.0);
-            for &f in &self.end_adds[r.action.0 as usize] {
-                reach(f, left, &mut time, &mut heap);
-            }
-        }
-        let mut unsat: Vec<u32> = self.timed.iter().map(|o| o.pre.len() as u32).collect();
-        let mut ready = vec![0.0f64; self.timed.len()];
         let fire = |o: usize, at: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             let op = &self.timed[o];
-            let a = task.action(op.action);
-            let d = match &a.duration {
-                Some(b) => b.choose(&s.values).unwrap_or(0.0),
-                None => 0.0,
-            };
+            let d = self.duration_in(task, op.action, s);
             for &f in &op.start_add {
                 reach(f, at, time, heap);
             }
@@ -185,16 +218,37 @@ impl Relaxed {
                 reach(f, at + d, time, heap);
             }
         };
-        for o in 0..self.timed.len() {
-            if self.timed[o].pre.is_empty() {
-                fire(o, 0.0, &mut time, &mut heap);
-            }
-        }
         let mut goals_left = goal.len();
         let is_goal = |f: u32| goal.binary_search(&FactId(f)).is_ok();
-        let mut done = vec![false; self.n_facts];
         let mut latest = 0.0f64;
-        while let Some(Reverse((Ordered(t), f))) = heap.pop() {
+        // The state's facts hold at time 0, before anything the heap can
+        // hold: they are settled without going through it (the times, a
+        // unique fixpoint, are the same).
+        for f in s.facts.iter() {
+            time[f.0 as usize] = 0.0;
+        }
+        for r in &s.running {
+            let left = (r.end() - s.now).max(0.0);
+            for &f in &self.end_adds[r.action.0 as usize] {
+                reach(f, left, time, heap);
+            }
+        }
+        for o in 0..self.timed.len() {
+            if self.timed[o].pre.is_empty() {
+                fire(o, 0.0, time, heap);
+            }
+        }
+        let settled = s.facts.iter().map(|f| (0.0, f.0));
+        let mut settled = settled.peekable();
+        loop {
+            let (t, f) = if let Some(next) = settled.next() {
+                next
+            } else {
+                match heap.pop() {
+                    Some(Reverse((Ordered(t), f))) => (t, f),
+                    None => break,
+                }
+            };
             let fi = f as usize;
             if done[fi] || t > time[fi] {
                 continue;
@@ -212,7 +266,7 @@ impl Relaxed {
                 ready[o] = ready[o].max(t);
                 unsat[o] -= 1;
                 if unsat[o] == 0 {
-                    fire(o, ready[o], &mut time, &mut heap);
+                    fire(o, ready[o], time, heap);
                 }
             }
         }
@@ -387,6 +441,39 @@ impl Relaxed {
         est.helpful.dedup();
         est
     }
+}
+
+/// Each action's duration when its bounds read no fluent that a numeric
+/// effect changes (then it is the same in every state), else `None`.
+fn fixed_durations(task: &GroundTask) -> Vec<Option<f64>> {
+    let mut changed = vec![false; task.fluents.len()];
+    for a in &task.actions {
+        for snap in [&a.start, &a.end] {
+            let effects = std::iter::once(&snap.eff).chain(snap.cond_eff.iter().map(|c| &c.effect));
+            for e in effects {
+                for n in &e.num {
+                    if let Some(c) = changed.get_mut(n.fluent.0 as usize) {
+                        *c = true;
+                    }
+                }
+            }
+        }
+    }
+    task.actions
+        .iter()
+        .map(|a| {
+            let Some(bounds) = &a.duration else {
+                return Some(0.0);
+            };
+            let mut reads_changed = false;
+            for e in bounds.min.iter().chain(&bounds.max) {
+                e.for_each_fluent(&mut |f| {
+                    reads_changed |= changed.get(f.0 as usize).is_none_or(|c| *c);
+                });
+            }
+            (!reads_changed).then(|| bounds.choose(&task.init_values).unwrap_or(0.0))
+        })
+        .collect()
 }
 
 /// Splits each action (and each of its conditional effects) into a

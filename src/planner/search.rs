@@ -877,3 +877,60 @@ fn limit_hit(
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state_with(facts: &[u32]) -> State {
+        let mut s = unreachable_state();
+        let ids: Vec<FactId> = facts.iter().map(|&f| FactId(f)).collect();
+        s.facts = super::super::facts::FactSet::from_facts(8, &ids);
+        s
+    }
+
+    #[test]
+    fn a_state_is_novel_only_with_a_fact_unseen_at_its_value_or_lower() {
+        let mut n = Novelty::new(8);
+        assert_eq!(n.rank(&state_with(&[1, 2]), 5), 0, "first state");
+        assert_eq!(n.rank(&state_with(&[1, 2]), 5), 1, "same facts, same h");
+        assert_eq!(n.rank(&state_with(&[2]), 7), 1, "seen at a lower h");
+        assert_eq!(n.rank(&state_with(&[2, 3]), 7), 0, "fact 3 is new");
+        assert_eq!(n.rank(&state_with(&[1]), 4), 0, "fact 1 at a lower h");
+    }
+
+    #[test]
+    fn the_type_queue_returns_every_entry_once_in_a_seeded_order() {
+        let run = || {
+            let mut q = TypeQueue::new();
+            for i in 0..100u32 {
+                q.push((u64::from(i % 7), i % 3), i);
+            }
+            let mut out = Vec::new();
+            while let Some(e) = q.pop() {
+                out.push(e);
+            }
+            assert_eq!(q.len, 0);
+            out
+        };
+        let first = run();
+        let mut sorted = first.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..100).collect::<Vec<_>>());
+        assert_ne!(first, sorted, "random, not insertion order");
+        assert_eq!(first, run(), "deterministic");
+    }
+
+    #[test]
+    fn the_type_queue_samples_buckets_not_entries() {
+        // One bucket of 99 entries and one of 1: the single entry comes out
+        // early because a bucket is drawn first, then an entry in it.
+        let mut q = TypeQueue::new();
+        for i in 0..99u32 {
+            q.push((1, 1), i);
+        }
+        q.push((2, 1), 999);
+        let position = (0..100).position(|_| q.pop() == Some(999));
+        assert!(position.is_some_and(|p| p < 20), "{position:?}");
+    }
+}
