@@ -25,6 +25,7 @@ pub mod heuristic;
 pub mod limits;
 mod mutex;
 pub mod plan;
+pub mod postprocess;
 pub mod psp;
 pub mod schedule;
 pub mod search;
@@ -114,6 +115,9 @@ struct Driver<'t> {
     /// Whether a search stopped because its share of the time ran out
     /// (reported as exhausted, but the space was not).
     share_ran_out: bool,
+    /// Soft goals that elimination dropped from a plan because reaching
+    /// them cost more than they are worth.
+    unprofitable: Vec<String>,
     stats: SearchStats,
     best: Option<FoundPlan>,
     improvements: Vec<FoundPlan>,
@@ -266,12 +270,29 @@ impl Driver<'_> {
         best
     }
 
+    /// The plan without the steps it does not need
+    /// ([`postprocess::eliminate`]; never worse by [`better`]). Soft goals
+    /// the plan reached only through steps that cost more than their reward
+    /// are remembered as unprofitable.
+    fn without_spare_steps(&mut self, plan: Plan, value: Valuation) -> (Plan, Valuation) {
+        let Some(e) = postprocess::eliminate(self.dynamics.task, &plan) else {
+            return (plan, value);
+        };
+        for name in &e.value.violated {
+            if !value.violated.contains(name) && !self.unprofitable.contains(name) {
+                self.unprofitable.push(name.clone());
+            }
+        }
+        (e.plan, e.value)
+    }
+
     /// Turns steps into a plan, validates it, and keeps it if better.
     fn offer(&mut self, steps: &[Step], on_improve: &mut dyn FnMut(&FoundPlan)) -> bool {
         let plan = to_plan(self.dynamics.task, steps);
         let Ok(value) = validate(self.dynamics.task, &plan.steps) else {
             return false;
         };
+        let (plan, value) = self.without_spare_steps(plan, value);
         let (plan, value) = self.shortest_schedule(plan, value);
         let better = match &self.best {
             None => true,
@@ -358,6 +379,7 @@ pub fn plan_with(
         last_raw: None,
         best_raw: None,
         share_ran_out: false,
+        unprofitable: Vec::new(),
         stats: SearchStats::default(),
         best: None,
         improvements: Vec::new(),
@@ -400,7 +422,7 @@ pub fn plan_with(
     } else {
         psp::plan_soft(&mut driver, &selection, config.anytime, on_improve)
     };
-    let skipped = psp::skipped_in(task, &selection, driver.best.as_ref());
+    let skipped = psp::skipped_in(task, &selection, driver.best.as_ref(), &driver.unprofitable);
     outcome(driver, stop, Vec::new(), skipped)
 }
 
@@ -433,11 +455,28 @@ const IMPROVERS: [(search::Evaluation, search::Guidance); 4] = [
 /// The share of the remaining time one bounded improvement search gets.
 const IMPROVER_SHARE: f64 = 0.25;
 
+/// How far below the incumbent's makespan a configuration first aims (a
+/// fraction of it): a search that must beat the incumbent by a wide margin
+/// prunes far more of the space by its makespan estimate, so it either
+/// finds a much shorter plan quickly or exhausts quickly, where a search
+/// just under the incumbent mostly finds plans a few ε shorter.
+const FIRST_CUT: f64 = 0.25;
+
+/// Below this fraction the aim is the incumbent itself.
+const MIN_CUT: f64 = 0.02;
+
+/// The share of the remaining time a search aiming below the incumbent
+/// gets (it is speculative: the plan it wants may not exist).
+const CUT_SHARE: f64 = 0.1;
+
 /// Searches for plans shorter than the best one, cycling through
 /// [`IMPROVERS`] under the best plan's makespan, until every configuration
 /// in a row has exhausted its space without a shorter plan, or a limit is
 /// hit (a search whose share of the time ran out is tried again on the
-/// next cycle, with a share of what is left).
+/// next cycle, with a share of what is left). Each configuration first
+/// aims a quarter below the incumbent, and halves the cut after each
+/// search that finds nothing (see [`FIRST_CUT`]), before it searches
+/// under the incumbent itself.
 fn improve_makespan(
     driver: &mut Driver<'_>,
     goal: &Condition,
@@ -452,6 +491,7 @@ fn improve_makespan(
         .position(|&c| c == saved)
         .unwrap_or_default();
     let mut exhausted_in_a_row = 0;
+    let mut cut = FIRST_CUT;
     // The bound is on the search's own timeline: the best plan was
     // rescheduled after it was found, so its raw makespan is the one a
     // search must beat; a raw-shorter plan may or may not reschedule to a
@@ -466,13 +506,22 @@ fn improve_makespan(
         (driver.evaluation, driver.guidance) = IMPROVERS[which];
         driver.last_raw = None;
         driver.share_ran_out = false;
-        let stop = driver.run(goal, Some(b), IMPROVER_SHARE, on_improve);
+        let (aim, share) = if cut >= MIN_CUT {
+            (b * (1.0 - cut), CUT_SHARE)
+        } else {
+            (b, IMPROVER_SHARE)
+        };
+        let stop = driver.run(goal, Some(aim), share, on_improve);
         if stop.is_limit() {
             break stop;
         }
         if let Some(raw) = driver.last_raw.filter(|&r| r < b) {
             bound = Some(raw);
             exhausted_in_a_row = 0;
+            continue;
+        }
+        if cut >= MIN_CUT {
+            cut /= 2.0;
             continue;
         }
         if driver.share_ran_out {
@@ -484,6 +533,7 @@ fn improve_makespan(
             break StopReason::Exhausted;
         }
         which = (which + 1) % IMPROVERS.len();
+        cut = FIRST_CUT;
     };
     (driver.evaluation, driver.guidance) = saved;
     stop

@@ -21,7 +21,9 @@ use crate::ground::{Condition, FactId, GroundTask};
 pub enum SkipReason {
     /// Unreachable even ignoring deletes.
     Unreachable,
-    /// Its reward does not pay for the estimated cost of reaching it.
+    /// Its reward does not pay for the estimated cost of reaching it, or a
+    /// plan reached it only through steps that cost more than its reward
+    /// (plan post-processing dropped them).
     Unprofitable,
     /// Its deadline cannot be met: even ignoring deletes, the actions that
     /// reach it take longer than the deadline allows, or the plan found
@@ -249,11 +251,13 @@ pub(super) fn plan_soft(
     improve_makespan(driver, &goal_with(task, &have), on_improve)
 }
 
-/// The soft goals the best plan misses, with the reason.
+/// The soft goals the best plan misses, with the reason (`unprofitable`:
+/// the goals post-processing dropped because they did not pay).
 pub fn skipped_in(
     task: &GroundTask,
     selection: &Selection,
     best: Option<&FoundPlan>,
+    unprofitable: &[String],
 ) -> Vec<SkippedGoal> {
     let have = reached(task, best);
     (0..task.soft_goals.len())
@@ -264,8 +268,12 @@ pub fn skipped_in(
                 .iter()
                 .find(|(j, _)| *j == i)
                 .map_or(SkipReason::NotFound, |(_, r)| *r);
+            let name = &task.soft_goals[i].name;
             let reason = match (reason, best) {
                 (SkipReason::NotFound, Some(b)) if late(task, i, b) => SkipReason::Deadline,
+                (SkipReason::NotFound, _) if unprofitable.contains(name) => {
+                    SkipReason::Unprofitable
+                }
                 (r, _) => r,
             };
             SkippedGoal {
