@@ -5,9 +5,10 @@
 //! plan still had to do (its uncommitted suffix). [`plan_warm`] maps that
 //! suffix by action name into the new task, drops steps the task no longer
 //! has, re-times the rest from "now" (0), keeps the longest prefix that
-//! validates, drops steps the plan does not need (a step whose removal
-//! leaves a valid plan that is not worse: e.g. one that served a goal that
-//! left), and reschedules it. When the repaired plan reaches every goal of
+//! validates, drops steps the plan does not need
+//! ([`super::postprocess::eliminate`]: a step whose removal leaves a valid
+//! plan that is not worse, e.g. one that served a goal that left; all of
+//! them when no goal is left), and reschedules it. When the repaired plan reaches every goal of
 //! the task (no soft goal violated), it is returned without a search: a
 //! search could only find a shorter schedule for the same goals, and the
 //! repaired plan has just been rescheduled, so what a replan after an
@@ -31,9 +32,6 @@ use std::time::Instant;
 
 /// Node budget of the search when a repaired plan is at hand.
 pub const WARM_SEARCH_NODES: u64 = 400;
-
-/// Most steps the repair tries to drop one by one (each try validates).
-const MAX_DROP_TRIES: usize = 40;
 
 /// What a warm start begins from.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -169,24 +167,25 @@ fn repair(
         }
     }
     let mut value = value?;
-    // Steps the plan does not need, from the last.
-    let mut k = steps.len();
-    let mut tries = 0;
-    while k > 0 && tries < MAX_DROP_TRIES {
-        k -= 1;
-        tries += 1;
-        let mut shorter = steps.clone();
-        let gone = shorter.remove(k);
-        if shorter.is_empty() {
-            continue;
-        }
-        if let Ok(v) = validate(task, &shorter)
-            && !super::better(task, &value, &v)
-        {
-            steps = shorter;
-            value = v;
-            report.dropped.push(gone.name);
-        }
+    // Steps the plan does not need (those that served goals that left),
+    // as the planner drops them from its own plans.
+    if let Some(e) = super::postprocess::eliminate(
+        task,
+        &Plan {
+            steps: steps.clone(),
+        },
+    ) {
+        steps = e.plan.steps;
+        value = e.value;
+        report.dropped.extend(e.removed);
+    }
+    // When every goal the suffix served has left, no step is needed at all
+    // (elimination never empties a plan).
+    if let Ok(v) = validate(task, &[])
+        && !super::better(task, &value, &v)
+    {
+        report.dropped.extend(steps.drain(..).map(|s| s.name));
+        value = v;
     }
     let plan = Plan { steps };
     match super::schedule::reschedule(task, &plan) {
