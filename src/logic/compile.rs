@@ -181,6 +181,9 @@ pub struct CRule {
     pub span: Option<Span>,
     /// Heads, as expressions over the body's variables.
     pub heads: Vec<Expr>,
+    /// The heads as flat atoms, when every one is (computed once here, not
+    /// per evaluation).
+    pub flat_heads: Option<Vec<FlatHead>>,
     /// Head predicates.
     pub head_preds: Vec<Pred>,
     /// Plan evaluating the whole body.
@@ -420,6 +423,7 @@ fn compile_rule(
         name: rule.name.clone(),
         conf: rule.conf,
         span: rule.span,
+        flat_heads: flat_heads(&heads),
         heads,
         head_preds,
         full: full.0,
@@ -434,6 +438,35 @@ fn compile_rule(
         stratum: 0,
         text,
     })
+}
+
+/// A head `f(X, c, …)` of one to three variables and constants.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlatHead {
+    /// The head's functor.
+    pub functor: Sym,
+    /// Each argument: a variable's slot (`Ok`) or a constant (`Err`).
+    pub args: Vec<Result<u16, TermId>>,
+}
+
+/// The heads if every one is flat (the evaluator then interns derived
+/// heads in groups; see `eval::Batch`).
+fn flat_heads(heads: &[Expr]) -> Option<Vec<FlatHead>> {
+    let arg = |a: &Expr| match a {
+        Expr::Var(v) => Some(Ok(*v)),
+        Expr::Const(t) => Some(Err(*t)),
+        _ => None,
+    };
+    heads
+        .iter()
+        .map(|h| match h {
+            Expr::App(f, args) if (1..=3).contains(&args.len()) => Some(FlatHead {
+                functor: *f,
+                args: args.iter().map(arg).collect::<Option<_>>()?,
+            }),
+            _ => None,
+        })
+        .collect()
 }
 
 fn var_name(rule: &super::program::Rule, v: Var) -> &str {

@@ -2,7 +2,7 @@
 //! indexes, evaluating built-ins, and emitting head facts with the
 //! confidence and premises of each derivation.
 
-use super::compile::{Arg, CRule, Expr, KeySrc, MPat, Plan, Step};
+use super::compile::{Arg, CRule, Expr, FlatHead, KeySrc, MPat, Plan, Step};
 use super::conf::Conf;
 use super::db::{Db, Facts, Key};
 use super::program::Builtin;
@@ -78,7 +78,6 @@ pub fn run_plan(
     out: &mut Emissions,
 ) -> Result<(), TermLimitHit> {
     let mut premises = vec![TermId(u32::MAX); rule.npremises];
-    let flat = flat_heads(rule);
     let mut join = Join {
         store,
         db,
@@ -89,40 +88,13 @@ pub fn run_plan(
         premises: &mut premises,
         out,
         batch: Batch {
-            on: flat.is_some(),
-            heads: flat.unwrap_or_default(),
+            on: rule.flat_heads.is_some(),
+            heads: rule.flat_heads.as_deref().unwrap_or_default(),
             ..Batch::default()
         },
     };
     join.step(&plan.steps, 0, frame, rule.conf)?;
     join.flush()
-}
-
-/// A head `f(X, c, …)` of one to three variables and constants.
-#[derive(Clone, Debug)]
-struct FlatHead {
-    functor: super::term::Sym,
-    /// Each argument: a variable's slot (`Ok`) or a constant (`Err`).
-    args: Vec<Result<u16, TermId>>,
-}
-
-/// The heads of a rule if every one is flat (see [`Batch`]).
-fn flat_heads(rule: &CRule) -> Option<Vec<FlatHead>> {
-    let arg = |a: &Expr| match a {
-        Expr::Var(v) => Some(Ok(*v)),
-        Expr::Const(t) => Some(Err(*t)),
-        _ => None,
-    };
-    rule.heads
-        .iter()
-        .map(|h| match h {
-            Expr::App(f, args) if (1..=3).contains(&args.len()) => Some(FlatHead {
-                functor: *f,
-                args: args.iter().map(arg).collect::<Option<_>>()?,
-            }),
-            _ => None,
-        })
-        .collect()
 }
 
 /// Derivations of a rule with flat heads, held back so that their heads
@@ -132,10 +104,10 @@ fn flat_heads(rule: &CRule) -> Option<Vec<FlatHead>> {
 /// of a large relation is almost always a miss). Order is kept: the group
 /// is emitted as if each derivation had been emitted when found.
 #[derive(Default)]
-struct Batch {
+struct Batch<'a> {
     /// Whether the rule's heads are all flat.
     on: bool,
-    heads: Vec<FlatHead>,
+    heads: &'a [FlatHead],
     /// Held derivations: head number, its arguments, confidence and the
     /// start of its premises in `premises`.
     items: Vec<(usize, [TermId; 3], Conf, usize)>,
@@ -156,7 +128,7 @@ struct Join<'a, 'b> {
     triggers: &'a [TermId],
     premises: &'a mut Vec<TermId>,
     out: &'a mut Emissions,
-    batch: Batch,
+    batch: Batch<'a>,
 }
 
 impl Join<'_, '_> {
