@@ -4,7 +4,7 @@
 //! validates every plan prefix and exits non-zero if one is invalid.
 
 mod common;
-use common::cindy;
+use common::{cindy, execute_usar};
 
 use std::path::Path;
 
@@ -23,15 +23,7 @@ fn every_observation_fixture_runs_to_a_valid_timeline() {
         let problem = name.split("--").next().unwrap();
         let obs = format!("tests/fixtures/execute/{name}.obs");
         let pddl = format!("domains/usar/problems/{problem}.pddl");
-        let (code, out, err) = cindy(&[
-            "execute",
-            "domains/usar/domain.pddl",
-            &pddl,
-            "--observations",
-            &obs,
-        ]);
-        assert_eq!(code, 0, "{name}: {err}\n{out}");
-        assert!(!out.contains("; invalid"), "{name}\n{out}");
+        let out = execute_usar(&name, &pddl, &obs);
         insta::assert_snapshot!(name, out);
     }
 }

@@ -9,7 +9,7 @@
 //! (tests/fixtures/owq/goals-unsupported) is diagnosed with E0860.
 
 mod common;
-use common::cindy;
+use common::{cindy, execute_usar};
 
 use std::path::{Path, PathBuf};
 
@@ -38,15 +38,7 @@ fn compound_goals_run_to_valid_timelines() {
         let name = stem(&f);
         let pddl = format!("tests/fixtures/owq/goals/{name}.pddl");
         let obs = format!("tests/fixtures/owq/goals/{name}.obs");
-        let (code, out, err) = cindy(&[
-            "execute",
-            "domains/usar/domain.pddl",
-            &pddl,
-            "--observations",
-            &obs,
-        ]);
-        assert_eq!(code, 0, "{name}: {err}\n{out}");
-        assert!(!out.contains("; invalid"), "{name}\n{out}");
+        let out = execute_usar(&name, &pddl, &obs);
         assert!(
             out.contains("]: achieved at"),
             "{name}: the compound goal is not achieved\n{out}"

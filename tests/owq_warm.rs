@@ -38,6 +38,32 @@ fn hall(rooms: &[&str]) -> OpenProblem {
     p
 }
 
+/// The first round on a hall with `rooms`, then its sensing of the first
+/// room found nothing: the updated problem, the grounder that planned the
+/// round and the round's steps after its executed prefix.
+fn first_room_sensed_empty(rooms: &[&str]) -> (OpenProblem, Grounder, Vec<PlanStep>) {
+    let mut p = hall(rooms);
+    let mut grounder = Grounder::new(usar_domain().expect("domain"));
+    let first = replan(&mut grounder, &p, &config());
+    let plan = first.outcome.best.expect("a first plan").plan;
+    let sensing = first.cut.sensing.clone().expect("the first plan senses");
+    let args: Vec<&str> = sensing.name.split_whitespace().collect();
+    p.remove_fact(&Atom::new("at", &["cindy", "h"]));
+    p.add_fact(Atom::new("at", &["cindy", args[3]]));
+    apply_observations(
+        &mut p,
+        &[Observation::Holds {
+            atom: Atom::new("lookedfor", &[args[2], args[3]]),
+        }],
+    );
+    let rest = plan
+        .steps
+        .into_iter()
+        .filter(|s| !first.cut.prefix.steps.contains(s))
+        .collect();
+    (p, grounder, rest)
+}
+
 fn config() -> PlanConfig {
     PlanConfig::default()
 }
@@ -67,26 +93,7 @@ fn the_previous_plan_is_an_incumbent_on_the_same_task() {
 
 #[test]
 fn steps_the_new_task_lacks_are_dropped_and_the_rest_validates() {
-    let mut p = hall(&["r1", "r2"]);
-    let mut grounder = Grounder::new(usar_domain().expect("domain"));
-    let first = replan(&mut grounder, &p, &config());
-    let plan = first.outcome.best.expect("a first plan").plan;
-    let sensing = first.cut.sensing.clone().expect("the first plan senses");
-    let args: Vec<&str> = sensing.name.split_whitespace().collect();
-    // The first room was sensed: nothing there.
-    p.remove_fact(&Atom::new("at", &["cindy", "h"]));
-    p.add_fact(Atom::new("at", &["cindy", args[3]]));
-    apply_observations(
-        &mut p,
-        &[Observation::Holds {
-            atom: Atom::new("lookedfor", &[args[2], args[3]]),
-        }],
-    );
-    let mut steps: Vec<PlanStep> = plan
-        .steps
-        .into_iter()
-        .filter(|s| !first.cut.prefix.steps.contains(s))
-        .collect();
+    let (p, mut grounder, mut steps) = first_room_sensed_empty(&["r1", "r2"]);
     steps.insert(
         0,
         PlanStep {
@@ -141,29 +148,9 @@ fn without_a_usable_suffix_it_plans_as_usual() {
 
 #[test]
 fn a_repaired_plan_that_reaches_every_goal_is_kept_without_a_search() {
-    let mut p = hall(&["r1", "r2", "r3"]);
-    let mut grounder = Grounder::new(usar_domain().expect("domain"));
-    let first = replan(&mut grounder, &p, &config());
-    let plan = first.outcome.best.expect("a first plan").plan;
-    let sensing = first.cut.sensing.clone().expect("the first plan senses");
-    let args: Vec<&str> = sensing.name.split_whitespace().collect();
-    // The first room was sensed: nothing there; the rest of the plan
-    // still serves every goal left.
-    p.remove_fact(&Atom::new("at", &["cindy", "h"]));
-    p.add_fact(Atom::new("at", &["cindy", args[3]]));
-    apply_observations(
-        &mut p,
-        &[Observation::Holds {
-            atom: Atom::new("lookedfor", &[args[2], args[3]]),
-        }],
-    );
-    let warm = WarmStart {
-        steps: plan
-            .steps
-            .into_iter()
-            .filter(|s| !first.cut.prefix.steps.contains(s))
-            .collect(),
-    };
+    // The rest of the plan still serves every goal left.
+    let (p, mut grounder, steps) = first_room_sensed_empty(&["r1", "r2", "r3"]);
+    let warm = WarmStart { steps };
     let grounded = grounder.ground(&p);
     let (outcome, report) = plan_warm(&grounded.task, &config(), &warm, &mut |_| {});
     assert!(report.used && !report.searched, "{report:?}");

@@ -35,3 +35,19 @@ pub fn cindy_report(args: &[&str]) -> String {
     let (code, stdout, stderr) = cindy(args);
     format!("status: {code}\n--- stdout\n{stdout}--- stderr\n{stderr}")
 }
+
+/// Runs `cindy execute` on the USAR domain with `problem` against the
+/// observation file `observations`, requiring exit 0 and no invalid round
+/// (the command validates every plan prefix); returns the timeline.
+pub fn execute_usar(name: &str, problem: &str, observations: &str) -> String {
+    let (code, out, err) = cindy(&[
+        "execute",
+        "domains/usar/domain.pddl",
+        problem,
+        "--observations",
+        observations,
+    ]);
+    assert_eq!(code, 0, "{name}: {err}\n{out}");
+    assert!(!out.contains("; invalid"), "{name}\n{out}");
+    out
+}
