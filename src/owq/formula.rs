@@ -510,6 +510,15 @@ fn fmt_vars(f: &mut fmt::Formatter<'_>, vars: &[(String, String)]) -> fmt::Resul
     write!(f, "({})", vs.join(" "))
 }
 
+/// `(head g1 g2 …)`, for the connectives of both goal forms.
+fn fmt_list<G: fmt::Display>(f: &mut fmt::Formatter<'_>, head: &str, gs: &[G]) -> fmt::Result {
+    write!(f, "({head}")?;
+    for g in gs {
+        write!(f, " {g}")?;
+    }
+    write!(f, ")")
+}
+
 fn fmt_term(f: &mut fmt::Formatter<'_>, t: &Term) -> fmt::Result {
     match t {
         Term::Var(v) => write!(f, "?{v}"),
@@ -521,13 +530,6 @@ impl fmt::Display for GoalFormula {
     /// PDDL syntax; an atomic goal prints as its atom, `(has cmdrZ mk1)`,
     /// so status lines and timelines name compound goals readably.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let list = |f: &mut fmt::Formatter<'_>, head: &str, gs: &[GoalFormula]| {
-            write!(f, "({head}")?;
-            for g in gs {
-                write!(f, " {g}")?;
-            }
-            write!(f, ")")
-        };
         match self {
             GoalFormula::Atom(t) => write!(f, "{t}"),
             GoalFormula::Equal(a, b) => {
@@ -538,8 +540,8 @@ impl fmt::Display for GoalFormula {
                 write!(f, ")")
             }
             GoalFormula::Not(g) => write!(f, "(not {g})"),
-            GoalFormula::And(gs) => list(f, "and", gs),
-            GoalFormula::Or(gs) => list(f, "or", gs),
+            GoalFormula::And(gs) => fmt_list(f, "and", gs),
+            GoalFormula::Or(gs) => fmt_list(f, "or", gs),
             GoalFormula::Imply(a, b) => write!(f, "(imply {a} {b})"),
             GoalFormula::Forall(vs, g) | GoalFormula::Exists(vs, g) => {
                 let head = if matches!(self, GoalFormula::Forall(..)) {
@@ -567,20 +569,13 @@ impl fmt::Display for GoalFormula {
 
 impl fmt::Display for GroundGoal {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let list = |f: &mut fmt::Formatter<'_>, head: &str, gs: &[GroundGoal]| {
-            write!(f, "({head}")?;
-            for g in gs {
-                write!(f, " {g}")?;
-            }
-            write!(f, ")")
-        };
         match self {
             GroundGoal::True => f.write_str("(and)"),
             GroundGoal::False => f.write_str("(or)"),
             GroundGoal::Lit(a, true) => write!(f, "{a}"),
             GroundGoal::Lit(a, false) => write!(f, "(not {a})"),
-            GroundGoal::And(gs) => list(f, "and", gs),
-            GroundGoal::Or(gs) => list(f, "or", gs),
+            GroundGoal::And(gs) => fmt_list(f, "and", gs),
+            GroundGoal::Or(gs) => fmt_list(f, "or", gs),
         }
     }
 }
