@@ -1565,24 +1565,9 @@ impl<'t> Grounder<'t> {
     /// alternative (how the search reaches a disjunctive goal).
     fn disjunction(&mut self, name: &str, alts: &[Condition]) -> FactId {
         let fact = self.artificial_fact(format!("({name}-reached)"));
-        for (k, alt) in alts.iter().enumerate() {
-            self.out.actions.push(GroundAction {
-                name: format!("reach-{name}-{k}"),
-                duration: None,
-                start: Snap {
-                    pre: alt.clone(),
-                    eff: Effect {
-                        add: vec![fact],
-                        ..Effect::default()
-                    },
-                    cond_eff: Vec::new(),
-                },
-                over_all: Condition::default(),
-                end: Snap::default(),
-                cost: 0.0,
-                artificial: true,
-            });
-        }
+        self.out
+            .actions
+            .extend(GroundAction::reaching(name, fact, alts));
         fact
     }
 

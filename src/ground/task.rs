@@ -183,6 +183,33 @@ impl GroundAction {
     pub fn is_durative(&self) -> bool {
         self.duration.is_some()
     }
+
+    /// The artificial actions `reach-NAME-k`, one per alternative, each
+    /// making `fact` true when its alternative holds: how the search reaches
+    /// a goal with several alternatives (the grounder's disjunctive goals,
+    /// owq's compound problem goals).
+    pub fn reaching(name: &str, fact: FactId, alternatives: &[Condition]) -> Vec<GroundAction> {
+        alternatives
+            .iter()
+            .enumerate()
+            .map(|(k, alt)| GroundAction {
+                name: format!("reach-{name}-{k}"),
+                duration: None,
+                start: Snap {
+                    pre: alt.clone(),
+                    eff: Effect {
+                        add: vec![fact],
+                        ..Effect::default()
+                    },
+                    cond_eff: Vec::new(),
+                },
+                over_all: Condition::default(),
+                end: Snap::default(),
+                cost: 0.0,
+                artificial: true,
+            })
+            .collect()
+    }
 }
 
 /// A literal that becomes true or false at a fixed time (PDDL 2.2).

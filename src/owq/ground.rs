@@ -870,24 +870,8 @@ fn reach_any(task: &mut GroundTask, name: &str, alternatives: &[Condition]) -> C
     let fact = FactId(task.facts.len() as u32);
     task.facts.push(format!("({name}-reached)"));
     task.artificial_facts.push(fact);
-    for (k, alt) in alternatives.iter().enumerate() {
-        task.actions.push(ground::GroundAction {
-            name: format!("reach-{name}-{k}"),
-            duration: None,
-            start: ground::Snap {
-                pre: alt.clone(),
-                eff: ground::Effect {
-                    add: vec![fact],
-                    ..ground::Effect::default()
-                },
-                cond_eff: Vec::new(),
-            },
-            over_all: Condition::default(),
-            end: ground::Snap::default(),
-            cost: 0.0,
-            artificial: true,
-        });
-    }
+    task.actions
+        .extend(ground::GroundAction::reaching(name, fact, alternatives));
     Condition {
         pos: vec![fact],
         ..Condition::default()
