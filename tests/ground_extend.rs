@@ -89,6 +89,7 @@ fn goal(t: &mut Task, predicate: &str, args: &[&str]) {
         }),
         reward: Some(50.0),
         deadline: None,
+        loc: Default::default(),
     });
 }
 

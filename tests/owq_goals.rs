@@ -6,7 +6,9 @@
 //! The command validates every round's prefix against the task it was made
 //! for (a failure prints `; invalid` and exits non-zero); each timeline,
 //! with the goals' final statuses, is snapshotted. What stays unsupported
-//! (tests/fixtures/owq/goals-unsupported) is diagnosed with E0860.
+//! (tests/fixtures/owq/goals-unsupported, and a domain with a derived
+//! predicate) is diagnosed with E0860 at the file, line and column of the
+//! construct.
 
 mod common;
 use common::{cindy, execute_usar};
@@ -91,6 +93,30 @@ fn unsupported_goal_forms_are_diagnosed() {
             err.contains("E0860") || out.contains("E0860"),
             "{name}: {err}"
         );
+        let at = format!("{name}.pddl:");
+        assert!(err.contains(&at), "{name}: no file:line:column\n{err}");
         insta::assert_snapshot!(format!("unsupported-{name}"), format!("{out}{err}"));
     }
+}
+
+/// The open-world planner refuses derived predicates at the `(:derived …)`
+/// that defines one, and so does the grounder behind `cindy plan`.
+#[test]
+fn derived_predicates_are_diagnosed_where_written() {
+    let (domain, problem) = (
+        "tests/fixtures/owq/derived/domain.pddl",
+        "tests/fixtures/owq/derived/problem.pddl",
+    );
+    let obs = "tests/fixtures/owq/goals-unsupported/none.obs";
+    let (code, out, err) = cindy(&["execute", domain, problem, "--observations", obs]);
+    assert_ne!(code, 0, "accepted\n{out}");
+    assert!(
+        err.contains("E0860") && err.contains("domain.pddl:6:3"),
+        "{err}"
+    );
+    insta::assert_snapshot!("unsupported-derived-execute", format!("{out}{err}"));
+    let (code, out, err) = cindy(&["plan", domain, problem]);
+    assert_ne!(code, 0, "planned\n{out}");
+    assert!(err.contains("domain.pddl:6:3"), "{err}");
+    insta::assert_snapshot!("unsupported-derived-plan", format!("{out}{err}"));
 }

@@ -259,12 +259,16 @@ pub fn ground_keeping(
 }
 
 pub(super) fn check_supported(task: &Task) -> Result<(), Diagnostic> {
-    if !task.axioms.is_empty() {
-        return Err(Diagnostic::error(
+    if let Some(axiom) = task.axioms.first() {
+        let d = Diagnostic::error(
             codes::E_UNSUPPORTED,
             "derived predicates (`:derived`) are not supported by the grounder",
         )
-        .with_help("compile the axioms into actions or preconditions"));
+        .with_help("compile the axioms into actions or preconditions");
+        return Err(match axiom.loc.span() {
+            Some(span) => d.with_primary(span, "a derived predicate"),
+            None => d,
+        });
     }
     Ok(())
 }

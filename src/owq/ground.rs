@@ -688,6 +688,7 @@ fn lower_problem(
                 } else {
                     m::TimedEvent::Delete(g)
                 },
+                loc: m::Loc::default(),
             });
         }
     }
@@ -725,6 +726,7 @@ fn lower_problem(
             },
             reward: None,
             deadline: None,
+            loc: m::Loc::default(),
         });
     }
     let metric = m::Expr::TotalTime;

@@ -612,6 +612,7 @@ impl Lowerer {
             params,
             vars: scope.vars,
             body,
+            loc: Loc::at(x.span),
         })
     }
 

@@ -8,6 +8,7 @@
 //! matched case-insensitively and displayed with the spelling of their first
 //! declaration (`cmdrZ` stays `cmdrZ`).
 
+use crate::source::Span;
 use std::collections::{BTreeMap, BTreeSet};
 
 pub use crate::syntax::pddl::ast::{AssignOp, BinOp, CompareOp, Quantifier, TimeSpec};
@@ -317,6 +318,32 @@ impl Action {
     }
 }
 
+/// Where a construct was written, when it was read from a file, so that
+/// a stage after lowering (the open-world planner refusing a goal form,
+/// say) can point at it. Not part of what a task means: equality ignores
+/// it, so a task printed and read back, or built in memory, equals the one
+/// it came from.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Loc(pub Option<Span>);
+
+impl Loc {
+    /// Written at `span`.
+    pub fn at(span: Span) -> Loc {
+        Loc(Some(span))
+    }
+
+    /// Where it was written, if it was.
+    pub fn span(self) -> Option<Span> {
+        self.0
+    }
+}
+
+impl PartialEq for Loc {
+    fn eq(&self, _: &Loc) -> bool {
+        true
+    }
+}
+
 /// A derived predicate's rule.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axiom {
@@ -328,6 +355,8 @@ pub struct Axiom {
     pub vars: Vec<Variable>,
     /// When it holds.
     pub body: Condition,
+    /// The `(:derived …)` it was read from.
+    pub loc: Loc,
 }
 
 /// A ground atom.
@@ -366,6 +395,8 @@ pub struct TimedLiteral {
     pub time: f64,
     /// What happens.
     pub event: TimedEvent,
+    /// The `(at T …)` it was read from.
+    pub loc: Loc,
 }
 
 /// The initial state.
@@ -389,6 +420,9 @@ pub struct GoalItem {
     pub reward: Option<f64>,
     /// The goal must hold by this time (`(within 300 …)`).
     pub deadline: Option<f64>,
+    /// The goal it was read from (for the problem's merged hard goal, from
+    /// its first hard goal to its last).
+    pub loc: Loc,
 }
 
 impl GoalItem {
@@ -407,6 +441,8 @@ pub struct Preference {
     pub forall: Vec<VarId>,
     /// The preferred condition.
     pub condition: Condition,
+    /// The `(preference …)` it was read from.
+    pub loc: Loc,
 }
 
 /// Everything the problem asks for.
@@ -440,6 +476,8 @@ pub struct OpenGoal {
     pub facts: Vec<Atom>,
     /// The goals each instance adds.
     pub goals: Vec<GoalItem>,
+    /// The `(:open …)` block it was read from.
+    pub loc: Loc,
 }
 
 /// The metric.

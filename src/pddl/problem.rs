@@ -154,7 +154,11 @@ impl Lowerer {
                         continue;
                     }
                     if let Some(event) = event {
-                        self.task.init.timed.push(TimedLiteral { time: *t, event });
+                        self.task.init.timed.push(TimedLiteral {
+                            time: *t,
+                            event,
+                            loc: Loc::at(*span),
+                        });
                     }
                 }
             }
@@ -182,10 +186,17 @@ impl Lowerer {
     fn goals(&mut self, items: &[ast::GoalItem]) {
         let mut scope = Scope::default();
         let mut hard = Vec::new();
+        let mut hard_span: Option<Span> = None;
         for item in items {
             match self.goal_kind(item) {
                 None => {}
-                Some(None) => self.hard_goal(&mut scope, &item.formula, &mut hard),
+                Some(None) => {
+                    let before = hard.len();
+                    self.hard_goal(&mut scope, &item.formula, &mut hard);
+                    if hard.len() > before {
+                        hard_span = Some(hard_span.map_or(item.span, |s| s.to(item.span)));
+                    }
+                }
                 Some(Some(reward)) => {
                     if let Some(g) = self.soft_goal(&mut scope, &item.formula, reward) {
                         self.task.goals.items.push(g);
@@ -200,6 +211,7 @@ impl Lowerer {
                     condition: conj(hard),
                     reward: None,
                     deadline: None,
+                    loc: Loc(hard_span),
                 },
             );
         }
@@ -269,6 +281,7 @@ impl Lowerer {
                         condition: c,
                         reward: None,
                         deadline: Some(*t),
+                        loc: Loc::at(g.span),
                     });
                 }
             }
@@ -296,6 +309,7 @@ impl Lowerer {
                     name,
                     forall,
                     condition,
+                    loc: Loc::at(g.span),
                 });
             }
             _ => self.report(
@@ -321,6 +335,7 @@ impl Lowerer {
             condition,
             reward: Some(reward),
             deadline,
+            loc: Loc::at(g.span),
         })
     }
 
@@ -382,6 +397,7 @@ impl Lowerer {
                         condition: conj(hard),
                         reward: None,
                         deadline: None,
+                        loc: Loc::at(item.span),
                     })
                 }
             };
@@ -403,6 +419,7 @@ impl Lowerer {
             closure: closure?,
             facts: facts.into_iter().collect::<Option<_>>()?,
             goals,
+            loc: Loc::at(o.span),
         })
     }
 
