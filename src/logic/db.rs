@@ -327,9 +327,12 @@ impl Db {
     pub fn insert(&mut self, store: &TermStore, fact: TermId, entry: Entry) {
         let i = fact.0 as usize;
         if self.entries.len() <= i {
-            let n = (i + 1).next_power_of_two();
-            self.entries.resize(n, None);
-            self.positions.resize(n, u32::MAX);
+            // Exactly to `i`: the vectors' own doubling reserves ahead, and
+            // reserved memory is never touched until it is used (resizing
+            // to a power of two wrote up to twice the slots a large
+            // fixpoint needs).
+            self.entries.resize(i + 1, None);
+            self.positions.resize(i + 1, u32::MAX);
         }
         if self.entries[i].replace(entry).is_some() {
             return;

@@ -459,6 +459,26 @@ fn key(srcs: &[KeySrc], frame: &[TermId]) -> Key {
 /// Matches a ground term against a pattern, binding `Bind` variables.
 pub fn matches(store: &TermStore, pat: &MPat, t: TermId, frame: &mut [TermId]) -> bool {
     match pat {
+        MPat::App(f, args) => match store.get(t) {
+            Term::App(g, targs) if g == f && targs.len() == args.len() => {
+                // The arguments of a flat atom are leaves: matched here,
+                // not by a call each (matching was a sixth of the
+                // instructions of same-generation).
+                args.iter().zip(targs.iter()).all(|(p, &a)| {
+                    match_leaf(p, a, frame).unwrap_or_else(|| matches(store, p, a, frame))
+                })
+            }
+            _ => false,
+        },
+        leaf => match_leaf(leaf, t, frame).unwrap_or(false),
+    }
+}
+
+/// Matches `t` against a pattern that is not a compound; `None` for a
+/// compound pattern.
+#[inline(always)]
+fn match_leaf(pat: &MPat, t: TermId, frame: &mut [TermId]) -> Option<bool> {
+    Some(match pat {
         MPat::Bind(v) => {
             frame[*v as usize] = t;
             true
@@ -466,18 +486,8 @@ pub fn matches(store: &TermStore, pat: &MPat, t: TermId, frame: &mut [TermId]) -
         MPat::Check(v) => frame[*v as usize] == t,
         MPat::Wild => true,
         MPat::Const(c) => *c == t,
-        MPat::App(f, args) => match store.get(t) {
-            Term::App(g, targs) if g == f && targs.len() == args.len() => {
-                for (p, &a) in args.iter().zip(targs.iter()) {
-                    if !matches(store, p, a, frame) {
-                        return false;
-                    }
-                }
-                true
-            }
-            _ => false,
-        },
-    }
+        MPat::App(..) => return None,
+    })
 }
 
 /// The ground term a check-only pattern denotes, if it has no wildcards and

@@ -145,23 +145,30 @@ fn small_key(f: Sym, args: &[TermId]) -> Option<SmallKey> {
 /// when a rule derives millions of facts) touches one cache line, where a
 /// table with a separate control array touches two: perf put the two misses
 /// at about a third of transitive-closure time.
+///
+/// A slot is five `u32`s, the key and then the id plus one, so an all-zero
+/// slot is empty: a new table is a zeroed allocation, which the allocator
+/// takes as fresh pages from the kernel instead of writing an empty marker
+/// over the whole table at every growth (session 5: the table is most of a
+/// large fixpoint's memory).
 #[derive(Clone, Debug, Default)]
 struct SmallTable {
-    /// Power-of-two many slots; an empty slot has id `u32::MAX`.
+    /// Power-of-two many slots.
     slots: Vec<SmallSlot>,
     len: usize,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct SmallSlot {
-    key: SmallKey,
-    id: u32,
-}
+/// Key in the first [`SMALL`] + 1 words, id + 1 in the last (0: empty).
+type SmallSlot = [u32; SMALL + 2];
 
-const EMPTY_SLOT: SmallSlot = SmallSlot {
-    key: [u32::MAX; SMALL + 1],
-    id: u32::MAX,
-};
+/// Index of the id word in a [`SmallSlot`].
+const ID: usize = SMALL + 1;
+
+/// The key part of a slot.
+#[inline]
+fn slot_key(slot: &SmallSlot) -> &SmallKey {
+    slot[..ID].try_into().expect("a slot starts with its key")
+}
 
 impl SmallTable {
     /// The home slot of a key: the high bits of its Fx hash (the low bits
@@ -183,7 +190,7 @@ impl SmallTable {
         let mut i = self.home(key);
         loop {
             let slot = &self.slots[i];
-            if slot.id == u32::MAX || slot.key == *key {
+            if slot[ID] == 0 || slot_key(slot) == key {
                 return i;
             }
             i = (i + 1) & mask;
@@ -194,8 +201,8 @@ impl SmallTable {
         if self.slots.is_empty() {
             return None;
         }
-        let slot = self.slots[self.find(key)];
-        (slot.id != u32::MAX).then_some(TermId(slot.id))
+        let id = self.slots[self.find(key)][ID];
+        (id != 0).then(|| TermId(id - 1))
     }
 
     /// The id of `key`, storing `make()`'s id on first sight.
@@ -206,11 +213,13 @@ impl SmallTable {
             self.grow();
         }
         let i = self.find(&key);
-        if self.slots[i].id != u32::MAX {
-            return TermId(self.slots[i].id);
+        if self.slots[i][ID] != 0 {
+            return TermId(self.slots[i][ID] - 1);
         }
         let id = make();
-        self.slots[i] = SmallSlot { key, id: id.0 };
+        let slot = &mut self.slots[i];
+        slot[..ID].copy_from_slice(&key);
+        slot[ID] = id.0 + 1;
         self.len += 1;
         id
     }
@@ -228,9 +237,10 @@ impl SmallTable {
 
     fn grow(&mut self) {
         let n = (self.slots.len() * 2).max(64);
-        let old = std::mem::replace(&mut self.slots, vec![EMPTY_SLOT; n]);
-        for slot in old.into_iter().filter(|s| s.id != u32::MAX) {
-            let i = self.find(&slot.key);
+        // `vec![[0; _]; n]` is a zeroed allocation (no write pass).
+        let old = std::mem::replace(&mut self.slots, vec![[0; SMALL + 2]; n]);
+        for slot in old.into_iter().filter(|s| s[ID] != 0) {
+            let i = self.find(slot_key(&slot));
             self.slots[i] = slot;
         }
     }
