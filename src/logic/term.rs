@@ -239,11 +239,43 @@ impl SmallTable {
         let n = (self.slots.len() * 2).max(64);
         // `vec![[0; _]; n]` is a zeroed allocation (no write pass).
         let old = std::mem::replace(&mut self.slots, vec![[0; SMALL + 2]; n]);
+        advise_huge_pages(&self.slots);
         for slot in old.into_iter().filter(|s| s[ID] != 0) {
             let i = self.find(slot_key(&slot));
             self.slots[i] = slot;
         }
     }
+}
+
+/// Asks the kernel to back a large, not yet touched table with 2 MB pages
+/// where it can (Linux transparent huge pages in `madvise` mode, the
+/// default of many distributions). Every probe of a hash table of millions
+/// of atoms lands on a random page; with 4 KB pages nearly each one also
+/// misses the TLB and walks the page tables, and the first touch of each
+/// page is a fault. With 2 MB pages a table of a gigabyte needs a few
+/// hundred TLB entries and a fault per 2 MB (session 5: the tc chain
+/// 2,000 lost ~20% of its CPU time this way). Only advice: contents and
+/// meaning are unchanged, and where huge pages are off it does nothing.
+fn advise_huge_pages<T>(table: &[T]) {
+    const HUGE: usize = 2 << 20;
+    let bytes = std::mem::size_of_val(table);
+    if bytes < 4 * HUGE {
+        return;
+    }
+    let start = table.as_ptr() as usize;
+    let (from, to) = (start.next_multiple_of(HUGE), (start + bytes) / HUGE * HUGE);
+    #[cfg(target_os = "linux")]
+    if from < to {
+        // SAFETY: `madvise(MADV_HUGEPAGE)` neither moves, frees nor changes
+        // memory: it only sets how the kernel backs the range, which lies
+        // inside `table`'s live allocation and is page-aligned. A failure
+        // (no transparent huge pages) leaves everything as it was.
+        unsafe {
+            libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE);
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (from, to);
 }
 
 /// Asks the processor to start loading the cache line of `value`; a hint
