@@ -46,8 +46,14 @@ use state::{Dynamics, Step};
 use std::time::{Duration, Instant};
 
 /// Expansions the first (concurrent) search gets before the sequential
-/// fallback runs.
-const FIRST_PHASE_NODES: u64 = 30_000;
+/// fallback runs. In session 5's runs of the temporal track with 30,000
+/// here (stall thresholds 1,000 and 5,000), every plan the concurrent
+/// search found took under 7,000 expansions, while the problems that fall
+/// back (depots p03–p05, zenotravel-time p04–p05, sokoban p03) spent all
+/// 30,000 on a plateau first. With 10,000 (and the stall threshold at
+/// 2,000) no plan was lost and the summed CPU time of the track's 79
+/// first plans fell from 17.5 s to 8.4 s (the longest 6.6 s → 1.9 s).
+const FIRST_PHASE_NODES: u64 = 10_000;
 
 /// How to plan.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -153,8 +153,13 @@ impl Order {
 /// Expansions without a better relaxed-plan length after which a search
 /// counts as stalled on a plateau and starts taking every third entry from
 /// its type-based queue (below it, the ordered lists alone decide, so the
-/// plans of searches that progress steadily do not change).
-const STALL_EXPANSIONS: u64 = 1000;
+/// plans of searches that progress steadily do not change). Measured on
+/// the 79 solved temporal problems (session 5, with the first phase at
+/// 10,000): 2,000 shortens the first plans of depots p02 (81 → 44) and p04
+/// (75 → 41) and sokoban p01 (30 → 21) with no loss in coverage; 1,000
+/// left them on the exploration's longer plans, 3,000 and 5,000 gave the
+/// same count within 10% of the best peer for more expansions.
+const STALL_EXPANSIONS: u64 = 2000;
 
 /// Novelty of evaluated states within their heuristic value (the
 /// partitioned width-1 novelty of best-first width search): a state is
