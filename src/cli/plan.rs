@@ -32,6 +32,12 @@ pub struct Args {
     /// improvement.
     #[arg(long)]
     anytime: bool,
+    /// Without --anytime: follow the first plan with a short search for a
+    /// shorter one (as many expansions again as the first plan took, plus
+    /// 1,000). Off by default: it shortens some first plans a lot but
+    /// slows the median first plan (benches/README.md, session 5).
+    #[arg(long)]
+    polish: bool,
     /// Evaluate successors eagerly (when generated) instead of lazily.
     #[arg(long)]
     eager: bool,
@@ -120,6 +126,7 @@ pub fn run(args: Args) -> u8 {
             nodes: args.nodes,
         },
         anytime: args.anytime,
+        polish: args.polish,
         evaluation: if args.eager {
             planner::search::Evaluation::Eager
         } else {

@@ -62,6 +62,11 @@ pub struct PlanConfig {
     pub limits: Limits,
     /// Keep improving after the first plan until a limit is hit.
     pub anytime: bool,
+    /// Without `anytime`: after the first plan, spend as many expansions
+    /// again (plus [`POLISH_EXTRA_NODES`]) on searches for a shorter one
+    /// (see [`polish`]). Off by default (`cindy plan --polish`): it costs
+    /// time to the first plan.
+    pub polish: bool,
     /// Lazy or eager evaluation of successors.
     pub evaluation: search::Evaluation,
     /// Tie-breaking among states with equally long relaxed plans (the
@@ -424,7 +429,7 @@ pub fn plan_with(
     }
     let selection = psp::select(task, &driver.relaxed, &init);
     let stop = if task.soft_goals.is_empty() {
-        plan_hard(&mut driver, config.anytime, on_improve)
+        plan_hard(&mut driver, config.anytime, config.polish, on_improve)
     } else {
         psp::plan_soft(&mut driver, &selection, config.anytime, on_improve)
     };
@@ -433,18 +438,53 @@ pub fn plan_with(
 }
 
 /// Plans for the hard goals; in anytime mode, then searches again under a
-/// shrinking makespan bound.
+/// shrinking makespan bound (or, with `polish_first`, for a few
+/// expansions: [`polish`]).
 fn plan_hard(
     driver: &mut Driver<'_>,
     anytime: bool,
+    polish_first: bool,
     on_improve: &mut dyn FnMut(&FoundPlan),
 ) -> StopReason {
     let goal = driver.dynamics.task.goal.clone();
     let first = driver.run(&goal, None, 1.0, on_improve);
-    if driver.best.is_none() || !anytime {
+    if driver.best.is_none() {
         return first;
     }
-    improve_makespan(driver, &goal, on_improve)
+    if anytime {
+        return improve_makespan(driver, &goal, on_improve);
+    }
+    if polish_first {
+        polish(driver, &goal, on_improve);
+    }
+    first
+}
+
+/// Expansions a polished first plan may spend beyond as many as the first
+/// search took (small problems find their first plan in a few dozen).
+pub const POLISH_EXTRA_NODES: u64 = 1_000;
+
+/// A short anytime improvement after the first plan, bounded by
+/// expansions (so that the plan does not depend on the machine's load):
+/// the bounded searches of [`improve_makespan`] aim a quarter below the
+/// incumbent and prune by the makespan estimate, so they find much shorter
+/// plans in few expansions when there are any. On the temporal track
+/// (session 5) this shortened driverlog-time p03 202 → 173, elevators p01
+/// 146 → 122, parcprinter p01 84,040 → 69,010, p02 96,039 → 84,040 and
+/// p05 144,037 → 124,038; 250 extra expansions were too few for most of
+/// them, 1,000 found all. It adds 20–30 ms to most small problems, which
+/// took the median first-plan time ratio against kairos from 0.76 to 1.02
+/// (benches/README.md), hence off by default.
+fn polish(driver: &mut Driver<'_>, goal: &Condition, on_improve: &mut dyn FnMut(&FoundPlan)) {
+    if !driver.dynamics.task.is_temporal() {
+        return;
+    }
+    let saved = driver.limits.nodes;
+    let spent = driver.stats.expanded;
+    let cap = spent.saturating_add(spent + POLISH_EXTRA_NODES);
+    driver.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
+    improve_makespan(driver, goal, on_improve);
+    driver.limits.nodes = saved;
 }
 
 /// The search configurations anytime improvement cycles through: one
