@@ -128,6 +128,18 @@ fn cindy_bin() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_cindy")))
 }
 
+/// A second cindy binary for a same-run A/B comparison (engine
+/// `cindy-base`): `CINDY_BASE_BIN`, e.g. a copy of main's release binary.
+fn cindy_base_bin() -> PathBuf {
+    std::env::var_os("CINDY_BASE_BIN").map_or_else(cindy_bin, PathBuf::from)
+}
+
+/// Whether an engine is one of cindy's own configurations (never a peer in
+/// the best-peer comparison).
+fn is_cindy(engine: &str) -> bool {
+    engine.starts_with("cindy")
+}
+
 /// The domain folders of a track as (name, path), sorted, filtered by `--domains`.
 fn track_domains(o: &Opts, dir: &Path) -> Vec<(String, PathBuf)> {
     let mut domains: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -233,15 +245,20 @@ fn run_engine(
     let mut note = String::new();
     let mut secs;
     match engine {
-        "cindy" | "cindy-anytime" => {
-            let any = if engine == "cindy-anytime" {
-                "--anytime"
+        "cindy" | "cindy-anytime" | "cindy-base" | "cindy-polish" => {
+            let any = match engine {
+                "cindy-anytime" => "--anytime",
+                "cindy-polish" => "--polish",
+                _ => "",
+            };
+            let bin = if engine == "cindy-base" {
+                cindy_base_bin()
             } else {
-                ""
+                cindy_bin()
             };
             let cmd = format!(
                 "{ulimit} exec {} plan {d} {p} --timeout {t} --memory {} {any} --output {} > {}/stdout",
-                cindy_bin().display(),
+                bin.display(),
                 o.memory_mb,
                 plan_file.display(),
                 work.display()
@@ -494,7 +511,9 @@ fn summary(o: &Opts, runs: &[Run]) -> String {
             fmt_opt(median(values), 3),
         );
     }
-    best_peer(&mut s, me, engines, runs);
+    for mine in engines.iter().filter(|e| is_cindy(e)) {
+        best_peer(&mut s, mine, engines, runs);
+    }
     let checked: Vec<&Run> = runs.iter().filter(|r| r.plan).collect();
     let agree = checked
         .iter()
@@ -522,7 +541,7 @@ fn best_peer(s: &mut String, me: &str, engines: &[String], runs: &[Run]) {
     let mut best: BTreeMap<(String, String), f64> = BTreeMap::new();
     for r in runs
         .iter()
-        .filter(|r| r.engine != me && engines.contains(&r.engine) && r.solved())
+        .filter(|r| !is_cindy(&r.engine) && engines.contains(&r.engine) && r.solved())
     {
         if let Some(m) = r.makespan {
             let slot = best.entry(key(r)).or_insert(f64::INFINITY);
@@ -531,20 +550,26 @@ fn best_peer(s: &mut String, me: &str, engines: &[String], runs: &[Run]) {
     }
     let (mut n, mut within) = (0, 0);
     let mut ratios = Vec::new();
+    let mut outside = Vec::new();
     for r in runs.iter().filter(|r| r.engine == me && r.solved()) {
         if let (Some(a), Some(b)) = (r.makespan, best.get(&key(r))) {
             n += 1;
             ratios.push(a / b.max(1e-9));
             if a <= b * 1.1 + 1e-9 {
                 within += 1;
+            } else {
+                outside.push(format!("{} {} ({a:.1} vs {b:.1})", r.domain, r.problem));
             }
         }
     }
     let _ = writeln!(
         s,
-        "\nAgainst the best peer per problem (shortest valid makespan of any other engine): {me} within 10% on {within}/{n}, median makespan ratio {}.",
+        "\nAgainst the best peer per problem (shortest valid makespan of any engine that is not cindy): {me} within 10% on {within}/{n}, median makespan ratio {}.",
         fmt_opt(median(ratios), 3)
     );
+    if !outside.is_empty() {
+        let _ = writeln!(s, "Outside 10%: {}.", outside.join(", "));
+    }
 }
 
 fn planners(o: &Opts) {
