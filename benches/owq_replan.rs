@@ -171,6 +171,19 @@ fn split(rooms: usize, grounder: &Grounder, p: &OpenProblem, warm: &WarmStart) {
         std::hint::black_box(schedule::reschedule(&task, &best.plan));
         std::hint::black_box(schedule::compress(&task, &best.plan, None));
     });
+    // Compression alone, and as it was before candidates whose start
+    // condition fails were looked up instead of validated (same plan).
+    let compress = median_ms(RUNS, || {
+        std::hint::black_box(schedule::compress(&task, &best.plan, None));
+    });
+    let compress_all = median_ms(RUNS, || {
+        std::hint::black_box(schedule::compress_validating_all(&task, &best.plan, None));
+    });
+    assert_eq!(
+        schedule::compress(&task, &best.plan, None),
+        schedule::compress_validating_all(&task, &best.plan, None),
+        "the lookup changed the compressed plan"
+    );
     let validate = median_ms(RUNS, || {
         std::hint::black_box(planner::validate(&task, &best.plan.steps).ok());
     });
@@ -184,6 +197,10 @@ fn split(rooms: usize, grounder: &Grounder, p: &OpenProblem, warm: &WarmStart) {
          + search {search:.3} + schedule {sched:.3} + validate {validate:.3} | makespan {:.3} \
          net benefit {:.3}",
         best.value.makespan, best.value.net_benefit
+    );
+    println!(
+        "split/{rooms}: compress {compress:.3} ms (validating every candidate: \
+         {compress_all:.3} ms)"
     );
     println!(
         "split/{rooms}: warm plan {warm_plan:.3} ms (searched: {}, repaired plan used: {}) | \

@@ -157,3 +157,85 @@ snap!(
     sokoban_p05_plateau,
     ipc("temporal", "sokoban-2008", "p05")
 );
+
+/// The plan with its steps one after the other in start order, each ε
+/// after the previous one ended: what compression has most to do on.
+fn sequential(plan: &planner::Plan) -> planner::Plan {
+    let mut at = 0.0;
+    let steps = plan
+        .steps
+        .iter()
+        .map(|s| {
+            let step = planner::PlanStep {
+                time: at,
+                ..s.clone()
+            };
+            at += s.duration.unwrap_or(0.0) + planner::state::EPSILON;
+            step
+        })
+        .collect();
+    planner::Plan { steps }
+}
+
+/// Compression rules out candidate start times by a lookup of the facts
+/// the plan passes through; that must give exactly the plan that
+/// validating every candidate gives, on the planner's plans and on their
+/// sequential versions (checked to be valid first; at least some are).
+#[test]
+fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
+    use cindy::planner::schedule::{compress, compress_validating_all};
+    let problems = [
+        ("temporal", "driverlog-simpletime-2002", "p01"),
+        ("temporal", "zenotravel-time-2002", "p01"),
+        ("temporal", "crewplanning-2008", "p01"),
+        ("temporal", "elevators-2008", "p01"),
+        ("temporal", "matchcellar-2011", "p01"),
+        ("temporal", "rovers-simpletime-2002", "p01"),
+        ("temporal", "satellite-simpletime-2002", "p01"),
+        ("temporal", "depots-simpletime-2002", "p01"),
+    ];
+    let (mut sequential_plans, mut compressed_plans) = (0, 0);
+    for (track, domain, problem) in problems {
+        let dir = ipc_dir().join(track).join(domain);
+        let own = dir.join(format!("domain-{problem}.pddl"));
+        let d = if own.exists() {
+            own
+        } else {
+            dir.join("domain.pddl")
+        };
+        let task = load(&d, &dir.join(format!("{problem}.pddl")));
+        let config = PlanConfig {
+            limits: Limits {
+                time: None,
+                memory_bytes: Some(1 << 30),
+                nodes: Some(20_000),
+            },
+            ..PlanConfig::default()
+        };
+        let best = planner::plan(&task, &config)
+            .best
+            .unwrap_or_else(|| panic!("{domain} {problem}: a plan"));
+        let mut plans = vec![best.plan.clone()];
+        let seq = sequential(&best.plan);
+        if planner::validate(&task, &seq.steps).is_ok() {
+            sequential_plans += 1;
+            plans.push(seq);
+        }
+        for plan in plans {
+            let fast = compress(&task, &plan, None);
+            let all = compress_validating_all(&task, &plan, None);
+            assert_eq!(fast, all, "{domain} {problem}");
+            if let Some((compressed, value)) = fast {
+                compressed_plans += 1;
+                let before = planner::validate(&task, &plan.steps).expect("valid before");
+                assert!(
+                    value.makespan <= before.makespan + 1e-9,
+                    "{domain} {problem}"
+                );
+                assert_eq!(planner::validate(&task, &compressed.steps), Ok(value));
+            }
+        }
+    }
+    assert!(sequential_plans >= 3, "{sequential_plans} sequential plans");
+    assert!(compressed_plans >= 6, "{compressed_plans} compressed plans");
+}

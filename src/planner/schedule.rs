@@ -8,12 +8,20 @@
 //! their later times), so the result is valid by construction. This turns
 //! the sequential plans of the fallback search into concurrent ones and
 //! tightens the ε-steps of the concurrent search.
+//!
+//! Most candidate times fail because the moved action's start condition
+//! does not hold yet. Those are ruled out by a lookup in the facts the
+//! current plan passes through (recorded by the validation that accepted
+//! the last move), which the move cannot change before the candidate
+//! time; only the rest are validated. The lookup only skips candidates
+//! the validator would reject, so the plans are the same as validating
+//! every candidate ([`compress_validating_all`]).
 
 use super::mutex::{Touch, mutex};
 use super::plan::{Plan, PlanStep};
-use super::state::EPSILON;
-use super::validate::{Valuation, validate};
-use crate::ground::GroundTask;
+use super::state::{EPSILON, SAME_TIME};
+use super::validate::{StepStates, Valuation, validate, validate_recording};
+use crate::ground::{Effect, FactId, GroundTask, Snap};
 use std::time::Instant;
 
 /// Above this many steps, compression is skipped (it validates the plan
@@ -35,11 +43,44 @@ pub fn compress(
     plan: &Plan,
     deadline: Option<Instant>,
 ) -> Option<(Plan, Valuation)> {
+    compress_with(task, plan, deadline, Lookup::StartFacts)
+}
+
+/// [`compress`] validating every candidate time, without the lookup that
+/// skips those whose start condition fails ([`start_may_hold`]): the
+/// reference `compress` must agree with (tests) and its cost before the
+/// lookup (benches).
+pub fn compress_validating_all(
+    task: &GroundTask,
+    plan: &Plan,
+    deadline: Option<Instant>,
+) -> Option<(Plan, Valuation)> {
+    compress_with(task, plan, deadline, Lookup::None)
+}
+
+/// Which candidate times compression rules out without validating.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Lookup {
+    /// None: every candidate is validated.
+    None,
+    /// Those at which the moved action's start facts fail.
+    StartFacts,
+}
+
+fn compress_with(
+    task: &GroundTask,
+    plan: &Plan,
+    deadline: Option<Instant>,
+    lookup: Lookup,
+) -> Option<(Plan, Valuation)> {
     if plan.steps.len() > MAX_STEPS || !task.is_temporal() {
         return None;
     }
     let mut steps: Vec<PlanStep> = plan.steps.clone();
-    validate(task, &steps).ok()?;
+    // The facts the current plan passes through; recomputed after each
+    // accepted move.
+    let mut states = validate_recording(task, &sorted(&steps)).ok()?.1;
+    let touches: Vec<Option<StepTouch>> = steps.iter().map(|s| StepTouch::of(task, s)).collect();
     let mut budget = MAX_VALIDATED_STEPS;
     for i in 0..steps.len() {
         let mut candidates: Vec<f64> = vec![0.0];
@@ -60,9 +101,20 @@ pub fn compress(
             if budget < steps.len() {
                 break;
             }
+            // Charged whether or not the plan is validated, so that the
+            // budget runs out where it did before the lookup below existed
+            // and the same task keeps giving the same plan.
             budget -= steps.len();
+            if lookup == Lookup::StartFacts
+                && (!start_may_hold(task, &states, &steps[i], t)
+                    || interferes_nearby(&steps, &touches, i, t)
+                    || invariant_fails_at_start(task, &states, &steps, i, t))
+            {
+                continue;
+            }
             steps[i].time = t;
-            if validate(task, &sorted(&steps)).is_ok() {
+            if let Ok((_, moved)) = validate_recording(task, &sorted(&steps)) {
+                states = moved;
                 break;
             }
             steps[i].time = original;
@@ -71,6 +123,147 @@ pub fn compress(
     let steps = sorted(&steps);
     let value = validate(task, &steps).ok()?;
     Some((Plan { steps }, value))
+}
+
+/// Whether `step` may start at `time` in the plan `states` was recorded
+/// from (where it starts later): its start condition's facts must hold in
+/// the state before the step of happenings `time` joins, which the move
+/// leaves unchanged ([`StepStates::before`]). `false` means validating the
+/// moved plan would fail there, so compression skips the candidate; `true`
+/// decides nothing (numeric conditions, mutexes, invariants and later
+/// happenings are the validator's).
+fn start_may_hold(task: &GroundTask, states: &StepStates, step: &PlanStep, time: f64) -> bool {
+    // A step without a resolved action may pick among variants: the
+    // validator's to decide.
+    let Some(id) = step.action else {
+        return true;
+    };
+    let pre = &task.action(id).start.pre;
+    let facts = states.before(time);
+    pre.pos.iter().all(|f| facts[f.0 as usize]) && pre.neg.iter().all(|f| !facts[f.0 as usize])
+}
+
+/// Whether step `i` started at `time` would find its over-all condition
+/// false right after its start: a fact of it is false (or a negated one
+/// true) in the state before the start's step of happenings
+/// ([`StepStates::before`]) and nothing that could share that step adds
+/// (deletes) it — neither the start itself nor another step's happening
+/// within ε/2, a superset of the happenings the validator applies with
+/// it. The validator checks every running action's invariant after each
+/// step of happenings, so it would reject the move there.
+fn invariant_fails_at_start(
+    task: &GroundTask,
+    states: &StepStates,
+    steps: &[PlanStep],
+    i: usize,
+    time: f64,
+) -> bool {
+    let (Some(id), Some(d)) = (steps[i].action, steps[i].duration) else {
+        return false;
+    };
+    let a = task.action(id);
+    // The end must fall in a later step of happenings, and the move must
+    // leave the start's step of happenings free of step `i`'s own.
+    if a.duration.is_none() || d <= EPSILON || steps[i].time - time <= EPSILON {
+        return false;
+    }
+    let near = |u: f64| (u - time).abs() <= EPSILON / 2.0;
+    // A timed literal or an unresolved step (which may pick a variant)
+    // nearby: the validator's to decide.
+    if task.timed_literals.iter().any(|l| near(l.time))
+        || steps.iter().any(|s| {
+            s.action.is_none() && (near(s.time) || s.duration.is_some_and(|d| near(s.time + d)))
+        })
+    {
+        return false;
+    }
+    let mut nearby: Vec<&Snap> = vec![&a.start];
+    for (j, s) in steps.iter().enumerate() {
+        let Some(other) = s.action.filter(|_| j != i).map(|id| task.action(id)) else {
+            continue;
+        };
+        if near(s.time) {
+            nearby.push(&other.start);
+        }
+        if s.duration.is_some_and(|d| near(s.time + d)) {
+            nearby.push(&other.end);
+        }
+    }
+    let may = |f: FactId, pick: fn(&Effect) -> &[FactId]| {
+        nearby.iter().any(|snap| {
+            pick(&snap.eff).contains(&f)
+                || snap.cond_eff.iter().any(|c| pick(&c.effect).contains(&f))
+        })
+    };
+    let facts = states.before(time);
+    a.over_all
+        .pos
+        .iter()
+        .any(|&f| !facts[f.0 as usize] && !may(f, |e| &e.add))
+        || a.over_all
+            .neg
+            .iter()
+            .any(|&f| facts[f.0 as usize] && !may(f, |e| &e.del))
+}
+
+/// What a plan step's start and end touch (`None` for a step the
+/// validator resolves by name, which may pick among variants).
+struct StepTouch {
+    start: Touch,
+    /// The end of a durative step.
+    end: Option<Touch>,
+}
+
+impl StepTouch {
+    fn of(task: &GroundTask, step: &PlanStep) -> Option<StepTouch> {
+        let a = task.action(step.action?);
+        Some(StepTouch {
+            start: Touch::of_snap(&a.start),
+            end: match (&a.duration, step.duration) {
+                (Some(_), Some(_)) => Some(Touch::of_snap(&a.end)),
+                _ => None,
+            },
+        })
+    }
+
+    /// The step's happenings at its start `time`: (time, touch).
+    fn happenings(&self, step: &PlanStep, time: f64) -> impl Iterator<Item = (f64, &Touch)> {
+        let end = self
+            .end
+            .as_ref()
+            .map(|e| (time + step.duration.unwrap_or(0.0), e));
+        std::iter::once((time, &self.start)).chain(end)
+    }
+}
+
+/// Whether step `i` started at `time` would have a happening that
+/// interferes with another step's happening less than ε away: the strict
+/// validator rejects that (within one step of happenings as mutex, across
+/// steps as too close), so compression skips the candidate. The margin
+/// keeps the test on the safe side of the validator's own comparison.
+fn interferes_nearby(
+    steps: &[PlanStep],
+    touches: &[Option<StepTouch>],
+    i: usize,
+    time: f64,
+) -> bool {
+    let Some(moved) = &touches[i] else {
+        return false;
+    };
+    let near = EPSILON - SAME_TIME - 1e-9;
+    moved.happenings(&steps[i], time).any(|(t, touch)| {
+        steps
+            .iter()
+            .zip(touches)
+            .enumerate()
+            .any(|(j, (s, other))| {
+                j != i
+                    && other.as_ref().is_some_and(|o| {
+                        o.happenings(s, s.time)
+                            .any(|(u, u_touch)| (u - t).abs() < near && mutex(touch, u_touch))
+                    })
+            })
+    })
 }
 
 fn sorted(steps: &[PlanStep]) -> Vec<PlanStep> {

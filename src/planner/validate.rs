@@ -154,6 +154,37 @@ struct Checker<'t> {
     /// The states passed through, kept only when the task has trajectory
     /// constraints.
     trajectory: Option<Vec<crate::ground::StateAt>>,
+    /// The facts before each step, kept only for [`validate_recording`].
+    before_steps: Option<StepStates>,
+}
+
+/// The facts a valid plan passes through, step by step (a step being the
+/// happenings the validator applies together), so that plan compression
+/// can tell from a lookup that an action cannot start at a time
+/// ([`StepStates::before`]).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct StepStates {
+    /// Each step's first time and the facts in the state before it.
+    steps: Vec<(f64, Vec<bool>)>,
+    /// The facts after the last step.
+    last: Vec<bool>,
+    /// How far after a step's first happening another one joins it.
+    window: f64,
+}
+
+impl StepStates {
+    /// The facts in the state before the step a new happening at `time`
+    /// would join or open, for a plan that differs from the recorded one
+    /// only in happenings at `time` or later: every step whose happenings
+    /// all lie before `time - window` is applied unchanged before it, and
+    /// the first other step is not (its happenings join `time`'s step or
+    /// come after it).
+    pub(crate) fn before(&self, time: f64) -> &[bool] {
+        let k = self
+            .steps
+            .partition_point(|(first, _)| *first + self.window < time);
+        self.steps.get(k).map_or(&self.last[..], |(_, f)| &f[..])
+    }
 }
 
 impl Checker<'_> {
@@ -225,6 +256,21 @@ pub fn validate(task: &GroundTask, steps: &[PlanStep]) -> Result<Valuation, Inva
     validate_with(task, steps, &ValidateOptions::strict(EPSILON))
 }
 
+/// [`validate`], also returning the facts before each step of the plan
+/// ([`StepStates`]).
+pub(crate) fn validate_recording(
+    task: &GroundTask,
+    steps: &[PlanStep],
+) -> Result<(Valuation, StepStates), Invalid> {
+    let options = ValidateOptions::strict(EPSILON);
+    let mut recorder = StepStates {
+        window: options.window(),
+        ..StepStates::default()
+    };
+    let value = check(task, steps, &options, Some(&mut recorder))?;
+    Ok((value, recorder))
+}
+
 /// Checks `steps` against `task` under `options`. Step names are matched to
 /// ground actions case-insensitively; a name that is not a ground action is
 /// reported (the grounder keeps every action whose static conditions hold
@@ -233,6 +279,17 @@ pub fn validate_with(
     task: &GroundTask,
     steps: &[PlanStep],
     options: &ValidateOptions,
+) -> Result<Valuation, Invalid> {
+    check(task, steps, options, None)
+}
+
+/// [`validate_with`], recording the facts before each step into
+/// `recorder` when given.
+fn check(
+    task: &GroundTask,
+    steps: &[PlanStep],
+    options: &ValidateOptions,
+    recorder: Option<&mut StepStates>,
 ) -> Result<Valuation, Invalid> {
     // The name index is built only when some step is not already resolved
     // to a ground action (the planner's own plans are; compression
@@ -319,13 +376,19 @@ pub fn validate_with(
         values: task.init_values.clone(),
         lost_soft: vec![false; task.soft_goals.len()],
         trajectory: None,
+        before_steps: recorder.is_some().then(StepStates::default),
     };
     for f in &task.init {
         checker.facts[f.0 as usize] = true;
     }
     checker.record_state(0.0);
     run(&mut checker, &mut happenings, &candidates, steps, options)?;
-    finish(&checker, &happenings)
+    let value = finish(&checker, &happenings)?;
+    if let (Some(recorder), Some(recorded)) = (recorder, checker.before_steps) {
+        recorder.steps = recorded.steps;
+        recorder.last = checker.facts;
+    }
+    Ok(value)
 }
 
 fn normalize_name(name: &str) -> String {
@@ -355,6 +418,9 @@ fn run(
     for (g, range) in groups.iter().enumerate() {
         let (i, j) = (range.start, range.end);
         let t = hs[i].time;
+        if let Some(r) = &mut c.before_steps {
+            r.steps.push((t, c.facts.clone()));
+        }
         // Strict reading: ε-separation from earlier happenings that interfere.
         for a in i..j {
             if options.separation == Separation::Val {
