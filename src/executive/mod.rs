@@ -326,7 +326,7 @@ impl Run {
                     continue;
                 }
                 let mut committed = problem.clone();
-                apply_expected(&mut committed, action);
+                apply_expected(&mut committed, &action);
                 committed.advance_to(expected_end.seconds().max(t.seconds()));
                 let from = expected_end.max(t);
                 self.plan(
@@ -364,10 +364,10 @@ impl Run {
                     }));
                 }
                 Outcome::Succeeded => {
-                    apply_expected(problem, action);
+                    apply_expected(problem, &action);
                     let reason = self.absorb(problem, result.end, &result.observations);
                     if action.sensing {
-                        credit_finds(problem, action, &self.last_closed);
+                        credit_finds(problem, &action, &self.last_closed);
                         self.statuses.observe_problem(problem, result.end);
                     }
                     if let Some(reason) = reason {

@@ -23,6 +23,14 @@
 //! the previous ground actions stay valid (relaxed reachability from the
 //! new state can only reach less), so they are kept, minus those of the
 //! retired objects and closures, and only init and goals are rebuilt.
+//!
+//! What the wrapper adds to [`crate::ground`] is kept small so that an
+//! incremental grounding stays cheaper than a cold one: the ground task is
+//! shared with the cache (one copy for the planner), ground actions are
+//! translated into atoms only when asked for by name ([`AtomActions`]: the
+//! executive and the plan cut ask for a plan's few dozen steps), retiring
+//! works on fact ids, and the temporal relaxation runs only when a goal has
+//! a deadline.
 
 use super::domain::Domain;
 use super::formula::{Dnf, Resolved};
@@ -35,6 +43,7 @@ use crate::ground::{
 use crate::pddl::{self as m, Task, TypeId};
 use crate::world::{Atom, Command};
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 
 /// One conditional effect of a ground action, in atoms.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -102,6 +111,79 @@ impl AtomAction {
     }
 }
 
+/// The ground actions of a grounding in atoms, built on demand by plan
+/// name ([`AtomActions::get`]): a plan uses a few dozen of the task's
+/// actions, and translating every action into atoms each round cost more
+/// than grounding them. Cloning is cheap (the task is shared with the
+/// grounder's cache).
+#[derive(Clone, Debug, Default)]
+pub struct AtomActions {
+    /// The ground task the actions come from (before goals were set).
+    task: Arc<GroundTask>,
+    /// (hash of the name, action id) of every non-artificial action,
+    /// sorted: the variants a disjunctive precondition split an action
+    /// into share a name, and the first in the task is the one used.
+    index: Arc<Vec<(u64, u32)>>,
+    /// Ids of actions this round dropped (of retired objects and
+    /// closures), sorted.
+    retired: Arc<Vec<u32>>,
+    /// Predicates of closure conditions: an action adding one senses.
+    closure_predicates: Arc<BTreeSet<String>>,
+}
+
+impl AtomActions {
+    fn new(task: Arc<GroundTask>, closure_predicates: &BTreeSet<String>) -> AtomActions {
+        let mut index: Vec<(u64, u32)> = task
+            .actions
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| !a.artificial)
+            .map(|(i, a)| (name_hash(&a.name), i as u32))
+            .collect();
+        index.sort_unstable();
+        AtomActions {
+            task,
+            index: Arc::new(index),
+            retired: Arc::default(),
+            closure_predicates: Arc::new(closure_predicates.clone()),
+        }
+    }
+
+    /// The same actions without those `retired` (sorted ids).
+    fn without(&self, retired: Vec<u32>) -> AtomActions {
+        AtomActions {
+            retired: Arc::new(retired),
+            ..self.clone()
+        }
+    }
+
+    /// The ground action named `name` (`move cindy r1 h1`) in atoms.
+    pub fn get(&self, name: &str) -> Option<AtomAction> {
+        let hash = name_hash(name);
+        let from = self.index.partition_point(|&(h, _)| h < hash);
+        let id = self.index[from..]
+            .iter()
+            .take_while(|&&(h, _)| h == hash)
+            .map(|&(_, id)| id)
+            .find(|&id| self.task.actions[id as usize].name == name)?;
+        if self.retired.binary_search(&id).is_ok() {
+            return None;
+        }
+        Some(atom_action(
+            &self.task,
+            &self.task.actions[id as usize],
+            &self.closure_predicates,
+        ))
+    }
+}
+
+fn name_hash(name: &str) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = rustc_hash::FxHasher::default();
+    name.hash(&mut h);
+    h.finish()
+}
+
 /// Counters of grounding work, for reports and benchmarks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct GroundStats {
@@ -157,8 +239,8 @@ pub struct Grounded {
     /// The task the planner searches (times relative to the problem's
     /// `now`).
     pub task: GroundTask,
-    /// Ground actions by plan name.
-    pub actions: BTreeMap<String, AtomAction>,
+    /// Ground actions by plan name, in atoms.
+    pub actions: AtomActions,
     /// Soft goal index in the task → goal.
     pub soft: Vec<GoalId>,
     /// Hard goals in the task.
@@ -179,7 +261,7 @@ impl Grounded {
                 problem: problem.name.clone(),
                 ..GroundTask::default()
             },
-            actions: BTreeMap::new(),
+            actions: AtomActions::default(),
             soft: Vec::new(),
             hard: Vec::new(),
             excluded: BTreeMap::new(),
@@ -208,9 +290,9 @@ struct Cache {
     /// Goal literals the grounding was made for (relevance kept what
     /// reaches them).
     goals: BTreeSet<(Atom, bool)>,
-    task: GroundTask,
-    facts: BTreeMap<String, FactId>,
-    actions: BTreeMap<String, AtomAction>,
+    task: Arc<GroundTask>,
+    facts: Arc<BTreeMap<String, FactId>>,
+    actions: AtomActions,
 }
 
 /// The open-world grounder: lowering, [`crate::ground`], and reuse of the
@@ -229,12 +311,9 @@ pub struct Grounder {
     last_stats: Option<ground::GroundStats>,
 }
 
-/// A ground task with its actions in atoms and its fact ids by name.
-type Ground = (
-    GroundTask,
-    BTreeMap<String, AtomAction>,
-    BTreeMap<String, FactId>,
-);
+/// A ground task with its actions in atoms and its fact ids by name (the
+/// maps shared with the cache).
+type Ground = (GroundTask, AtomActions, Arc<BTreeMap<String, FactId>>);
 
 /// Prefix of the gate predicate of closure predicate `P`.
 const GATE: &str = "open!";
@@ -455,28 +534,52 @@ impl Grounder {
             init.push(*cache.facts.get(&a.to_string())?);
         }
         init.sort();
-        let mut task = cache.task.clone();
-        let before = task.actions.len();
-        let retired = |name: &str| -> bool {
-            name.split_whitespace().skip(1).any(|x| removed.contains(x))
-                || cache.actions.get(name).is_some_and(|a| {
-                    a.sensing
-                        && a.start.all_adds().chain(a.end.all_adds()).any(|f| {
-                            closure_predicates.contains(&f.predicate)
-                                && !closures.contains_key(&f.to_string())
-                        })
-                })
+        // Closure conditions no longer open: an action adding one senses
+        // for a runtime object that left.
+        let closed: Vec<bool> = cache
+            .task
+            .facts
+            .iter()
+            .map(|n| {
+                let predicate = n.trim_start_matches('(').split([' ', ')']).next();
+                predicate.is_some_and(|p| closure_predicates.contains(p))
+                    && !closures.contains_key(n)
+            })
+            .collect();
+        let closes = |snap: &ground::Snap| {
+            snap.eff
+                .add
+                .iter()
+                .chain(snap.cond_eff.iter().flat_map(|c| &c.effect.add))
+                .any(|f| closed[f.0 as usize])
         };
-        task.actions.retain(|a| a.artificial || !retired(&a.name));
-        let actions = cache
+        let retired: Vec<u32> = cache
+            .task
             .actions
             .iter()
-            .filter(|(n, _)| !retired(n))
-            .map(|(n, a)| (n.clone(), a.clone()))
+            .enumerate()
+            .filter(|(_, a)| {
+                !a.artificial
+                    && (a
+                        .name
+                        .split_whitespace()
+                        .skip(1)
+                        .any(|x| removed.contains(x))
+                        || closes(&a.start)
+                        || closes(&a.end))
+            })
+            .map(|(i, _)| i as u32)
             .collect();
+        let mut task = (*cache.task).clone();
+        let mut id = 0;
+        task.actions.retain(|_| {
+            id += 1;
+            retired.binary_search(&(id - 1)).is_err()
+        });
         task.init = init;
-        let gone = (before - task.actions.len()) as u32;
-        Some(((task, actions, cache.facts.clone()), gone))
+        let gone = retired.len() as u32;
+        let actions = cache.actions.without(retired);
+        Some(((task, actions, Arc::clone(&cache.facts)), gone))
     }
 
     /// Facts of `problem` over static predicates.
@@ -526,13 +629,15 @@ impl Grounder {
         self.reusable = Some(reusable);
         let incremental = ground_stats.incremental;
         self.last_stats = Some(ground_stats);
-        let facts: BTreeMap<String, FactId> = task
-            .facts
-            .iter()
-            .enumerate()
-            .map(|(i, n)| (n.clone(), FactId(i as u32)))
-            .collect();
-        let actions = atom_actions(&task, closure_predicates);
+        let facts: Arc<BTreeMap<String, FactId>> = Arc::new(
+            task.facts
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), FactId(i as u32)))
+                .collect(),
+        );
+        let task = Arc::new(task);
+        let actions = AtomActions::new(Arc::clone(&task), closure_predicates);
         self.cache = Some(Cache {
             closure_predicates: closure_predicates.clone(),
             objects: object_types(problem),
@@ -540,10 +645,11 @@ impl Grounder {
             values: problem.values.clone(),
             closures: closures.keys().cloned().collect(),
             goals: goals.iter().flat_map(Candidate::literals).collect(),
-            task: task.clone(),
-            facts: facts.clone(),
+            task: Arc::clone(&task),
+            facts: Arc::clone(&facts),
             actions: actions.clone(),
         });
+        let task = (*task).clone();
         Ok(((task, actions, facts), incremental))
     }
 }
@@ -760,7 +866,13 @@ fn set_goals(
     task.goal_deadlines.clear();
     task.goal_disjunctions.clear();
     task.soft_goals.clear();
-    let earliest = earliest_times(task);
+    // The temporal relaxation only decides deadlines: skipped when no goal
+    // has one.
+    let earliest = if goals.iter().any(|c| c.goal.deadline.is_some()) {
+        earliest_times(task)
+    } else {
+        Vec::new()
+    };
     let (mut soft, mut hard) = (Vec::new(), Vec::new());
     let mut metric = MetricExpr::TotalTime;
     for c in goals {
@@ -946,16 +1058,15 @@ fn atom_of(name: &str) -> Atom {
     }
 }
 
-/// The ground actions of `task` in atoms, by plan name (the first of the
-/// actions a disjunctive precondition split into: their effects agree).
-fn atom_actions(
+/// Ground action `a` of `task` in atoms.
+fn atom_action(
     task: &GroundTask,
+    a: &ground::GroundAction,
     closure_predicates: &BTreeSet<String>,
-) -> BTreeMap<String, AtomAction> {
-    let names: Vec<Atom> = task.facts.iter().map(|n| atom_of(n)).collect();
+) -> AtomAction {
     let atoms = |ids: &[FactId]| -> Vec<Atom> {
         ids.iter()
-            .filter_map(|f| names.get(f.0 as usize).cloned())
+            .filter_map(|f| task.facts.get(f.0 as usize).map(|n| atom_of(n)))
             .collect()
     };
     let part = |s: &ground::Snap| AtomPart {
@@ -974,42 +1085,32 @@ fn atom_actions(
             })
             .collect(),
     };
-    let mut out = BTreeMap::new();
-    for a in task.actions.iter().filter(|a| !a.artificial) {
-        if out.contains_key(&a.name) {
-            continue;
-        }
-        let mut words = a.name.split_whitespace();
-        let command = Command {
-            name: words.next().unwrap_or_default().to_string(),
-            args: words.map(str::to_string).collect(),
-        };
-        let duration = a
-            .duration
-            .as_ref()
-            .and_then(|d| d.choose(&task.init_values))
-            .unwrap_or(0.0);
-        let start = part(&a.start);
-        let end = part(&a.end);
-        let sensing = start
-            .all_adds()
-            .chain(end.all_adds())
-            .any(|f| closure_predicates.contains(&f.predicate));
-        out.insert(
-            a.name.clone(),
-            AtomAction {
-                command,
-                duration,
-                start,
-                over_all: AtomPart {
-                    pos: atoms(&a.over_all.pos),
-                    neg: atoms(&a.over_all.neg),
-                    ..AtomPart::default()
-                },
-                end,
-                sensing,
-            },
-        );
+    let mut words = a.name.split_whitespace();
+    let command = Command {
+        name: words.next().unwrap_or_default().to_string(),
+        args: words.map(str::to_string).collect(),
+    };
+    let duration = a
+        .duration
+        .as_ref()
+        .and_then(|d| d.choose(&task.init_values))
+        .unwrap_or(0.0);
+    let start = part(&a.start);
+    let end = part(&a.end);
+    let sensing = start
+        .all_adds()
+        .chain(end.all_adds())
+        .any(|f| closure_predicates.contains(&f.predicate));
+    AtomAction {
+        command,
+        duration,
+        start,
+        over_all: AtomPart {
+            pos: atoms(&a.over_all.pos),
+            neg: atoms(&a.over_all.neg),
+            ..AtomPart::default()
+        },
+        end,
+        sensing,
     }
-    out
 }

@@ -34,7 +34,9 @@ pub use cut::{Cut, cut_after_sensing};
 pub use domain::{Domain, USAR_PDDL, usar_domain};
 pub use formula::{GoalExpr, GoalFormula, GroundGoal};
 pub use from_map::problem_from_map;
-pub use ground::{AtomAction, AtomPart, Excluded, GroundStats, Grounded, Grounder, WhenEffect};
+pub use ground::{
+    AtomAction, AtomActions, AtomPart, Excluded, GroundStats, Grounded, Grounder, WhenEffect,
+};
 pub use lower::from_task;
 pub use problem::{
     Binding, Goal, GoalId, GoalSource, GoalTemplate, Instance, InstanceId, InstanceState, Object,
