@@ -411,7 +411,7 @@ fn run(
         happening: c.describe(h, steps),
         reason,
     };
-    let touches: Vec<Touch> = hs.iter().map(|h| c.touch_of(h)).collect();
+    let mut touches = Touches::new(hs);
     let groups = group_happenings(hs, options.window());
     let step_group = step_groups(hs, &groups, steps.len());
     let epsilon = options.tolerance;
@@ -430,7 +430,7 @@ fn run(
                 if t - hs[b].time >= epsilon - SAME_TIME {
                     break;
                 }
-                if mutex(&touches[a], &touches[b]) {
+                if touches.mutex(c, a, b) {
                     return Err(fail(
                         c,
                         &hs[a],
@@ -448,7 +448,7 @@ fn run(
         }
         for a in i..j {
             for b in i..a {
-                if mutex(&touches[a], &touches[b]) {
+                if touches.mutex(c, a, b) {
                     return Err(fail(
                         c,
                         &hs[a],
@@ -508,6 +508,38 @@ fn run(
         }
     }
     Ok(())
+}
+
+/// What each happening touches, computed when a mutex test first needs it
+/// (most happenings are never within ε of another, and computing every
+/// one was most of a validation): from the action each happening had
+/// before variants were chosen, as when they were all computed up front.
+struct Touches {
+    /// Each happening as it was before variants were chosen.
+    initial: Vec<Happening>,
+    cache: Vec<Option<Touch>>,
+}
+
+impl Touches {
+    fn new(hs: &[Happening]) -> Touches {
+        Touches {
+            initial: hs.to_vec(),
+            cache: vec![None; hs.len()],
+        }
+    }
+
+    /// Whether happenings `a` and `b` are mutex.
+    fn mutex(&mut self, c: &Checker<'_>, a: usize, b: usize) -> bool {
+        for k in [a, b] {
+            if self.cache[k].is_none() {
+                self.cache[k] = Some(c.touch_of(&self.initial[k]));
+            }
+        }
+        match (&self.cache[a], &self.cache[b]) {
+            (Some(x), Some(y)) => mutex(x, y),
+            _ => false,
+        }
+    }
 }
 
 /// Cuts the sorted happenings into steps: a happening joins the current
