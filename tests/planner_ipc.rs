@@ -35,16 +35,21 @@ fn load(domain: &Path, problem: &Path) -> GroundTask {
     ground(&task, &GroundOptions::default()).expect("grounds").0
 }
 
+/// Limits without a clock: a busy machine must not change a snapshot or
+/// a comparison. The node limit (and compression's work budget) bound the
+/// run.
+fn clock_free() -> Limits {
+    Limits {
+        time: None,
+        memory_bytes: Some(1 << 30),
+        nodes: Some(20_000),
+    }
+}
+
 /// Plans, validates, and renders the outcome without timings.
 fn outcome(task: &GroundTask, anytime: bool) -> String {
     let config = PlanConfig {
-        limits: Limits {
-            // No clock: a busy machine must not change a snapshot. The
-            // node limit (and compression's work budget) bound the run.
-            time: None,
-            memory_bytes: Some(1 << 30),
-            nodes: Some(20_000),
-        },
+        limits: clock_free(),
         anytime,
         ..PlanConfig::default()
     };
@@ -77,7 +82,9 @@ fn outcome(task: &GroundTask, anytime: bool) -> String {
     text
 }
 
-fn ipc(track: &str, domain: &str, problem: &str) -> String {
+/// An IPC problem's ground task, with its own domain file where the
+/// benchmark has one (`domain-p01.pddl`).
+fn ipc_task(track: &str, domain: &str, problem: &str) -> GroundTask {
     let dir = ipc_dir().join(track).join(domain);
     let own = dir.join(format!("domain-{problem}.pddl"));
     let d = if own.exists() {
@@ -85,7 +92,11 @@ fn ipc(track: &str, domain: &str, problem: &str) -> String {
     } else {
         dir.join("domain.pddl")
     };
-    outcome(&load(&d, &dir.join(format!("{problem}.pddl"))), false)
+    load(&d, &dir.join(format!("{problem}.pddl")))
+}
+
+fn ipc(track: &str, domain: &str, problem: &str) -> String {
+    outcome(&ipc_task(track, domain, problem), false)
 }
 
 fn usar(problem: &str, anytime: bool) -> String {
@@ -169,11 +180,7 @@ fn polish_keeps_the_first_plan_or_a_shorter_valid_one() {
     let task = load(&dir.join("domain.pddl"), &dir.join("p01.pddl"));
     let run = |polish| {
         let config = PlanConfig {
-            limits: Limits {
-                time: None,
-                memory_bytes: Some(1 << 30),
-                nodes: Some(20_000),
-            },
+            limits: clock_free(),
             polish,
             ..PlanConfig::default()
         };
@@ -233,20 +240,9 @@ fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
     ];
     let (mut sequential_plans, mut compressed_plans) = (0, 0);
     for (track, domain, problem) in problems {
-        let dir = ipc_dir().join(track).join(domain);
-        let own = dir.join(format!("domain-{problem}.pddl"));
-        let d = if own.exists() {
-            own
-        } else {
-            dir.join("domain.pddl")
-        };
-        let task = load(&d, &dir.join(format!("{problem}.pddl")));
+        let task = ipc_task(track, domain, problem);
         let config = PlanConfig {
-            limits: Limits {
-                time: None,
-                memory_bytes: Some(1 << 30),
-                nodes: Some(20_000),
-            },
+            limits: clock_free(),
             ..PlanConfig::default()
         };
         let best = planner::plan(&task, &config)
