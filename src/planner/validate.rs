@@ -154,8 +154,9 @@ struct Checker<'t> {
     /// The states passed through, kept only when the task has trajectory
     /// constraints.
     trajectory: Option<Vec<crate::ground::StateAt>>,
-    /// The facts before each step, kept only for [`validate_recording`].
-    before_steps: Option<StepStates>,
+    /// Each step's first time and the facts before it, kept only for
+    /// [`validate_recording`] ([`StepStates::steps`]).
+    before_steps: Option<Vec<(f64, Vec<bool>)>>,
 }
 
 /// The facts a valid plan passes through, step by step (a step being the
@@ -376,7 +377,7 @@ fn check(
         values: task.init_values.clone(),
         lost_soft: vec![false; task.soft_goals.len()],
         trajectory: None,
-        before_steps: recorder.is_some().then(StepStates::default),
+        before_steps: recorder.is_some().then(Vec::new),
     };
     for f in &task.init {
         checker.facts[f.0 as usize] = true;
@@ -385,7 +386,7 @@ fn check(
     run(&mut checker, &mut happenings, &candidates, steps, options)?;
     let value = finish(&checker, &happenings)?;
     if let (Some(recorder), Some(recorded)) = (recorder, checker.before_steps) {
-        recorder.steps = recorded.steps;
+        recorder.steps = recorded;
         recorder.last = checker.facts;
     }
     Ok(value)
@@ -419,7 +420,7 @@ fn run(
         let (i, j) = (range.start, range.end);
         let t = hs[i].time;
         if let Some(r) = &mut c.before_steps {
-            r.steps.push((t, c.facts.clone()));
+            r.push((t, c.facts.clone()));
         }
         // Strict reading: ε-separation from earlier happenings that interfere.
         for a in i..j {
