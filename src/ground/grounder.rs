@@ -265,10 +265,7 @@ pub(super) fn check_supported(task: &Task) -> Result<(), Diagnostic> {
             "derived predicates (`:derived`) are not supported by the grounder",
         )
         .with_help("compile the axioms into actions or preconditions");
-        return Err(match axiom.loc.span() {
-            Some(span) => d.with_primary(span, "a derived predicate"),
-            None => d,
-        });
+        return Err(axiom.loc.point(d, "a derived predicate"));
     }
     Ok(())
 }

@@ -48,15 +48,6 @@ fn unsupported_with(what: &str, help: &str) -> Diagnostic {
     .with_help(help)
 }
 
-/// `d` pointing at where the refused construct was written (when the task
-/// was read from a file and `d` points nowhere yet).
-fn written_at(d: Diagnostic, loc: m::Loc, label: &str) -> Diagnostic {
-    match loc.span() {
-        Some(span) if d.primary_span().is_none() => d.with_primary(span, label),
-        _ => d,
-    }
-}
-
 /// A goal literal: an atom over the scope's variables, or its negation.
 struct Lit {
     template: Template,
@@ -263,9 +254,8 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
         })
         .collect();
     if let Some(axiom) = task.axioms.first() {
-        errors.push(written_at(
+        errors.push(axiom.loc.point(
             unsupported("derived predicates (`:derived`)"),
-            axiom.loc,
             "a derived predicate",
         ));
     }
@@ -299,14 +289,13 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
         match &t.event {
             m::TimedEvent::Add(a) => p.add_timed(t.time, ground_atom(task, a), true),
             m::TimedEvent::Delete(a) => p.add_timed(t.time, ground_atom(task, a), false),
-            m::TimedEvent::Assign(..) => errors.push(written_at(
-                unsupported_with(
+            m::TimedEvent::Assign(..) => {
+                let refused = unsupported_with(
                     "numeric timed initial literals (`(at T (= (f …) v))`)",
                     "the executive does not track numeric values over time; state the change with a predicate, `(at T (p …))`",
-                ),
-                t.loc,
-                "a numeric timed literal",
-            )),
+                );
+                errors.push(t.loc.point(refused, "a numeric timed literal"));
+            }
         }
     }
     let n = Names {
@@ -321,14 +310,13 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
                     && g.deadline.is_some()
                     && !formula.is_positive_conjunction() =>
             {
-                errors.push(written_at(
-                    unsupported_with(
-                        &format!("a deadline on the hard goal {formula}, which has alternatives or negations"),
-                        "a hard goal's deadline is checked on the facts it needs; make the goal soft with a reward (`[100] - soft` keeps its deadline), or give the deadline to the atoms you want",
+                let refused = unsupported_with(
+                    &format!(
+                        "a deadline on the hard goal {formula}, which has alternatives or negations"
                     ),
-                    g.loc,
-                    "a hard goal with a deadline",
-                ));
+                    "a hard goal's deadline is checked on the facts it needs; make the goal soft with a reward (`[100] - soft` keeps its deadline), or give the deadline to the atoms you want",
+                );
+                errors.push(g.loc.point(refused, "a hard goal with a deadline"));
             }
             Ok(formula) => {
                 p.add_goal(Goal {
@@ -338,19 +326,16 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
                     source: GoalSource::Given,
                 });
             }
-            Err(e) => errors.push(written_at(e, g.loc, "in this goal")),
+            Err(e) => errors.push(g.loc.point(e, "in this goal")),
         }
     }
     for pref in &task.goals.preferences {
         if !pref.forall.is_empty() {
-            errors.push(written_at(
-                unsupported_with(
-                    "PDDL3 preferences under `forall` (one preference per binding)",
-                    "write the `forall` inside the preference, `(preference p (forall (?r - room) …))`, or give each object its own soft goal `(:goal … [reward] - soft)`",
-                ),
-                pref.loc,
-                "a preference under `forall`",
-            ));
+            let refused = unsupported_with(
+                "PDDL3 preferences under `forall` (one preference per binding)",
+                "write the `forall` inside the preference, `(preference p (forall (?r - room) …))`, or give each object its own soft goal `(:goal … [reward] - soft)`",
+            );
+            errors.push(pref.loc.point(refused, "a preference under `forall`"));
             continue;
         }
         match n.formula(&pref.condition, &changing) {
@@ -367,7 +352,7 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
                     source: GoalSource::Given,
                 });
             }
-            Err(e) => errors.push(written_at(e, pref.loc, "in this preference")),
+            Err(e) => errors.push(pref.loc.point(e, "in this preference")),
         }
     }
     for o in &task.open {
@@ -375,7 +360,7 @@ pub fn from_task(task: &m::Task) -> Result<(Domain, OpenProblem), Vec<Diagnostic
             Ok(q) => {
                 p.add_owqg(q);
             }
-            Err(e) => errors.push(written_at(e, o.loc, "in this open-world goal")),
+            Err(e) => errors.push(o.loc.point(e, "in this open-world goal")),
         }
     }
     if errors.is_empty() {
@@ -394,12 +379,11 @@ fn owqg(task: &m::Task, o: &m::OpenGoal) -> Result<Owqg, Diagnostic> {
     for g in &o.goals {
         let mut lits = Vec::new();
         n.literals(&g.condition, &mut lits, None)
-            .map_err(|e| written_at(e, g.loc, "a compound goal"))?;
+            .map_err(|e| g.loc.point(e, "a compound goal"))?;
         for (_, l) in lits {
             if !l.positive {
-                return Err(written_at(
+                return Err(g.loc.point(
                     unsupported_with("negative goals in an `:open` block", OPEN_GOALS_HELP),
-                    g.loc,
                     "a negative goal",
                 ));
             }

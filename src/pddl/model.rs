@@ -336,6 +336,16 @@ impl Loc {
     pub fn span(self) -> Option<Span> {
         self.0
     }
+
+    /// `d` pointing here with `label`, for a stage after lowering that
+    /// refuses the construct (when it was read from a file and `d` points
+    /// nowhere yet).
+    pub fn point(self, d: crate::diag::Diagnostic, label: &str) -> crate::diag::Diagnostic {
+        match self.0 {
+            Some(span) if d.primary_span().is_none() => d.with_primary(span, label),
+            _ => d,
+        }
+    }
 }
 
 impl PartialEq for Loc {
