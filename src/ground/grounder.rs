@@ -25,6 +25,7 @@
 
 use super::constraints::{Formula, GroundConstraint};
 use super::expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
+use super::nnf::{GroundLit, Nnf};
 use super::task::{
     Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
     GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
@@ -119,50 +120,8 @@ pub struct GroundStats {
     pub over_approximate: bool,
 }
 
-/// A simplified ground formula (negation normal form).
-#[derive(Clone, Debug, PartialEq)]
-enum Gf {
-    True,
-    False,
-    Lit(FactId, bool),
-    Num(NumCond),
-    And(Vec<Gf>),
-    Or(Vec<Gf>),
-}
-
-fn and(parts: Vec<Gf>) -> Gf {
-    let mut out = Vec::new();
-    for p in parts {
-        match p {
-            Gf::True => {}
-            Gf::False => return Gf::False,
-            Gf::And(inner) => out.extend(inner),
-            other => out.push(other),
-        }
-    }
-    match out.len() {
-        0 => Gf::True,
-        1 => out.pop().unwrap_or(Gf::True),
-        _ => Gf::And(out),
-    }
-}
-
-fn or(parts: Vec<Gf>) -> Gf {
-    let mut out = Vec::new();
-    for p in parts {
-        match p {
-            Gf::False => {}
-            Gf::True => return Gf::True,
-            Gf::Or(inner) => out.extend(inner),
-            other => out.push(other),
-        }
-    }
-    match out.len() {
-        0 => Gf::False,
-        1 => out.pop().unwrap_or(Gf::False),
-        _ => Gf::Or(out),
-    }
-}
+/// A simplified ground condition (negation normal form).
+type Gf = Nnf<GroundLit>;
 
 /// How fluent atoms are read while grounding a formula.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -568,7 +527,7 @@ impl<'t> Grounder<'t> {
                     }
                     if mode == Mode::Goal && positive && !holds {
                         let f = self.fact(g);
-                        return Gf::Lit(f, positive);
+                        return Gf::Lit(GroundLit::Fact(f, positive));
                     }
                     return if holds == positive {
                         Gf::True
@@ -591,7 +550,7 @@ impl<'t> Grounder<'t> {
                         }
                         if positive { Gf::False } else { Gf::True }
                     }
-                    _ => Gf::Lit(self.fact(g), positive),
+                    _ => Gf::Lit(GroundLit::Fact(self.fact(g), positive)),
                 }
             }
             C::Equal(x, y) => {
@@ -605,16 +564,16 @@ impl<'t> Grounder<'t> {
                     .iter()
                     .map(|p| self.cond(p, vars, b, mode, positive))
                     .collect();
-                if is_and { and(g) } else { or(g) }
+                if is_and { Gf::and(g) } else { Gf::or(g) }
             }
             C::Imply(x, y) => {
                 // x → y  ≡  ¬x ∨ y
                 let nx = self.cond(x, vars, b, mode, !positive);
                 let py = self.cond(y, vars, b, mode, positive);
                 if positive {
-                    or(vec![nx, py])
+                    Gf::or(vec![nx, py])
                 } else {
-                    and(vec![nx, py])
+                    Gf::and(vec![nx, py])
                 }
             }
             C::Forall(qs, inner) | C::Exists(qs, inner) => {
@@ -623,7 +582,11 @@ impl<'t> Grounder<'t> {
                 self.for_each_binding(qs, vars, b, &mut |g, b| {
                     parts.push(g.cond(inner, vars, b, mode, positive));
                 });
-                if is_and { and(parts) } else { or(parts) }
+                if is_and {
+                    Gf::and(parts)
+                } else {
+                    Gf::or(parts)
+                }
             }
             C::Compare(op, x, y) => {
                 let (x, y) = (self.expr(x, b), self.expr(y, b));
@@ -641,10 +604,11 @@ impl<'t> Grounder<'t> {
                             Gf::False
                         }
                     }
-                    _ if positive => Gf::Num(cond),
+                    _ if positive => num_lit(cond),
                     _ => negate_num(cond),
                 };
-                if mode == Mode::Relaxed && matches!(result, Gf::Num(_) | Gf::Or(_)) {
+                if mode == Mode::Relaxed && matches!(result, Gf::Lit(GroundLit::Num(_)) | Gf::Or(_))
+                {
                     Gf::True
                 } else {
                     result
@@ -724,49 +688,10 @@ impl<'t> Grounder<'t> {
         e.simplify()
     }
 
+    /// The condition's alternatives (see [`Nnf::conditions`]).
     fn dnf(&self, g: Gf) -> Result<Vec<Condition>, Diagnostic> {
-        let mut out = vec![Condition::default()];
-        match g {
-            Gf::False => return Ok(Vec::new()),
-            Gf::True => {}
-            Gf::Lit(f, true) => out[0].pos.push(f),
-            Gf::Lit(f, false) => out[0].neg.push(f),
-            Gf::Num(n) => out[0].num.push(n),
-            Gf::And(parts) => {
-                for p in parts {
-                    let alts = self.dnf(p)?;
-                    let mut next = Vec::new();
-                    for base in &out {
-                        for a in &alts {
-                            let mut c = base.clone();
-                            c.pos.extend(&a.pos);
-                            c.neg.extend(&a.neg);
-                            c.num.extend(a.num.iter().cloned());
-                            next.push(c);
-                        }
-                    }
-                    if next.len() > self.options.max_alternatives {
-                        return Err(self.too_many_alternatives());
-                    }
-                    out = next;
-                }
-            }
-            Gf::Or(parts) => {
-                out.clear();
-                for p in parts {
-                    out.extend(self.dnf(p)?);
-                }
-                if out.len() > self.options.max_alternatives {
-                    return Err(self.too_many_alternatives());
-                }
-            }
-        }
-        // A condition needing a fact and its negation never holds.
-        out.retain_mut(|c| {
-            c.normalize();
-            !c.pos.iter().any(|f| c.neg.binary_search(f).is_ok())
-        });
-        Ok(out)
+        g.conditions(self.options.max_alternatives)
+            .ok_or_else(|| self.too_many_alternatives())
     }
 
     fn too_many_alternatives(&self) -> Diagnostic {
@@ -1788,6 +1713,11 @@ fn compare(op: CompareOp) -> Cmp {
     }
 }
 
+/// The comparison as a literal.
+fn num_lit(c: NumCond) -> Gf {
+    Gf::Lit(GroundLit::Num(c))
+}
+
 fn negate_num(c: NumCond) -> Gf {
     let flip = |cmp| NumCond {
         cmp,
@@ -1795,11 +1725,11 @@ fn negate_num(c: NumCond) -> Gf {
         rhs: c.rhs.clone(),
     };
     match c.cmp {
-        Cmp::Lt => Gf::Num(flip(Cmp::Ge)),
-        Cmp::Le => Gf::Num(flip(Cmp::Gt)),
-        Cmp::Gt => Gf::Num(flip(Cmp::Le)),
-        Cmp::Ge => Gf::Num(flip(Cmp::Lt)),
-        Cmp::Eq => or(vec![Gf::Num(flip(Cmp::Lt)), Gf::Num(flip(Cmp::Gt))]),
+        Cmp::Lt => num_lit(flip(Cmp::Ge)),
+        Cmp::Le => num_lit(flip(Cmp::Gt)),
+        Cmp::Gt => num_lit(flip(Cmp::Le)),
+        Cmp::Ge => num_lit(flip(Cmp::Lt)),
+        Cmp::Eq => Gf::or(vec![num_lit(flip(Cmp::Lt)), num_lit(flip(Cmp::Gt))]),
     }
 }
 

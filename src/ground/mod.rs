@@ -19,6 +19,10 @@
 //!   ([`Reusable`]); [`extend`]`(previous: Reusable, task, &GroundOptions)`
 //!   continues that grounding for a task that adds objects and facts
 //!   (incremental grounding; from scratch, with the reason, otherwise).
+//! - [`Nnf`]`<L>`: a ground formula in negation normal form over literals
+//!   `L`, simplified as it is built, and its disjunctive normal form
+//!   ([`Nnf::alternatives`], [`Nnf::conditions`]); the grounder's conditions
+//!   and open-world goals (`owq`) are both one.
 
 pub mod constraints;
 mod dump;
@@ -27,6 +31,7 @@ pub mod expr;
 mod extend;
 pub mod grounder;
 mod mutex;
+pub mod nnf;
 mod relevance;
 mod task;
 mod tuples;
@@ -39,6 +44,7 @@ pub use extend::{Reusable, extend};
 pub use grounder::{GroundOptions, GroundStats, ground, ground_keeping};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
+pub use nnf::{GroundLit, Nnf, Resolved};
 pub use task::{
     ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
     GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,

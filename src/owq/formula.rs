@@ -15,6 +15,7 @@
 //! them only over functions no action changes (`distance`).
 
 use super::problem::{Binding, OpenProblem, Origin, Template, Term};
+use crate::ground::Nnf;
 use crate::pddl::model::{BinOp, CompareOp};
 use crate::world::Atom;
 use std::fmt;
@@ -57,21 +58,9 @@ pub enum GoalFormula {
 }
 
 /// A goal formula expanded over the problem's objects, in negation normal
-/// form: only literals on ground atoms remain (equalities and comparisons
-/// are decided during expansion).
-#[derive(Clone, Debug, PartialEq)]
-pub enum GroundGoal {
-    /// Holds whatever the state.
-    True,
-    /// Holds in no state.
-    False,
-    /// The atom holds (`true`) or does not (`false`).
-    Lit(Atom, bool),
-    /// All parts hold.
-    And(Vec<GroundGoal>),
-    /// Some part holds.
-    Or(Vec<GroundGoal>),
-}
+/// form: only literals on ground atoms remain (an atom that holds, `true`,
+/// or does not; equalities and comparisons are decided during expansion).
+pub type GroundGoal = Nnf<(Atom, bool)>;
 
 impl GoalFormula {
     /// The atomic goal `atom`.
@@ -119,7 +108,7 @@ impl GoalFormula {
     /// Whether the goal holds in the problem as it stands.
     pub fn holds(&self, problem: &OpenProblem) -> bool {
         self.expand(problem)
-            .eval(&|a: &Atom| problem.facts.contains(a))
+            .eval(&|(a, positive)| problem.facts.contains(a) == *positive)
     }
 
     /// The goal expanded over the problem's current objects (see the
@@ -138,7 +127,7 @@ impl GoalFormula {
         };
         match self {
             GoalFormula::Atom(t) => match t.instantiate(b) {
-                Some(a) => GroundGoal::Lit(a, positive),
+                Some(a) => GroundGoal::Lit((a, positive)),
                 None => constant(false),
             },
             GoalFormula::Equal(x, y) => {
@@ -270,222 +259,6 @@ impl GoalExpr {
     }
 }
 
-impl GroundGoal {
-    /// A conjunction, simplified (`True` parts dropped, a `False` part wins,
-    /// nested conjunctions flattened).
-    pub fn and(parts: Vec<GroundGoal>) -> GroundGoal {
-        let mut out = Vec::new();
-        for p in parts {
-            match p {
-                GroundGoal::True => {}
-                GroundGoal::False => return GroundGoal::False,
-                GroundGoal::And(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        match out.len() {
-            0 => GroundGoal::True,
-            1 => out.pop().unwrap_or(GroundGoal::True),
-            _ => GroundGoal::And(out),
-        }
-    }
-
-    /// A disjunction, simplified like [`GroundGoal::and`].
-    pub fn or(parts: Vec<GroundGoal>) -> GroundGoal {
-        let mut out = Vec::new();
-        for p in parts {
-            match p {
-                GroundGoal::False => {}
-                GroundGoal::True => return GroundGoal::True,
-                GroundGoal::Or(inner) => out.extend(inner),
-                other => out.push(other),
-            }
-        }
-        match out.len() {
-            0 => GroundGoal::False,
-            1 => out.pop().unwrap_or(GroundGoal::False),
-            _ => GroundGoal::Or(out),
-        }
-    }
-
-    /// Whether it holds when exactly the atoms `has` accepts are true.
-    pub fn eval(&self, has: &dyn Fn(&Atom) -> bool) -> bool {
-        match self {
-            GroundGoal::True => true,
-            GroundGoal::False => false,
-            GroundGoal::Lit(a, positive) => has(a) == *positive,
-            GroundGoal::And(ps) => ps.iter().all(|p| p.eval(has)),
-            GroundGoal::Or(ps) => ps.iter().any(|p| p.eval(has)),
-        }
-    }
-
-    /// Every literal, in order of appearance.
-    pub fn literals(&self) -> Vec<(&Atom, bool)> {
-        let mut out = Vec::new();
-        self.collect(&mut out);
-        out
-    }
-
-    fn collect<'a>(&'a self, out: &mut Vec<(&'a Atom, bool)>) {
-        match self {
-            GroundGoal::True | GroundGoal::False => {}
-            GroundGoal::Lit(a, p) => out.push((a, *p)),
-            GroundGoal::And(ps) | GroundGoal::Or(ps) => ps.iter().for_each(|p| p.collect(out)),
-        }
-    }
-
-    /// The goal with each literal replaced by what `resolve` makes of it
-    /// (a fact literal, or a constant when the literal is decided), then
-    /// simplified.
-    pub fn map_literals<L: Clone>(
-        &self,
-        resolve: &mut dyn FnMut(&Atom, bool) -> Resolved<L>,
-    ) -> Dnf<L> {
-        match self {
-            GroundGoal::True => Dnf::True,
-            GroundGoal::False => Dnf::False,
-            GroundGoal::Lit(a, p) => match resolve(a, *p) {
-                Resolved::Const(true) => Dnf::True,
-                Resolved::Const(false) => Dnf::False,
-                Resolved::Lit(l) => Dnf::Lit(l),
-            },
-            GroundGoal::And(ps) => Dnf::And(ps.iter().map(|p| p.map_literals(resolve)).collect()),
-            GroundGoal::Or(ps) => Dnf::Or(ps.iter().map(|p| p.map_literals(resolve)).collect()),
-        }
-    }
-}
-
-/// What a literal of a ground goal resolves to.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Resolved<L> {
-    /// It is decided.
-    Const(bool),
-    /// It stays a literal.
-    Lit(L),
-}
-
-/// A ground goal over resolved literals, before conversion to disjunctive
-/// normal form ([`Dnf::alternatives`]).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Dnf<L> {
-    /// True.
-    True,
-    /// False.
-    False,
-    /// A literal.
-    Lit(L),
-    /// Conjunction.
-    And(Vec<Dnf<L>>),
-    /// Disjunction.
-    Or(Vec<Dnf<L>>),
-}
-
-impl<L: Clone> Dnf<L> {
-    /// Decided parts propagated: `True`/`False` absorbed, nested
-    /// conjunctions and disjunctions flattened.
-    pub fn simplified(self) -> Dnf<L> {
-        match self {
-            Dnf::And(ps) => {
-                let mut out = Vec::new();
-                for p in ps.into_iter().map(Dnf::simplified) {
-                    match p {
-                        Dnf::True => {}
-                        Dnf::False => return Dnf::False,
-                        Dnf::And(inner) => out.extend(inner),
-                        other => out.push(other),
-                    }
-                }
-                match out.len() {
-                    0 => Dnf::True,
-                    1 => out.pop().unwrap_or(Dnf::True),
-                    _ => Dnf::And(out),
-                }
-            }
-            Dnf::Or(ps) => {
-                let mut out = Vec::new();
-                for p in ps.into_iter().map(Dnf::simplified) {
-                    match p {
-                        Dnf::False => {}
-                        Dnf::True => return Dnf::True,
-                        Dnf::Or(inner) => out.extend(inner),
-                        other => out.push(other),
-                    }
-                }
-                match out.len() {
-                    0 => Dnf::False,
-                    1 => out.pop().unwrap_or(Dnf::False),
-                    _ => Dnf::Or(out),
-                }
-            }
-            other => other,
-        }
-    }
-
-    /// Each literal replaced by what `resolve` makes of it (not simplified).
-    pub fn map<M: Clone>(&self, resolve: &mut dyn FnMut(&L) -> Resolved<M>) -> Dnf<M> {
-        match self {
-            Dnf::True => Dnf::True,
-            Dnf::False => Dnf::False,
-            Dnf::Lit(l) => match resolve(l) {
-                Resolved::Const(true) => Dnf::True,
-                Resolved::Const(false) => Dnf::False,
-                Resolved::Lit(m) => Dnf::Lit(m),
-            },
-            Dnf::And(ps) => Dnf::And(ps.iter().map(|p| p.map(resolve)).collect()),
-            Dnf::Or(ps) => Dnf::Or(ps.iter().map(|p| p.map(resolve)).collect()),
-        }
-    }
-
-    /// Calls `f` on every literal, in order of appearance.
-    pub fn for_each_literal(&self, f: &mut dyn FnMut(&L)) {
-        match self {
-            Dnf::True | Dnf::False => {}
-            Dnf::Lit(l) => f(l),
-            Dnf::And(ps) | Dnf::Or(ps) => ps.iter().for_each(|p| p.for_each_literal(f)),
-        }
-    }
-
-    /// The alternatives (conjunctions of literals) of the disjunctive normal
-    /// form; `None` when there would be more than `limit`. An empty list
-    /// never holds; an empty alternative always holds.
-    pub fn alternatives(&self, limit: usize) -> Option<Vec<Vec<L>>> {
-        match self {
-            Dnf::True => Some(vec![Vec::new()]),
-            Dnf::False => Some(Vec::new()),
-            Dnf::Lit(l) => Some(vec![vec![l.clone()]]),
-            Dnf::Or(ps) => {
-                let mut out = Vec::new();
-                for p in ps {
-                    out.extend(p.alternatives(limit)?);
-                    if out.len() > limit {
-                        return None;
-                    }
-                }
-                Some(out)
-            }
-            Dnf::And(ps) => {
-                let mut out = vec![Vec::new()];
-                for p in ps {
-                    let alts = p.alternatives(limit)?;
-                    let mut next = Vec::new();
-                    for base in &out {
-                        for a in &alts {
-                            let mut c = base.clone();
-                            c.extend(a.iter().cloned());
-                            next.push(c);
-                        }
-                    }
-                    if next.len() > limit {
-                        return None;
-                    }
-                    out = next;
-                }
-                Some(out)
-            }
-        }
-    }
-}
-
 impl fmt::Display for GoalExpr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -572,8 +345,8 @@ impl fmt::Display for GroundGoal {
         match self {
             GroundGoal::True => f.write_str("(and)"),
             GroundGoal::False => f.write_str("(or)"),
-            GroundGoal::Lit(a, true) => write!(f, "{a}"),
-            GroundGoal::Lit(a, false) => write!(f, "(not {a})"),
+            GroundGoal::Lit((a, true)) => write!(f, "{a}"),
+            GroundGoal::Lit((a, false)) => write!(f, "(not {a})"),
             GroundGoal::And(gs) => fmt_list(f, "and", gs),
             GroundGoal::Or(gs) => fmt_list(f, "or", gs),
         }
@@ -654,20 +427,5 @@ mod tests {
         let mut q = p.clone();
         q.add_fact(Atom::new("at", &["cindy", "r1"]));
         assert!(g.holds(&q));
-    }
-
-    #[test]
-    fn dnf_multiplies_out_and_respects_its_limit() {
-        let lit = |k: u32| Dnf::Lit(k);
-        let g = Dnf::And(vec![
-            Dnf::Or(vec![lit(1), lit(2)]),
-            Dnf::Or(vec![lit(3), lit(4)]),
-        ]);
-        assert_eq!(
-            g.alternatives(8),
-            Some(vec![vec![1, 3], vec![1, 4], vec![2, 3], vec![2, 4]])
-        );
-        assert_eq!(g.alternatives(3), None);
-        assert_eq!(Dnf::<u32>::False.alternatives(8), Some(Vec::new()));
     }
 }

@@ -33,13 +33,13 @@
 //! a deadline.
 
 use super::domain::Domain;
-use super::formula::{Dnf, Resolved};
 use super::problem::{Goal, GoalId, InstanceId, OpenProblem, Origin};
 use crate::diag::Diagnostic;
 use crate::ground::earliest_times;
 use crate::ground::{
     self, Condition, FactId, GoalDeadline, GroundOptions, GroundTask, Metric, MetricExpr, SoftGoal,
 };
+use crate::ground::{GroundLit, Nnf, Resolved};
 use crate::pddl::{self as m, Task, TypeId};
 use crate::world::{Atom, Command};
 use std::collections::{BTreeMap, BTreeSet};
@@ -445,19 +445,19 @@ impl Grounder {
             };
             let ground = g.formula.expand(problem);
             let reduced = ground
-                .map_literals(&mut |a, positive| {
+                .map(&mut |(a, positive)| {
                     if decided(a) {
-                        Resolved::Const(problem.facts.contains(a) == positive)
+                        Resolved::Const(problem.facts.contains(a) == *positive)
                     } else {
-                        Resolved::Lit((a.clone(), positive))
+                        Resolved::Lit((a.clone(), *positive))
                     }
                 })
                 .simplified();
-            if ground.eval(&|a: &Atom| problem.facts.contains(a)) {
+            if ground.eval(&|(a, positive)| problem.facts.contains(a) == *positive) {
                 excluded.insert(*id, Excluded::Holds);
             } else if g.deadline.is_some_and(|d| d <= problem.now) {
                 excluded.insert(*id, Excluded::DeadlinePassed);
-            } else if reduced == Dnf::False {
+            } else if reduced == Nnf::False {
                 excluded.insert(*id, Excluded::StaticFalse);
             } else {
                 goals.push(Candidate {
@@ -998,15 +998,13 @@ fn reach_any(task: &mut GroundTask, name: &str, alternatives: &[Condition]) -> C
 struct Candidate {
     id: GoalId,
     goal: Goal,
-    ground: Dnf<(Atom, bool)>,
+    ground: Nnf<(Atom, bool)>,
 }
 
 impl Candidate {
     /// The goal's literals.
     fn literals(&self) -> Vec<(Atom, bool)> {
-        let mut out = Vec::new();
-        self.ground.for_each_literal(&mut |l| out.push(l.clone()));
-        out
+        self.ground.literals().into_iter().cloned().collect()
     }
 
     /// The goal's alternatives over the task's facts: a literal without a
@@ -1022,25 +1020,16 @@ impl Candidate {
         let resolved = self
             .ground
             .map(&mut |(a, positive)| match facts.get(&a.to_string()) {
-                Some(&f) => Resolved::Lit((f, *positive)),
+                Some(&f) => Resolved::Lit(GroundLit::Fact(f, *positive)),
                 None => Resolved::Const(problem.facts.contains(a) == *positive),
             })
             .simplified();
-        let alts = resolved.alternatives(limit).ok_or_else(|| {
+        let alts = resolved.conditions(limit).ok_or_else(|| {
             format!("the goal has more than {limit} alternatives in disjunctive normal form")
         })?;
-        let mut out: Vec<Condition> = Vec::new();
-        for lits in alts {
-            let mut c = Condition::default();
-            for (f, positive) in lits {
-                if positive {
-                    c.pos.push(f);
-                } else {
-                    c.neg.push(f);
-                }
-            }
-            c.normalize();
-            if !c.pos.iter().any(|f| c.neg.binary_search(f).is_ok()) && !out.contains(&c) {
+        let mut out: Vec<Condition> = Vec::with_capacity(alts.len());
+        for c in alts {
+            if !out.contains(&c) {
                 out.push(c);
             }
         }
