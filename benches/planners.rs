@@ -245,10 +245,10 @@ fn run_engine(
     let mut note = String::new();
     let mut secs;
     match engine {
-        "cindy" | "cindy-anytime" | "cindy-base" | "cindy-polish" => {
+        "cindy" | "cindy-anytime" | "cindy-base" | "cindy-no-polish" => {
             let any = match engine {
                 "cindy-anytime" => "--anytime",
-                "cindy-polish" => "--polish",
+                "cindy-no-polish" => "--no-polish",
                 _ => "",
             };
             let bin = if engine == "cindy-base" {

@@ -197,7 +197,7 @@ fn polish_keeps_the_first_plan_or_a_shorter_valid_one() {
         "{polished} not shorter than {first}"
     );
     assert!(
-        polished_nodes <= 2 * first_nodes + planner::POLISH_EXTRA_NODES,
+        polished_nodes <= first_nodes + planner::polish_budget(first_nodes),
         "{polished_nodes} expansions for a first plan of {first_nodes}"
     );
 }

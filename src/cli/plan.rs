@@ -32,12 +32,12 @@ pub struct Args {
     /// improvement.
     #[arg(long)]
     anytime: bool,
-    /// Without --anytime: follow the first plan with a short search for a
-    /// shorter one (as many expansions again as the first plan took, plus
-    /// 1,000). Off by default: it shortens some first plans a lot but
-    /// slows the median first plan (benches/README.md, session 5).
+    /// Without --anytime: do not follow the first plan with a short
+    /// search for a shorter one (by default up to four times as many
+    /// expansions again as the first plan took, plus 150, at most 3,000;
+    /// it shortens some first plans a lot: benches/README.md, session 6).
     #[arg(long)]
-    polish: bool,
+    no_polish: bool,
     /// Evaluate successors eagerly (when generated) instead of lazily.
     #[arg(long)]
     eager: bool,
@@ -126,7 +126,7 @@ pub fn run(args: Args) -> u8 {
             nodes: args.nodes,
         },
         anytime: args.anytime,
-        polish: args.polish,
+        polish: !args.no_polish,
         evaluation: if args.eager {
             planner::search::Evaluation::Eager
         } else {

@@ -273,6 +273,21 @@ impl Relaxed {
         (goals_left == 0).then_some(latest)
     }
 
+    /// [`Relaxed::makespan_left`] from `s` when it is a lower bound on the
+    /// makespan of every plan from `s`: when no action's duration can
+    /// change (they are fixed by the task, see [`fixed_durations`]).
+    pub fn makespan_lower_bound(
+        &self,
+        task: &GroundTask,
+        s: &State,
+        goal: &[FactId],
+    ) -> Option<f64> {
+        if self.fixed_duration.iter().any(Option::is_none) {
+            return None;
+        }
+        self.makespan_left(task, s, goal)
+    }
+
     /// The relaxed plan estimate for reaching `goal` from `s`, or `None`
     /// when some goal fact is relaxed-unreachable (a dead end).
     pub fn evaluate(

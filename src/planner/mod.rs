@@ -62,10 +62,11 @@ pub struct PlanConfig {
     pub limits: Limits,
     /// Keep improving after the first plan until a limit is hit.
     pub anytime: bool,
-    /// Without `anytime`: after the first plan, spend as many expansions
-    /// again (plus [`POLISH_EXTRA_NODES`]) on searches for a shorter one
-    /// (see [`polish`]). Off by default (`cindy plan --polish`): it costs
-    /// time to the first plan.
+    /// Without `anytime`: after the first plan, spend a few expansions
+    /// ([`polish_budget`]) on searches for a shorter one (see [`polish`]).
+    /// `cindy plan` turns it on unless `--no-polish`; off in `default()`,
+    /// which the replanning loops (executive, owq) use, where every
+    /// millisecond of a replan is a pause of the robot.
     pub polish: bool,
     /// Lazy or eager evaluation of successors.
     pub evaluation: search::Evaluation,
@@ -460,31 +461,76 @@ fn plan_hard(
     first
 }
 
-/// Expansions a polished first plan may spend beyond as many as the first
-/// search took (small problems find their first plan in a few dozen).
-pub const POLISH_EXTRA_NODES: u64 = 1_000;
+/// The polish's expansion budget beyond the first search's `first`
+/// expansions: [`POLISH_FACTOR`] times as many again plus
+/// [`POLISH_BASE`], at most [`POLISH_MAX`]. Measured on the 79 solved
+/// temporal problems (session 6, callgrind and a sweep): every shorter
+/// plan the polish found came from its first bounded search that expanded
+/// anything, after 25–51 (parcprinter p01–p02), 265 (driverlog-time p03,
+/// first plan 32), 978 (elevators p01, 270) and 2,335 (floortile p03,
+/// 2,148) expansions, so the budget grows with the first search; a fixed
+/// 1,000 (session 5) cost 10–30 ms on the many problems whose first plan
+/// takes a few dozen expansions and that the polish cannot shorten.
+pub fn polish_budget(first: u64) -> u64 {
+    first
+        .saturating_mul(POLISH_FACTOR)
+        .saturating_add(POLISH_BASE)
+        .min(POLISH_MAX)
+}
+
+/// See [`polish_budget`].
+pub const POLISH_FACTOR: u64 = 4;
+/// See [`polish_budget`].
+pub const POLISH_BASE: u64 = 150;
+/// See [`polish_budget`].
+pub const POLISH_MAX: u64 = 3_000;
+
+/// The polish is skipped when the first plan is within this fraction of
+/// the temporal relaxed lower bound on the makespan (crewplanning,
+/// driverlog p01, pegsol p01, …): too little to gain for the search.
+const POLISH_MIN_GAIN: f64 = 0.02;
 
 /// A short anytime improvement after the first plan, bounded by
-/// expansions (so that the plan does not depend on the machine's load):
-/// the bounded searches of [`improve_makespan`] aim a quarter below the
-/// incumbent and prune by the makespan estimate, so they find much shorter
-/// plans in few expansions when there are any. On the temporal track
-/// (session 5) this shortened driverlog-time p03 202 → 173, elevators p01
-/// 146 → 122, parcprinter p01 84,040 → 69,010, p02 96,039 → 84,040 and
-/// p05 144,037 → 124,038; 250 extra expansions were too few for most of
-/// them, 1,000 found all. It adds 20–30 ms to most small problems, which
-/// took the median first-plan time ratio against kairos from 0.76 to 1.02
-/// (benches/README.md), hence off by default.
+/// expansions ([`polish_budget`], so that the plan does not depend on the
+/// machine's load): the bounded searches of [`improve_makespan`] aim a
+/// quarter below the incumbent and prune by the makespan estimate, so they
+/// find much shorter plans in few expansions when there are any. It stops
+/// at the first bounded search that expands states and finds nothing
+/// (each later one aims lower or searches differently, and none of them
+/// found a shorter plan on the temporal track), and is skipped when the
+/// first plan is already close to the lower bound ([`POLISH_MIN_GAIN`]).
+/// On the temporal track (session 6) it shortens driverlog-time p03
+/// 202 → 173, elevators p01 146 → 122, floortile p03 35 → 24 and
+/// parcprinter p01, p02 and p05 (84,040 → 69,010, 96,039 → 84,040,
+/// 144,037 → 124,038).
 fn polish(driver: &mut Driver<'_>, goal: &Condition, on_improve: &mut dyn FnMut(&FoundPlan)) {
-    if !driver.dynamics.task.is_temporal() {
+    if !driver.dynamics.task.is_temporal() || little_to_gain(driver, goal) {
         return;
     }
     let saved = driver.limits.nodes;
     let spent = driver.stats.expanded;
-    let cap = spent.saturating_add(spent + POLISH_EXTRA_NODES);
+    let cap = spent.saturating_add(polish_budget(spent));
     driver.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
-    improve_makespan(driver, goal, on_improve);
+    improve(driver, goal, true, on_improve);
     driver.limits.nodes = saved;
+}
+
+/// Whether the best plan's makespan is within [`POLISH_MIN_GAIN`] of the
+/// temporal relaxed lower bound from the initial state (when durations
+/// are fixed, so that it is one: [`Relaxed::makespan_lower_bound`]).
+fn little_to_gain(driver: &Driver<'_>, goal: &Condition) -> bool {
+    let task = driver.dynamics.task;
+    let Some(best) = driver.best.as_ref().map(|b| b.value.makespan) else {
+        return true;
+    };
+    let mut facts = goal.pos.clone();
+    facts.extend(task.goal_deadlines.iter().map(|d| d.fact));
+    facts.sort();
+    facts.dedup();
+    driver
+        .relaxed
+        .makespan_lower_bound(task, &driver.dynamics.initial(), &facts)
+        .is_some_and(|lb| best <= lb * (1.0 + POLISH_MIN_GAIN) + 1e-6)
 }
 
 /// The search configurations anytime improvement cycles through: one
@@ -528,6 +574,18 @@ fn improve_makespan(
     goal: &Condition,
     on_improve: &mut dyn FnMut(&FoundPlan),
 ) -> StopReason {
+    improve(driver, goal, false, on_improve)
+}
+
+/// [`improve_makespan`]; with `first_miss_ends`, it also stops at the
+/// first search that expands states without finding a shorter plan (the
+/// polish: [`polish`]).
+fn improve(
+    driver: &mut Driver<'_>,
+    goal: &Condition,
+    first_miss_ends: bool,
+    on_improve: &mut dyn FnMut(&FoundPlan),
+) -> StopReason {
     if !driver.dynamics.task.is_temporal() {
         return StopReason::Solved;
     }
@@ -557,6 +615,7 @@ fn improve_makespan(
         } else {
             (b, IMPROVER_SHARE)
         };
+        let expanded = driver.stats.expanded;
         let stop = driver.run(goal, Some(aim), share, on_improve);
         if stop.is_limit() {
             break stop;
@@ -565,6 +624,9 @@ fn improve_makespan(
             bound = Some(raw);
             exhausted_in_a_row = 0;
             continue;
+        }
+        if first_miss_ends && driver.stats.expanded > expanded {
+            break StopReason::Exhausted;
         }
         if cut >= MIN_CUT {
             cut /= 2.0;
