@@ -129,3 +129,33 @@ fn plan_warns_that_hard_constraints_are_checked_not_enforced() {
     assert!(json.trim_start().starts_with('{'), "{json}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `cindy plan` polishes its first plan unless `--no-polish`: on
+/// driverlog-time p03 the polished plan is shorter (173 against 202 on the
+/// 2026-12-21 build) and both validate.
+#[test]
+fn plan_polishes_by_default_and_no_polish_turns_it_off() {
+    let dir = ["../shared/benchmarks/ipc", "/work/shared/benchmarks/ipc"]
+        .iter()
+        .map(|d| PathBuf::from(d).join("temporal/driverlog-time-2002"))
+        .find(|d| d.exists())
+        .expect("the IPC benchmarks");
+    let (d, p) = (dir.join("domain.pddl"), dir.join("p03.pddl"));
+    let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
+    let makespan = |extra: &[&str]| {
+        let mut args = vec!["plan", &d, &p, "--format", "json"];
+        args.extend_from_slice(extra);
+        let (code, json, stderr) = cindy(&args);
+        assert_eq!(code, 0, "{stderr}");
+        let v: serde_json::Value = serde_json::from_str(&json).expect("json");
+        v["outcome"]["best"]["value"]["makespan"]
+            .as_f64()
+            .expect("a makespan")
+    };
+    let polished = makespan(&[]);
+    let first = makespan(&["--no-polish"]);
+    assert!(
+        polished < first - 1.0,
+        "{polished} not shorter than {first}"
+    );
+}

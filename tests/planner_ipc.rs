@@ -272,3 +272,54 @@ fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
     assert!(sequential_plans >= 3, "{sequential_plans} sequential plans");
     assert!(compressed_plans >= 6, "{compressed_plans} compressed plans");
 }
+
+/// The temporal relaxed lower bound the polish is skipped by
+/// (`Relaxed::makespan_lower_bound`) is at most the makespan of every plan
+/// found, polished or not, on problems where it is tight (crewplanning,
+/// pegsol p01) and where it is loose; and where it is tight the polish is
+/// skipped: no expansions beyond the first search's.
+#[test]
+fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
+    use cindy::planner::{heuristic::Relaxed, state::Dynamics};
+    let problems = [
+        ("crewplanning-2008", "p01", true),
+        ("pegsol-2008", "p01", true),
+        ("driverlog-time-2002", "p03", false),
+        ("elevators-2008", "p01", false),
+        ("parcprinter-2008", "p01", false),
+        ("rovers-simpletime-2002", "p02", false),
+    ];
+    for (domain, problem, tight) in problems {
+        let task = ipc_task("temporal", domain, problem);
+        let mut goal = task.goal.pos.clone();
+        goal.sort();
+        goal.dedup();
+        let init = Dynamics::new(&task).initial();
+        let bound = Relaxed::new(&task)
+            .makespan_lower_bound(&task, &init, &goal)
+            .unwrap_or_else(|| panic!("{domain} {problem}: durations are fixed"));
+        let run = |polish| {
+            let config = PlanConfig {
+                limits: clock_free(),
+                polish,
+                ..PlanConfig::default()
+            };
+            let out = planner::plan(&task, &config);
+            let best = out.best.expect("solved");
+            let v = planner::validate(&task, &best.plan.steps).expect("every plan validates");
+            (v.makespan, out.stats.expanded)
+        };
+        let (first, first_nodes) = run(false);
+        let (polished, polished_nodes) = run(true);
+        assert!(polished <= first + 1e-9, "{domain} {problem}");
+        assert!(
+            bound <= polished + 1e-6,
+            "{domain} {problem}: bound {bound} above a valid plan's {polished}"
+        );
+        assert_eq!(
+            tight,
+            polished_nodes == first_nodes,
+            "{domain} {problem}: bound {bound}, first plan {first}"
+        );
+    }
+}
