@@ -22,6 +22,7 @@
 
 mod facts;
 pub mod heuristic;
+pub mod landmarks;
 pub mod limits;
 mod mutex;
 pub mod plan;
