@@ -272,3 +272,71 @@ fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
     assert!(sequential_plans >= 3, "{sequential_plans} sequential plans");
     assert!(compressed_plans >= 6, "{compressed_plans} compressed plans");
 }
+
+/// The sequential search with landmarks (the phase after the plain
+/// sequential search, see `PLAIN_SEQUENTIAL_NODES`) on its own: on small
+/// IPC problems it finds plans within a node budget, and every plan
+/// validates. The landmarks include every hard goal and stay within the
+/// generation budget.
+#[test]
+fn the_landmark_search_finds_valid_sequential_plans() {
+    use cindy::planner::heuristic::Relaxed;
+    use cindy::planner::landmarks::{LandmarkLimits, generate};
+    use cindy::planner::search::{Evaluation, Guidance, Query, SearchStats, search};
+    use cindy::planner::state::{Dynamics, Step};
+    for (domain, problem) in [
+        ("sokoban-2008", "p01"),
+        ("depots-simpletime-2002", "p01"),
+        ("zenotravel-time-2002", "p01"),
+        ("crewplanning-2008", "p01"),
+    ] {
+        let task = ipc_task("temporal", domain, problem);
+        let graph = generate(&task, &LandmarkLimits::default());
+        assert!(!graph.report.truncated, "{domain} {problem}");
+        for g in &task.goal.pos {
+            assert!(
+                graph.landmarks.iter().any(|l| l.goal && l.facts == [*g]),
+                "{domain} {problem}: goal {} is a landmark",
+                task.fact_name(*g)
+            );
+        }
+        let dynamics = Dynamics::new(&task);
+        let relaxed = Relaxed::new(&task);
+        let query = Query {
+            evaluation: Evaluation::Lazy,
+            concurrent: false,
+            goal: &task.goal,
+            makespan_bound: None,
+            deadline: None,
+            memory_bytes: Some(1 << 30),
+            nodes: Some(20_000),
+            guidance: Guidance::Makespan,
+            landmarks: Some(&graph),
+        };
+        let mut stats = SearchStats::default();
+        let (found, stop) = search(&dynamics, &relaxed, &query, &mut stats);
+        let found = found.unwrap_or_else(|| panic!("{domain} {problem}: {stop}"));
+        let steps: Vec<planner::PlanStep> = found
+            .steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Start {
+                    action,
+                    time,
+                    duration,
+                } => {
+                    let a = task.action(*action);
+                    (!a.artificial).then(|| planner::PlanStep {
+                        time: *time,
+                        name: a.name.clone(),
+                        duration: a.duration.as_ref().map(|_| *duration),
+                        action: Some(*action),
+                    })
+                }
+                Step::Advance => None,
+            })
+            .collect();
+        planner::validate(&task, &steps)
+            .unwrap_or_else(|e| panic!("{domain} {problem}: invalid plan: {e:?}"));
+    }
+}

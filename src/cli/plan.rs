@@ -87,6 +87,16 @@ fn print_human_end(outcome: &PlanOutcome) {
     for r in &outcome.unsolvable_reasons {
         println!("; unsolvable: {r}");
     }
+    if let Some(l) = &outcome.landmarks {
+        println!(
+            "; landmarks: {} ({} disjunctive), {} orderings, generated in {:.3} s{}",
+            l.landmarks,
+            l.disjunctive,
+            l.orderings,
+            l.seconds,
+            if l.truncated { ", budget reached" } else { "" }
+        );
+    }
     match &outcome.best {
         Some(_) => println!(
             "; stopped: {} after {:.3} s ({} plan(s) found)",

@@ -210,6 +210,7 @@ fn refused_outcome(refused: &crate::diag::Diagnostic) -> PlanOutcome {
         unsolvable_reasons: vec![refused.message.clone()],
         skipped: Vec::new(),
         stats: Default::default(),
+        landmarks: None,
         seconds: 0.0,
     }
 }

@@ -56,6 +56,15 @@ use std::time::{Duration, Instant};
 /// first plans fell from 17.5 s to 8.4 s (the longest 6.6 s → 1.9 s).
 const FIRST_PHASE_NODES: u64 = 10_000;
 
+/// Expansions the sequential search without landmarks gets before the
+/// one with landmarks runs. Measured on the temporal track (session 6):
+/// every plan the plain sequential search found took under 10,000
+/// expansions except sokoban p03's (50,568), and the landmark search,
+/// run in its place, found worse plans on depots p04 (makespan 41 → 115)
+/// and took 4.5 times the expansions on depots p05 (9,602 → 43,893); it
+/// is what solves sokoban p02, and shortens sokoban p03 (45 → 38).
+const PLAIN_SEQUENTIAL_NODES: u64 = 20_000;
+
 /// How to plan.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanConfig {
@@ -103,6 +112,9 @@ pub struct PlanOutcome {
     pub skipped: Vec<SkippedGoal>,
     /// Search counters over all searches.
     pub stats: SearchStats,
+    /// What landmark generation found, when a search used landmarks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landmarks: Option<landmarks::GenerationReport>,
     /// Total time spent.
     pub seconds: f64,
 }
@@ -133,20 +145,44 @@ struct Driver<'t> {
     stats: SearchStats,
     best: Option<FoundPlan>,
     improvements: Vec<FoundPlan>,
+    /// The task's landmarks, generated when a search first asks for them.
+    landmarks: Option<std::rc::Rc<landmarks::LandmarkGraph>>,
+    /// Whether the next searches use the landmark count.
+    with_landmarks: bool,
 }
 
 impl Driver<'_> {
+    /// The landmarks for the searches that use them: only for hard goals
+    /// (the graph is the task's hard goals'), generated once.
+    fn landmarks_for(&mut self, goal: &Condition) -> Option<std::rc::Rc<landmarks::LandmarkGraph>> {
+        let task = self.dynamics.task;
+        if !self.with_landmarks || !task.soft_goals.is_empty() || goal != &task.goal {
+            return None;
+        }
+        if self.landmarks.is_none() {
+            let limits = landmarks::LandmarkLimits {
+                deadline: self.deadline,
+                ..landmarks::LandmarkLimits::default()
+            };
+            let graph = landmarks::generate(task, &limits);
+            self.landmarks = Some(std::rc::Rc::new(graph));
+        }
+        self.landmarks.clone()
+    }
+
     fn remaining(&self) -> Option<Duration> {
         self.deadline
             .map(|d| d.saturating_duration_since(Instant::now()))
     }
 
     /// Searches for `goal` with a share of the remaining time: a
-    /// concurrent search first; if it finds nothing in 30% of the share, a
-    /// sequential one (much smaller space; its plan is compressed by the
-    /// scheduler) for half of what is left; then concurrent again, with the
-    /// other evaluation (eager after lazy, lazy after eager). Bounded
-    /// (anytime) searches are concurrent only.
+    /// concurrent search first; if it finds nothing in 30% of the share
+    /// (or [`FIRST_PHASE_NODES`]), a sequential one (much smaller space;
+    /// its plan is compressed by the scheduler) for
+    /// [`PLAIN_SEQUENTIAL_NODES`], then a sequential one with landmarks
+    /// for half of what is left; then concurrent again, with the other
+    /// evaluation (eager after lazy, lazy after eager). Bounded (anytime)
+    /// searches are concurrent only.
     fn run(
         &mut self,
         goal: &Condition,
@@ -166,11 +202,26 @@ impl Driver<'_> {
             now + end.saturating_duration_since(now).mul_f64(f)
         };
         let (stop, found) =
-            self.run_one_capped(goal, Some(part(0.3)), FIRST_PHASE_NODES, on_improve);
+            self.run_one_capped(goal, Some(part(0.3)), (FIRST_PHASE_NODES, true), on_improve);
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
             return stop;
         }
+        let (stop, found) = self.run_one_capped(
+            goal,
+            Some(part(0.2)),
+            (PLAIN_SEQUENTIAL_NODES, false),
+            on_improve,
+        );
+        if found || stop.is_limit() && stop != StopReason::TimeLimit {
+            return stop;
+        }
+        // Then the sequential search counts landmarks alongside the
+        // relaxed plan (LAMA's alternation): it solves sokoban p02, which
+        // the relaxed plan with novelty alone did not in 60 s (290,000
+        // expansions).
+        self.with_landmarks = true;
         let (stop, found) = self.run_one(goal, None, Some(part(0.5)), false, on_improve);
+        self.with_landmarks = false;
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
             return stop;
         }
@@ -187,18 +238,18 @@ impl Driver<'_> {
         stop
     }
 
-    /// A concurrent search that also stops after `cap` expansions.
+    /// A search (concurrent or not) that also stops after `cap` expansions.
     fn run_one_capped(
         &mut self,
         goal: &Condition,
         deadline: Option<Instant>,
-        cap: u64,
+        (cap, concurrent): (u64, bool),
         on_improve: &mut dyn FnMut(&FoundPlan),
     ) -> (StopReason, bool) {
         let saved = self.limits.nodes;
         let cap = self.stats.expanded.saturating_add(cap);
         self.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
-        let (stop, found) = self.run_one(goal, None, deadline, true, on_improve);
+        let (stop, found) = self.run_one(goal, None, deadline, concurrent, on_improve);
         self.limits.nodes = saved;
         let own_cap =
             stop == StopReason::NodeLimit && saved.is_none_or(|n| self.stats.expanded < n);
@@ -219,15 +270,20 @@ impl Driver<'_> {
             .limits
             .nodes
             .map(|n| n.saturating_sub(self.stats.expanded));
+        let evaluation = self.evaluation;
+        let guidance = self.guidance;
+        let memory_bytes = self.limits.memory_bytes;
+        let landmarks = self.landmarks_for(goal);
         let query = search::Query {
-            evaluation: self.evaluation,
+            evaluation,
             concurrent,
             goal,
             makespan_bound: bound,
             deadline,
-            memory_bytes: self.limits.memory_bytes,
+            memory_bytes,
             nodes,
-            guidance: self.guidance,
+            guidance,
+            landmarks: landmarks.as_deref(),
         };
         let mut stats = SearchStats::default();
         let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
@@ -395,6 +451,8 @@ pub fn plan_with(
         stats: SearchStats::default(),
         best: None,
         improvements: Vec::new(),
+        landmarks: None,
+        with_landmarks: false,
     };
     let init = driver.dynamics.initial();
     let mut hard: Vec<_> = task.goal.pos.clone();
@@ -407,6 +465,7 @@ pub fn plan_with(
         unsolvable_reasons: reasons,
         skipped,
         stats: driver.stats,
+        landmarks: driver.landmarks.as_ref().map(|g| g.report),
         seconds: started.elapsed().as_secs_f64(),
     };
     if !unreachable.is_empty() {

@@ -10,6 +10,7 @@
 //! that cannot beat a plan already found (anytime improvement).
 
 use super::heuristic::{CostModel, Relaxed};
+use super::landmarks::{Accepted, LandmarkCount, LandmarkGraph};
 use super::limits::StopReason;
 use super::state::{Dynamics, EPSILON, State, Step};
 use crate::ground::{ActionId, Condition, FactId};
@@ -89,6 +90,12 @@ pub struct Query<'a> {
     /// Tie-breaking (and pruning under a bound) among equal relaxed-plan
     /// lengths.
     pub guidance: Guidance,
+    /// Landmarks for a landmark-count heuristic alongside the relaxed
+    /// plan (lazy search only): LAMA's alternation of four open lists
+    /// (relaxed-plan length and landmark count, each with a preferred
+    /// list; successors reached by a helpful or a landmark-preferred action
+    /// go into both preferred lists) instead of the type-based queue.
+    pub landmarks: Option<&'a LandmarkGraph>,
 }
 
 /// The result of one search.
@@ -104,6 +111,8 @@ struct Node {
     parent: u32,
     step: Step,
     depth: u32,
+    /// Landmarks accepted on the path here (searches with landmarks).
+    accepted: Option<Accepted>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -345,34 +354,47 @@ pub fn search(
     }
     let order = Order::of(query);
     let mut novelty = Novelty::new(task.facts.len());
+    let count = query.landmarks.map(LandmarkCount::new);
+    // With landmarks the four alternating lists do the exploring: on
+    // sokoban p02 the type-based queue on top of them (taken every third
+    // turn once stalled) lost the plan found without it in 136,000
+    // expansions (unsolved at 300,000).
+    let types_on = count.is_none();
+    let accepted0 = count.as_ref().map(|c| c.initial(&root));
     let mut nodes = vec![Node {
         state: root,
         parent: u32::MAX,
         step: Step::Advance,
         depth: 0,
+        accepted: None,
     }];
-    let mut open = LazyOpen {
-        regular: BinaryHeap::new(),
-        preferred: BinaryHeap::new(),
-        types: TypeQueue::new(),
-        counter: 0,
-    };
+    let mut open = LazyOpen::new(count.is_some());
     let mut best_h = h0.value;
     let mut progress_at = 0u64;
     let mut boost = 1000i64;
     let nov0 = novelty.rank(&nodes[0].state, key_of(h0.value));
+    let startable0 = startable(dynamics, &nodes[0].state);
+    let lm0 = count
+        .as_ref()
+        .zip(accepted0.as_ref())
+        .map(|(c, acc)| c.evaluate(&nodes[0].state, acc, startable0.iter().copied()));
+    let mut best_lm = lm0.as_ref().map_or(0, |e| e.value);
     push_successors(
         dynamics,
         &order,
         (0, 0),
         &nodes[0].state,
+        &startable0,
         (h0.value, nov0, t0),
+        lm0.as_ref().map(|e| (e.value, e.preferred.as_slice())),
         &h0.helpful,
         h0.needs_pending_end,
         &mut open,
         stats,
     );
-    let node_bytes = estimated_node_bytes(&nodes[0]);
+    nodes[0].accepted = accepted0;
+    let node_bytes = estimated_node_bytes(&nodes[0])
+        + nodes[0].accepted.as_ref().map_or(0, |a| 16 + 8 * a.len());
     let mut turn = 0u64;
     loop {
         turn += 1;
@@ -380,7 +402,7 @@ pub fn search(
         if let Some(stop) = limit_hit(query, turn, used, stats) {
             return (None, stop);
         }
-        let stalled = stats.expanded - progress_at >= STALL_EXPANSIONS;
+        let stalled = types_on && stats.expanded - progress_at >= STALL_EXPANSIONS;
         let entry = open.pop(&mut boost, turn, stalled);
         let Some((parent, op)) = entry else {
             return (None, StopReason::Exhausted);
@@ -408,6 +430,7 @@ pub fn search(
                 parent,
                 step,
                 depth,
+                accepted: None,
             });
             return (Some(extract(nodes, id)), StopReason::Solved);
         }
@@ -420,10 +443,27 @@ pub fn search(
             stats.dead_ends += 1;
             continue;
         };
+        let starts = startable(dynamics, &state);
+        let accepted = count
+            .as_ref()
+            .zip(parent_node.accepted.as_ref())
+            .map(|(c, acc)| c.progress(acc, &state));
+        let lm = count
+            .as_ref()
+            .zip(accepted.as_ref())
+            .map(|(c, acc)| c.evaluate(&state, acc, starts.iter().copied()));
         if est.value < best_h {
             best_h = est.value;
             boost += 1000;
             progress_at = stats.expanded;
+            open.boost_preferred();
+        }
+        if let Some(e) = &lm
+            && e.value < best_lm
+        {
+            best_lm = e.value;
+            progress_at = stats.expanded;
+            open.boost_preferred();
         }
         let nov = if order.novelty_first {
             novelty.rank(&state, key_of(est.value))
@@ -435,7 +475,9 @@ pub fn search(
             &order,
             (id, depth),
             &state,
+            &starts,
             (est.value, nov, t),
+            lm.as_ref().map(|e| (e.value, e.preferred.as_slice())),
             &est.helpful,
             est.needs_pending_end,
             &mut open,
@@ -446,26 +488,71 @@ pub fn search(
             parent,
             step,
             depth,
+            accepted,
         });
     }
 }
 
+/// The actions that may start in `state` as far as facts go.
+fn startable(dynamics: &Dynamics<'_>, state: &State) -> Vec<ActionId> {
+    (0..dynamics.task.actions.len())
+        .map(|i| ActionId(i as u32))
+        .filter(|&a| dynamics.may_start(state, a))
+        .collect()
+}
+
 /// The open lists of the lazy search: regular, preferred (helpful
-/// actions), and type-based exploration (used only while stalled).
+/// actions), and type-based exploration (used only while stalled); with
+/// landmarks also a regular and a preferred list ordered by the landmark
+/// count.
 struct LazyOpen {
     regular: Queue,
     preferred: Queue,
+    lm_regular: Queue,
+    lm_preferred: Queue,
     types: TypeQueue<(u32, Op)>,
     counter: u64,
+    /// With landmarks: Fast Downward's alternation priorities of regular,
+    /// preferred, landmark regular and landmark preferred (the lowest
+    /// non-empty list is taken and pays 1; progress lowers the preferred
+    /// lists' priorities by 1,000).
+    priority: Option<[i64; 4]>,
 }
 
 impl LazyOpen {
+    fn new(landmarks: bool) -> LazyOpen {
+        LazyOpen {
+            regular: BinaryHeap::new(),
+            preferred: BinaryHeap::new(),
+            lm_regular: BinaryHeap::new(),
+            lm_preferred: BinaryHeap::new(),
+            types: TypeQueue::new(),
+            counter: 0,
+            priority: landmarks.then_some([0; 4]),
+        }
+    }
+
     fn len(&self) -> usize {
-        self.regular.len() + self.preferred.len() + self.types.len
+        self.regular.len()
+            + self.preferred.len()
+            + self.lm_regular.len()
+            + self.lm_preferred.len()
+            + self.types.len
+    }
+
+    /// After progress (a better value of either heuristic): the preferred
+    /// lists come first for a while (with landmarks; without, the caller's
+    /// boost counter does it).
+    fn boost_preferred(&mut self) {
+        if let Some(p) = &mut self.priority {
+            p[1] -= 1000;
+            p[3] -= 1000;
+        }
     }
 
     /// While `stalled`, every third turn from the type-based queue; else
-    /// as [`pop_alternating`].
+    /// with landmarks by the alternation priorities, without as
+    /// [`pop_alternating`].
     fn pop(&mut self, boost: &mut i64, turn: u64, stalled: bool) -> Option<(u32, Op)> {
         if stalled
             && turn % 3 == 2
@@ -473,16 +560,44 @@ impl LazyOpen {
         {
             return Some(e);
         }
-        pop_alternating(&mut self.preferred, &mut self.regular, boost, turn)
-            .map(|Reverse((_, p, op))| (p, op))
+        let Some(priority) = &mut self.priority else {
+            return pop_alternating(&mut self.preferred, &mut self.regular, boost, turn)
+                .map(|Reverse((_, p, op))| (p, op));
+        };
+        let queues = [
+            &mut self.regular,
+            &mut self.preferred,
+            &mut self.lm_regular,
+            &mut self.lm_preferred,
+        ];
+        let pick = (0..4)
+            .filter(|&i| !queues[i].is_empty())
+            .min_by_key(|&i| priority[i])?;
+        priority[pick] += 1;
+        queues[pick].pop().map(|Reverse((_, p, op))| (p, op))
     }
 
-    fn push(&mut self, order: Prio, kind: (u64, u32), parent: u32, op: Op, preferred: bool) {
-        let entry = Reverse((order, parent, op));
+    fn push(
+        &mut self,
+        order: (Prio, Option<Prio>),
+        kind: (u64, u32),
+        parent: u32,
+        op: Op,
+        preferred: bool,
+    ) {
+        let (ff, lm) = order;
+        let entry = Reverse((ff, parent, op));
         if preferred {
             self.preferred.push(entry);
         }
         self.regular.push(entry);
+        if let Some(lm) = lm {
+            let entry = Reverse((lm, parent, op));
+            if preferred {
+                self.lm_preferred.push(entry);
+            }
+            self.lm_regular.push(entry);
+        }
         self.types.push(kind, (parent, op));
     }
 }
@@ -535,6 +650,7 @@ fn eager(
         parent: u32::MAX,
         step: Step::Advance,
         depth: 0,
+        accepted: None,
     }];
     let mut helpful_of = vec![(h0.helpful, h0.needs_pending_end)];
     type Q = BinaryHeap<Reverse<(Prio, u32)>>;
@@ -599,6 +715,7 @@ fn eager(
                     parent: id,
                     step,
                     depth,
+                    accepted: None,
                 });
                 return (Some(extract(nodes, child_id)), StopReason::Solved);
             }
@@ -638,6 +755,7 @@ fn eager(
                 parent: id,
                 step,
                 depth,
+                accepted: None,
             });
             helpful_of.push((est.helpful, est.needs_pending_end));
         }
@@ -650,7 +768,9 @@ fn push_successors(
     order: &Order,
     (id, depth): (u32, u32),
     state: &State,
+    startable: &[ActionId],
     (h, nov, time): (f64, u64, Option<f64>),
+    landmarks: Option<(u64, &[ActionId])>,
     helpful: &[ActionId],
     needs_end: bool,
     open: &mut LazyOpen,
@@ -672,22 +792,30 @@ fn push_successors(
         })
     };
     let kind = (key, depth + 1);
-    for i in 0..task.actions.len() {
-        let aid = ActionId(i as u32);
-        if !dynamics.may_start(state, aid) {
-            continue;
-        }
+    let lm_key = landmarks.map(|(v, _)| v * 1000);
+    let lm_preferred = |a: ActionId| landmarks.is_some_and(|(_, p)| p.binary_search(&a).is_ok());
+    for &aid in startable {
         open.counter += 1;
         stats.generated += 1;
-        let prio = order.rank(key, nov, tie(aid), open.counter);
-        let pref = helpful.binary_search(&aid).is_ok();
-        open.push(prio, kind, id, Op::Start(aid), pref);
+        let tie = tie(aid);
+        let prio = order.rank(key, nov, tie, open.counter);
+        let lm_prio = lm_key.map(|k| order.rank(k, nov, tie, open.counter));
+        let pref = helpful.binary_search(&aid).is_ok() || lm_preferred(aid);
+        open.push((prio, lm_prio), kind, id, Op::Start(aid), pref);
     }
     if dynamics.next_event(state).is_some() {
         open.counter += 1;
         stats.generated += 1;
-        let prio = order.rank(key, nov, time.map_or(0, key_of), open.counter);
-        open.push(prio, kind, id, Op::Advance, needs_end || helpful.is_empty());
+        let tie = time.map_or(0, key_of);
+        let prio = order.rank(key, nov, tie, open.counter);
+        let lm_prio = lm_key.map(|k| order.rank(k, nov, tie, open.counter));
+        open.push(
+            (prio, lm_prio),
+            kind,
+            id,
+            Op::Advance,
+            needs_end || helpful.is_empty(),
+        );
     }
 }
 

@@ -87,6 +87,7 @@ pub fn plan_warm(
             unsolvable_reasons: Vec::new(),
             skipped: Vec::new(),
             stats: super::SearchStats::default(),
+            landmarks: None,
             seconds: started.elapsed().as_secs_f64(),
         };
         return (outcome, report);
