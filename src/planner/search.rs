@@ -373,7 +373,9 @@ pub fn search(
     let mut progress_at = 0u64;
     let mut boost = 1000i64;
     let nov0 = novelty.rank(&nodes[0].state, key_of(h0.value));
-    let startable0 = startable(dynamics, &nodes[0].state);
+    let mut starts = Vec::new();
+    fill_startable(dynamics, &nodes[0].state, &mut starts);
+    let startable0 = starts.clone();
     let lm0 = count
         .as_ref()
         .zip(accepted0.as_ref())
@@ -443,7 +445,7 @@ pub fn search(
             stats.dead_ends += 1;
             continue;
         };
-        let starts = startable(dynamics, &state);
+        fill_startable(dynamics, &state, &mut starts);
         let accepted = count
             .as_ref()
             .zip(parent_node.accepted.as_ref())
@@ -494,11 +496,15 @@ pub fn search(
 }
 
 /// The actions that may start in `state` as far as facts go.
-fn startable(dynamics: &Dynamics<'_>, state: &State) -> Vec<ActionId> {
-    (0..dynamics.task.actions.len())
-        .map(|i| ActionId(i as u32))
-        .filter(|&a| dynamics.may_start(state, a))
-        .collect()
+/// (Into a buffer kept between expansions.)
+fn fill_startable(dynamics: &Dynamics<'_>, state: &State, out: &mut Vec<ActionId>) {
+    out.clear();
+    for i in 0..dynamics.task.actions.len() {
+        let a = ActionId(i as u32);
+        if dynamics.may_start(state, a) {
+            out.push(a);
+        }
+    }
 }
 
 /// The open lists of the lazy search: regular, preferred (helpful
