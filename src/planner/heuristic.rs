@@ -17,11 +17,57 @@ use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
+/// A relaxed operator: a durative action compressed (its start, over-all
+/// and end conditions needed at once, less what its own start adds; all its
+/// adds at once), or one conditional effect of it.
 #[derive(Clone, Debug)]
-struct RelaxedOp {
-    pre: Vec<u32>,
-    add: Vec<u32>,
-    action: ActionId,
+pub(super) struct RelaxedOp {
+    pub(super) pre: Vec<u32>,
+    pub(super) add: Vec<u32>,
+    pub(super) action: ActionId,
+}
+
+/// The compressed delete relaxation of `task`'s actions, which the relaxed
+/// plan and landmark generation ([`super::landmarks`]) both explore: one
+/// operator per action, then one per conditional effect (the action's
+/// conditions and the effect's).
+pub(super) fn compressed_ops(task: &GroundTask) -> Vec<RelaxedOp> {
+    let mut ops = Vec::new();
+    for (i, a) in task.actions.iter().enumerate() {
+        let own = &a.start.eff.add;
+        let mut pre: Vec<u32> = a.start.pre.pos.iter().map(|f| f.0).collect();
+        pre.extend(
+            a.over_all
+                .pos
+                .iter()
+                .chain(&a.end.pre.pos)
+                .filter(|f| !own.contains(f))
+                .map(|f| f.0),
+        );
+        pre.sort_unstable();
+        pre.dedup();
+        let mut add: Vec<u32> = own.iter().chain(&a.end.eff.add).map(|f| f.0).collect();
+        add.sort_unstable();
+        add.dedup();
+        let action = ActionId(i as u32);
+        let conditional = a.start.cond_eff.iter().chain(&a.end.cond_eff);
+        let conditional: Vec<RelaxedOp> = conditional
+            .map(|ce| {
+                let mut p = pre.clone();
+                p.extend(ce.when.pos.iter().map(|f| f.0));
+                p.sort_unstable();
+                p.dedup();
+                RelaxedOp {
+                    pre: p,
+                    add: ce.effect.add.iter().map(|f| f.0).collect(),
+                    action,
+                }
+            })
+            .collect();
+        ops.push(RelaxedOp { pre, add, action });
+        ops.extend(conditional);
+    }
+    ops
 }
 
 /// The relaxed task, built once per ground task.
@@ -95,50 +141,18 @@ impl Relaxed {
     /// Builds the relaxed operators of `task`.
     pub fn new(task: &GroundTask) -> Relaxed {
         let n_facts = task.facts.len();
-        let mut ops = Vec::new();
-        let mut end_adds = Vec::new();
-        for (i, a) in task.actions.iter().enumerate() {
-            let own: Vec<FactId> = a.start.eff.add.clone();
-            let mut pre: Vec<u32> = a.start.pre.pos.iter().map(|f| f.0).collect();
-            for f in a.over_all.pos.iter().chain(&a.end.pre.pos) {
-                if !own.contains(f) {
-                    pre.push(f.0);
+        let ops = compressed_ops(task);
+        let end_adds = task
+            .actions
+            .iter()
+            .map(|a| {
+                let mut ea: Vec<u32> = a.end.eff.add.iter().map(|f| f.0).collect();
+                for ce in &a.end.cond_eff {
+                    ea.extend(ce.effect.add.iter().map(|f| f.0));
                 }
-            }
-            pre.sort_unstable();
-            pre.dedup();
-            let mut add: Vec<u32> = a
-                .start
-                .eff
-                .add
-                .iter()
-                .chain(&a.end.eff.add)
-                .map(|f| f.0)
-                .collect();
-            add.sort_unstable();
-            add.dedup();
-            ops.push(RelaxedOp {
-                pre: pre.clone(),
-                add,
-                action: ActionId(i as u32),
-            });
-            for ce in a.start.cond_eff.iter().chain(&a.end.cond_eff) {
-                let mut p = pre.clone();
-                p.extend(ce.when.pos.iter().map(|f| f.0));
-                p.sort_unstable();
-                p.dedup();
-                ops.push(RelaxedOp {
-                    pre: p,
-                    add: ce.effect.add.iter().map(|f| f.0).collect(),
-                    action: ActionId(i as u32),
-                });
-            }
-            let mut ea: Vec<u32> = a.end.eff.add.iter().map(|f| f.0).collect();
-            for ce in &a.end.cond_eff {
-                ea.extend(ce.effect.add.iter().map(|f| f.0));
-            }
-            end_adds.push(ea);
-        }
+                ea
+            })
+            .collect();
         let mut by_pre = vec![Vec::new(); n_facts];
         for (o, op) in ops.iter().enumerate() {
             for &p in &op.pre {

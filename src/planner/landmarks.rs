@@ -20,6 +20,7 @@
 //! that must hold when a not-yet-accepted landmark they are ordered before
 //! is first achieved).
 
+use super::heuristic::{RelaxedOp, compressed_ops};
 use super::state::State;
 use crate::ground::{ActionId, FactId, GroundTask};
 use rustc_hash::FxHashMap;
@@ -103,16 +104,9 @@ pub struct LandmarkGraph {
     adds_of: Vec<Vec<FactId>>,
 }
 
-/// A relaxed operator: a compressed durative action (or one conditional
-/// effect of it).
-struct Op {
-    pre: Vec<u32>,
-    add: Vec<u32>,
-}
-
 /// The delete-relaxed, compressed task generation explores.
 struct RelaxedTask {
-    ops: Vec<Op>,
+    ops: Vec<RelaxedOp>,
     by_pre: Vec<Vec<u32>>,
     achievers: Vec<Vec<u32>>,
     init: Vec<u32>,
@@ -122,35 +116,9 @@ struct RelaxedTask {
 impl RelaxedTask {
     fn new(task: &GroundTask) -> RelaxedTask {
         let n_facts = task.facts.len();
-        let mut ops = Vec::new();
-        for a in &task.actions {
-            let own = &a.start.eff.add;
-            let mut pre: Vec<u32> = a.start.pre.pos.iter().map(|f| f.0).collect();
-            pre.extend(
-                a.over_all
-                    .pos
-                    .iter()
-                    .chain(&a.end.pre.pos)
-                    .filter(|f| !own.contains(f))
-                    .map(|f| f.0),
-            );
-            pre.sort_unstable();
-            pre.dedup();
-            let mut add: Vec<u32> = own.iter().chain(&a.end.eff.add).map(|f| f.0).collect();
-            add.sort_unstable();
-            add.dedup();
-            for ce in a.start.cond_eff.iter().chain(&a.end.cond_eff) {
-                let mut p = pre.clone();
-                p.extend(ce.when.pos.iter().map(|f| f.0));
-                p.sort_unstable();
-                p.dedup();
-                ops.push(Op {
-                    pre: p,
-                    add: ce.effect.add.iter().map(|f| f.0).collect(),
-                });
-            }
-            ops.push(Op { pre, add });
-        }
+        // The order of the operators does not matter here: generation
+        // works on sets of them (sorted ids, fixpoints).
+        let ops = compressed_ops(task);
         let mut by_pre = vec![Vec::new(); n_facts];
         let mut achievers = vec![Vec::new(); n_facts];
         for (o, op) in ops.iter().enumerate() {
