@@ -169,6 +169,22 @@ snap!(
     ipc("temporal", "sokoban-2008", "p05")
 );
 
+/// Plans `task` clock-free with or without the polish; the plan must
+/// validate to the value the planner reported. Returns its makespan and
+/// the expansions spent.
+fn plan_polished(task: &GroundTask, polish: bool) -> (f64, u64) {
+    let config = PlanConfig {
+        limits: clock_free(),
+        polish,
+        ..PlanConfig::default()
+    };
+    let out = planner::plan(task, &config);
+    let best = out.best.expect("solved");
+    let v = planner::validate(task, &best.plan.steps).expect("every plan validates");
+    assert_eq!(v, best.value);
+    (v.makespan, out.stats.expanded)
+}
+
 /// `polish` (the short improvement after the first plan) never returns a
 /// worse plan, and on parcprinter p01 it finds a much shorter one
 /// (84,040 → 69,010 on the 2026-12-21 build): the first plan is the
@@ -178,20 +194,8 @@ snap!(
 fn polish_keeps_the_first_plan_or_a_shorter_valid_one() {
     let dir = ipc_dir().join("temporal/parcprinter-2008");
     let task = load(&dir.join("domain.pddl"), &dir.join("p01.pddl"));
-    let run = |polish| {
-        let config = PlanConfig {
-            limits: clock_free(),
-            polish,
-            ..PlanConfig::default()
-        };
-        let out = planner::plan(&task, &config);
-        let best = out.best.expect("parcprinter p01 is solved");
-        let v = planner::validate(&task, &best.plan.steps).expect("every plan validates");
-        assert_eq!(v, best.value);
-        (v.makespan, out.stats.expanded)
-    };
-    let (first, first_nodes) = run(false);
-    let (polished, polished_nodes) = run(true);
+    let (first, first_nodes) = plan_polished(&task, false);
+    let (polished, polished_nodes) = plan_polished(&task, true);
     assert!(
         polished < first - 1.0,
         "{polished} not shorter than {first}"
@@ -298,19 +302,8 @@ fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
         let bound = Relaxed::new(&task)
             .makespan_lower_bound(&task, &init, &goal)
             .unwrap_or_else(|| panic!("{domain} {problem}: durations are fixed"));
-        let run = |polish| {
-            let config = PlanConfig {
-                limits: clock_free(),
-                polish,
-                ..PlanConfig::default()
-            };
-            let out = planner::plan(&task, &config);
-            let best = out.best.expect("solved");
-            let v = planner::validate(&task, &best.plan.steps).expect("every plan validates");
-            (v.makespan, out.stats.expanded)
-        };
-        let (first, first_nodes) = run(false);
-        let (polished, polished_nodes) = run(true);
+        let (first, first_nodes) = plan_polished(&task, false);
+        let (polished, polished_nodes) = plan_polished(&task, true);
         assert!(polished <= first + 1e-9, "{domain} {problem}");
         assert!(
             bound <= polished + 1e-6,
