@@ -148,16 +148,32 @@ struct Driver<'t> {
     improvements: Vec<FoundPlan>,
     /// The task's landmarks, generated when a search first asks for them.
     landmarks: Option<std::rc::Rc<landmarks::LandmarkGraph>>,
-    /// Whether the next searches use the landmark count.
-    with_landmarks: bool,
+}
+
+/// The state space one search of the driver explores.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Space {
+    /// Concurrent: actions may start while others run.
+    Concurrent,
+    /// Sequential: each action ends before the next starts (the scheduler
+    /// compresses the plan).
+    Sequential,
+    /// Sequential, the landmark count alongside the relaxed plan (LAMA's
+    /// alternation; hard goals only).
+    SequentialLandmarks,
 }
 
 impl Driver<'_> {
     /// The landmarks for the searches that use them: only for hard goals
     /// (the graph is the task's hard goals'), generated once.
-    fn landmarks_for(&mut self, goal: &Condition) -> Option<std::rc::Rc<landmarks::LandmarkGraph>> {
+    fn landmarks_for(
+        &mut self,
+        goal: &Condition,
+        space: Space,
+    ) -> Option<std::rc::Rc<landmarks::LandmarkGraph>> {
         let task = self.dynamics.task;
-        if !self.with_landmarks || !task.soft_goals.is_empty() || goal != &task.goal {
+        if space != Space::SequentialLandmarks || !task.soft_goals.is_empty() || goal != &task.goal
+        {
             return None;
         }
         if self.landmarks.is_none() {
@@ -192,25 +208,35 @@ impl Driver<'_> {
         on_improve: &mut dyn FnMut(&FoundPlan),
     ) -> StopReason {
         let Some(left) = self.remaining() else {
-            return self.run_one(goal, bound, None, true, on_improve).0;
+            return self
+                .run_one(goal, bound, None, Space::Concurrent, on_improve)
+                .0;
         };
         let end = Instant::now() + left.mul_f64(share.clamp(0.0, 1.0));
         if bound.is_some() || !self.dynamics.task.is_temporal() {
-            return self.run_one(goal, bound, Some(end), true, on_improve).0;
+            return self
+                .run_one(goal, bound, Some(end), Space::Concurrent, on_improve)
+                .0;
         }
         let part = |f: f64| {
             let now = Instant::now();
             now + end.saturating_duration_since(now).mul_f64(f)
         };
-        let (stop, found) =
-            self.run_one_capped(goal, Some(part(0.3)), (FIRST_PHASE_NODES, true), on_improve);
+        let (stop, found) = self.run_one_capped(
+            goal,
+            Some(part(0.3)),
+            FIRST_PHASE_NODES,
+            Space::Concurrent,
+            on_improve,
+        );
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
             return stop;
         }
         let (stop, found) = self.run_one_capped(
             goal,
             Some(part(0.2)),
-            (PLAIN_SEQUENTIAL_NODES, false),
+            PLAIN_SEQUENTIAL_NODES,
+            Space::Sequential,
             on_improve,
         );
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
@@ -220,9 +246,8 @@ impl Driver<'_> {
         // relaxed plan (LAMA's alternation): it solves sokoban p02, which
         // the relaxed plan with novelty alone did not in 60 s (290,000
         // expansions).
-        self.with_landmarks = true;
-        let (stop, found) = self.run_one(goal, None, Some(part(0.5)), false, on_improve);
-        self.with_landmarks = false;
+        let space = Space::SequentialLandmarks;
+        let (stop, found) = self.run_one(goal, None, Some(part(0.5)), space, on_improve);
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
             return stop;
         }
@@ -234,23 +259,26 @@ impl Driver<'_> {
             search::Evaluation::Lazy => search::Evaluation::Eager,
             search::Evaluation::Eager => search::Evaluation::Lazy,
         };
-        let stop = self.run_one(goal, None, Some(end), true, on_improve).0;
+        let stop = self
+            .run_one(goal, None, Some(end), Space::Concurrent, on_improve)
+            .0;
         self.evaluation = saved;
         stop
     }
 
-    /// A search (concurrent or not) that also stops after `cap` expansions.
+    /// A search that also stops after `cap` expansions.
     fn run_one_capped(
         &mut self,
         goal: &Condition,
         deadline: Option<Instant>,
-        (cap, concurrent): (u64, bool),
+        cap: u64,
+        space: Space,
         on_improve: &mut dyn FnMut(&FoundPlan),
     ) -> (StopReason, bool) {
         let saved = self.limits.nodes;
         let cap = self.stats.expanded.saturating_add(cap);
         self.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
-        let (stop, found) = self.run_one(goal, None, deadline, concurrent, on_improve);
+        let (stop, found) = self.run_one(goal, None, deadline, space, on_improve);
         self.limits.nodes = saved;
         let own_cap =
             stop == StopReason::NodeLimit && saved.is_none_or(|n| self.stats.expanded < n);
@@ -264,7 +292,7 @@ impl Driver<'_> {
         goal: &Condition,
         bound: Option<f64>,
         deadline: Option<Instant>,
-        concurrent: bool,
+        space: Space,
         on_improve: &mut dyn FnMut(&FoundPlan),
     ) -> (StopReason, bool) {
         let nodes = self
@@ -274,10 +302,10 @@ impl Driver<'_> {
         let evaluation = self.evaluation;
         let guidance = self.guidance;
         let memory_bytes = self.limits.memory_bytes;
-        let landmarks = self.landmarks_for(goal);
+        let landmarks = self.landmarks_for(goal, space);
         let query = search::Query {
             evaluation,
-            concurrent,
+            concurrent: space == Space::Concurrent,
             goal,
             makespan_bound: bound,
             deadline,
@@ -453,7 +481,6 @@ pub fn plan_with(
         best: None,
         improvements: Vec::new(),
         landmarks: None,
-        with_landmarks: false,
     };
     let init = driver.dynamics.initial();
     let mut hard: Vec<_> = task.goal.pos.clone();

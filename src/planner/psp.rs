@@ -198,8 +198,13 @@ pub(super) fn plan_soft(
         let deadline = driver
             .remaining()
             .map(|r| std::time::Instant::now() + r.mul_f64(0.2));
-        let (stop, _) =
-            driver.run_one_capped(&goal, deadline, (CHOSEN_GOAL_NODES, true), on_improve);
+        let (stop, _) = driver.run_one_capped(
+            &goal,
+            deadline,
+            CHOSEN_GOAL_NODES,
+            super::Space::Concurrent,
+            on_improve,
+        );
         if stop.is_limit() && driver.remaining().is_some_and(|r| r.is_zero()) {
             return stop;
         }

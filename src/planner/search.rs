@@ -375,18 +375,17 @@ pub fn search(
     let nov0 = novelty.rank(&nodes[0].state, key_of(h0.value));
     let mut starts = Vec::new();
     fill_startable(dynamics, &nodes[0].state, &mut starts);
-    let startable0 = starts.clone();
     let lm0 = count
         .as_ref()
         .zip(accepted0.as_ref())
-        .map(|(c, acc)| c.evaluate(&nodes[0].state, acc, startable0.iter().copied()));
+        .map(|(c, acc)| c.evaluate(&nodes[0].state, acc, starts.iter().copied()));
     let mut best_lm = lm0.as_ref().map_or(0, |e| e.value);
     push_successors(
         dynamics,
         &order,
         (0, 0),
         &nodes[0].state,
-        &startable0,
+        &starts,
         (h0.value, nov0, t0),
         lm0.as_ref().map(|e| (e.value, e.preferred.as_slice())),
         &h0.helpful,
