@@ -34,8 +34,7 @@ pub struct Args {
     anytime: bool,
     /// Without --anytime: do not follow the first plan with a short
     /// search for a shorter one (by default up to four times as many
-    /// expansions again as the first plan took, plus 150, at most 3,000;
-    /// it shortens some first plans a lot: benches/README.md, session 6).
+    /// expansions again as the first plan took, plus 150, at most 3,000).
     #[arg(long)]
     no_polish: bool,
     /// Evaluate successors eagerly (when generated) instead of lazily.

@@ -1608,7 +1608,7 @@ impl<'t> Grounder<'t> {
 }
 
 /// The sum of `terms` as a balanced tree: a preference under `forall` has
-/// one soft goal per binding (thousands in storage p08), and a chain that
+/// one soft goal per binding (thousands of them), and a chain that
 /// long would overflow the stack of every recursive walk of the metric.
 fn balanced_sum(mut terms: Vec<MetricExpr>) -> MetricExpr {
     match terms.len() {

@@ -149,8 +149,8 @@ fn small_key(f: Sym, args: &[TermId]) -> Option<SmallKey> {
 /// A slot is five `u32`s, the key and then the id plus one, so an all-zero
 /// slot is empty: a new table is a zeroed allocation, which the allocator
 /// takes as fresh pages from the kernel instead of writing an empty marker
-/// over the whole table at every growth (session 5: the table is most of a
-/// large fixpoint's memory).
+/// over the whole table at every growth (the table is most of a large
+/// fixpoint's memory).
 #[derive(Clone, Debug, Default)]
 struct SmallTable {
     /// Power-of-two many slots.
@@ -253,8 +253,7 @@ impl SmallTable {
 /// of atoms lands on a random page; with 4 KB pages nearly each one also
 /// misses the TLB and walks the page tables, and the first touch of each
 /// page is a fault. With 2 MB pages a table of a gigabyte needs a few
-/// hundred TLB entries and a fault per 2 MB (session 5: the tc chain
-/// 2,000 lost ~20% of its CPU time this way). Only advice: contents and
+/// hundred TLB entries and a fault per 2 MB. Only advice: contents and
 /// meaning are unchanged, and where huge pages are off it does nothing.
 fn advise_huge_pages<T>(table: &[T]) {
     const HUGE: usize = 2 << 20;

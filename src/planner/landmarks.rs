@@ -33,8 +33,8 @@ pub struct LandmarkLimits {
     pub max_landmarks: usize,
     /// Disjunctive landmarks with more facts are not kept (LAMA's 4).
     pub max_disjunction: usize,
-    /// Operator visits of the relaxed explorations, summed (the
-    /// deterministic budget; sokoban p02's 11 landmarks take 12,848).
+    /// Operator visits of the relaxed explorations, summed (a budget
+    /// that does not depend on the machine's speed).
     pub max_work: u64,
     /// Generation stops at this instant (the planner's own deadline).
     pub deadline: Option<Instant>,

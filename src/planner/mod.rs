@@ -47,22 +47,17 @@ use state::{Dynamics, Step};
 use std::time::{Duration, Instant};
 
 /// Expansions the first (concurrent) search gets before the sequential
-/// fallback runs. In session 5's runs of the temporal track with 30,000
-/// here (stall thresholds 1,000 and 5,000), every plan the concurrent
-/// search found took under 7,000 expansions, while the problems that fall
-/// back (depots p03–p05, zenotravel-time p04–p05, sokoban p03) spent all
-/// 30,000 on a plateau first. With 10,000 (and the stall threshold at
-/// 2,000) no plan was lost and the summed CPU time of the track's 79
-/// first plans fell from 17.5 s to 8.4 s (the longest 6.6 s → 1.9 s).
+/// fallback runs. A concurrent search that finds a plan mostly finds it
+/// early; one that has not found it after this many is usually stuck on a
+/// plateau that the sequential space, with rescheduling afterwards, leaves
+/// faster. `benches/README.md` gives the measurements behind the value.
 const FIRST_PHASE_NODES: u64 = 10_000;
 
 /// Expansions the sequential search without landmarks gets before the
-/// one with landmarks runs. Measured on the temporal track (session 6):
-/// every plan the plain sequential search found took under 10,000
-/// expansions except sokoban p03's (50,568), and the landmark search,
-/// run in its place, found worse plans on depots p04 (makespan 41 → 115)
-/// and took 4.5 times the expansions on depots p05 (9,602 → 43,893); it
-/// is what solves sokoban p02, and shortens sokoban p03 (45 → 38).
+/// one with landmarks runs. The plain search finds most sequential plans
+/// quickly and its plans are shorter where both succeed; the landmark
+/// search costs more per expansion and pays where the relaxed plan alone
+/// misleads (puzzles whose goals must be reached in a certain order).
 const PLAIN_SEQUENTIAL_NODES: u64 = 20_000;
 
 /// How to plan.
@@ -243,9 +238,8 @@ impl Driver<'_> {
             return stop;
         }
         // Then the sequential search counts landmarks alongside the
-        // relaxed plan (LAMA's alternation): it solves sokoban p02, which
-        // the relaxed plan with novelty alone did not in 60 s (290,000
-        // expansions).
+        // relaxed plan (LAMA's alternation), for tasks whose goals must be
+        // reached in an order the relaxed plan with novelty does not see.
         let space = Space::SequentialLandmarks;
         let (stop, found) = self.run_one(goal, None, Some(part(0.5)), space, on_improve);
         if found || stop.is_limit() && stop != StopReason::TimeLimit {
@@ -550,14 +544,10 @@ fn plan_hard(
 
 /// The polish's expansion budget beyond the first search's `first`
 /// expansions: [`POLISH_FACTOR`] times as many again plus
-/// [`POLISH_BASE`], at most [`POLISH_MAX`]. Measured on the 79 solved
-/// temporal problems (session 6, callgrind and a sweep): every shorter
-/// plan the polish found came from its first bounded search that expanded
-/// anything, after 25–51 (parcprinter p01–p02), 265 (driverlog-time p03,
-/// first plan 32), 978 (elevators p01, 270) and 2,335 (floortile p03,
-/// 2,148) expansions, so the budget grows with the first search; a fixed
-/// 1,000 (session 5) cost 10–30 ms on the many problems whose first plan
-/// takes a few dozen expansions and that the polish cannot shorten.
+/// [`POLISH_BASE`], at most [`POLISH_MAX`]. The budget grows with the
+/// first search, so a task whose first plan took a few dozen expansions
+/// pays little for a polish that rarely shortens it, while a harder one
+/// gets room for its first bounded search to expand something.
 pub fn polish_budget(first: u64) -> u64 {
     first
         .saturating_mul(POLISH_FACTOR)
@@ -573,8 +563,8 @@ pub const POLISH_BASE: u64 = 150;
 pub const POLISH_MAX: u64 = 3_000;
 
 /// The polish is skipped when the first plan is within this fraction of
-/// the temporal relaxed lower bound on the makespan (crewplanning,
-/// driverlog p01, pegsol p01, …): too little to gain for the search.
+/// the temporal relaxed lower bound on the makespan: too little to gain
+/// for the search.
 const POLISH_MIN_GAIN: f64 = 0.02;
 
 /// A short anytime improvement after the first plan, bounded by
@@ -583,13 +573,9 @@ const POLISH_MIN_GAIN: f64 = 0.02;
 /// quarter below the incumbent and prune by the makespan estimate, so they
 /// find much shorter plans in few expansions when there are any. It stops
 /// at the first bounded search that expands states and finds nothing
-/// (each later one aims lower or searches differently, and none of them
-/// found a shorter plan on the temporal track), and is skipped when the
+/// (each later one aims lower or searches differently, and rarely finds
+/// what the first did not), and is skipped when the
 /// first plan is already close to the lower bound ([`POLISH_MIN_GAIN`]).
-/// On the temporal track (session 6) it shortens driverlog-time p03
-/// 202 → 173, elevators p01 146 → 122, floortile p03 35 → 24 and
-/// parcprinter p01, p02 and p05 (84,040 → 69,010, 96,039 → 84,040,
-/// 144,037 → 124,038).
 fn polish(driver: &mut Driver<'_>, goal: &Condition, on_improve: &mut dyn FnMut(&FoundPlan)) {
     if !driver.dynamics.task.is_temporal() || little_to_gain(driver, goal) {
         return;

@@ -140,8 +140,8 @@ impl Order {
     /// tie (the plans they find first are the ones worth scheduling).
     /// Sequential searches are the fallback when that failed, mostly on
     /// plateaus: there novel states come first (best-first width search's
-    /// order), then length; on depots p05 this finds a plan the length
-    /// order does not find in 60 s.
+    /// order), then length, which leaves plateaus that the length order
+    /// alone circles on.
     fn of(query: &Query<'_>) -> Order {
         Order {
             novelty_first: !query.concurrent,
@@ -161,13 +161,10 @@ impl Order {
 
 /// Expansions without a better relaxed-plan length after which a search
 /// counts as stalled on a plateau and starts taking every third entry from
-/// its type-based queue (below it, the ordered lists alone decide, so the
-/// plans of searches that progress steadily do not change). Measured on
-/// the 79 solved temporal problems (session 5, with the first phase at
-/// 10,000): 2,000 shortens the first plans of depots p02 (81 → 44) and p04
-/// (75 → 41) and sokoban p01 (30 → 21) with no loss in coverage; 1,000
-/// left them on the exploration's longer plans, 3,000 and 5,000 gave the
-/// same count within 10% of the best peer for more expansions.
+/// its type-based queue. Below it the ordered lists alone decide, so the
+/// plans of searches that progress steadily do not change; above it a
+/// plateau is left through exploration instead of through the heuristic's
+/// ties. `benches/README.md` gives the measurements behind the value.
 const STALL_EXPANSIONS: u64 = 2000;
 
 /// Novelty of evaluated states within their heuristic value (the
@@ -355,10 +352,9 @@ pub fn search(
     let order = Order::of(query);
     let mut novelty = Novelty::new(task.facts.len());
     let count = query.landmarks.map(LandmarkCount::new);
-    // With landmarks the four alternating lists do the exploring: on
-    // sokoban p02 the type-based queue on top of them (taken every third
-    // turn once stalled) lost the plan found without it in 136,000
-    // expansions (unsolved at 300,000).
+    // With landmarks the four alternating lists do the exploring: the
+    // type-based queue on top of them (taken every third turn once
+    // stalled) would dilute the landmark count's progress.
     let types_on = count.is_none();
     let accepted0 = count.as_ref().map(|c| c.initial(&root));
     let mut nodes = vec![Node {
