@@ -30,7 +30,7 @@ use crate::diag::Diagnostic;
 use crate::dialogue::beliefs::{ChangeKind, EngineBeliefs};
 use crate::dialogue::{Dialogue, DialogueKb};
 use crate::executive::{ExecConfig, GoalRecord, GoalStatus, StopCause, execute};
-use crate::goals::{Context, Decision, GoalManager, Submission};
+use crate::goals::{Context, Decision, GoalManager, GoalMappings, Submission};
 use crate::logic::Config;
 use crate::nl::discourse::NoMap;
 use crate::nl::sem::Sem;
@@ -38,10 +38,11 @@ use crate::owq::{
     Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map,
 };
 use crate::sim::engine::ItemPlace;
-use crate::sim::export::{Knowledge, export};
+use crate::sim::export::{Knowledge, export, known_map};
 use crate::sim::{MapModel, SimConfig, Simulator, load_map};
 use crate::source::{FileLoader, LoadError, SourceId, Sources, Span};
 use crate::syntax::kb::{LoadOptions, load};
+use crate::world::map::KnownMap;
 use crate::world::{Command, Observation, Outcome as StepOutcome, Step, Time, World};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -59,6 +60,8 @@ pub struct Prepared {
     pub beliefs: EngineBeliefs,
     /// The planning domain.
     pub domain: Domain,
+    /// How believed goals become planner goals (the KB's `section goals`).
+    pub mappings: GoalMappings,
 }
 
 /// How a run goes.
@@ -188,7 +191,7 @@ pub fn prepare(
             }
         };
     }
-    let (kb, beliefs) = load_kb(
+    let (kb, beliefs, mappings) = load_kb(
         &base.join(&scenario.kb),
         loader,
         sources,
@@ -207,6 +210,7 @@ pub fn prepare(
                 kb,
                 beliefs,
                 domain,
+                mappings,
             }),
             diagnostics,
         ),
@@ -240,7 +244,7 @@ fn load_kb(
     sources: &mut Sources,
     diagnostics: &mut Vec<Diagnostic>,
     span: Option<Span>,
-) -> (Option<DialogueKb>, Option<EngineBeliefs>) {
+) -> (Option<DialogueKb>, Option<EngineBeliefs>, GoalMappings) {
     let is_file = path.extension().is_some_and(|e| e == "kb");
     let entry: PathBuf = if is_file {
         path.to_path_buf()
@@ -249,7 +253,7 @@ fn load_kb(
     };
     if let Err(d) = read(loader, sources, &entry, "knowledge base", span) {
         diagnostics.push(d.with_note("`kb` names a directory with robot.kb, or a .kb file"));
-        return (None, None);
+        return (None, None, GoalMappings::default());
     }
     let root = entry.parent().map(Path::to_path_buf).unwrap_or_default();
     let (loaded, more) = load(&[entry], loader, sources, &LoadOptions::with_root(root));
@@ -259,7 +263,17 @@ fn load_kb(
     diagnostics.extend(more);
     let (beliefs, more) = EngineBeliefs::from_files(&files, Config::default());
     diagnostics.extend(more);
-    (Some(kb), beliefs)
+    let sections: Vec<_> = files
+        .iter()
+        .flat_map(|f| &f.items)
+        .filter_map(|i| match i {
+            crate::syntax::kb::ast::Item::Section(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let (mappings, more) = GoalMappings::load(&sections);
+    diagnostics.extend(more);
+    (Some(kb), beliefs, mappings)
 }
 
 /// A world that refuses the next command once a human turn is due, so the
@@ -271,6 +285,10 @@ pub struct Interrupting<'w> {
     wake_on: Vec<String>,
     /// Puts a report term in words (the KB's `say` templates).
     phrase: &'w dyn Fn(&Sem) -> String,
+    /// Which steps report what.
+    mappings: &'w GoalMappings,
+    /// The types of the objects the robot knows, and of those it senses.
+    types: BTreeMap<String, String>,
     /// Set when a command was refused.
     pub interrupted: bool,
     /// Progress reports produced by the steps, with their times.
@@ -302,15 +320,14 @@ impl World for Interrupting<'_> {
             };
         }
         let step = self.world.execute(command);
-        let model = self.world.model();
-        let type_of = |name: &str| {
-            model
-                .items
-                .iter()
-                .find(|i| i.name == name)
-                .map(|i| i.type_name.clone())
-        };
-        for report in crate::goals::reports(&step, &type_of) {
+        for o in &step.observations {
+            if let Observation::NewObject { name, type_name } = o {
+                self.types.insert(name.clone(), type_name.clone());
+            }
+        }
+        let types = &self.types;
+        let type_of = |name: &str| types.get(name).cloned();
+        for report in crate::goals::reports(self.mappings, &step, &type_of) {
             self.reports
                 .push((step.end.seconds(), (self.phrase)(&report)));
         }
@@ -342,8 +359,10 @@ pub struct Session<'k> {
     problem: OpenProblem,
     grounder: Grounder,
     sim: Simulator,
-    model: &'k MapModel,
-    knowledge: Knowledge,
+    /// The building as the robot knows it: all cognition sees of the map.
+    map: KnownMap,
+    /// The robot's name in the planning problem.
+    robot: String,
     transcript: Transcript,
     submitted: BTreeMap<String, Submitted>,
     records: BTreeMap<GoalId, GoalRecord>,
@@ -375,8 +394,9 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
         kb,
         beliefs,
         domain,
+        mappings,
     } = prepared;
-    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, config);
+    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, mappings, config);
     session.script(&scenario.turns);
     session.run(scenario.max_seconds);
     session.finish(&scenario.expect);
@@ -400,6 +420,7 @@ impl<'k> Session<'k> {
         kb: &'k DialogueKb,
         beliefs: EngineBeliefs,
         domain: Domain,
+        mappings: GoalMappings,
         config: &RunConfig,
     ) -> Session<'k> {
         let knowledge = Knowledge::of_map(model);
@@ -414,12 +435,12 @@ impl<'k> Session<'k> {
         dialogue.defer_commitments = true;
         Session {
             dialogue,
-            goals: GoalManager::new(),
+            goals: GoalManager::new(mappings),
             problem,
             grounder: Grounder::new(domain),
             sim,
-            model,
-            knowledge,
+            map: known_map(model, &knowledge),
+            robot: model.robot.clone(),
             transcript: Transcript {
                 scenario: scenario.name.clone(),
                 title: scenario.title.clone(),
@@ -632,7 +653,9 @@ impl<'k> Session<'k> {
         let started = Instant::now();
         self.goals.observe(&added, &removed);
         let decisions = self.consult(GoalManager::decide);
-        let learned = decisions.iter().any(|d| matches!(d, Decision::Learn(_)));
+        let learned = decisions
+            .iter()
+            .any(|d| matches!(d, Decision::Learn { .. }));
         let mut spoken = Vec::new();
         for d in decisions {
             self.apply(d, &mut spoken);
@@ -657,8 +680,8 @@ impl<'k> Session<'k> {
         ask: fn(&mut GoalManager, &Context<'_>) -> Vec<Decision>,
     ) -> Vec<Decision> {
         let ctx = Context {
-            model: self.model,
-            knowledge: &self.knowledge,
+            map: &self.map,
+            robot: &self.robot,
             problem: &self.problem,
             now: self.sim.now().seconds(),
         };
@@ -694,12 +717,11 @@ impl<'k> Session<'k> {
                     self.dirty = true;
                 }
             }
-            Decision::Learn(atom) => {
-                let who = atom.args.first().cloned().unwrap_or_default();
-                self.problem
-                    .facts
-                    .retain(|a| !(a.predicate == "at" && a.args.first() == Some(&who)));
-                self.problem.add_fact(atom);
+            Decision::Learn { fact, replaces } => {
+                for old in &replaces {
+                    self.problem.remove_fact(old);
+                }
+                self.problem.add_fact(fact);
                 self.dirty = true;
             }
             Decision::Deadline(at) => {
@@ -721,18 +743,18 @@ impl<'k> Session<'k> {
     fn submit(&mut self, key: &Sem, submission: Submission) {
         let mut entry = Submitted::default();
         match submission {
-            Submission::Goal { atom, reward } => {
+            Submission::Goal {
+                atom,
+                reward,
+                replaces,
+            } => {
                 // A handover supersedes the fetch goal on the same item.
-                if let [_, item] = atom.args.as_slice() {
+                if let Some(stage) = &replaces {
                     let fetch: Vec<GoalId> = self
                         .problem
                         .goals
                         .iter()
-                        .filter(|(_, g)| {
-                            g.formula.as_atom().is_some_and(|a| {
-                                a.predicate == "holding" && a.args.get(1) == Some(item)
-                            })
-                        })
+                        .filter(|(_, g)| g.formula.as_atom().as_ref() == Some(stage))
                         .map(|(id, _)| *id)
                         .collect();
                     for id in fetch {
@@ -839,6 +861,13 @@ impl<'k> Session<'k> {
             until,
             wake_on,
             phrase: &phrase,
+            mappings: self.goals.mappings(),
+            types: self
+                .problem
+                .objects
+                .iter()
+                .map(|(n, o)| (n.clone(), o.type_name.clone()))
+                .collect(),
             interrupted: false,
             reports: Vec::new(),
         };

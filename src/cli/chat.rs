@@ -190,6 +190,7 @@ pub fn run(args: Args) -> u8 {
         kb,
         beliefs,
         domain,
+        mappings,
     }) = prepared
     else {
         return EXIT_ERRORS;
@@ -198,7 +199,7 @@ pub fn run(args: Args) -> u8 {
         trace: args.trace,
         ..RunConfig::default()
     };
-    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, &config);
+    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, mappings, &config);
     if args.scripted {
         session.script(&scenario.turns);
     }

@@ -1,42 +1,49 @@
 //! The goal manager (paper, section 5.2.1).
 //!
 //! It watches the belief changes the dialogue reports. A supported
-//! `goal(self, P, U)` is picked up; before it is submitted the manager
+//! `goal(self, G, U)` whose form a goal mapping of the KB covers
+//! (`section goals`, [`mapping`]) is picked up; the mapping says what the
+//! planner is to achieve, and before the goal is submitted the manager
 //! checks that it has what the planner needs:
 //!
-//! - the goal must name something the robot can plan for: `have(H, T)`
-//!   with `T` a kind of item of the domain (or believed `transportable`),
-//!   or `found_all(T)`; anything else (a break) is refused with a reason;
-//! - an OWQG (when `owqg(…)` and `owqg_openvar(…)` are supported, or the
-//!   goal names a type with no known object) needs a visual descriptor of
-//!   the sensed type (`appearance(T, …)`); without one the manager asks
-//!   `itk(self, looks(T))` ("What does it look like?") and waits;
-//! - the open variable (`described(room, contains(self))`) is resolved
-//!   against the robot's map; a place the map cannot resolve widens the
-//!   OWQG to every room, existentially.
+//! - the mapping's conditions (a known object of a type, a type of the
+//!   domain, a belief such as `transportable(X)`); when they fail, the
+//!   mapping's refusal is said in words (`refused(G, Why)`);
+//! - an open-world quantified goal needs a visual descriptor of the sensed
+//!   type (`appearance(T, …)`); without one the manager asks the mapping's
+//!   question (`itk(self, looks(T))`, "What does it look like?") and waits;
+//! - the hinted place (`owqg_openvar(…)`, or a belief the mapping names) is
+//!   resolved against the robot's own map ([`places`]); a place it cannot
+//!   tell is searched everywhere, and a place that matches nothing known is
+//!   said to be unknown before the search widens.
 //!
-//! Urgency becomes reward (`high` 200, `normal` 100), so when goals compete
-//! for the robot's one hand the planner's net benefit prefers the urgent
-//! one: conflicts are resolved by priority. A goal whose support goes is
-//! withdrawn ("Forget the medkit."). The manager never touches the planner
-//! or the words: it returns [`Decision`]s, which the agent applies; what
-//! the robot says is a term (`withdrawn(G)`, `refused(G, Why)`,
-//! `report(found(medkit))`) that the KB's `say` templates put in words, so
-//! the robot announces a goal only once the manager has accepted it.
+//! Urgency becomes reward by the mapping's `reward` entries, so when goals
+//! compete the planner's net benefit prefers the urgent one. A goal whose
+//! support goes is withdrawn ("Forget the medkit."). The manager never
+//! touches the planner or the words: it returns [`Decision`]s, which the
+//! agent applies; what the robot says is a term (`withdrawn(G)`,
+//! `refused(G, Why)`, `report(found(T))`) that the KB's `say` templates put
+//! in words, so the robot announces a goal only once the manager has
+//! accepted it. It sees the world only as the robot knows it: the
+//! [`KnownMap`] and the planning problem.
 
+pub mod mapping;
+pub mod places;
+mod report;
+
+pub use mapping::GoalMappings;
+pub use places::{PlaceView, Placed};
+pub use report::reports;
+
+use crate::nl::pattern::{Bindings, instantiate, match_term};
 use crate::nl::sem::Sem;
 use crate::owq::{GoalTemplate, OpenProblem, Owqg, Quantifier, Template};
-use crate::sim::MapModel;
-use crate::sim::describe::{Place, Resolution, resolve};
-use crate::sim::export::Knowledge;
-use crate::world::{Atom, Observation, Outcome as StepOutcome, Step};
+use crate::syntax::kb::ast::{Term, TermKind};
+use crate::world::Atom;
+use crate::world::map::KnownMap;
+use mapping::{Mapping, Quant, parts, var_name};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
-
-/// Reward of a goal of `high` urgency.
-pub const HIGH_REWARD: f64 = 200.0;
-/// Reward of a goal of `normal` urgency.
-pub const NORMAL_REWARD: f64 = 100.0;
 
 /// What the planner is asked to achieve for one belief goal.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,6 +54,8 @@ pub enum Submission {
         atom: Atom,
         /// Reward (soft goal).
         reward: f64,
+        /// A goal this one supersedes (the fetch a handover completes).
+        replaces: Option<Atom>,
     },
     /// An open world quantified goal.
     Owqg(Owqg),
@@ -55,7 +64,7 @@ pub enum Submission {
 impl fmt::Display for Submission {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Submission::Goal { atom, reward } => write!(f, "goal {atom} [{reward}]"),
+            Submission::Goal { atom, reward, .. } => write!(f, "goal {atom} [{reward}]"),
             Submission::Owqg(o) => {
                 let q = match o.quantifier {
                     Quantifier::Forall => "forall",
@@ -106,8 +115,14 @@ pub enum Decision {
         /// The belief goal.
         key: Sem,
     },
-    /// A fact about the world learned through dialogue (`(at cmdrZ room2)`).
-    Learn(Atom),
+    /// A fact about the world learned through dialogue (`(at cmdrZ room2)`),
+    /// and the facts it replaces (where the person was thought to be).
+    Learn {
+        /// The new fact.
+        fact: Atom,
+        /// Problem facts it contradicts.
+        replaces: Vec<Atom>,
+    },
     /// Every goal now has this absolute deadline (seconds).
     Deadline(f64),
 }
@@ -120,7 +135,7 @@ impl fmt::Display for Decision {
             Decision::Say(s) => write!(f, "say {s}"),
             Decision::Submit { key, submission } => write!(f, "submit {key}: {submission}"),
             Decision::Withdraw { key } => write!(f, "withdraw {key}"),
-            Decision::Learn(a) => write!(f, "learn {a}"),
+            Decision::Learn { fact, .. } => write!(f, "learn {fact}"),
             Decision::Deadline(s) => write!(f, "deadline {s} s"),
         }
     }
@@ -137,12 +152,13 @@ pub enum GoalState {
     Refused(Sem),
 }
 
-/// What the world looks like to the goal manager.
+/// What the world looks like to the goal manager: only what the robot
+/// knows.
 pub struct Context<'a> {
-    /// The map, for resolving descriptions of places.
-    pub model: &'a MapModel,
-    /// What the robot knows of the map.
-    pub knowledge: &'a Knowledge,
+    /// The building as the robot knows it, for resolving places.
+    pub map: &'a KnownMap,
+    /// The robot's own name in the planning problem (`self` in the KB).
+    pub robot: &'a str,
     /// The planner's problem as it stands (types, objects, facts).
     pub problem: &'a OpenProblem,
     /// Current time, seconds.
@@ -152,6 +168,7 @@ pub struct Context<'a> {
 /// The goal manager.
 #[derive(Clone, Debug, Default)]
 pub struct GoalManager {
+    mappings: GoalMappings,
     /// Supported beliefs by their text (`Sem` has no order: it holds floats).
     beliefs: BTreeMap<String, Sem>,
     goals: BTreeMap<String, (Sem, GoalState)>,
@@ -162,17 +179,42 @@ pub struct GoalManager {
     /// need it within 30 seconds.").
     deadlines: Vec<String>,
     asked: BTreeSet<String>,
+    /// Places said to be unknown, so each is said once.
+    unplaced: BTreeSet<String>,
+}
+
+enum Blocked {
+    Missing(Sem),
+    /// Why, as a term (`not_fetchable(break)`).
+    Refused(Sem),
+    /// Another believed goal serves this one (`as(…)`).
+    Served,
+}
+
+/// A mapping that applies to a goal, with the form's bindings.
+struct Applied<'m> {
+    mapping: &'m Mapping,
+    bindings: Bindings,
+    reward: f64,
 }
 
 impl GoalManager {
-    /// A manager with no goals.
-    pub fn new() -> GoalManager {
-        GoalManager::default()
+    /// A manager with no goals that plans by `mappings`.
+    pub fn new(mappings: GoalMappings) -> GoalManager {
+        GoalManager {
+            mappings,
+            ..GoalManager::default()
+        }
     }
 
     /// The belief goals it knows and where they stand.
     pub fn goals(&self) -> &BTreeMap<String, (Sem, GoalState)> {
         &self.goals
+    }
+
+    /// The mappings it plans by.
+    pub fn mappings(&self) -> &GoalMappings {
+        &self.mappings
     }
 
     /// Takes in belief changes (added and removed facts).
@@ -213,7 +255,7 @@ impl GoalManager {
         let candidates: Vec<Sem> = self
             .beliefs
             .values()
-            .filter(|b| is_own_goal(b))
+            .filter(|b| self.is_own_goal(b))
             .cloned()
             .collect();
         for key in candidates {
@@ -223,7 +265,16 @@ impl GoalManager {
                 continue;
             }
             let first = !self.goals.contains_key(&key.to_string());
-            let state = match self.compile(&key, ctx) {
+            let mut notes = Vec::new();
+            let compiled = self.compile(&key, ctx, &mut notes);
+            // A place that matches nothing the robot knows is said, once,
+            // before the search covers every place.
+            for note in notes {
+                if self.unplaced.insert(note.to_string()) {
+                    out.push(Decision::Say(note));
+                }
+            }
+            let state = match compiled {
                 Ok(submission) => {
                     if first {
                         out.push(Decision::Commit(key.clone()));
@@ -248,27 +299,20 @@ impl GoalManager {
                     out.push(Decision::Say(refusal.clone()));
                     GoalState::Refused(refusal)
                 }
+                Err(Blocked::Served) => continue,
             };
             self.goals.insert(key.to_string(), (key, state));
         }
         out
     }
 
-    /// After the executive stopped: a delivery whose item the robot holds
-    /// but whose recipient's place is unknown asks where the recipient is;
-    /// once it is known, the handover becomes a goal on the real item.
+    /// After the executive stopped: a goal whose mapping plans a first
+    /// stage (`meanwhile`, the fetch) until something is known
+    /// (`provided`, where the recipient is) gets its final goal on the
+    /// real object once the stage is reached and the fact is known, and
+    /// asks the mapping's question when it is not.
     pub fn after_execution(&mut self, ctx: &Context<'_>) -> Vec<Decision> {
         let mut out = Vec::new();
-        let robot = ctx.model.robot.as_str();
-        let held: Vec<&str> = ctx
-            .problem
-            .facts
-            .iter()
-            .filter(|a| {
-                a.predicate == "holding" && a.args.first().map(String::as_str) == Some(robot)
-            })
-            .filter_map(|a| a.args.get(1).map(String::as_str))
-            .collect();
         let submitted: Vec<Sem> = self
             .goals
             .values()
@@ -279,51 +323,58 @@ impl GoalManager {
             let Some(("goal", [_, wanted, urgency])) = key.functor() else {
                 continue;
             };
-            let Some(("have", [human, thing])) = wanted.functor() else {
+            let Some(applied) = self.applying(wanted, urgency, ctx) else {
                 continue;
             };
-            let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else {
+            let m = applied.mapping;
+            let (Some(open), Some(stage), Some(achieve)) = (&m.open, &m.meanwhile, &m.achieve)
+            else {
                 continue;
             };
-            let Some(item) = held.iter().find(|i| {
+            let Some(sensed) = instantiate(&open.of, &applied.bindings)
+                .as_ref()
+                .and_then(Sem::as_sym)
+                .map(str::to_string)
+            else {
+                continue;
+            };
+            let reached = ctx.problem.facts.iter().find_map(|fact| {
+                let mut b = applied.bindings.clone();
+                if !match_fact(stage, fact, &mut b, ctx.robot) {
+                    return None;
+                }
+                let object = b.get(&open.var)?.as_sym()?.to_string();
                 ctx.problem
                     .objects
-                    .get(**i)
-                    .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, thing))
-            }) else {
+                    .get(&object)
+                    .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, &sensed))
+                    .then_some((b, fact.clone()))
+            });
+            let Some((b, stage_fact)) = reached else {
                 continue;
             };
-            let has = Atom::new("has", &[human, item]);
+            let Some(goal) = atom_of(achieve, &b, ctx.robot) else {
+                continue;
+            };
             if ctx
                 .problem
                 .goals
                 .values()
-                .any(|g| g.formula.as_atom().as_ref() == Some(&has))
+                .any(|g| g.formula.as_atom().as_ref() == Some(&goal))
             {
                 continue;
             }
-            let located =
-                ctx.problem.facts.iter().any(|a| {
-                    a.predicate == "at" && a.args.first().map(String::as_str) == Some(human)
-                });
-            if located {
-                let reward = if urgency.as_sym() == Some("high") {
-                    HIGH_REWARD
-                } else {
-                    NORMAL_REWARD
-                };
+            if m.provided.as_ref().is_none_or(|p| any_fact(p, &b, ctx)) {
                 out.push(Decision::Submit {
                     key: key.clone(),
-                    submission: Submission::Goal { atom: has, reward },
+                    submission: Submission::Goal {
+                        atom: goal,
+                        reward: applied.reward,
+                        replaces: Some(stage_fact),
+                    },
                 });
-            } else {
-                let question = Sem::app(
-                    "itk",
-                    vec![
-                        Sem::sym("self"),
-                        Sem::app("location", vec![Sem::sym(human)]),
-                    ],
-                );
+            } else if let Some(q) = m.ask.as_ref().and_then(|q| instantiate(q, &b)) {
+                let question = Sem::app("itk", vec![Sem::sym("self"), q]);
                 if self.asked.insert(question.to_string()) {
                     out.push(Decision::Ask(question));
                 }
@@ -332,37 +383,54 @@ impl GoalManager {
         out
     }
 
-    /// `bel(self, at(H, Place))` → `(at H room)` when the map resolves it.
+    /// What the robot believes about places becomes problem facts by the
+    /// mappings' `learn` entries (`bel(self, at(H, Place))` → `(at H room)`).
     fn learn_places(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
-        let places: Vec<(String, Sem)> = self
-            .beliefs
-            .values()
-            .filter_map(|b| match b.functor() {
-                Some(("bel", [me, inner])) if me.as_sym() == Some("self") => {
-                    match inner.functor() {
-                        Some(("at", [who, place])) => {
-                            who.as_sym().map(|w| (w.to_string(), place.clone()))
-                        }
-                        _ => None,
-                    }
-                }
-                _ => None,
-            })
-            .collect();
-        for (who, place) in places {
-            if !ctx
-                .problem
-                .objects
-                .get(&who)
-                .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "human"))
-            {
+        let view = self.view(ctx);
+        let mut learned = Vec::new();
+        for b in self.beliefs.values() {
+            let Some(("bel", [me, inner])) = b.functor() else {
+                continue;
+            };
+            if me.as_sym() != Some("self") {
                 continue;
             }
-            if let Some([room]) = resolve_place(&place, ctx).as_deref() {
-                let atom = Atom::new("at", &[&who, room]);
-                if self.learned.insert(atom.clone()) {
-                    out.push(Decision::Learn(atom));
+            for l in &self.mappings.learn {
+                let mut bindings = Bindings::new();
+                if !match_term(&l.belief, inner, &mut bindings)
+                    || !self.condition(&l.condition, &bindings, ctx)
+                {
+                    continue;
                 }
+                let Some(place) = bindings.get(&l.place) else {
+                    continue;
+                };
+                let Placed::At(rooms) = view.place(place) else {
+                    continue;
+                };
+                let [room] = rooms.as_slice() else {
+                    continue;
+                };
+                bindings.insert(l.place.clone(), Sem::sym(room));
+                let Some(fact) = atom_of(&l.fact, &bindings, ctx.robot) else {
+                    continue;
+                };
+                bindings.remove(&l.place);
+                let replaces: Vec<Atom> = ctx
+                    .problem
+                    .facts
+                    .iter()
+                    .filter(|f| {
+                        **f != fact && match_fact(&l.fact, f, &mut bindings.clone(), ctx.robot)
+                    })
+                    .cloned()
+                    .collect();
+                learned.push((fact, replaces));
+            }
+        }
+        for (fact, replaces) in learned {
+            if self.learned.insert(fact.clone()) {
+                out.push(Decision::Learn { fact, replaces });
             }
         }
     }
@@ -386,155 +454,280 @@ impl GoalManager {
         self.beliefs.contains_key(&fact.to_string())
     }
 
+    /// Whether `belief` is a goal of the robot's that a mapping covers.
+    fn is_own_goal(&self, belief: &Sem) -> bool {
+        matches!(belief.functor(), Some(("goal", [me, wanted, _])) if me.as_sym() == Some("self")
+            && wanted.functor().is_some_and(|(f, args)| self.mappings.covers(f, args.len())))
+    }
+
+    /// The robot's view of the map from where it believes it is.
+    fn view<'c>(&self, ctx: &Context<'c>) -> PlaceView<'c> {
+        let here = self.mappings.robot_at.as_ref().and_then(|pattern| {
+            ctx.problem.facts.iter().find_map(|fact| {
+                let mut b = Bindings::new();
+                if !match_fact(pattern, fact, &mut b, ctx.robot) {
+                    return None;
+                }
+                let var = parts(pattern)?.1.iter().find_map(var_name)?;
+                let place = b.get(var)?.as_sym()?;
+                fact.args.iter().find(|a| *a == place).map(String::as_str)
+            })
+        });
+        PlaceView { map: ctx.map, here }
+    }
+
+    /// The reward of a priority.
+    fn reward(&self, urgency: &Sem) -> f64 {
+        self.mappings
+            .rewards
+            .iter()
+            .find(|(p, _)| match_term(p, urgency, &mut Bindings::new()))
+            .map_or(0.0, |(_, r)| *r)
+    }
+
+    /// The first mapping of `wanted`'s form whose conditions hold.
+    fn applying(&self, wanted: &Sem, urgency: &Sem, ctx: &Context<'_>) -> Option<Applied<'_>> {
+        self.mappings.maps.iter().find_map(|m| {
+            let mut b = Bindings::new();
+            (match_term(&m.form, wanted, &mut b)
+                && m.conditions.iter().all(|c| self.condition(c, &b, ctx)))
+            .then(|| Applied {
+                mapping: m,
+                bindings: b,
+                reward: self.reward(urgency),
+            })
+        })
+    }
+
     /// The goal as a submission, or what blocks it.
-    fn compile(&self, key: &Sem, ctx: &Context<'_>) -> Result<Submission, Blocked> {
+    fn compile(
+        &self,
+        key: &Sem,
+        ctx: &Context<'_>,
+        notes: &mut Vec<Sem>,
+    ) -> Result<Submission, Blocked> {
         let Some(("goal", [_, wanted, urgency])) = key.functor() else {
             return Err(Blocked::Refused(Sem::sym("not_a_goal")));
         };
-        let reward = match urgency.as_sym() {
-            Some("high") => HIGH_REWARD,
-            _ => NORMAL_REWARD,
-        };
-        match wanted.functor() {
-            Some(("have", [human, thing])) => self.delivery(key, human, thing, reward, ctx),
-            Some(("found_all", [kind])) => self.find_all(kind, reward, ctx),
-            _ => Err(Blocked::Refused(Sem::app("no_way", vec![wanted.clone()]))),
+        let mut wanted = wanted.clone();
+        for m in &self.mappings.maps {
+            let mut b = Bindings::new();
+            if !match_term(&m.form, &wanted, &mut b) {
+                continue;
+            }
+            let Some(other) = m.same_as.as_ref().and_then(|t| instantiate(t, &b)) else {
+                continue;
+            };
+            let served = self.beliefs.values().any(|g| {
+                matches!(g.functor(), Some(("goal", [me, w, _])) if me.as_sym() == Some("self") && *w == other)
+            });
+            if served {
+                return Err(Blocked::Served);
+            }
+            wanted = other;
+            break;
         }
+        for m in &self.mappings.maps {
+            let mut b = Bindings::new();
+            if m.same_as.is_some() || !match_term(&m.form, &wanted, &mut b) {
+                continue;
+            }
+            if !m.conditions.iter().all(|c| self.condition(c, &b, ctx)) {
+                if let Some(why) = m.refuse.as_ref().and_then(|r| instantiate(r, &b)) {
+                    return Err(Blocked::Refused(why));
+                }
+                continue;
+            }
+            let applied = Applied {
+                mapping: m,
+                bindings: b,
+                reward: self.reward(urgency),
+            };
+            return self.submission(key, &applied, ctx, notes);
+        }
+        Err(Blocked::Refused(Sem::app("no_way", vec![wanted])))
     }
 
-    fn delivery(
+    fn submission(
         &self,
         key: &Sem,
-        human: &Sem,
-        thing: &Sem,
-        reward: f64,
+        applied: &Applied<'_>,
         ctx: &Context<'_>,
+        notes: &mut Vec<Sem>,
     ) -> Result<Submission, Blocked> {
-        let (Some(human), Some(thing)) = (human.as_sym(), thing.as_sym()) else {
-            return Err(Blocked::Refused(Sem::sym("who_gets_what")));
+        let m = applied.mapping;
+        let b = &applied.bindings;
+        let Some(achieve) = &m.achieve else {
+            return Err(Blocked::Refused(Sem::sym("no_goal")));
         };
-        if ctx
-            .problem
-            .objects
-            .get(thing)
-            .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, "item"))
-        {
-            return Ok(Submission::Goal {
-                atom: Atom::new("has", &[human, thing]),
-                reward,
-            });
-        }
-        let is_item_type =
-            ctx.problem.types.contains_key(thing) && ctx.problem.is_subtype(thing, "item");
-        if !is_item_type && !self.holds(&Sem::app("transportable", vec![Sem::sym(thing)])) {
-            return Err(Blocked::Refused(Sem::app(
-                "not_fetchable",
-                vec![Sem::sym(thing)],
-            )));
-        }
-        let facts = self.descriptor(thing)?;
+        let Some(open) = &m.open else {
+            return atom_of(achieve, b, ctx.robot)
+                .map(|atom| Submission::Goal {
+                    atom,
+                    reward: applied.reward,
+                    replaces: None,
+                })
+                .ok_or_else(|| Blocked::Refused(Sem::sym("who_gets_what")));
+        };
+        let Some(sensed) = instantiate(&open.of, b) else {
+            return Err(Blocked::Refused(Sem::sym("unknown_kind")));
+        };
+        let Some(thing) = sensed.as_sym().map(str::to_string) else {
+            return Err(Blocked::Refused(Sem::app("unknown_kind", vec![sensed])));
+        };
+        let sense_var = open.var.to_lowercase();
+        let mut vars = BTreeMap::from([(open.var.clone(), sense_var.clone())]);
+        let facts = self.descriptor(m, b, &thing, &sense_var)?;
+        let search = m
+            .search
+            .as_ref()
+            .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
+        let hinted = m
+            .hint
+            .as_ref()
+            .and_then(|(r, belief)| self.hint(key, r, belief, b));
+        let rooms = match &hinted {
+            Some(place) => match self.view(ctx).place(place) {
+                Placed::At(rooms) => Some(rooms),
+                Placed::Unknown => None,
+                Placed::Nothing => {
+                    notes.push(Sem::app("unplaced", vec![Sem::sym(&thing), place.clone()]));
+                    None
+                }
+            },
+            None => None,
+        };
+        let mut bindings = b.clone();
+        let over = match rooms.as_deref() {
+            Some([room]) => {
+                bindings.insert(search.place.clone(), Sem::sym(room));
+                Vec::new()
+            }
+            _ => {
+                let over_type = match &search.over.kind {
+                    TermKind::Symbol(t) => t.clone(),
+                    _ => return Err(Blocked::Refused(Sem::sym("no_search"))),
+                };
+                let place_var = search.place.to_lowercase();
+                vars.insert(search.place.clone(), place_var.clone());
+                vec![(place_var, over_type)]
+            }
+        };
+        let closure = template(&search.closure, &bindings, &vars, ctx.robot)
+            .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
+        let located = m
+            .provided
+            .as_ref()
+            .is_none_or(|p| any_fact(p, &bindings, ctx));
+        let goal = match (&m.meanwhile, located) {
+            (Some(stage), false) => stage,
+            _ => achieve,
+        };
+        let goal = GoalTemplate {
+            template: template(goal, &bindings, &vars, ctx.robot)
+                .ok_or(Blocked::Refused(Sem::sym("who_gets_what")))?,
+            reward: Some(applied.reward),
+            deadline: None,
+        };
+        Ok(Submission::Owqg(Owqg {
+            quantifier: match open.quantifier {
+                Quant::All => Quantifier::Forall,
+                Quant::One => Quantifier::Exists,
+            },
+            over,
+            sense: (sense_var, thing),
+            closure,
+            facts,
+            goals: vec![goal],
+        }))
+    }
+
+    /// Where the goal's hint says to look: the `owqg_openvar` belief of the
+    /// goal's OWQG, or the belief the mapping names (`bel(_, at(X, R))`).
+    fn hint(&self, key: &Sem, place: &str, belief: &Term, b: &Bindings) -> Option<Sem> {
         let owqg = Sem::app(
             "owqg",
             key.functor().map(|(_, a)| a.to_vec()).unwrap_or_default(),
         );
-        let place = self
-            .beliefs
+        self.beliefs
             .values()
-            .find_map(|b| match b.functor() {
-                Some(("owqg_openvar", [o, place])) if *o == owqg => Some(place.clone()),
+            .find_map(|x| match x.functor() {
+                Some(("owqg_openvar", [o, p])) if *o == owqg => Some(p.clone()),
                 _ => None,
             })
-            .or_else(|| self.believed_location(thing));
-        // Where the recipient is matters only once the robot holds the
-        // item: until then, the OWQG fetches it (`holding`), and
-        // [`GoalManager::after_execution`] asks and hands it over.
-        let located = ctx
-            .problem
-            .facts
-            .iter()
-            .any(|a| a.predicate == "at" && a.args.first().map(String::as_str) == Some(human));
-        let template = if located {
-            Template::parse("has", &[human, "?mk"])
-        } else {
-            Template::parse("holding", &[&ctx.model.robot, "?mk"])
-        };
-        let goal = GoalTemplate {
-            template,
-            reward: Some(reward),
-            deadline: None,
-        };
-        Ok(Submission::Owqg(open_goal(
-            thing,
-            place.as_ref(),
-            facts,
-            vec![goal],
-            Quantifier::Exists,
-            ctx,
-        )))
+            .or_else(|| {
+                self.beliefs.values().find_map(|x| {
+                    let mut found = b.clone();
+                    match_term(belief, x, &mut found)
+                        .then(|| found.get(place).cloned())
+                        .flatten()
+                })
+            })
     }
 
-    fn find_all(&self, kind: &Sem, reward: f64, ctx: &Context<'_>) -> Result<Submission, Blocked> {
-        let Some(thing) = kind.as_sym() else {
-            return Err(Blocked::Refused(Sem::app(
-                "unknown_kind",
-                vec![kind.clone()],
-            )));
+    /// The runtime objects' facts from `appearance(T, …)` beliefs, or the
+    /// mapping's question when there are none.
+    fn descriptor(
+        &self,
+        m: &Mapping,
+        b: &Bindings,
+        thing: &str,
+        var: &str,
+    ) -> Result<Vec<Template>, Blocked> {
+        let Some((_, question)) = &m.describe else {
+            return Ok(Vec::new());
         };
-        let facts = self.descriptor(thing)?;
-        let goal = GoalTemplate {
-            template: Template::parse("found", &["?mk", "?r"]),
-            reward: Some(reward),
-            deadline: None,
-        };
-        let mut owqg = open_goal(thing, None, facts, vec![goal], Quantifier::Forall, ctx);
-        owqg.quantifier = Quantifier::Forall;
-        Ok(Submission::Owqg(owqg))
-    }
-
-    /// `bel(self, at(T, Place))`: "There is one in the room at the end of the hallway".
-    fn believed_location(&self, thing: &str) -> Option<Sem> {
-        self.beliefs.values().find_map(|b| match b.functor() {
-            Some(("bel", [_, inner])) => match inner.functor() {
-                Some(("at", [t, place])) if t.as_sym() == Some(thing) => Some(place.clone()),
-                _ => None,
-            },
-            _ => None,
-        })
-    }
-
-    /// The sense facts of `thing` from `appearance(T, …)` beliefs, or the
-    /// question to ask when there are none.
-    fn descriptor(&self, thing: &str) -> Result<Vec<Template>, Blocked> {
         let mut facts = Vec::new();
-        for b in self.beliefs.values() {
-            if let Some(("appearance", [t, feature])) = b.functor()
-                && t.as_sym() == Some(thing)
-                && let Some((name, [value])) = feature.functor()
-                && let Some(value) = value.as_sym()
-            {
-                let predicate = match name {
-                    "hascolor" => "hascolor",
-                    "hassymbol" => "hassymbol",
-                    "shape" | "hasshape" => "hasshape",
-                    _ => continue,
-                };
-                facts.push(Template::parse(predicate, &["?mk", value]));
+        for belief in self.beliefs.values() {
+            let Some(("appearance", [t, feature])) = belief.functor() else {
+                continue;
+            };
+            if t.as_sym() != Some(thing) {
+                continue;
+            }
+            for a in &self.mappings.appearances {
+                let mut b = Bindings::new();
+                if !match_term(&a.feature, feature, &mut b) {
+                    continue;
+                }
+                let vars = BTreeMap::from([(a.object.clone(), var.to_string())]);
+                if let Some(t) = template(&a.fact, &b, &vars, "self") {
+                    facts.push(t);
+                    break;
+                }
             }
         }
         if facts.is_empty() {
-            return Err(Blocked::Missing(Sem::app(
-                "itk",
-                vec![Sem::sym("self"), Sem::app("looks", vec![Sem::sym(thing)])],
-            )));
+            let q = instantiate(question, b).unwrap_or_else(|| Sem::sym(thing));
+            return Err(Blocked::Missing(Sem::app("itk", vec![Sem::sym("self"), q])));
         }
         Ok(facts)
     }
-}
 
-enum Blocked {
-    Missing(Sem),
-    /// Why, as a term (`not_fetchable(break)`).
-    Refused(Sem),
+    /// Whether a mapping condition holds under `b`.
+    fn condition(&self, c: &Term, b: &Bindings, ctx: &Context<'_>) -> bool {
+        let sym = |t: &Term| instantiate(t, b).and_then(|s| s.as_sym().map(str::to_string));
+        match parts(c) {
+            Some(("object", [x, t])) => match (sym(x), sym(t)) {
+                (Some(x), Some(t)) => ctx
+                    .problem
+                    .objects
+                    .get(&x)
+                    .is_some_and(|o| ctx.problem.is_subtype(&o.type_name, &t)),
+                _ => false,
+            },
+            Some(("type", [x, t])) => match (sym(x), sym(t)) {
+                (Some(x), Some(t)) => {
+                    ctx.problem.types.contains_key(&x) && ctx.problem.is_subtype(&x, &t)
+                }
+                _ => false,
+            },
+            Some(("believed", [p])) => instantiate(p, b).is_some_and(|p| self.holds(&p)),
+            Some(("fact", [a])) => any_fact(a, b, ctx),
+            Some(("any", cs)) => cs.iter().any(|c| self.condition(c, b, ctx)),
+            _ => false,
+        }
+    }
 }
 
 /// `withdrawn(G)`: what the robot says when it drops the belief goal `G`.
@@ -564,108 +757,84 @@ fn deadline_of(belief: &Sem) -> Option<f64> {
     Some(n * scale)
 }
 
-fn is_own_goal(b: &Sem) -> bool {
-    matches!(b.functor(), Some(("goal", [me, wanted, _])) if me.as_sym() == Some("self")
-        && matches!(wanted.functor(), Some(("have" | "found_all", _))))
-}
-
-/// An OWQG sensing for `thing` at `place` (or in every room).
-fn open_goal(
-    thing: &str,
-    place: Option<&Sem>,
-    facts: Vec<Template>,
-    goals: Vec<GoalTemplate>,
-    quantifier: Quantifier,
-    ctx: &Context<'_>,
-) -> Owqg {
-    let rooms = place.and_then(|p| resolve_place(p, ctx));
-    let (over, closure) = match rooms.as_deref() {
-        Some([room]) => (Vec::new(), Template::parse("lookedfor", &["?mk", room])),
-        _ => (
-            vec![("r".to_string(), "room".to_string())],
-            Template::parse("lookedfor", &["?mk", "?r"]),
-        ),
-    };
-    Owqg {
-        quantifier,
-        over,
-        sense: ("mk".into(), thing.to_string()),
-        closure,
-        facts,
-        goals,
-    }
-}
-
-/// The rooms a described place can be, by the robot's map; `None` when the
-/// map cannot tell.
-fn resolve_place(place: &Sem, ctx: &Context<'_>) -> Option<Vec<String>> {
-    let robot_at = ctx.problem.facts.iter().find(|a| {
-        a.predicate == "at" && a.args.first().map(String::as_str) == Some(ctx.model.robot.as_str())
-    })?;
-    let here = ctx.model.topology.find(robot_at.args.get(1)?)?;
-    let description = match place.functor() {
-        Some(("described", [_, what])) => what,
-        _ => return place.as_sym().map(|s| vec![s.to_string()]),
-    };
-    let place = match description.functor() {
-        Some(("contains", [who])) if who.as_sym() == Some("self") => Place::RobotIsIn,
-        Some(("end_of", [_])) => Place::EndOfHallway { hallway: None },
-        Some(("has", [door, colour])) if door.as_sym() == Some("door") => match colour.functor() {
-            Some(("hascolor", [c])) => Place::WithDoor {
-                colour: c.as_sym()?.to_string(),
-            },
-            _ => return None,
-        },
+/// The name an argument of a mapping's atom stands for: a bound variable's
+/// symbol, a constant (`self` is the robot).
+fn name_of(t: &Term, b: &Bindings, robot: &str) -> Option<String> {
+    let name = match &t.kind {
+        TermKind::Variable(v) => b.get(v)?.as_sym()?.to_string(),
+        TermKind::Symbol(s) => s.clone(),
         _ => return None,
     };
-    match resolve(ctx.model, here, ctx.knowledge, &place) {
-        Resolution::Unique(r) => Some(vec![r]),
-        Resolution::Ambiguous(rs) => Some(rs),
-        Resolution::Nothing | Resolution::Unknown => None,
-    }
+    Some(if name == "self" {
+        robot.to_string()
+    } else {
+        name
+    })
 }
 
-/// The progress reports one executed step gives (paper, section 6), as
-/// terms for the KB's `say` templates: `report(found(medkit))` ("I found a
-/// medkit."), `report(not_found(medkit))` ("There was no medkit in this
-/// room."), `report(handed(medkit, cmdrZ))` ("Here is the medkit,
-/// Commander Z."). `type_of` names the type of a world object.
-pub fn reports(step: &Step, type_of: &dyn Fn(&str) -> Option<String>) -> Vec<Sem> {
-    let mut out = Vec::new();
-    if step.outcome != StepOutcome::Succeeded {
-        return out;
+/// A mapping's atom as a problem atom; `None` when an argument is unbound.
+fn atom_of(t: &Term, b: &Bindings, robot: &str) -> Option<Atom> {
+    let (predicate, args) = parts(t)?;
+    let args = args
+        .iter()
+        .map(|a| name_of(a, b, robot))
+        .collect::<Option<Vec<_>>>()?;
+    Some(Atom {
+        predicate: predicate.to_string(),
+        args,
+    })
+}
+
+/// A mapping's atom as an OWQG template: the variables in `vars` become
+/// the OWQG's (`Mk` → `?mk`).
+fn template(
+    t: &Term,
+    b: &Bindings,
+    vars: &BTreeMap<String, String>,
+    robot: &str,
+) -> Option<Template> {
+    let (predicate, args) = parts(t)?;
+    let args = args
+        .iter()
+        .map(|a| match var_name(a).and_then(|v| vars.get(v)) {
+            Some(v) => Some(format!("?{v}")),
+            None => name_of(a, b, robot),
+        })
+        .collect::<Option<Vec<_>>>()?;
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    Some(Template::parse(predicate, &args))
+}
+
+/// Matches a mapping's atom against a problem fact: `_` and unbound
+/// variables match any argument (binding the variable), bound ones and
+/// constants must be equal.
+fn match_fact(t: &Term, fact: &Atom, b: &mut Bindings, robot: &str) -> bool {
+    let Some((predicate, args)) = parts(t) else {
+        return false;
+    };
+    if predicate != fact.predicate || args.len() != fact.args.len() {
+        return false;
     }
-    let report = |what: &str, args: Vec<Sem>| Sem::app("report", vec![Sem::app(what, args)]);
-    let args: Vec<&str> = step.command.args.iter().map(String::as_str).collect();
-    match (step.command.name.as_str(), args.as_slice()) {
-        ("lookfor", [_, item, _room]) => {
-            let sought = item.split('!').next().unwrap_or(item);
-            let found: Vec<&str> = step
-                .observations
-                .iter()
-                .filter_map(|o| match o {
-                    Observation::NewObject { type_name, .. } if type_name == sought => {
-                        Some(type_name.as_str())
-                    }
-                    _ => None,
-                })
-                .collect();
-            let seen_known = step.observations.iter().any(|o| {
-                matches!(o, Observation::Holds { atom } if atom.predicate == "found"
-                && atom.args.first().and_then(|x| type_of(x)).as_deref() == Some(sought))
-            });
-            if found.is_empty() && !seen_known {
-                out.push(report("not_found", vec![Sem::sym(sought)]));
+    args.iter().zip(&fact.args).all(|(a, value)| match &a.kind {
+        TermKind::Wildcard => true,
+        TermKind::Variable(v) => match b.get(v) {
+            Some(bound) => {
+                bound.as_sym().map(|s| if s == "self" { robot } else { s }) == Some(value)
             }
-            for t in found {
-                out.push(report("found", vec![Sem::sym(t)]));
+            None => {
+                b.insert(v.clone(), Sem::sym(value));
+                true
             }
-        }
-        ("handover", [_, item, human, _]) => {
-            let t = type_of(item).unwrap_or_else(|| item.to_string());
-            out.push(report("handed", vec![Sem::sym(&t), Sem::sym(human)]));
-        }
-        _ => {}
-    }
-    out
+        },
+        TermKind::Symbol(s) => (if s == "self" { robot } else { s }) == value,
+        _ => false,
+    })
+}
+
+/// Whether some problem fact matches `t` under `b`.
+fn any_fact(t: &Term, b: &Bindings, ctx: &Context<'_>) -> bool {
+    ctx.problem
+        .facts
+        .iter()
+        .any(|f| match_fact(t, f, &mut b.clone(), ctx.robot))
 }

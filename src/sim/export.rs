@@ -13,6 +13,7 @@
 use super::model::MapModel;
 use super::topology::{LocId, LocationKind};
 use crate::world::Atom;
+use crate::world::map::{EndRoom, HallwayEnd, KnownLocation, KnownMap, PlaceKind};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// What the robot does not know at the start.
@@ -155,4 +156,48 @@ pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
     let mut init: Vec<InitFact> = atoms.into_iter().map(InitFact::Atom).collect();
     init.extend(distances);
     ProblemFacts { objects, init }
+}
+
+/// The building as the robot knows it (`world::map::KnownMap`): known
+/// locations with their door colours and which room ends each hallway
+/// when the robot knows that. Never items, never faults.
+pub fn known_map(model: &MapModel, knowledge: &Knowledge) -> KnownMap {
+    let topology = &model.topology;
+    let known = |l: LocId| knowledge.knows(&topology.locations[l].name);
+    let locations = topology
+        .locations
+        .iter()
+        .enumerate()
+        .filter(|(l, _)| known(*l))
+        .map(|(l, loc)| KnownLocation {
+            name: loc.name.clone(),
+            kind: if loc.kind.is_room() {
+                PlaceKind::Room
+            } else {
+                PlaceKind::Hallway
+            },
+            door_colours: topology
+                .door_colours(l)
+                .into_iter()
+                .map(str::to_string)
+                .collect(),
+        })
+        .collect();
+    let hallway_ends = topology
+        .hallway_ends
+        .iter()
+        .map(|h| HallwayEnd {
+            hallway: topology.locations[h.hallway].name.clone(),
+            room: match h.room {
+                _ if !knowledge.knows("endroom") => EndRoom::Unknown,
+                Some((r, _)) if known(r) => EndRoom::Known(topology.locations[r].name.clone()),
+                Some(_) => EndRoom::Unknown,
+                None => EndRoom::None,
+            },
+        })
+        .collect();
+    KnownMap {
+        locations,
+        hallway_ends,
+    }
 }

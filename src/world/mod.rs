@@ -22,6 +22,8 @@
 //!   object, by type and visual attributes, is the executive's job. The
 //!   closure fact `(lookedfor medkit!1 r1)` names the object looked for.
 
+pub mod map;
+
 use serde::Serialize;
 
 /// Simulated time in milliseconds since the start of the run. Integer so that

@@ -1,0 +1,89 @@
+//! Places through the robot's own map: a place term of the dialogue
+//! (`room2`, `described(room, has(door, hascolor(green)))`) resolved
+//! against the [`KnownMap`], which holds only what the robot knows.
+//!
+//! [`PlaceView`] is also the dialogue's [`PlaceMap`], so a description
+//! resolves the same way in both stages.
+
+use crate::nl::discourse::{PlaceDescription, PlaceMap};
+use crate::nl::sem::Sem;
+use crate::world::map::{KnownMap, PlaceKind, PlaceQuery, Resolution};
+
+/// The known map with where the robot believes it is.
+#[derive(Clone, Copy, Debug)]
+pub struct PlaceView<'a> {
+    /// The map.
+    pub map: &'a KnownMap,
+    /// The robot's location, if it knows it.
+    pub here: Option<&'a str>,
+}
+
+/// What a place term comes to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Placed {
+    /// These known locations (one, or several that fit).
+    At(Vec<String>),
+    /// The robot cannot tell which place is meant without looking (which
+    /// room ends the hallway, when it does not know): the search covers
+    /// every place of the mapping's type.
+    Unknown,
+    /// Nothing the robot knows fits the description: it says so.
+    Nothing,
+}
+
+impl PlaceView<'_> {
+    /// Resolves a place term of the dialogue.
+    pub fn place(&self, term: &Sem) -> Placed {
+        let query = match term.functor() {
+            Some(("described", [kind, constraint])) => {
+                self.query(kind.as_sym().unwrap_or(""), Some(constraint))
+            }
+            Some(("described", [kind])) => self.query(kind.as_sym().unwrap_or(""), None),
+            _ => term.as_sym().map(|s| PlaceQuery::Named(s.to_string())),
+        };
+        let Some(query) = query else {
+            return Placed::Nothing;
+        };
+        match self.map.resolve(&query) {
+            Resolution::Unique(r) => Placed::At(vec![r]),
+            Resolution::Ambiguous(rs) => Placed::At(rs),
+            Resolution::Nothing => Placed::Nothing,
+            Resolution::Unknown => Placed::Unknown,
+        }
+    }
+
+    /// The query a description makes: a place word that is a known
+    /// location's name is that location ("the kitchen"); `room` and
+    /// `hallway` with a constraint pick by the constraint.
+    fn query(&self, kind: &str, constraint: Option<&Sem>) -> Option<PlaceQuery> {
+        let Some(c) = constraint else {
+            return Some(match kind {
+                "room" => PlaceQuery::Any(PlaceKind::Room),
+                "hallway" => PlaceQuery::Any(PlaceKind::Hallway),
+                name => PlaceQuery::Named(name.to_string()),
+            });
+        };
+        match c.functor()? {
+            ("contains", [who]) if who.as_sym() == Some("self") => Some(PlaceQuery::RobotIsIn {
+                here: self.here.map(str::to_string),
+            }),
+            ("end_of", [_]) => Some(PlaceQuery::EndOfHallway),
+            ("has", [door, colour]) if door.as_sym() == Some("door") => match colour.functor()? {
+                ("hascolor", [c]) => Some(PlaceQuery::WithDoor {
+                    colour: c.as_sym()?.to_string(),
+                }),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+}
+
+impl PlaceMap for PlaceView<'_> {
+    fn resolve(&self, description: &PlaceDescription) -> Option<Sem> {
+        match self.place(&description.described()) {
+            Placed::At(rs) if rs.len() == 1 => rs.first().map(|r| Sem::sym(r)),
+            _ => None,
+        }
+    }
+}
