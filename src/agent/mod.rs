@@ -35,7 +35,7 @@ use crate::logic::Config;
 use crate::nl::discourse::NoMap;
 use crate::nl::sem::Sem;
 use crate::owq::{
-    Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map,
+    Domain, Goal, GoalId, GoalSource, Grounder, OpenProblem, OwqgId, problem_from_map,
 };
 use crate::sim::engine::ItemPlace;
 use crate::sim::export::{Knowledge, export, known_map};
@@ -171,11 +171,9 @@ pub fn prepare(
         }
     };
     // The executive plans with the scenario's own domain file, lowered
-    // through the typed task model; without a `domain` line, the USAR
-    // domain the planner ships with.
-    let mut planning_domain = crate::owq::usar_domain()
-        .map_err(|e| diagnostics.extend(e))
-        .ok();
+    // through the typed task model (the parser requires the line).
+    let mut planning_domain = None;
+    let mut domain_task = None;
     if let Some(domain) = &scenario.domain {
         planning_domain = match read(
             loader,
@@ -184,7 +182,7 @@ pub fn prepare(
             "domain",
             line_of(domain),
         ) {
-            Ok((id, text)) => load_planning_domain(&text, id, &mut diagnostics),
+            Ok((id, text)) => load_planning_domain(&text, id, &mut diagnostics, &mut domain_task),
             Err(d) => {
                 diagnostics.push(d);
                 None
@@ -198,6 +196,11 @@ pub fn prepare(
         &mut diagnostics,
         line_of(&scenario.kb),
     );
+    // The KB's goal mappings must speak the domain's language.
+    if let Some(task) = &domain_task {
+        let vocabulary = crate::lint::DomainVocabulary::of_task(task);
+        diagnostics.extend(crate::lint::check_mappings(&mappings, &vocabulary));
+    }
     crate::diag::sort(&mut diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
@@ -224,12 +227,16 @@ fn load_planning_domain(
     text: &str,
     id: SourceId,
     diagnostics: &mut Vec<Diagnostic>,
+    typed: &mut Option<crate::pddl::Task>,
 ) -> Option<Domain> {
     let (task, found) = crate::pddl::load_domain(text, id);
     // Lints of the domain on its own (e.g. predicates only problems use)
     // are `cindy check`'s business; a run reports what stops it.
     diagnostics.extend(found.into_iter().filter(Diagnostic::is_error));
-    match crate::owq::from_task(&task?) {
+    let task = task?;
+    let lowered = crate::owq::from_task(&task);
+    *typed = Some(task);
+    match lowered {
         Ok((domain, _)) => Some(domain),
         Err(errors) => {
             diagnostics.extend(errors);
@@ -348,7 +355,7 @@ fn contains(text: &str, needle: &str) -> bool {
 #[derive(Clone, Debug, Default)]
 struct Submitted {
     goals: Vec<GoalId>,
-    owqg: Option<usize>,
+    owqg: Option<OwqgId>,
 }
 
 /// The whole robot in its world, on one simulated clock: `cindy run`
@@ -718,25 +725,15 @@ impl<'k> Session<'k> {
                 }
             }
             Decision::Learn { fact, replaces } => {
-                for old in &replaces {
-                    self.problem.remove_fact(old);
-                }
-                self.problem.add_fact(fact);
+                self.problem.replace_facts(&replaces, fact);
                 self.dirty = true;
             }
             Decision::Deadline(at) => {
                 self.deadline = Some(at);
-                let ids: Vec<GoalId> = self.problem.goals.keys().copied().collect();
-                for id in ids {
-                    self.problem.set_deadline(id, Some(at));
-                }
-                for o in &mut self.problem.owqgs {
-                    for g in &mut o.goals {
-                        g.deadline = Some(at);
-                    }
-                }
+                self.problem.set_deadline_everywhere(Some(at));
                 self.dirty = true;
             }
+            Decision::Declare { name, parent } => self.problem.add_type(&name, &parent),
         }
     }
 
@@ -750,14 +747,7 @@ impl<'k> Session<'k> {
             } => {
                 // A handover supersedes the fetch goal on the same item.
                 if let Some(stage) = &replaces {
-                    let fetch: Vec<GoalId> = self
-                        .problem
-                        .goals
-                        .iter()
-                        .filter(|(_, g)| g.formula.as_atom().as_ref() == Some(stage))
-                        .map(|(id, _)| *id)
-                        .collect();
-                    for id in fetch {
+                    for id in self.problem.goals_on(stage) {
                         self.problem.remove_goal(id);
                         self.records.remove(&id);
                     }
@@ -774,8 +764,7 @@ impl<'k> Session<'k> {
                 for g in &mut o.goals {
                     g.deadline = self.deadline;
                 }
-                self.problem.add_owqg(o);
-                entry.owqg = Some(self.problem.owqgs.len() - 1);
+                entry.owqg = Some(self.problem.submit_owqg(o));
             }
         }
         let slot = self.submitted.entry(key.to_string()).or_default();
@@ -792,27 +781,7 @@ impl<'k> Session<'k> {
             self.problem.remove_goal(*id);
         }
         if let Some(k) = s.owqg {
-            let open: Vec<_> = self
-                .problem
-                .instances
-                .iter()
-                .filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open)
-                .map(|(id, _)| *id)
-                .collect();
-            for id in open {
-                self.problem.drop_instance(id, "the goal was withdrawn");
-            }
-            let of_owqg: Vec<GoalId> = self
-                .problem
-                .goals
-                .iter()
-                .filter(|(_, g)| matches!(g.source, GoalSource::Owqg { instance } if self.problem.instances.get(&instance).is_some_and(|i| i.owqg == k)))
-                .map(|(id, _)| *id)
-                .collect();
-            for id in of_owqg {
-                self.problem.remove_goal(id);
-            }
-            self.problem.owqgs[k].goals.clear();
+            self.problem.withdraw_owqg(k, "the goal was withdrawn");
         }
         // Goals the executive was pursuing and the problem no longer has
         // end as withdrawn, not as still pursued.

@@ -28,7 +28,7 @@ pub mod codes {
     pub const E_DIRECTIVE: &str = "E1101";
     /// A directive is missing its argument or the argument is malformed.
     pub const E_ARGUMENT: &str = "E1102";
-    /// A required directive (`map`, `kb`) is missing.
+    /// A required directive (`map`, `kb`, `domain`) is missing.
     pub const E_MISSING: &str = "E1103";
     /// A directive that may appear once appears twice.
     pub const E_DUPLICATE: &str = "E1104";
@@ -181,15 +181,22 @@ pub fn parse_scenario(text: &str, source: SourceId) -> (Option<Scenario>, Vec<Di
     p.scenario.fault_text = fault_text;
     let end = Span::new(source, text.len(), text.len());
     let mut scenario = p.scenario;
-    match (p.map, p.kb) {
-        (Some(map), Some(kb)) => {
+    match (p.map, p.kb, &scenario.domain) {
+        (Some(map), Some(kb), Some(_)) => {
             scenario.map = map;
             scenario.kb = kb;
             (Some(scenario), p.diagnostics)
         }
-        (map, kb) => {
+        (map, kb, domain) => {
             let mut diagnostics = p.diagnostics;
-            for (what, missing) in [("map", map.is_none()), ("kb", kb.is_none())] {
+            // No domain is built in: a run plans with the domain the
+            // scenario names, so that its KB's goal mappings are checked
+            // against it and a new type can be planned for.
+            for (what, missing) in [
+                ("map", map.is_none()),
+                ("kb", kb.is_none()),
+                ("domain", domain.is_none()),
+            ] {
                 if missing {
                     diagnostics.push(
                         Diagnostic::error(
@@ -199,10 +206,10 @@ pub fn parse_scenario(text: &str, source: SourceId) -> (Option<Scenario>, Vec<Di
                         .with_primary(end, format!("expected a `{what} PATH` line"))
                         .with_help(format!(
                             "add e.g. `{}`",
-                            if what == "map" {
-                                "map ../maps/s1.map"
-                            } else {
-                                "kb ../../../kb"
+                            match what {
+                                "map" => "map ../maps/s1.map",
+                                "kb" => "kb ../../../kb",
+                                _ => "domain ../domain.pddl",
                             }
                         )),
                     );
@@ -440,7 +447,7 @@ mod tests {
 
     #[test]
     fn fault_text_keeps_offsets() {
-        let text = "map a.map\nkb k\nfault absent mk1\nat 0 H: Hi.\n";
+        let text = "map a.map\nkb k\ndomain d.pddl\nfault absent mk1\nat 0 H: Hi.\n";
         let (s, d) = parse_scenario(text, SourceId(0));
         assert!(d.is_empty(), "{d:?}");
         let s = s.unwrap_or_else(|| panic!("no scenario"));
@@ -460,7 +467,9 @@ mod tests {
         let codes: Vec<&str> = d.iter().map(|d| d.code).collect();
         assert_eq!(
             codes,
-            ["E1101", "E1102", "E1102", "E1102", "E1103", "E1103"]
+            [
+                "E1101", "E1102", "E1102", "E1102", "E1103", "E1103", "E1103"
+            ]
         );
     }
 }

@@ -28,7 +28,8 @@ pub struct Args {
     #[arg(long, default_value_t = crate::syntax::kb::ParseOptions::DEFAULT_MAX_DEPTH)]
     max_depth: usize,
     /// The domain for every PDDL problem given (otherwise each problem is
-    /// paired with the domain of its `(:domain NAME)` in the same directory).
+    /// paired with the domain of its `(:domain NAME)` in the same directory);
+    /// knowledge bases' goal mappings are checked against it too.
     #[arg(long, value_name = "FILE")]
     domain: Option<PathBuf>,
 }
@@ -61,10 +62,15 @@ pub fn run(args: Args) -> u8 {
         .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
         .cloned()
         .collect();
+    let vocabulary = args
+        .domain
+        .as_deref()
+        .and_then(|d| domain_vocabulary(d, &mut sources, &mut diagnostics));
     diagnostics.extend(check_kb(
         &args.paths,
         &kb_files,
         args.max_depth,
+        vocabulary.as_ref(),
         &mut sources,
     ));
     diagnostics.extend(check_pddl(
@@ -101,6 +107,7 @@ fn check_kb(
     args: &[PathBuf],
     files: &[PathBuf],
     max_depth: usize,
+    domain: Option<&crate::lint::DomainVocabulary>,
     sources: &mut Sources,
 ) -> Vec<Diagnostic> {
     let mut by_root: std::collections::BTreeMap<PathBuf, Vec<PathBuf>> = Default::default();
@@ -120,9 +127,42 @@ fn check_kb(
         options.parse.max_depth = max_depth;
         let (kb, found) = crate::syntax::kb::load(&entries, &loader, sources, &options);
         diagnostics.extend(loader.fix_positions(found, sources));
-        diagnostics.extend(crate::lint::check(&kb));
+        diagnostics.extend(crate::lint::check_against(&kb, domain, 0));
+        let sections: Vec<_> = kb
+            .items()
+            .filter_map(|i| match i {
+                crate::syntax::kb::ast::Item::Section(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        diagnostics.extend(crate::goals::GoalMappings::load(&sections).1);
     }
     diagnostics
+}
+
+/// The vocabulary of the domain file `path` for the goal-mapping lint;
+/// its own diagnostics are reported by the PDDL check.
+fn domain_vocabulary(
+    path: &Path,
+    sources: &mut Sources,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<crate::lint::DomainVocabulary> {
+    let text = match DiskLoader.load(path) {
+        Ok(t) => t,
+        Err(_) => {
+            diagnostics.push(
+                Diagnostic::error(
+                    codes::E_NOT_DEFINE,
+                    format!("cannot read the domain {}", path.display()),
+                )
+                .with_help("`--domain` names a PDDL domain file"),
+            );
+            return None;
+        }
+    };
+    let id = sources.add(path.display().to_string(), text.clone());
+    let (task, _) = pddl::load_domain(&text, id);
+    task.map(|t| crate::lint::DomainVocabulary::of_task(&t))
 }
 
 pub(super) mod kb_io {

@@ -14,6 +14,9 @@
 //! - `reward(Priority, N)`: the reward of a goal of that priority (first
 //!   match; `_` for any).
 //! - `robot_at(at(self, L))`: the problem fact that says where the robot is.
+//! - `new_types(T)`: a goal over a type the domain lacks makes it a runtime
+//!   subtype of `T`; without this entry the robot says it cannot look for
+//!   such a thing (`refused(G, cannot_sense(X))`).
 //! - `appearance(O, Feature, Fact)`: a believed `appearance(T, Feature)`
 //!   becomes `Fact` of each runtime object `O` sensed for `T`.
 //! - `learn(Belief, Condition, place(P), Fact)`: a belief `bel(self,
@@ -178,6 +181,11 @@ pub struct GoalMappings {
     pub reports: Vec<Report>,
     /// `map(…)` in order.
     pub maps: Vec<Mapping>,
+    /// `new_types(T)`: a goal over a type the domain lacks declares it a
+    /// subtype of `T` (a type some action senses and carries).
+    pub new_types: Option<String>,
+    /// Where `new_types` was written.
+    pub new_types_span: Option<Span>,
 }
 
 /// The name of a variable term.
@@ -203,7 +211,7 @@ fn bad(term: &Term, message: &str, help: &str) -> Diagnostic {
         .with_help(help.to_string())
 }
 
-const ENTRIES: &str = "entries are reward/2, robot_at/1, appearance/3, learn/4, report/3 and map/2 (see docs/kb-language.md, section goals)";
+const ENTRIES: &str = "entries are reward/2, robot_at/1, new_types/1, appearance/3, learn/4, report/3 and map/2 (see docs/kb-language.md, section goals)";
 
 impl GoalMappings {
     /// Reads every `section goals` of `sections`.
@@ -249,6 +257,17 @@ impl GoalMappings {
                 self.rewards.push((priority.clone(), n));
             }
             ("robot_at", [pattern]) => self.robot_at = Some(pattern.clone()),
+            ("new_types", [parent]) => {
+                let TermKind::Symbol(t) = &parent.kind else {
+                    return Err(bad(
+                        parent,
+                        "`new_types` takes a type name",
+                        "write `new_types(item).`",
+                    ));
+                };
+                self.new_types = Some(t.clone());
+                self.new_types_span = Some(parent.span);
+            }
             ("appearance", [object, feature, fact]) => {
                 let Some(o) = var_name(object) else {
                     return Err(bad(
@@ -442,6 +461,9 @@ impl GoalMappings {
         };
         if let Some(r) = &self.robot_at {
             atom(r, &mut v);
+        }
+        if let (Some(t), Some(span)) = (&self.new_types, self.new_types_span) {
+            v.types.push((t.clone(), span));
         }
         for a in &self.appearances {
             atom(&a.fact, &mut v);

@@ -125,6 +125,14 @@ pub enum Decision {
     },
     /// Every goal now has this absolute deadline (seconds).
     Deadline(f64),
+    /// A type the domain lacks, for a goal over it: a runtime subtype of
+    /// the mappings' `new_types` supertype (Sapa Replan's runtime types).
+    Declare {
+        /// The new type (`radio`).
+        name: String,
+        /// Its supertype (`item`).
+        parent: String,
+    },
 }
 
 impl fmt::Display for Decision {
@@ -137,6 +145,7 @@ impl fmt::Display for Decision {
             Decision::Withdraw { key } => write!(f, "withdraw {key}"),
             Decision::Learn { fact, .. } => write!(f, "learn {fact}"),
             Decision::Deadline(s) => write!(f, "deadline {s} s"),
+            Decision::Declare { name, parent } => write!(f, "type {name} - {parent}"),
         }
     }
 }
@@ -270,8 +279,8 @@ impl GoalManager {
             // A place that matches nothing the robot knows is said, once,
             // before the search covers every place.
             for note in notes {
-                if self.unplaced.insert(note.to_string()) {
-                    out.push(Decision::Say(note));
+                if !matches!(note, Decision::Say(_)) || self.unplaced.insert(note.to_string()) {
+                    out.push(note);
                 }
             }
             let state = match compiled {
@@ -504,7 +513,7 @@ impl GoalManager {
         &self,
         key: &Sem,
         ctx: &Context<'_>,
-        notes: &mut Vec<Sem>,
+        notes: &mut Vec<Decision>,
     ) -> Result<Submission, Blocked> {
         let Some(("goal", [_, wanted, urgency])) = key.functor() else {
             return Err(Blocked::Refused(Sem::sym("not_a_goal")));
@@ -553,7 +562,7 @@ impl GoalManager {
         key: &Sem,
         applied: &Applied<'_>,
         ctx: &Context<'_>,
-        notes: &mut Vec<Sem>,
+        notes: &mut Vec<Decision>,
     ) -> Result<Submission, Blocked> {
         let m = applied.mapping;
         let b = &applied.bindings;
@@ -575,6 +584,17 @@ impl GoalManager {
         let Some(thing) = sensed.as_sym().map(str::to_string) else {
             return Err(Blocked::Refused(Sem::app("unknown_kind", vec![sensed])));
         };
+        if !ctx.problem.types.contains_key(&thing) {
+            // A type the domain lacks: a runtime subtype of the supertype
+            // the mappings declare, or, without one, said in words.
+            let Some(parent) = &self.mappings.new_types else {
+                return Err(Blocked::Refused(Sem::app("cannot_sense", vec![sensed])));
+            };
+            notes.push(Decision::Declare {
+                name: thing.clone(),
+                parent: parent.clone(),
+            });
+        }
         let sense_var = open.var.to_lowercase();
         let mut vars = BTreeMap::from([(open.var.clone(), sense_var.clone())]);
         let facts = self.descriptor(m, b, &thing, &sense_var)?;
@@ -591,7 +611,10 @@ impl GoalManager {
                 Placed::At(rooms) => Some(rooms),
                 Placed::Unknown => None,
                 Placed::Nothing => {
-                    notes.push(Sem::app("unplaced", vec![Sem::sym(&thing), place.clone()]));
+                    notes.push(Decision::Say(Sem::app(
+                        "unplaced",
+                        vec![Sem::sym(&thing), place.clone()],
+                    )));
                     None
                 }
             },

@@ -33,7 +33,7 @@ pub fn reports(
         let sought = |v: &str| {
             b.get(v)
                 .and_then(Sem::as_sym)
-                .map(|o| type_name(o))
+                .map(&type_name)
                 .unwrap_or_default()
         };
         let new_of = |t: &str| {
@@ -98,7 +98,7 @@ fn with_types(term: &Term, b: &Bindings, type_name: &dyn Fn(&str) -> String) -> 
             let name = var_name(&args[0])
                 .and_then(|v| b.get(v))
                 .and_then(Sem::as_sym)
-                .map(|o| type_name(o))
+                .map(type_name)
                 .unwrap_or_default();
             Term {
                 kind: TermKind::Symbol(name),

@@ -10,13 +10,16 @@ mod arity;
 mod confidence_range;
 mod duplicate_name;
 mod duplicate_rule;
+mod mapping_domain;
 mod program;
 mod singleton;
 mod unknown_section;
+mod unmapped_goal;
 mod unproduced;
 mod unsafe_variable;
 mod unstratifiable;
 
+pub use mapping_domain::{DomainVocabulary, check_mappings};
 pub use program::{PredicateKey, Program, Role};
 
 use crate::diag::{Diagnostic, Severity};
@@ -116,6 +119,20 @@ pub const REGISTRY: &[Lint] = &[
         summary: "a section whose name no stage reads",
         run: unknown_section::check,
     },
+    Lint {
+        code: unmapped_goal::CODE,
+        name: "unmapped-goal-form",
+        severity: Severity::Warning,
+        summary: "a goal form the rules can conclude that no goal mapping covers",
+        run: unmapped_goal::check,
+    },
+    Lint {
+        code: mapping_domain::CODE,
+        name: "mapping-outside-domain",
+        severity: Severity::Error,
+        summary: "a goal mapping names a predicate, type or action the domain lacks",
+        run: mapping_domain::check,
+    },
 ];
 
 /// Runs every lint over a loaded knowledge base. The result is unsorted;
@@ -129,7 +146,18 @@ pub fn check(kb: &LoadedKb) -> Vec<Diagnostic> {
 /// each (0 only when the machine has more than one core). The result is the
 /// same either way.
 pub fn check_on(kb: &LoadedKb, threads: usize) -> Vec<Diagnostic> {
-    let program = Program::new(kb);
+    check_against(kb, None, threads)
+}
+
+/// [`check_on`] with the planning domain the KB's goal mappings are
+/// checked against (`E0212`).
+pub fn check_against<'a>(
+    kb: &'a LoadedKb,
+    domain: Option<&'a DomainVocabulary>,
+    threads: usize,
+) -> Vec<Diagnostic> {
+    let mut program = Program::new(kb);
+    program.domain = domain;
     let cores = crate::threads::cores();
     if threads == 1 || threads == 0 && cores < 2 || program.uses.len() < PARALLEL_MIN_USES {
         return REGISTRY

@@ -122,6 +122,8 @@ pub struct Program<'a> {
     /// The variables of every belief rule (in load order), then of every
     /// pragmatic rule.
     pub rule_vars: Vec<RuleVars<'a>>,
+    /// The planning domain goal mappings are checked against, if known.
+    pub domain: Option<&'a super::DomainVocabulary>,
 }
 
 impl<'a> Program<'a> {
@@ -149,6 +151,7 @@ impl<'a> Program<'a> {
             uses,
             produced: BTreeSet::new(),
             rule_vars,
+            domain: None,
         };
         produced.extend(program.produced_through_variables());
         program.produced = produced;

@@ -1,8 +1,9 @@
 //! Unknown sections (`W0210`).
 //!
 //! **What it finds.** A `section NAME { … }` whose name no stage reads. The
-//! known sections are `lexicon` (words the robot understands) and
-//! `generation` (templates for what it says).
+//! known sections are `lexicon` (words the robot understands),
+//! `generation` (templates for what it says) and `goals` (how believed
+//! goals become planner goals).
 //!
 //! **Why it matters.** A misspelt section (`section lexicn`) is silently
 //! ignored: the robot would not know the words it defines.
@@ -16,7 +17,7 @@ use crate::syntax::kb::ast::Item;
 pub const CODE: &str = "W0210";
 
 /// Section names that some stage reads.
-pub const KNOWN_SECTIONS: &[&str] = &["lexicon", "generation"];
+pub const KNOWN_SECTIONS: &[&str] = &["lexicon", "generation", "goals"];
 
 /// Runs the lint.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
@@ -32,7 +33,7 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
             .filter(|k| edit_distance(k, &s.name.name) <= 3);
         let help = match closest {
             Some(k) => format!("did you mean `{k}`?"),
-            None => format!("the known sections are {}", KNOWN_SECTIONS.join(" and ")),
+            None => format!("the known sections are {}", KNOWN_SECTIONS.join(", ")),
         };
         out.push(
             Diagnostic::warning(CODE, format!("no stage reads section `{}`", s.name.name))

@@ -23,6 +23,7 @@
 
 pub mod cut;
 pub mod domain;
+pub mod edit;
 pub mod formula;
 pub mod from_map;
 pub mod ground;
@@ -32,6 +33,7 @@ pub mod sense;
 
 pub use cut::{Cut, cut_after_sensing};
 pub use domain::{Domain, USAR_PDDL, usar_domain};
+pub use edit::OwqgId;
 pub use formula::{GoalExpr, GoalFormula, GroundGoal};
 pub use from_map::problem_from_map;
 pub use ground::{

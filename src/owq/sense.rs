@@ -80,7 +80,17 @@ pub fn apply_observations(problem: &mut OpenProblem, observations: &[Observation
             Observation::NewObject { name, type_name } => {
                 if !problem.objects.contains_key(name) {
                     if !problem.types.contains_key(type_name) {
-                        problem.add_type(type_name, "item");
+                        // A type the domain lacks is a sibling of the type
+                        // being sensed for (an extinguisher seen while
+                        // looking for a medkit is an item too).
+                        let parent = problem
+                            .owqgs
+                            .iter()
+                            .rev()
+                            .find_map(|o| problem.types.get(&o.sense.1))
+                            .cloned()
+                            .unwrap_or_else(|| "object".to_string());
+                        problem.add_type(type_name, &parent);
                     }
                     problem.add_object(name, type_name, Origin::Sensed);
                     report.new_objects.push(name.clone());

@@ -1,0 +1,187 @@
+//! The goal manager plans by the KB's goal mappings and sees the building
+//! only as the robot knows it.
+
+use cindy::agent::{self, Prepared};
+use cindy::cli::DiskLoader;
+use cindy::goals::{Context, Decision, GoalManager};
+use cindy::nl::sem::Sem;
+use cindy::owq::{OpenProblem, problem_from_map};
+use cindy::sim::export::{Knowledge, export, known_map};
+use cindy::sim::{MapModel, load_map};
+use cindy::source::{SourceId, Sources};
+use std::path::PathBuf;
+
+fn prepared() -> Prepared {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s1.scenario");
+    let mut sources = Sources::new();
+    let (p, d) = agent::prepare(&path, &DiskLoader, &mut sources);
+    assert!(!d.iter().any(|d| d.is_error()), "{d:?}");
+    p.expect("s1 loads")
+}
+
+/// The S1 building with the medkit hidden in `room`.
+fn building(room: &str) -> MapModel {
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/maps/s1.map"),
+    )
+    .expect("s1.map");
+    let text = text.replace(
+        "item mk1 medkit in room1",
+        &format!("item mk1 medkit in {room}"),
+    );
+    let (model, d) = load_map(&text, SourceId(0));
+    assert!(!d.iter().any(|d| d.is_error()), "{d:?}");
+    model.expect("the map loads")
+}
+
+fn decide(p: &Prepared, model: &MapModel, beliefs: &[&str]) -> Vec<Decision> {
+    let knowledge = Knowledge::of_map(model);
+    let problem: OpenProblem = problem_from_map("t", &p.domain, &export(model, &knowledge));
+    let map = known_map(model, &knowledge);
+    let mut manager = GoalManager::new(p.mappings.clone());
+    let added: Vec<Sem> = beliefs.iter().map(|b| parse(b)).collect();
+    manager.observe(&added, &[]);
+    manager.decide(&Context {
+        map: &map,
+        robot: &model.robot,
+        problem: &problem,
+        now: 0.0,
+    })
+}
+
+/// A belief term from KB syntax.
+fn parse(text: &str) -> Sem {
+    let (file, d) = cindy::syntax::kb::parse(
+        &format!("{text}."),
+        SourceId(0),
+        &cindy::syntax::kb::ParseOptions::default(),
+    );
+    assert!(d.is_empty(), "{text}: {d:?}");
+    match &file.items[0] {
+        cindy::syntax::kb::ast::Item::Fact(f) => {
+            let args: Vec<Sem> = f
+                .atom
+                .args
+                .iter()
+                .map(|t| Sem::from_ast(t).expect("a term"))
+                .collect();
+            Sem::app(&f.atom.predicate.name, args)
+        }
+        other => panic!("{text}: not a fact: {other:?}"),
+    }
+}
+
+fn texts(d: &[Decision]) -> Vec<String> {
+    d.iter().map(ToString::to_string).collect()
+}
+
+#[test]
+fn the_goal_manager_cannot_learn_where_a_hidden_item_is() {
+    let p = prepared();
+    let beliefs = [
+        "goal(self, have(cmdrZ, medkit), high)",
+        "appearance(medkit, hascolor(white))",
+    ];
+    let in_room1 = decide(&p, &building("room1"), &beliefs);
+    let in_room3 = decide(&p, &building("room3"), &beliefs);
+    // Where the medkit really is changes nothing the manager decides…
+    assert_eq!(texts(&in_room1), texts(&in_room3));
+    // …and with no hint it searches every room, not the medkit's room.
+    let submit = texts(&in_room1)
+        .into_iter()
+        .find(|t| t.starts_with("submit"))
+        .expect("a submission");
+    assert!(submit.contains("owqg exists (?r - room)"), "{submit}");
+    assert!(submit.contains("closure (lookedfor ?mk ?r)"), "{submit}");
+    // The robot's map has no items at all.
+    let knowledge = Knowledge::of_map(&building("room3"));
+    let map = format!("{:?}", known_map(&building("room3"), &knowledge));
+    assert!(!map.contains("mk1") && !map.contains("medkit"), "{map}");
+}
+
+#[test]
+fn a_map_name_resolves_and_an_unknown_place_is_said() {
+    let p = prepared();
+    let named = decide(
+        &p,
+        &building("room3"),
+        &[
+            "goal(self, have(cmdrZ, medkit), high)",
+            "appearance(medkit, hascolor(white))",
+            "bel(self, at(medkit, described(room3)))",
+        ],
+    );
+    let submit = texts(&named).join("\n");
+    assert!(submit.contains("closure (lookedfor ?mk room3)"), "{submit}");
+    let unknown = decide(
+        &p,
+        &building("room3"),
+        &[
+            "goal(self, have(cmdrZ, medkit), high)",
+            "appearance(medkit, hascolor(white))",
+            "bel(self, at(medkit, described(room, has(door, hascolor(purple)))))",
+        ],
+    );
+    let all = texts(&unknown);
+    assert!(
+        all.iter().any(|t| t.starts_with("say unplaced(medkit")),
+        "{all:?}"
+    );
+    assert!(
+        all.iter().any(|t| t.contains("owqg exists (?r - room)")),
+        "{all:?}"
+    );
+}
+
+#[test]
+fn a_type_the_domain_lacks_becomes_a_runtime_subtype() {
+    let p = prepared();
+    let d = texts(&decide(
+        &p,
+        &building("room1"),
+        &[
+            "goal(self, have(cmdrZ, radio), normal)",
+            "transportable(radio)",
+            "appearance(radio, hascolor(black))",
+        ],
+    ));
+    let declare = d.iter().position(|t| t == "type radio - item");
+    let submit = d.iter().position(|t| t.contains("sense ?mk - radio"));
+    assert!(
+        declare.is_some() && submit.is_some() && declare < submit,
+        "{d:?}"
+    );
+}
+
+#[test]
+fn without_new_types_a_new_type_is_refused_in_words() {
+    let mut p = prepared();
+    p.mappings.new_types = None;
+    let d = texts(&decide(
+        &p,
+        &building("room1"),
+        &[
+            "goal(self, have(cmdrZ, radio), normal)",
+            "transportable(radio)",
+            "appearance(radio, hascolor(black))",
+        ],
+    ));
+    assert!(
+        d.iter()
+            .any(|t| t
+                .contains("refused(goal(self, have(cmdrZ, radio), normal), cannot_sense(radio))")),
+        "{d:?}"
+    );
+    assert!(!d.iter().any(|t| t.starts_with("submit")), "{d:?}");
+}
+
+#[test]
+fn a_goal_no_mapping_covers_is_not_taken_on() {
+    let p = prepared();
+    let d = decide(
+        &p,
+        &building("room1"),
+        &["goal(self, dance(cmdrZ), normal)"],
+    );
+    assert!(d.is_empty(), "{:?}", texts(&d));
+}
