@@ -185,3 +185,69 @@ fn a_goal_no_mapping_covers_is_not_taken_on() {
     );
     assert!(d.is_empty(), "{:?}", texts(&d));
 }
+
+#[test]
+fn mappings_are_checked_against_the_domain() {
+    let text = "section goals {\n    map(have(H, X), { if(object(X, itm)), achieve(hass(H, X)) }).\n    report(lookfr(_, X, _), always, found(type(X))).\n    map(found(X), { exists(Mk, X), achive(found(Mk, X)) }).\n}\n";
+    let (file, d) = cindy::syntax::kb::parse(
+        text,
+        SourceId(0),
+        &cindy::syntax::kb::ParseOptions::default(),
+    );
+    assert!(d.is_empty(), "{d:?}");
+    let sections: Vec<_> = file
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            cindy::syntax::kb::ast::Item::Section(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let (mappings, malformed) = cindy::goals::GoalMappings::load(&sections);
+    let malformed: Vec<_> = malformed
+        .iter()
+        .map(|d| (d.code, d.message.clone()))
+        .collect();
+    assert_eq!(
+        malformed,
+        [("E0840", "unknown mapping clause `achive/1`".to_string())]
+    );
+    let domain_text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/domain.pddl"),
+    )
+    .expect("the domain");
+    let (task, _) = cindy::pddl::load_domain(&domain_text, SourceId(1));
+    let vocabulary = cindy::lint::DomainVocabulary::of_task(&task.expect("the domain loads"));
+    let found: Vec<(&str, String, Option<String>)> =
+        cindy::lint::check_mappings(&mappings, &vocabulary)
+            .iter()
+            .map(|d| (d.code, d.message.clone(), d.help.clone()))
+            .collect();
+    assert_eq!(
+        found,
+        [
+            (
+                "E0212",
+                "the domain has no predicate `hass`".to_string(),
+                Some("did you mean `has`?".to_string())
+            ),
+            (
+                "E0212",
+                "the domain has no type `itm`".to_string(),
+                Some("did you mean `item`?".to_string())
+            ),
+            (
+                "E0212",
+                "the domain has no action `lookfr` with 3 parameter(s)".to_string(),
+                Some("did you mean `lookfor`?".to_string())
+            ),
+        ]
+    );
+    // Every span points into the text.
+    for d in cindy::lint::check_mappings(&mappings, &vocabulary) {
+        assert!(
+            d.labels.iter().all(|l| l.span.end as usize <= text.len()),
+            "{d:?}"
+        );
+    }
+}

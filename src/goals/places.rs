@@ -87,3 +87,101 @@ impl PlaceMap for PlaceView<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nl::discourse::PlaceConstraint;
+    use crate::world::map::{EndRoom, HallwayEnd, KnownLocation};
+
+    fn map() -> KnownMap {
+        let room = |name: &str, colour: &str| KnownLocation {
+            name: name.into(),
+            kind: PlaceKind::Room,
+            door_colours: vec![colour.into()],
+        };
+        KnownMap {
+            locations: vec![
+                room("kitchen", "green"),
+                room("lab", "blue"),
+                KnownLocation {
+                    name: "hall".into(),
+                    kind: PlaceKind::Hallway,
+                    door_colours: Vec::new(),
+                },
+            ],
+            hallway_ends: vec![HallwayEnd {
+                hallway: "hall".into(),
+                room: EndRoom::Unknown,
+            }],
+        }
+    }
+
+    #[test]
+    fn map_names_door_colours_and_the_robots_room_resolve() {
+        let map = map();
+        let view = PlaceView {
+            map: &map,
+            here: Some("lab"),
+        };
+        let kitchen = PlaceDescription {
+            kind: "kitchen".into(),
+            constraints: Vec::new(),
+        };
+        assert_eq!(view.resolve(&kitchen), Some(Sem::sym("kitchen")));
+        let green = PlaceDescription {
+            kind: "room".into(),
+            constraints: vec![PlaceConstraint::Has {
+                part: Sem::sym("door"),
+                properties: vec![Sem::app("hascolor", vec![Sem::sym("green")])],
+            }],
+        };
+        assert_eq!(view.resolve(&green), Some(Sem::sym("kitchen")));
+        let here = PlaceDescription {
+            kind: "room".into(),
+            constraints: vec![PlaceConstraint::Contains(Sem::sym("self"))],
+        };
+        assert_eq!(view.resolve(&here), Some(Sem::sym("lab")));
+    }
+
+    #[test]
+    fn what_the_robot_cannot_know_is_not_guessed() {
+        let map = map();
+        let view = PlaceView {
+            map: &map,
+            here: Some("hall"),
+        };
+        let end = Sem::app(
+            "described",
+            vec![
+                Sem::sym("room"),
+                Sem::app("end_of", vec![Sem::sym("hallway")]),
+            ],
+        );
+        assert_eq!(view.place(&end), Placed::Unknown);
+        let purple = Sem::app(
+            "described",
+            vec![
+                Sem::sym("room"),
+                Sem::app(
+                    "has",
+                    vec![
+                        Sem::sym("door"),
+                        Sem::app("hascolor", vec![Sem::sym("purple")]),
+                    ],
+                ),
+            ],
+        );
+        assert_eq!(view.place(&purple), Placed::Nothing);
+        assert_eq!(view.place(&Sem::sym("cellar")), Placed::Nothing);
+        // The robot is in the hallway: "the room you are in" is no room.
+        let here = Sem::app(
+            "described",
+            vec![
+                Sem::sym("room"),
+                Sem::app("contains", vec![Sem::sym("self")]),
+            ],
+        );
+        assert_eq!(view.place(&here), Placed::Nothing);
+    }
+}

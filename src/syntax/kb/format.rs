@@ -124,7 +124,7 @@ impl Layout {
                 (label(&p.name, &None), parts, None)
             }
             Item::Section(s) => {
-                let entries = s.entries.iter().map(|e| (e.span, 4, format!("{e}.")));
+                let entries = s.entries.iter().map(|e| (e.span, 4, section_entry(e)));
                 let header = format!("section {} {{ ", s.name.name);
                 (header, entries.collect(), Some("}".to_string()))
             }
@@ -373,11 +373,39 @@ impl Display for Declaration {
     }
 }
 
+/// A section entry with its `.`: on one line when it fits; a longer entry
+/// whose last argument is a set (a goal mapping's clauses) puts each member
+/// on its own line, indented under the entry.
+fn section_entry(entry: &Term) -> String {
+    let line = format!("{entry}.");
+    if line.len() + 4 <= LINE_WIDTH {
+        return line;
+    }
+    let TermKind::Compound { functor, args } = &entry.kind else {
+        return line;
+    };
+    let Some((last, first)) = args.split_last() else {
+        return line;
+    };
+    let TermKind::Set(members) = &last.kind else {
+        return line;
+    };
+    let mut out = format!("{}(", functor.name);
+    for a in first {
+        let _ = write!(out, "{a}, ");
+    }
+    out.push_str("{\n");
+    let members: Vec<String> = members.iter().map(|m| format!("        {m}")).collect();
+    out.push_str(&members.join(",\n"));
+    out.push_str("\n    }).");
+    out
+}
+
 impl Display for Section {
     fn fmt(&self, f: &mut Formatter<'_>) -> fmt::Result {
         writeln!(f, "section {} {{", self.name.name)?;
         for entry in &self.entries {
-            writeln!(f, "    {entry}.")?;
+            writeln!(f, "    {}", section_entry(entry))?;
         }
         f.write_str("}")
     }
