@@ -30,18 +30,19 @@ use crate::diag::Diagnostic;
 use crate::dialogue::beliefs::{ChangeKind, EngineBeliefs};
 use crate::dialogue::{Dialogue, DialogueKb};
 use crate::executive::{ExecConfig, GoalRecord, GoalStatus, StopCause, execute};
-use crate::goals::{Context, Decision, GoalManager, Submission};
+use crate::goals::{Context, Decision, GoalManager, GoalMappings, Submission};
 use crate::logic::Config;
 use crate::nl::discourse::NoMap;
 use crate::nl::sem::Sem;
 use crate::owq::{
-    Domain, Goal, GoalId, GoalSource, Grounder, InstanceState, OpenProblem, problem_from_map,
+    Domain, Goal, GoalId, GoalSource, Grounder, OpenProblem, OwqgId, problem_from_map,
 };
 use crate::sim::engine::ItemPlace;
-use crate::sim::export::{Knowledge, export};
+use crate::sim::export::{Knowledge, export, known_map};
 use crate::sim::{MapModel, SimConfig, Simulator, load_map};
 use crate::source::{FileLoader, LoadError, SourceId, Sources, Span};
 use crate::syntax::kb::{LoadOptions, load};
+use crate::world::map::KnownMap;
 use crate::world::{Command, Observation, Outcome as StepOutcome, Step, Time, World};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -59,6 +60,8 @@ pub struct Prepared {
     pub beliefs: EngineBeliefs,
     /// The planning domain.
     pub domain: Domain,
+    /// How believed goals become planner goals (the KB's `section goals`).
+    pub mappings: GoalMappings,
 }
 
 /// How a run goes.
@@ -168,11 +171,9 @@ pub fn prepare(
         }
     };
     // The executive plans with the scenario's own domain file, lowered
-    // through the typed task model; without a `domain` line, the USAR
-    // domain the planner ships with.
-    let mut planning_domain = crate::owq::usar_domain()
-        .map_err(|e| diagnostics.extend(e))
-        .ok();
+    // through the typed task model (the parser requires the line).
+    let mut planning_domain = None;
+    let mut domain_task = None;
     if let Some(domain) = &scenario.domain {
         planning_domain = match read(
             loader,
@@ -181,20 +182,25 @@ pub fn prepare(
             "domain",
             line_of(domain),
         ) {
-            Ok((id, text)) => load_planning_domain(&text, id, &mut diagnostics),
+            Ok((id, text)) => load_planning_domain(&text, id, &mut diagnostics, &mut domain_task),
             Err(d) => {
                 diagnostics.push(d);
                 None
             }
         };
     }
-    let (kb, beliefs) = load_kb(
+    let (kb, beliefs, mappings) = load_kb(
         &base.join(&scenario.kb),
         loader,
         sources,
         &mut diagnostics,
         line_of(&scenario.kb),
     );
+    // The KB's goal mappings must speak the domain's language.
+    if let Some(task) = &domain_task {
+        let vocabulary = crate::lint::DomainVocabulary::of_task(task);
+        diagnostics.extend(crate::lint::check_mappings(&mappings, &vocabulary));
+    }
     crate::diag::sort(&mut diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (None, diagnostics);
@@ -207,6 +213,7 @@ pub fn prepare(
                 kb,
                 beliefs,
                 domain,
+                mappings,
             }),
             diagnostics,
         ),
@@ -220,12 +227,16 @@ fn load_planning_domain(
     text: &str,
     id: SourceId,
     diagnostics: &mut Vec<Diagnostic>,
+    typed: &mut Option<crate::pddl::Task>,
 ) -> Option<Domain> {
     let (task, found) = crate::pddl::load_domain(text, id);
     // Lints of the domain on its own (e.g. predicates only problems use)
     // are `cindy check`'s business; a run reports what stops it.
     diagnostics.extend(found.into_iter().filter(Diagnostic::is_error));
-    match crate::owq::from_task(&task?) {
+    let task = task?;
+    let lowered = crate::owq::from_task(&task);
+    *typed = Some(task);
+    match lowered {
         Ok((domain, _)) => Some(domain),
         Err(errors) => {
             diagnostics.extend(errors);
@@ -240,7 +251,7 @@ fn load_kb(
     sources: &mut Sources,
     diagnostics: &mut Vec<Diagnostic>,
     span: Option<Span>,
-) -> (Option<DialogueKb>, Option<EngineBeliefs>) {
+) -> (Option<DialogueKb>, Option<EngineBeliefs>, GoalMappings) {
     let is_file = path.extension().is_some_and(|e| e == "kb");
     let entry: PathBuf = if is_file {
         path.to_path_buf()
@@ -249,7 +260,7 @@ fn load_kb(
     };
     if let Err(d) = read(loader, sources, &entry, "knowledge base", span) {
         diagnostics.push(d.with_note("`kb` names a directory with robot.kb, or a .kb file"));
-        return (None, None);
+        return (None, None, GoalMappings::default());
     }
     let root = entry.parent().map(Path::to_path_buf).unwrap_or_default();
     let (loaded, more) = load(&[entry], loader, sources, &LoadOptions::with_root(root));
@@ -259,7 +270,17 @@ fn load_kb(
     diagnostics.extend(more);
     let (beliefs, more) = EngineBeliefs::from_files(&files, Config::default());
     diagnostics.extend(more);
-    (Some(kb), beliefs)
+    let sections: Vec<_> = files
+        .iter()
+        .flat_map(|f| &f.items)
+        .filter_map(|i| match i {
+            crate::syntax::kb::ast::Item::Section(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let (mappings, more) = GoalMappings::load(&sections);
+    diagnostics.extend(more);
+    (Some(kb), beliefs, mappings)
 }
 
 /// A world that refuses the next command once a human turn is due, so the
@@ -271,6 +292,10 @@ pub struct Interrupting<'w> {
     wake_on: Vec<String>,
     /// Puts a report term in words (the KB's `say` templates).
     phrase: &'w dyn Fn(&Sem) -> String,
+    /// Which steps report what.
+    mappings: &'w GoalMappings,
+    /// The types of the objects the robot knows, and of those it senses.
+    types: BTreeMap<String, String>,
     /// Set when a command was refused.
     pub interrupted: bool,
     /// Progress reports produced by the steps, with their times.
@@ -302,15 +327,14 @@ impl World for Interrupting<'_> {
             };
         }
         let step = self.world.execute(command);
-        let model = self.world.model();
-        let type_of = |name: &str| {
-            model
-                .items
-                .iter()
-                .find(|i| i.name == name)
-                .map(|i| i.type_name.clone())
-        };
-        for report in crate::goals::reports(&step, &type_of) {
+        for o in &step.observations {
+            if let Observation::NewObject { name, type_name } = o {
+                self.types.insert(name.clone(), type_name.clone());
+            }
+        }
+        let types = &self.types;
+        let type_of = |name: &str| types.get(name).cloned();
+        for report in crate::goals::reports(self.mappings, &step, &type_of) {
             self.reports
                 .push((step.end.seconds(), (self.phrase)(&report)));
         }
@@ -331,7 +355,7 @@ fn contains(text: &str, needle: &str) -> bool {
 #[derive(Clone, Debug, Default)]
 struct Submitted {
     goals: Vec<GoalId>,
-    owqg: Option<usize>,
+    owqg: Option<OwqgId>,
 }
 
 /// The whole robot in its world, on one simulated clock: `cindy run`
@@ -342,8 +366,10 @@ pub struct Session<'k> {
     problem: OpenProblem,
     grounder: Grounder,
     sim: Simulator,
-    model: &'k MapModel,
-    knowledge: Knowledge,
+    /// The building as the robot knows it: all cognition sees of the map.
+    map: KnownMap,
+    /// The robot's name in the planning problem.
+    robot: String,
     transcript: Transcript,
     submitted: BTreeMap<String, Submitted>,
     records: BTreeMap<GoalId, GoalRecord>,
@@ -375,8 +401,9 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
         kb,
         beliefs,
         domain,
+        mappings,
     } = prepared;
-    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, config);
+    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, mappings, config);
     session.script(&scenario.turns);
     session.run(scenario.max_seconds);
     session.finish(&scenario.expect);
@@ -400,6 +427,7 @@ impl<'k> Session<'k> {
         kb: &'k DialogueKb,
         beliefs: EngineBeliefs,
         domain: Domain,
+        mappings: GoalMappings,
         config: &RunConfig,
     ) -> Session<'k> {
         let knowledge = Knowledge::of_map(model);
@@ -414,12 +442,12 @@ impl<'k> Session<'k> {
         dialogue.defer_commitments = true;
         Session {
             dialogue,
-            goals: GoalManager::new(),
+            goals: GoalManager::new(mappings),
             problem,
             grounder: Grounder::new(domain),
             sim,
-            model,
-            knowledge,
+            map: known_map(model, &knowledge),
+            robot: model.robot.clone(),
             transcript: Transcript {
                 scenario: scenario.name.clone(),
                 title: scenario.title.clone(),
@@ -632,7 +660,9 @@ impl<'k> Session<'k> {
         let started = Instant::now();
         self.goals.observe(&added, &removed);
         let decisions = self.consult(GoalManager::decide);
-        let learned = decisions.iter().any(|d| matches!(d, Decision::Learn(_)));
+        let learned = decisions
+            .iter()
+            .any(|d| matches!(d, Decision::Learn { .. }));
         let mut spoken = Vec::new();
         for d in decisions {
             self.apply(d, &mut spoken);
@@ -657,8 +687,8 @@ impl<'k> Session<'k> {
         ask: fn(&mut GoalManager, &Context<'_>) -> Vec<Decision>,
     ) -> Vec<Decision> {
         let ctx = Context {
-            model: self.model,
-            knowledge: &self.knowledge,
+            map: &self.map,
+            robot: &self.robot,
             problem: &self.problem,
             now: self.sim.now().seconds(),
         };
@@ -694,48 +724,30 @@ impl<'k> Session<'k> {
                     self.dirty = true;
                 }
             }
-            Decision::Learn(atom) => {
-                let who = atom.args.first().cloned().unwrap_or_default();
-                self.problem
-                    .facts
-                    .retain(|a| !(a.predicate == "at" && a.args.first() == Some(&who)));
-                self.problem.add_fact(atom);
+            Decision::Learn { fact, replaces } => {
+                self.problem.replace_facts(&replaces, fact);
                 self.dirty = true;
             }
             Decision::Deadline(at) => {
                 self.deadline = Some(at);
-                let ids: Vec<GoalId> = self.problem.goals.keys().copied().collect();
-                for id in ids {
-                    self.problem.set_deadline(id, Some(at));
-                }
-                for o in &mut self.problem.owqgs {
-                    for g in &mut o.goals {
-                        g.deadline = Some(at);
-                    }
-                }
+                self.problem.set_deadline_everywhere(Some(at));
                 self.dirty = true;
             }
+            Decision::Declare { name, parent } => self.problem.add_type(&name, &parent),
         }
     }
 
     fn submit(&mut self, key: &Sem, submission: Submission) {
         let mut entry = Submitted::default();
         match submission {
-            Submission::Goal { atom, reward } => {
+            Submission::Goal {
+                atom,
+                reward,
+                replaces,
+            } => {
                 // A handover supersedes the fetch goal on the same item.
-                if let [_, item] = atom.args.as_slice() {
-                    let fetch: Vec<GoalId> = self
-                        .problem
-                        .goals
-                        .iter()
-                        .filter(|(_, g)| {
-                            g.formula.as_atom().is_some_and(|a| {
-                                a.predicate == "holding" && a.args.get(1) == Some(item)
-                            })
-                        })
-                        .map(|(id, _)| *id)
-                        .collect();
-                    for id in fetch {
+                if let Some(stage) = &replaces {
+                    for id in self.problem.goals_on(stage) {
                         self.problem.remove_goal(id);
                         self.records.remove(&id);
                     }
@@ -752,8 +764,7 @@ impl<'k> Session<'k> {
                 for g in &mut o.goals {
                     g.deadline = self.deadline;
                 }
-                self.problem.add_owqg(o);
-                entry.owqg = Some(self.problem.owqgs.len() - 1);
+                entry.owqg = Some(self.problem.submit_owqg(o));
             }
         }
         let slot = self.submitted.entry(key.to_string()).or_default();
@@ -770,27 +781,7 @@ impl<'k> Session<'k> {
             self.problem.remove_goal(*id);
         }
         if let Some(k) = s.owqg {
-            let open: Vec<_> = self
-                .problem
-                .instances
-                .iter()
-                .filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open)
-                .map(|(id, _)| *id)
-                .collect();
-            for id in open {
-                self.problem.drop_instance(id, "the goal was withdrawn");
-            }
-            let of_owqg: Vec<GoalId> = self
-                .problem
-                .goals
-                .iter()
-                .filter(|(_, g)| matches!(g.source, GoalSource::Owqg { instance } if self.problem.instances.get(&instance).is_some_and(|i| i.owqg == k)))
-                .map(|(id, _)| *id)
-                .collect();
-            for id in of_owqg {
-                self.problem.remove_goal(id);
-            }
-            self.problem.owqgs[k].goals.clear();
+            self.problem.withdraw_owqg(k, "the goal was withdrawn");
         }
         // Goals the executive was pursuing and the problem no longer has
         // end as withdrawn, not as still pursued.
@@ -839,6 +830,13 @@ impl<'k> Session<'k> {
             until,
             wake_on,
             phrase: &phrase,
+            mappings: self.goals.mappings(),
+            types: self
+                .problem
+                .objects
+                .iter()
+                .map(|(n, o)| (n.clone(), o.type_name.clone()))
+                .collect(),
             interrupted: false,
             reports: Vec::new(),
         };
