@@ -24,7 +24,7 @@ pub mod scenario;
 pub mod transcript;
 
 pub use scenario::{Expectation, HumanTurn, Scenario, Trigger, parse_scenario};
-pub use transcript::{Entry, EntryKind, Outcome, Transcript};
+pub use transcript::{BeliefSign, Entry, EntryKind, Outcome, Transcript};
 
 use crate::diag::Diagnostic;
 use crate::dialogue::beliefs::{ChangeKind, EngineBeliefs};
@@ -369,6 +369,31 @@ pub struct Session<'k> {
 /// Runs a prepared scenario; returns the transcript and the real time per
 /// stage.
 pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
+    let played = play(prepared, config);
+    (played.transcript, played.times)
+}
+
+/// A finished run with what a view of it needs beyond the transcript: the
+/// map, the simulator's hidden history, and each goal's typed record.
+pub struct Played {
+    /// The transcript.
+    pub transcript: Transcript,
+    /// Real time per stage.
+    pub times: StageTimes,
+    /// The map with the scenario's faults.
+    pub model: MapModel,
+    /// The simulator's events (actions, observations, faults).
+    pub trace: Vec<crate::sim::trace::TraceEvent>,
+    /// The simulator's hidden state at every change.
+    pub history: Vec<crate::sim::engine::State>,
+    /// Each planner goal and its final status, in goal order.
+    pub goals: Vec<GoalRecord>,
+    /// Planner goals dropped because their human withdrew them (lines).
+    pub withdrawn: Vec<String>,
+}
+
+/// Runs a prepared scenario like [`run`] and keeps the world's history.
+pub fn play(prepared: Prepared, config: &RunConfig) -> Played {
     let Prepared {
         scenario,
         model,
@@ -380,7 +405,23 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
     session.script(&scenario.turns);
     session.run(scenario.max_seconds);
     session.finish(&scenario.expect);
-    (session.transcript, session.times)
+    let Session {
+        transcript,
+        times,
+        sim,
+        records,
+        withdrawn,
+        ..
+    } = session;
+    Played {
+        transcript,
+        times,
+        trace: sim.trace().to_vec(),
+        history: sim.history().to_vec(),
+        model,
+        goals: records.into_values().collect(),
+        withdrawn,
+    }
 }
 
 fn at_seconds(t: &HumanTurn) -> f64 {
@@ -620,13 +661,28 @@ impl<'k> Session<'k> {
         let mut removed = Vec::new();
         for s in &report.sentences {
             for c in &s.changes {
-                match c.kind {
-                    ChangeKind::Added => added.push(c.fact.clone()),
-                    ChangeKind::Removed => removed.push(c.fact.clone()),
-                    ChangeKind::Changed => {}
+                let change = match c.kind {
+                    ChangeKind::Added => {
+                        added.push(c.fact.clone());
+                        BeliefSign::Added
+                    }
+                    ChangeKind::Removed => {
+                        removed.push(c.fact.clone());
+                        BeliefSign::Removed
+                    }
+                    ChangeKind::Changed => BeliefSign::Changed,
+                };
+                if self.config.trace {
+                    let (fact, confidence) = (c.fact.to_string(), c.confidence.clone());
+                    self.transcript.push(
+                        now,
+                        EntryKind::Belief {
+                            change,
+                            fact,
+                            confidence,
+                        },
+                    );
                 }
-                let line = c.to_string();
-                self.trace("belief", line);
             }
         }
         let started = Instant::now();

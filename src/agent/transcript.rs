@@ -55,6 +55,16 @@ pub enum EntryKind {
         /// What the robot perceived.
         observations: Vec<String>,
     },
+    /// A belief the dialogue added, removed or re-weighed (only with
+    /// `--trace`; printed as a `[belief]` trace line).
+    Belief {
+        /// How it changed.
+        change: BeliefSign,
+        /// The fact.
+        fact: String,
+        /// Its confidence as the engine prints it (`[0.7]`).
+        confidence: String,
+    },
     /// A trace line of a stage (only with `--trace`).
     Trace {
         /// The stage.
@@ -62,6 +72,29 @@ pub enum EntryKind {
         /// The line.
         text: String,
     },
+}
+
+/// How a belief changed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BeliefSign {
+    /// Newly supported.
+    Added,
+    /// Lost all support.
+    Removed,
+    /// Its confidence changed.
+    Changed,
+}
+
+impl BeliefSign {
+    /// `+`, `-` or `~`, as trace lines print it.
+    pub fn sign(self) -> char {
+        match self {
+            BeliefSign::Added => '+',
+            BeliefSign::Removed => '-',
+            BeliefSign::Changed => '~',
+        }
+    }
 }
 
 /// The final state of a run.
@@ -112,7 +145,7 @@ impl Transcript {
     pub fn without_trace(&self) -> Transcript {
         let mut t = self.clone();
         t.entries
-            .retain(|e| !matches!(e.kind, EntryKind::Trace { .. }));
+            .retain(|e| !matches!(e.kind, EntryKind::Trace { .. } | EntryKind::Belief { .. }));
         t
     }
 }
@@ -166,6 +199,11 @@ impl fmt::Display for Entry {
                 }
                 Ok(())
             }
+            EntryKind::Belief {
+                change,
+                fact,
+                confidence,
+            } => writeln!(f, "{t}      [belief] {} {fact} {confidence}", change.sign()),
             EntryKind::Trace { stage, text } => writeln!(f, "{t}      [{stage}] {text}"),
         }
     }

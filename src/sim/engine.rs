@@ -79,6 +79,7 @@ pub struct Simulator {
     fail: BTreeMap<String, f64>,
     rng: Rng,
     trace: Vec<TraceEvent>,
+    history: Vec<State>,
 }
 
 impl Simulator {
@@ -133,7 +134,9 @@ impl Simulator {
             fail,
             rng: Rng::new(config.seed),
             trace: Vec::new(),
+            history: Vec::new(),
         };
+        sim.snapshot(Time(0));
         let mut observations = Vec::new();
         sim.apply_events_until(Time(0), &mut observations);
         sim.record_observations(&observations);
@@ -155,6 +158,20 @@ impl Simulator {
         &self.trace
     }
 
+    /// The hidden state at every moment it changed, in time order: at the
+    /// start, after each scripted event, when an action starts (with
+    /// `running` set) and when it ends. A view of the whole run (the HTML
+    /// report) replays it; the robot never sees it.
+    pub fn history(&self) -> &[State] {
+        &self.history
+    }
+
+    fn snapshot(&mut self, now: Time) {
+        let mut state = self.state.clone();
+        state.now = now;
+        self.history.push(state);
+    }
+
     /// Applies every scheduled event up to and including `time`, in time
     /// order; collects what the robot perceives of them.
     fn apply_events_until(&mut self, time: Time, observations: &mut Vec<Observation>) {
@@ -166,6 +183,7 @@ impl Simulator {
             let description = self.apply_event(event, observations);
             self.trace
                 .push(TraceEvent::at(at, EventKind::Fault { description }));
+            self.snapshot(at);
         }
     }
 
@@ -450,6 +468,7 @@ impl Simulator {
         observations: Vec<Observation>,
     ) -> Step {
         self.state.running = None;
+        self.snapshot(self.state.now);
         self.trace.push(TraceEvent::at(
             self.state.now,
             EventKind::End {
@@ -539,6 +558,7 @@ impl World for Simulator {
             },
         ));
         self.state.running = Some(command.clone());
+        self.snapshot(start);
         let end = start.after(duration);
         self.apply_events_until(end, &mut seen);
         self.state.now = end;
