@@ -26,6 +26,7 @@ pub mod nl;
 pub mod owq;
 pub mod pddl;
 pub mod planner;
+pub mod report;
 pub mod sim;
 pub mod source;
 pub mod syntax;

@@ -39,6 +39,10 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     format: Format,
+    /// Also write the run as one self-contained HTML page: a Gantt chart of
+    /// plans and actions, what the executive knew over time, goal outcomes.
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -102,6 +106,13 @@ pub fn run(args: Args) -> u8 {
                 .map(|e| format!("plan {}: {e}", k + 1))
         })
         .collect();
+    if let Some(path) = &args.html {
+        let title = format!("{} on {}", args.problem.display(), args.domain.display());
+        let report = crate::report::from_execution(&title, &run);
+        if let Err(code) = super::run::write_report(path, &report) {
+            return code;
+        }
+    }
     match args.format {
         Format::Json => {
             let goals: BTreeMap<String, _> = run
@@ -154,14 +165,15 @@ fn durations(
 /// execution stops for sensing. `None` when the problem has no `:open`
 /// block (or does not load: `cindy plan` reports that itself).
 pub(super) fn plan_open_world(
-    domain: &std::path::Path,
-    problem: &std::path::Path,
+    domain_path: &std::path::Path,
+    problem_path: &std::path::Path,
     format: Format,
     timeout: f64,
+    html: Option<&std::path::Path>,
 ) -> Option<u8> {
     let mut sources = Sources::new();
-    let d = read_source(&mut sources, domain).ok()?;
-    let p = read_source(&mut sources, problem).ok()?;
+    let d = read_source(&mut sources, domain_path).ok()?;
+    let p = read_source(&mut sources, problem_path).ok()?;
     let (task, _) = crate::pddl::load(
         &sources.get(d).text.clone(),
         d,
@@ -186,6 +198,14 @@ pub(super) fn plan_open_world(
     };
     let mut grounder = Grounder::new(domain);
     let round = crate::owq::replan(&mut grounder, &problem, &config);
+    if let (Some(path), Some(best)) = (html, &round.outcome.best) {
+        let title = format!("{} on {}", problem_path.display(), domain_path.display());
+        let stop = round.outcome.stop.to_string();
+        let report = crate::report::from_plan(&title, best, &round.outcome.skipped, &stop);
+        if let Err(code) = super::run::write_report(path, &report) {
+            return Some(code);
+        }
+    }
     match format {
         Format::Json => {
             let value = serde_json::json!({

@@ -48,6 +48,10 @@ pub struct Args {
     /// Also write the best plan (IPC format only) to this file.
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
+    /// Also write the best plan as one self-contained HTML page: a Gantt
+    /// chart with one lane per concurrently running action and the makespan.
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t)]
     format: Format,
@@ -117,9 +121,13 @@ pub fn run(args: Args) -> u8 {
         eprintln!("error: --timeout must be a positive number of seconds");
         return EXIT_USAGE;
     }
-    if let Some(code) =
-        super::execute::plan_open_world(&args.domain, &args.problem, args.format, args.timeout)
-    {
+    if let Some(code) = super::execute::plan_open_world(
+        &args.domain,
+        &args.problem,
+        args.format,
+        args.timeout,
+        args.html.as_deref(),
+    ) {
         return code;
     }
     let started = std::time::Instant::now();
@@ -169,6 +177,20 @@ pub fn run(args: Args) -> u8 {
     {
         eprintln!("error: cannot write {}: {e}", path.display());
         return EXIT_USAGE;
+    }
+    if let (Some(path), None) = (&args.html, &outcome.best) {
+        eprintln!(
+            "note: no plan was found, so {} was not written",
+            path.display()
+        );
+    }
+    if let (Some(path), Some(best)) = (&args.html, &outcome.best) {
+        let title = format!("{} on {}", args.problem.display(), args.domain.display());
+        let stop = outcome.stop.to_string();
+        let report = crate::report::from_plan(&title, best, &outcome.skipped, &stop);
+        if let Err(code) = super::run::write_report(path, &report) {
+            return code;
+        }
     }
     match args.format {
         Format::Human => {

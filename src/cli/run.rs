@@ -1,7 +1,8 @@
-//! `cindy run SCENARIO [--format json] [--trace] [--seed N]` — runs a
-//! scenario end to end (dialogue, beliefs, goals, plans, the simulated
-//! world) and prints the transcript with times, the executed actions,
-//! replans and goal outcomes.
+//! `cindy run SCENARIO [--format json] [--trace] [--seed N] [--html FILE]`
+//! — runs a scenario end to end (dialogue, beliefs, goals, plans, the
+//! simulated world) and prints the transcript with times, the executed
+//! actions, replans and goal outcomes; `--html` also writes the run as one
+//! self-contained page (`crate::report`).
 
 use super::fs::DiskLoader;
 use super::output::{Format, print_diagnostics};
@@ -27,6 +28,11 @@ pub struct Args {
     /// Print the real time each stage took (to stderr).
     #[arg(long)]
     timings: bool,
+    /// Also write the run as one self-contained HTML page: the map with
+    /// everyone's paths, a time slider, what the robot knew, the dialogue,
+    /// a Gantt chart of actions and plans, the goal outcomes.
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
 }
 
 /// Loads and runs a scenario; `Err` carries the exit status after the
@@ -37,6 +43,16 @@ pub fn run_scenario(
     seed: Option<u64>,
     format: Format,
 ) -> Result<(Transcript, agent::StageTimes), u8> {
+    play_scenario(path, config, seed, format).map(|p| (p.transcript, p.times))
+}
+
+/// [`run_scenario`] keeping what a report of the run needs.
+fn play_scenario(
+    path: &Path,
+    config: &RunConfig,
+    seed: Option<u64>,
+    format: Format,
+) -> Result<agent::Played, u8> {
     let mut sources = Sources::new();
     let (prepared, diagnostics) = agent::prepare(path, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
@@ -48,18 +64,43 @@ pub fn run_scenario(
     if let Some(seed) = seed {
         prepared.scenario.seed = seed;
     }
-    Ok(agent::run(prepared, config))
+    Ok(agent::play(prepared, config))
+}
+
+/// Writes `report` as a page to `path`; the error is printed.
+pub(super) fn write_report(path: &Path, report: &crate::report::Report) -> Result<(), u8> {
+    let page = crate::report::html(report).map_err(|e| {
+        eprintln!("error: cannot write the report as JSON: {e}");
+        EXIT_ERRORS
+    })?;
+    std::fs::write(path, page).map_err(|e| {
+        eprintln!("error: cannot write {}: {e}", path.display());
+        super::EXIT_USAGE
+    })
 }
 
 /// Runs `cindy run`.
 pub fn run(args: Args) -> u8 {
+    // The report shows belief changes and problem updates, which only a
+    // traced run records; the printed transcript keeps to `--trace`.
     let config = RunConfig {
-        trace: args.trace,
+        trace: args.trace || args.html.is_some(),
         ..RunConfig::default()
     };
-    let (transcript, times) = match run_scenario(&args.scenario, &config, args.seed, args.format) {
-        Ok(t) => t,
+    let played = match play_scenario(&args.scenario, &config, args.seed, args.format) {
+        Ok(p) => p,
         Err(code) => return code,
+    };
+    if let Some(path) = &args.html
+        && let Err(code) = write_report(path, &crate::report::from_run(&played))
+    {
+        return code;
+    }
+    let times = played.times;
+    let transcript = if args.trace {
+        played.transcript
+    } else {
+        played.transcript.without_trace()
     };
     match args.format {
         Format::Human => print!("{transcript}"),
