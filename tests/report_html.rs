@@ -10,6 +10,7 @@ use common::cindy;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -214,7 +215,11 @@ fn chromium() -> Option<PathBuf> {
     found
 }
 
+/// Runs Chromium on `url`; one browser at a time, so the render times the
+/// tests check are not those of browsers competing for the cores.
 fn headless(browser: &Path, extra: &[String], url: &str) -> (String, f64) {
+    static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     static RUNS: AtomicUsize = AtomicUsize::new(0);
     let run = RUNS.fetch_add(1, Ordering::Relaxed);
     let profile = artifacts().join(format!("profile-{}-{run}", std::process::id()));
