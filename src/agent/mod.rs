@@ -944,6 +944,7 @@ impl<'k> Session<'k> {
                 reason,
                 steps,
                 skipped,
+                from,
                 ..
             } => (
                 at.seconds(),
@@ -951,6 +952,7 @@ impl<'k> Session<'k> {
                     reason: reason.to_string(),
                     steps: steps.clone(),
                     skipped: skipped.clone(),
+                    from: from.map(Time::seconds),
                 },
             ),
             Event::Result {

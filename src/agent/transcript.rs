@@ -45,6 +45,10 @@ pub enum EntryKind {
         steps: Vec<String>,
         /// Soft goals it skips.
         skipped: Vec<String>,
+        /// When the steps' times start, if later than the entry's time
+        /// (planned while an action ran: from that action's end).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        from: Option<f64>,
     },
     /// An action ran in the world.
     Action {
@@ -175,6 +179,7 @@ impl fmt::Display for Entry {
                 reason,
                 steps,
                 skipped,
+                ..
             } => {
                 if steps.is_empty() && skipped.is_empty() {
                     return writeln!(f, "{t}    [plan] {reason}: nothing left to do");

@@ -69,11 +69,13 @@ pub fn from_run(played: &Played) -> Report {
                 reason,
                 steps,
                 skipped,
+                from,
             } => {
                 let round = report.plans.len() + 1;
+                let origin = from.unwrap_or(time);
                 report
                     .plans
-                    .push(plan_round(time, time, round, reason, steps, skipped));
+                    .push(plan_round(time, origin, round, reason, steps, skipped));
             }
             EntryKind::Action {
                 command,
