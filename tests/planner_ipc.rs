@@ -42,6 +42,7 @@ fn clock_free() -> Limits {
     Limits {
         time: None,
         memory_bytes: Some(1 << 30),
+        memory_probe: None,
         nodes: Some(20_000),
     }
 }
@@ -353,6 +354,7 @@ fn the_landmark_search_finds_valid_sequential_plans() {
             makespan_bound: None,
             deadline: None,
             memory_bytes: Some(1 << 30),
+            memory_probe: None,
             nodes: Some(20_000),
             guidance: Guidance::Makespan,
             landmarks: Some(&graph),

@@ -362,7 +362,7 @@ pub struct Session<'k> {
     dirty_again: bool,
     /// The executive stops before a command that would start at or after
     /// this time (`cindy chat` lets time pass in steps).
-    horizon: Option<f64>,
+    horizon: Option<Time>,
     stop: String,
 }
 
@@ -378,15 +378,15 @@ pub fn run(prepared: Prepared, config: &RunConfig) -> (Transcript, StageTimes) {
     } = prepared;
     let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, config);
     session.script(&scenario.turns);
-    session.run(scenario.max_seconds);
+    session.run(scenario.limit);
     session.finish(&scenario.expect);
     (session.transcript, session.times)
 }
 
-fn at_seconds(t: &HumanTurn) -> f64 {
+fn turn_time(t: &HumanTurn) -> Time {
     match t.trigger {
-        Trigger::At { seconds } => seconds,
-        Trigger::After { .. } => 0.0,
+        Trigger::At { at } => at,
+        Trigger::After { .. } => Time(0),
     }
 }
 
@@ -450,16 +450,13 @@ impl<'k> Session<'k> {
                 Trigger::After { .. } => self.waiting_after.push((k, t.clone())),
             }
         }
-        self.timed.sort_by(|a, b| {
-            at_seconds(&a.1)
-                .total_cmp(&at_seconds(&b.1))
-                .then(a.0.cmp(&b.0))
-        });
+        self.timed
+            .sort_by(|a, b| turn_time(&a.1).cmp(&turn_time(&b.1)).then(a.0.cmp(&b.0)));
     }
 
-    /// The simulated time, seconds.
-    pub fn now(&self) -> f64 {
-        self.sim.now().seconds()
+    /// The simulated time.
+    pub fn now(&self) -> Time {
+        self.sim.now()
     }
 
     /// The transcript so far.
@@ -482,9 +479,7 @@ impl<'k> Session<'k> {
     pub fn hear_now(&mut self, speaker: &str, text: &str) {
         let source = self.sources.add("<chat>", text.to_string());
         let turn = HumanTurn {
-            trigger: Trigger::At {
-                seconds: self.now(),
-            },
+            trigger: Trigger::At { at: self.now() },
             speaker: speaker.to_string(),
             text: text.to_string(),
             span: Span::new(source, 0, text.len()),
@@ -492,10 +487,12 @@ impl<'k> Session<'k> {
         self.hear(&turn);
     }
 
-    /// Lets simulated time pass until `until` (seconds): the robot acts,
-    /// hears scripted turns that fall due, and waits when it has nothing to
-    /// do. An action under way at `until` runs to its end.
-    pub fn advance(&mut self, until: f64) {
+    /// Lets simulated time pass until `until`: the robot acts, hears
+    /// scripted turns that fall due, and waits when it has nothing to do.
+    /// An action under way at `until` runs to its end. Ends, since every
+    /// round either acts (the executive's rounds are bounded) or moves the
+    /// clock to the next turn or to `until`, in whole milliseconds.
+    pub fn advance(&mut self, until: Time) {
         self.horizon = Some(until);
         loop {
             if let Some(turn) = self.next_due() {
@@ -516,16 +513,16 @@ impl<'k> Session<'k> {
             let next = self
                 .timed
                 .first()
-                .map_or(until, |(_, t)| at_seconds(t).min(until));
-            let _ = self.sim.wait_until(Time::from_seconds(next));
+                .map_or(until, |(_, t)| turn_time(t).min(until));
+            let _ = self.sim.wait_until(next);
         }
         self.horizon = None;
     }
 
-    fn run(&mut self, max_seconds: f64) {
+    fn run(&mut self, limit: Time) {
         loop {
-            if self.now() > max_seconds {
-                self.stop = format!("the time limit of {max_seconds} s was reached");
+            if self.now() > limit {
+                self.stop = format!("the time limit of {} s was reached", limit.seconds());
                 return;
             }
             if let Some(turn) = self.next_due() {
@@ -538,8 +535,7 @@ impl<'k> Session<'k> {
             }
             match self.timed.first() {
                 Some((_, t)) => {
-                    let at = Time::from_seconds(at_seconds(t));
-                    let _ = self.sim.wait_until(at);
+                    let _ = self.sim.wait_until(turn_time(t).min(limit.after(Time(1))));
                 }
                 None => {
                     if self.stop.is_empty() {
@@ -557,11 +553,7 @@ impl<'k> Session<'k> {
             return Some(self.due.remove(0));
         }
         let now = self.now();
-        if self
-            .timed
-            .first()
-            .is_some_and(|(_, t)| at_seconds(t) <= now + 1e-9)
-        {
+        if self.timed.first().is_some_and(|(_, t)| turn_time(t) <= now) {
             return Some(self.timed.remove(0).1);
         }
         None
@@ -581,13 +573,13 @@ impl<'k> Session<'k> {
             _ => true,
         });
         self.due.extend(woken);
-        let now = self.now();
+        let now = self.now().seconds();
         self.transcript.push(now, EntryKind::Robot { text });
     }
 
     fn trace(&mut self, stage: &str, text: String) {
         if self.config.trace {
-            let now = self.now();
+            let now = self.now().seconds();
             self.transcript.push(
                 now,
                 EntryKind::Trace {
@@ -602,7 +594,7 @@ impl<'k> Session<'k> {
     /// decides on them, then the robot answers, so that it announces only
     /// goals the manager accepted.
     fn hear(&mut self, turn: &HumanTurn) {
-        let now = self.now();
+        let now = self.now().seconds();
         self.transcript.push(
             now,
             EntryKind::Human {
@@ -667,7 +659,7 @@ impl<'k> Session<'k> {
 
     /// Applies one decision; what the robot is to say is added to `spoken`.
     fn apply(&mut self, decision: Decision, spoken: &mut Vec<String>) {
-        let now = self.now();
+        let now = self.now().seconds();
         if !matches!(
             decision,
             Decision::Ask(_) | Decision::Say(_) | Decision::Commit(_)
@@ -815,12 +807,11 @@ impl<'k> Session<'k> {
 
     /// Runs the executive until it is done or a human turn is due.
     fn act(&mut self) {
-        let next_turn = self.timed.first().map(|(_, t)| at_seconds(t));
+        let next_turn = self.timed.first().map(|(_, t)| turn_time(t));
         let until = match (next_turn, self.horizon) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
-        }
-        .map(Time::from_seconds);
+        };
         let wake_on: Vec<String> = self
             .waiting_after
             .iter()
@@ -986,7 +977,7 @@ impl<'k> Session<'k> {
                 .collect(),
             holdings,
             robot_at: model.location_name(state.robot_at).to_string(),
-            end: self.now(),
+            end: self.now().seconds(),
             stop: self.stop.clone(),
             failed_expectations: failed,
         }

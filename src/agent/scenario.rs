@@ -20,6 +20,7 @@
 
 use crate::diag::Diagnostic;
 use crate::source::{SourceId, Span};
+use crate::world::Time;
 use std::fmt;
 
 /// Diagnostic codes of the scenario format.
@@ -47,8 +48,8 @@ pub enum Trigger {
     /// At this simulated time (seconds), or as soon after it as the robot
     /// can listen.
     At {
-        /// Seconds since the start.
-        seconds: f64,
+        /// Simulated time since the start.
+        at: Time,
     },
     /// Right after the robot says something containing this text
     /// (case-insensitive).
@@ -61,7 +62,7 @@ pub enum Trigger {
 impl fmt::Display for Trigger {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Trigger::At { seconds } => write!(f, "at {seconds}"),
+            Trigger::At { at } => write!(f, "at {at}"),
             Trigger::After { said } => write!(f, "after {said:?}"),
         }
     }
@@ -145,8 +146,8 @@ pub struct Scenario {
     pub turns: Vec<HumanTurn>,
     /// Expectations about the end.
     pub expect: Vec<Expectation>,
-    /// Simulated-time limit of the run, seconds.
-    pub max_seconds: f64,
+    /// Simulated-time limit of the run.
+    pub limit: Time,
 }
 
 /// Parses a scenario file. Returns the scenario (when the required
@@ -234,7 +235,7 @@ impl Scenario {
             faults: 0,
             turns: Vec::new(),
             expect: Vec::new(),
-            max_seconds: 3600.0,
+            limit: Time::from_millis(3_600_000),
         }
     }
 }
@@ -293,8 +294,9 @@ impl Parser {
                 Ok(s) => self.scenario.seed = s,
                 Err(_) => self.error(codes::E_ARGUMENT, self.span(rest_at, rest.len().max(1)), format!("`{rest}` is not a seed"), "expected a whole number", "e.g. `seed 0`"),
             },
-            "limit" => match parse_seconds(rest) {
-                Some(s) if s > 0.0 => self.scenario.max_seconds = s,
+            "limit" => match parse_seconds(rest).map(Time::parse_seconds) {
+                Some(Ok(t)) if t > Time(0) => self.scenario.limit = t,
+                Some(Err(_)) => self.error(codes::E_ARGUMENT, self.span(rest_at, rest.len().max(1)), format!("`{rest}` is out of range for a time limit"), "expected seconds, e.g. `limit 600`", &out_of_range()),
                 _ => self.error(codes::E_ARGUMENT, self.span(rest_at, rest.len().max(1)), format!("`{rest}` is not a time limit"), "expected seconds, e.g. `limit 600`", "give the longest simulated time the run may take"),
             },
             "fault" => {
@@ -303,11 +305,12 @@ impl Parser {
             }
             "at" => {
                 let (time, turn) = rest.split_once(char::is_whitespace).unwrap_or((rest, ""));
-                match parse_seconds(time) {
-                    Some(seconds) if seconds >= 0.0 => {
+                match parse_seconds(time).map(Time::parse_seconds) {
+                    Some(Ok(at)) => {
                         let turn_at = rest_at + rest.len() - turn.trim_start().len();
-                        self.turn(Trigger::At { seconds }, turn.trim(), turn_at, whole);
+                        self.turn(Trigger::At { at }, turn.trim(), turn_at, whole);
                     }
+                    Some(Err(e)) if e.seconds > 0.0 => self.error(codes::E_ARGUMENT, self.span(rest_at, time.len().max(1)), format!("`{time}` is out of range for a time"), "expected seconds, e.g. `at 0` or `at 1:30`", &out_of_range()),
                     _ => self.error(codes::E_ARGUMENT, self.span(rest_at, time.len().max(1)), format!("`{time}` is not a time"), "expected seconds, e.g. `at 0` or `at 1:30`", "times are seconds of simulated time (or minutes:seconds)"),
                 }
             }
@@ -417,6 +420,14 @@ impl Parser {
     }
 }
 
+/// The help of a time that is too large.
+fn out_of_range() -> String {
+    format!(
+        "simulated times go up to {} s (about 31 years), in whole milliseconds",
+        Time::MAX.0 / 1000
+    )
+}
+
 /// `90`, `1.5`, `1:30` (minutes:seconds).
 fn parse_seconds(text: &str) -> Option<f64> {
     if let Some((m, s)) = text.split_once(':') {
@@ -448,6 +459,37 @@ mod tests {
         assert_eq!(s.fault_text.trim(), "fault absent mk1");
         assert_eq!(s.turns[0].text, "Hi.");
         assert_eq!(s.turns[0].speaker, "cmdrX");
+    }
+
+    #[test]
+    fn times_become_whole_milliseconds_once_and_out_of_range_ones_are_errors() {
+        let text = "map a.map\nkb k\nlimit 1:30.0004\nat 0.0004 H: a\nat 25.002 H: b\n";
+        let (s, d) = parse_scenario(text, SourceId(0));
+        assert!(d.is_empty(), "{d:?}");
+        let s = s.unwrap_or_else(|| panic!("no scenario"));
+        assert_eq!(s.limit, Time::from_millis(90_000));
+        let times: Vec<String> = s.turns.iter().map(|t| t.trigger.to_string()).collect();
+        assert_eq!(times, ["at 0.000", "at 25.002"]);
+        for bad in ["limit 1e308", "limit 1e10", "at 1e300 H: x", "at 2e9 H: x"] {
+            let (_, d) = parse_scenario(&format!("map a.map\nkb k\n{bad}\n"), SourceId(0));
+            assert_eq!(d.len(), 1, "{bad}: {d:?}");
+            assert!(d[0].message.contains("out of range"), "{bad}: {d:?}");
+            assert!(
+                d[0].help.as_deref().unwrap_or("").contains("1000000000 s"),
+                "{bad}"
+            );
+        }
+        for bad in [
+            "limit inf",
+            "limit NaN",
+            "limit 0",
+            "limit -5",
+            "at -1 H: x",
+            "at inf H: x",
+        ] {
+            let (_, d) = parse_scenario(&format!("map a.map\nkb k\n{bad}\n"), SourceId(0));
+            assert_eq!(d.len(), 1, "{bad}: {d:?}");
+        }
     }
 
     #[test]

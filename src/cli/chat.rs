@@ -11,9 +11,10 @@
 
 use super::fs::DiskLoader;
 use super::output::{Format, print_diagnostics};
-use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
+use super::{EXIT_ERRORS, EXIT_OK};
 use crate::agent::{self, Prepared, RunConfig, Session};
 use crate::source::Sources;
+use crate::world::Time;
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -23,9 +24,10 @@ pub struct Args {
     /// The scenario whose world to talk in (see docs/scenarios.md).
     #[arg(long)]
     scenario: PathBuf,
-    /// Seconds of simulated time each line lets pass.
-    #[arg(long, default_value_t = 10.0)]
-    tick: f64,
+    /// Seconds of simulated time each line lets pass (at least 0.001:
+    /// simulated time is in whole milliseconds).
+    #[arg(long, default_value = "10", value_parser = super::values::parse_time_step)]
+    tick: Time,
     /// Who the human is.
     #[arg(long, default_value = "cmdrX")]
     speaker: String,
@@ -58,7 +60,7 @@ enum Input {
         speaker: Option<String>,
         text: String,
     },
-    Wait(Option<f64>),
+    Wait(Option<Time>),
     Run,
     State,
     Help,
@@ -86,8 +88,12 @@ fn parse_input(line: &str) -> Input {
         "state" | "s" => Input::State,
         "run" => Input::Run,
         "wait" | "w" if rest.is_empty() => Input::Wait(None),
-        "wait" | "w" => match rest.parse::<f64>() {
-            Ok(n) if n.is_finite() && n >= 0.0 => Input::Wait(Some(n)),
+        "wait" | "w" => match rest.parse::<f64>().map(Time::parse_seconds) {
+            Ok(Ok(t)) => Input::Wait(Some(t)),
+            Ok(Err(e)) if e.seconds > 0.0 => Input::Bad(format!(
+                "`:wait {rest}` is too long: simulated time goes up to {} s",
+                Time::MAX.0 / 1000
+            )),
             _ => Input::Bad(format!(
                 "`:wait` takes a number of seconds (`:wait 30`), not `{rest}`"
             )),
@@ -170,15 +176,12 @@ fn print_new(session: &Session<'_>, from: usize) -> usize {
     entries.len()
 }
 
+/// At most this many ticks per `:run`, so that a robot that stays busy
+/// without reaching the scenario's limit still gives the prompt back.
+const MAX_RUN_TICKS: usize = 10_000;
+
 /// Runs `cindy chat`.
 pub fn run(args: Args) -> u8 {
-    if !(args.tick.is_finite() && args.tick > 0.0) {
-        eprintln!(
-            "error: --tick must be a positive number of seconds, not {}",
-            args.tick
-        );
-        return EXIT_USAGE;
-    }
     let mut sources = Sources::new();
     let (prepared, diagnostics) = agent::prepare(&args.scenario, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
@@ -212,7 +215,7 @@ pub fn run(args: Args) -> u8 {
     );
     let mut shown = 0;
     let mut lines = Lines::open(args.history.clone());
-    while let Some(line) = lines.next(&format!("{:.1} s> ", session.now())) {
+    while let Some(line) = lines.next(&format!("{:.1} s> ", session.now().seconds())) {
         let now = session.now();
         match parse_input(&line) {
             Input::Quit => break,
@@ -226,14 +229,20 @@ pub fn run(args: Args) -> u8 {
                 let speaker = speaker.as_deref().unwrap_or(&args.speaker);
                 session.hear_now(speaker, &text);
                 shown = print_new(&session, shown);
-                session.advance(now + args.tick);
+                session.advance(now.after(args.tick));
             }
-            Input::Wait(seconds) => session.advance(now + seconds.unwrap_or(args.tick)),
+            Input::Wait(time) => session.advance(now.after(time.unwrap_or(args.tick))),
             Input::Run => {
-                // Bounded by the scenario's time limit.
-                while session.busy() && session.now() < scenario.max_seconds {
+                // Bounded by the scenario's time limit and a number of ticks.
+                let mut ticks = 0;
+                while session.busy() && session.now() < scenario.limit {
+                    if ticks == MAX_RUN_TICKS {
+                        println!("(:run stopped after {ticks} ticks; the robot is still busy)");
+                        break;
+                    }
+                    ticks += 1;
                     let now = session.now();
-                    session.advance(now + args.tick);
+                    session.advance(now.after(args.tick).min(scenario.limit));
                     shown = print_new(&session, shown);
                 }
             }
@@ -247,11 +256,19 @@ pub fn run(args: Args) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::{Input, parse_input};
+    use crate::world::Time;
 
     #[test]
     fn commands_and_utterances_are_told_apart() {
         assert_eq!(parse_input("  \n"), Input::Wait(None));
-        assert_eq!(parse_input(":wait 30"), Input::Wait(Some(30.0)));
+        assert_eq!(
+            parse_input(":wait 30"),
+            Input::Wait(Some(Time::from_millis(30_000)))
+        );
+        assert_eq!(parse_input(":wait 0.0004"), Input::Wait(Some(Time(0))));
+        assert!(matches!(parse_input(":wait 1e300"), Input::Bad(m) if m.contains("too long")));
+        assert!(matches!(parse_input(":wait inf"), Input::Bad(_)));
+        assert!(matches!(parse_input(":wait NaN"), Input::Bad(_)));
         assert!(matches!(parse_input(":wait soon"), Input::Bad(_)));
         assert!(matches!(parse_input(":wait -3"), Input::Bad(_)));
         assert_eq!(parse_input(":q"), Input::Quit);

@@ -26,9 +26,9 @@ pub struct Args {
     /// The scripted observation file.
     #[arg(long, value_name = "FILE")]
     observations: PathBuf,
-    /// Time limit per planning round, in seconds.
-    #[arg(long, default_value_t = 10.0)]
-    timeout: f64,
+    /// Time limit per planning round, in seconds (0.001 to 1e9).
+    #[arg(long, default_value = "10", value_parser = super::values::parse_timeout)]
+    timeout: Duration,
     /// At most this many planning rounds.
     #[arg(long, default_value_t = 50)]
     rounds: usize,
@@ -75,7 +75,8 @@ pub fn run(args: Args) -> u8 {
     let config = ExecConfig {
         plan: PlanConfig {
             limits: Limits {
-                time: Some(Duration::from_secs_f64(args.timeout.max(0.001))),
+                time: Some(args.timeout),
+                memory_probe: Some(super::memory::probe()),
                 ..Limits::default()
             },
             anytime: false,
@@ -157,7 +158,7 @@ pub(super) fn plan_open_world(
     domain: &std::path::Path,
     problem: &std::path::Path,
     format: Format,
-    timeout: f64,
+    timeout: Duration,
 ) -> Option<u8> {
     let mut sources = Sources::new();
     let d = read_source(&mut sources, domain).ok()?;
@@ -178,7 +179,8 @@ pub(super) fn plan_open_world(
     };
     let config = PlanConfig {
         limits: Limits {
-            time: Some(Duration::from_secs_f64(timeout.max(0.001))),
+            time: Some(timeout),
+            memory_probe: Some(super::memory::probe()),
             ..Limits::default()
         },
         anytime: false,

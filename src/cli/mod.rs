@@ -10,13 +10,16 @@ mod execute;
 mod fmt;
 mod fs;
 mod ground;
+mod memory;
 mod output;
+mod pipe;
 mod plan;
 mod query;
 mod run;
 mod sim;
 mod test;
 mod validate;
+mod values;
 mod why;
 
 use clap::{Parser, Subcommand};
@@ -76,6 +79,7 @@ enum Command {
 
 /// Parses the process arguments and runs the chosen subcommand.
 pub fn main() -> ExitCode {
+    pipe::end_quietly_on_closed_pipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(err) => {

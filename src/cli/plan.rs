@@ -19,10 +19,12 @@ pub struct Args {
     domain: PathBuf,
     /// The problem file.
     problem: PathBuf,
-    /// Time limit in seconds (wall clock, including grounding).
-    #[arg(long, default_value_t = 60.0)]
-    timeout: f64,
-    /// Memory limit for search states, in MB.
+    /// Time limit in seconds (wall clock, including grounding), 0.001 to
+    /// 1e9.
+    #[arg(long, default_value = "60", value_parser = super::values::parse_timeout)]
+    timeout: Duration,
+    /// Memory limit of the process (its resident set), in MB: the search
+    /// stops when it is reached.
     #[arg(long, default_value_t = 4096)]
     memory: usize,
     /// Limit on expanded search nodes.
@@ -75,7 +77,7 @@ fn summary(found: &FoundPlan, outcome_stats: &planner::SearchStats) -> String {
     )
 }
 
-fn print_human_end(outcome: &PlanOutcome) {
+fn print_human_end(outcome: &PlanOutcome, memory_mb: usize) {
     for s in &outcome.skipped {
         println!(
             "; soft goal {} [{}] skipped: {}",
@@ -97,6 +99,12 @@ fn print_human_end(outcome: &PlanOutcome) {
             if l.truncated { ", budget reached" } else { "" }
         );
     }
+    if outcome.stop == planner::StopReason::MemoryLimit {
+        println!(
+            "; memory limit {memory_mb} MB reached after {} expansions",
+            outcome.stats.expanded
+        );
+    }
     match &outcome.best {
         Some(_) => println!(
             "; stopped: {} after {:.3} s ({} plan(s) found)",
@@ -113,10 +121,6 @@ fn print_human_end(outcome: &PlanOutcome) {
 
 /// Runs `cindy plan`.
 pub fn run(args: Args) -> u8 {
-    if !(args.timeout > 0.0 && args.timeout.is_finite()) {
-        eprintln!("error: --timeout must be a positive number of seconds");
-        return EXIT_USAGE;
-    }
     if let Some(code) =
         super::execute::plan_open_world(&args.domain, &args.problem, args.format, args.timeout)
     {
@@ -128,11 +132,12 @@ pub fn run(args: Args) -> u8 {
         Err(code) => return code,
     };
     warn_unenforced_constraints(&loaded, args.format);
-    let left = Duration::from_secs_f64(args.timeout).saturating_sub(started.elapsed());
+    let left = args.timeout.saturating_sub(started.elapsed());
     let config = PlanConfig {
         limits: Limits {
             time: Some(left),
             memory_bytes: Some(args.memory.saturating_mul(1 << 20)),
+            memory_probe: Some(super::memory::probe()),
             nodes: args.nodes,
         },
         anytime: args.anytime,
@@ -179,7 +184,7 @@ pub fn run(args: Args) -> u8 {
                 print!("{}", best.plan);
                 println!("{}", summary(best, &outcome.stats));
             }
-            print_human_end(&outcome);
+            print_human_end(&outcome, args.memory);
         }
         Format::Json => {
             let json = serde_json::json!({

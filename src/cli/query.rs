@@ -93,11 +93,10 @@ pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, 
     let term = match reader.term() {
         Ok(t) => Some(t),
         Err(e) => {
-            let span = Span::new(
-                pattern_id,
-                e.offset,
-                (e.offset + 1).min(pattern.len()).max(e.offset),
-            );
+            // The offending character, whole (it may be several bytes).
+            let at = pattern.floor_char_boundary(e.offset.min(pattern.len()));
+            let width = pattern[at..].chars().next().map_or(0, char::len_utf8);
+            let span = Span::new(pattern_id, at, at + width);
             diagnostics.push(
                 Diagnostic::error("E0420", "the pattern is not a term")
                     .with_primary(span, e.message)

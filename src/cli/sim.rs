@@ -22,8 +22,9 @@ pub struct Args {
     #[arg(long)]
     plan: Option<PathBuf>,
     /// Render the grid every T seconds of simulated time (and at start and end).
-    #[arg(long, value_name = "T")]
-    render_every: Option<f64>,
+    /// At least 0.001: simulated time is in whole milliseconds.
+    #[arg(long, value_name = "T", value_parser = super::values::parse_time_step)]
+    render_every: Option<Time>,
     /// Seed of the failure-probability generator.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -64,13 +65,6 @@ pub fn run(args: Args) -> u8 {
 }
 
 fn run_inner(args: &Args) -> Result<u8, u8> {
-    if args
-        .render_every
-        .is_some_and(|t| !(t.is_finite() && t > 0.0))
-    {
-        eprintln!("error: --render-every needs a positive number of seconds");
-        return Err(EXIT_USAGE);
-    }
     let mut sources = Sources::new();
     let map_id = load(&args.map, &mut sources)?;
     let (model, mut diagnostics) = model::load_map(&sources.get(map_id).text.clone(), map_id);
@@ -130,7 +124,7 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
         );
         return Ok(EXIT_OK);
     };
-    let every = args.render_every.map(Time::from_seconds);
+    let every = args.render_every;
     let report = run::run_plan(&mut sim, &plan, every);
     print_run(&sim, &report, args.format);
     if let Some(path) = &args.html {

@@ -64,7 +64,12 @@ fn render_with(
     let config = Config::default()
         .with_color(color)
         .with_index_type(IndexType::Byte);
-    let mut report = Report::build(kind, (name(primary.source), primary.range()))
+    let primary_range = char_range(
+        &sources.get(primary.source).text,
+        primary.start as usize,
+        primary.end as usize,
+    );
+    let mut report = Report::build(kind, (name(primary.source), primary_range))
         .with_config(config)
         .with_code(diagnostic.code)
         .with_message(&diagnostic.message);
@@ -91,11 +96,21 @@ fn render_with(
 }
 
 /// Keeps a label's range inside its text (a span may point one past the end
-/// for "unexpected end of file").
+/// for "unexpected end of file") and on character boundaries: a span that
+/// starts or ends inside a multi-byte character widens to the whole
+/// character, so any span renders.
 fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
-    let len = sources.get(label.span.source).text.len();
-    let start = (label.span.start as usize).min(len);
-    let end = (label.span.end as usize).clamp(start, len);
+    char_range(
+        &sources.get(label.span.source).text,
+        label.span.start as usize,
+        label.span.end as usize,
+    )
+}
+
+/// `start..end` inside `text`, widened to character boundaries.
+fn char_range(text: &str, start: usize, end: usize) -> std::ops::Range<usize> {
+    let start = text.floor_char_boundary(start.min(text.len()));
+    let end = text.ceil_char_boundary(end.clamp(start, text.len()));
     start..end
 }
 
@@ -247,6 +262,23 @@ mod tests {
         assert!(text.contains("E0001"), "{text}");
         assert!(text.contains("a.kb:1:11"), "{text}");
         assert!(text.contains("not bound in the body"), "{text}");
+    }
+
+    #[test]
+    fn any_span_renders_even_inside_a_multi_byte_character() {
+        let mut sources = Sources::new();
+        let text = "p(→) é\nq(ü).";
+        let id = sources.add("u.kb", text);
+        for start in 0..=text.len() + 2 {
+            for end in 0..=text.len() + 2 {
+                let d = Diagnostic::error("E0001", "bad")
+                    .with_primary(Span::new(id, start, end), "here")
+                    .with_secondary(Span::new(id, end, start), "there");
+                let out = render(std::slice::from_ref(&d), &sources, false);
+                assert!(out.contains("u.kb:"), "{start}..{end}: {out}");
+                let _ = crate::diag::to_json(&[d], &sources);
+            }
+        }
     }
 
     #[test]

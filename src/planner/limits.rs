@@ -8,8 +8,14 @@ use std::time::Duration;
 pub struct Limits {
     /// Wall-clock budget for the whole call.
     pub time: Option<Duration>,
-    /// Approximate memory budget for stored search states, in bytes.
+    /// Memory budget, in bytes: of the whole process as `memory_probe`
+    /// measures it, or, without a probe, of the search's stored states by
+    /// an estimate per node.
     pub memory_bytes: Option<usize>,
+    /// Measures the memory in use, for `memory_bytes`. The library does no
+    /// I/O, so the caller supplies it (the CLI reads the process's resident
+    /// set size).
+    pub memory_probe: Option<MemoryProbe>,
     /// Budget of expanded search nodes (summed over all searches).
     pub nodes: Option<u64>,
 }
@@ -19,8 +25,35 @@ impl Default for Limits {
         Limits {
             time: Some(Duration::from_secs(60)),
             memory_bytes: Some(4 << 30),
+            memory_probe: None,
             nodes: None,
         }
+    }
+}
+
+/// A function that returns the bytes of memory in use now, or `None` when
+/// it cannot tell (the search then falls back to its per-node estimate).
+/// The search calls it every 64 expansions, so it should cost about a
+/// system call.
+#[derive(Clone, Copy)]
+pub struct MemoryProbe(pub fn() -> Option<usize>);
+
+impl MemoryProbe {
+    /// The bytes in use now, if the probe can tell.
+    pub fn bytes(self) -> Option<usize> {
+        (self.0)()
+    }
+}
+
+impl std::fmt::Debug for MemoryProbe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("MemoryProbe")
+    }
+}
+
+impl PartialEq for MemoryProbe {
+    fn eq(&self, other: &MemoryProbe) -> bool {
+        std::ptr::fn_addr_eq(self.0, other.0)
     }
 }
 

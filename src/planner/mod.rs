@@ -34,7 +34,7 @@ pub mod state;
 pub mod validate;
 pub mod warm;
 
-pub use limits::{Limits, StopReason};
+pub use limits::{Limits, MemoryProbe, StopReason};
 pub use plan::{Plan, PlanStep};
 pub use psp::{SkipReason, SkippedGoal};
 pub use search::SearchStats;
@@ -310,6 +310,7 @@ impl Driver<'_> {
             makespan_bound: bound,
             deadline,
             memory_bytes,
+            memory_probe: self.limits.memory_probe,
             nodes,
             guidance,
             landmarks: landmarks.as_deref(),
@@ -469,7 +470,8 @@ pub fn plan_with(
         dynamics: Dynamics::new(task),
         relaxed: Relaxed::new(task),
         started,
-        deadline: config.limits.time.map(|t| started + t),
+        // A time limit past the clock's range is no limit.
+        deadline: config.limits.time.and_then(|t| started.checked_add(t)),
         limits: config.limits.clone(),
         evaluation: config.evaluation,
         guidance: config.guidance,

@@ -83,8 +83,11 @@ pub struct Query<'a> {
     pub makespan_bound: Option<f64>,
     /// When to stop.
     pub deadline: Option<Instant>,
-    /// Byte budget for stored states.
+    /// Byte budget (see [`super::Limits::memory_bytes`]).
     pub memory_bytes: Option<usize>,
+    /// Measures memory for `memory_bytes`; without it, stored states are
+    /// estimated.
+    pub memory_probe: Option<super::limits::MemoryProbe>,
     /// Node budget for this search.
     pub nodes: Option<u64>,
     /// Tie-breaking (and pruning under a bound) among equal relaxed-plan
@@ -1006,7 +1009,11 @@ fn limit_hit(
         if query.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(StopReason::TimeLimit);
         }
-        if query.memory_bytes.is_some_and(|m| used_bytes > m) {
+        let used = query
+            .memory_probe
+            .and_then(|p| p.bytes())
+            .unwrap_or(used_bytes);
+        if query.memory_bytes.is_some_and(|m| used > m) {
             return Some(StopReason::MemoryLimit);
         }
     }

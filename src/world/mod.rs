@@ -29,15 +29,60 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct Time(pub u64);
 
+/// A number of seconds that is no simulated time: not a number, negative,
+/// or beyond [`Time::MAX`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeRangeError {
+    /// The value given.
+    pub seconds: f64,
+}
+
+impl std::fmt::Display for TimeRangeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} is not a simulated time: times are 0 to {} seconds, in whole milliseconds",
+            self.seconds,
+            Time::MAX.0 / 1000
+        )
+    }
+}
+
 impl Time {
+    /// The latest simulated time, a billion seconds (about 31 years): far
+    /// beyond any run, and exact in both `u64` milliseconds and `f64`
+    /// seconds, so sums of times a run can reach never overflow or round.
+    pub const MAX: Time = Time(1_000_000_000_000);
+
     /// The time `seconds` after the start (rounded to the millisecond;
-    /// negative and non-finite values clamp to 0).
+    /// negative and non-finite values clamp to 0, values past [`Time::MAX`]
+    /// to it). For times read from user input use [`Time::parse_seconds`],
+    /// which refuses them instead.
     pub fn from_seconds(seconds: f64) -> Time {
-        if seconds.is_finite() && seconds > 0.0 {
-            Time((seconds * 1000.0).round() as u64)
-        } else {
-            Time(0)
+        match Time::parse_seconds(seconds) {
+            Ok(t) => t,
+            Err(_) if seconds > 0.0 => Time::MAX,
+            Err(_) => Time(0),
         }
+    }
+
+    /// The time `seconds` after the start, rounded to the millisecond; an
+    /// error for NaN, infinities, negative values and values past
+    /// [`Time::MAX`]. Where text becomes a time (a scenario's `at` and
+    /// `limit`, `cindy chat`'s `:wait` and `--tick`) it goes through here
+    /// once; everything after works in whole milliseconds.
+    pub fn parse_seconds(seconds: f64) -> Result<Time, TimeRangeError> {
+        let millis = (seconds * 1000.0).round();
+        if seconds.is_finite() && seconds >= 0.0 && millis <= Time::MAX.0 as f64 {
+            Ok(Time(millis as u64))
+        } else {
+            Err(TimeRangeError { seconds })
+        }
+    }
+
+    /// The time `millis` milliseconds after the start.
+    pub fn from_millis(millis: u64) -> Time {
+        Time(millis)
     }
 
     /// Seconds since the start.
@@ -45,9 +90,9 @@ impl Time {
         self.0 as f64 / 1000.0
     }
 
-    /// This time plus `d`.
+    /// This time plus `d`, at most [`Time::MAX`].
     pub fn after(self, d: Time) -> Time {
-        Time(self.0.saturating_add(d.0))
+        Time(self.0.saturating_add(d.0).min(Time::MAX.0.max(self.0)))
     }
 }
 
