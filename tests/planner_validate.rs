@@ -168,3 +168,72 @@ fn validate_cli_reads_close_happenings_as_val_does() {
     }
     insta::assert_snapshot!("validate_close_happenings", report);
 }
+
+/// `cindy validate` checks the full task, not the one pruned for planning,
+/// and reads a disjunctive over-all or at-end condition as the
+/// disjunction it is. VAL's verdicts on the same files: irrelevant.plan
+/// valid, irrelevant-twice.plan invalid (the second kill-p has `(p)`
+/// false), either-way.plan valid ((connected b a) holds throughout),
+/// either-way.plan with either-way-closed invalid (both directions close
+/// during the move); runtime-object.plan is no plan VAL can read.
+#[test]
+fn validate_cli_checks_the_full_task_and_disjunctions_and_names_runtime_objects() {
+    let dir = fixtures();
+    let usar = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar/domain.pddl");
+    let open =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/owq/goals/forall-found.pddl");
+    let mut report = String::new();
+    for (domain, problem, plan, status) in [
+        (
+            "irrelevant.domain.pddl",
+            "irrelevant.problem.pddl",
+            "irrelevant.plan",
+            0,
+        ),
+        (
+            "irrelevant.domain.pddl",
+            "irrelevant.problem.pddl",
+            "irrelevant-twice.plan",
+            1,
+        ),
+        (
+            "either-way.domain.pddl",
+            "either-way.problem.pddl",
+            "either-way.plan",
+            0,
+        ),
+        (
+            "either-way.domain.pddl",
+            "either-way-closed.problem.pddl",
+            "either-way.plan",
+            1,
+        ),
+        ("USAR", "OPEN", "runtime-object.plan", 1),
+    ] {
+        let d = if domain == "USAR" {
+            usar.clone()
+        } else {
+            dir.join(domain)
+        };
+        let p = if problem == "OPEN" {
+            open.clone()
+        } else {
+            dir.join(problem)
+        };
+        let f = dir.join(plan);
+        let (code, stdout, stderr) = common::cindy(&[
+            "validate",
+            d.to_str().unwrap_or_default(),
+            p.to_str().unwrap_or_default(),
+            f.to_str().unwrap_or_default(),
+        ]);
+        assert_eq!(code, status, "{plan}: {stdout}{stderr}");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).display().to_string();
+        report.push_str(&format!(
+            "$ cindy validate {domain} {problem} {plan}\nstatus: {code}\n{}{}\n",
+            stdout.replace(&root, "ROOT"),
+            stderr.replace(&root, "ROOT")
+        ));
+    }
+    insta::assert_snapshot!("validate_full_task_and_disjunctions", report);
+}

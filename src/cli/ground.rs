@@ -59,6 +59,16 @@ pub fn read_source(sources: &mut Sources, path: &Path) -> Result<SourceId, u8> {
 /// Loads, checks and grounds DOMAIN and PROBLEM, printing diagnostics.
 /// `Err` carries the exit status.
 pub fn load_and_ground(domain: &Path, problem: &Path, format: Format) -> Result<Loaded, u8> {
+    load_and_ground_with(domain, problem, format, &GroundOptions::default())
+}
+
+/// [`load_and_ground`] with the grounder's `options`.
+pub fn load_and_ground_with(
+    domain: &Path,
+    problem: &Path,
+    format: Format,
+    options: &GroundOptions,
+) -> Result<Loaded, u8> {
     let mut sources = Sources::new();
     let d = read_source(&mut sources, domain)?;
     let p = read_source(&mut sources, problem)?;
@@ -74,7 +84,7 @@ pub fn load_and_ground(domain: &Path, problem: &Path, format: Format) -> Result<
     };
     // Warnings of the front end are `cindy check`'s business; keep errors.
     diagnostics.retain(Diagnostic::is_error);
-    match ground(&task, &GroundOptions::default()) {
+    match ground(&task, options) {
         Ok((ground_task, stats, warnings)) => {
             diagnostics.extend(warnings);
             if !diagnostics.is_empty() && format == Format::Human {

@@ -2,7 +2,7 @@
 //! — check a plan with PDDL 2.1 semantics, reading close happenings as VAL
 //! does (or strictly, ε-separated); exit 0 when it is valid.
 
-use super::ground::{load_and_ground, read_source};
+use super::ground::{load_and_ground_with, read_source};
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK};
 use crate::diag::Diagnostic;
@@ -13,6 +13,8 @@ use std::path::PathBuf;
 
 /// Diagnostic code of an invalid plan.
 pub const E_INVALID_PLAN: &str = "E0920";
+/// Diagnostic code of a plan step naming a runtime object (`medkit!1`).
+pub const E_RUNTIME_OBJECT: &str = "E0921";
 
 /// Arguments of `cindy validate`.
 #[derive(clap::Args, Debug)]
@@ -73,7 +75,13 @@ fn timed_sequence(text: &str) -> String {
 
 /// Runs `cindy validate`.
 pub fn run(args: Args) -> u8 {
-    let mut loaded = match load_and_ground(&args.domain, &args.problem, args.format) {
+    // The full task: a valid plan may use actions no goal needs.
+    let options = crate::ground::GroundOptions {
+        keep_all_actions: true,
+        ..Default::default()
+    };
+    let mut loaded = match load_and_ground_with(&args.domain, &args.problem, args.format, &options)
+    {
         Ok(l) => l,
         Err(code) => return code,
     };
@@ -140,6 +148,10 @@ pub fn run(args: Args) -> u8 {
             EXIT_OK
         }
         Err(invalid) => {
+            if let Some(d) = runtime_object(&invalid, &plan) {
+                print_diagnostics(&[d], &loaded.sources, args.format);
+                return EXIT_ERRORS;
+            }
             let mut d =
                 Diagnostic::error(E_INVALID_PLAN, format!("the plan is invalid: {invalid}"));
             d = match invalid.step.and_then(|i| plan.steps.get(i)) {
@@ -161,4 +173,34 @@ pub fn run(args: Args) -> u8 {
             EXIT_ERRORS
         }
     }
+}
+
+/// The diagnostic for a step the task has no action for because it names a
+/// runtime object (`medkit!1`): the planner's stand-in for an object an
+/// open-world goal is still looking for, which no closed-world task has.
+fn runtime_object(
+    invalid: &crate::planner::Invalid,
+    plan: &crate::syntax::plan::Plan,
+) -> Option<Diagnostic> {
+    let step = plan.steps.get(invalid.step?)?;
+    let arg = step.args.iter().find(|a| a.text.contains('!'))?;
+    Some(
+        Diagnostic::error(
+            E_RUNTIME_OBJECT,
+            format!(
+                "`{}` is a runtime object of an open-world goal, which a closed-world validator \
+                 cannot check",
+                arg.text
+            ),
+        )
+        .with_primary(arg.span, "a runtime object, not an object of the problem")
+        .with_note(
+            "the planner names an object an open-world goal is still looking for (an `:open` \
+             block) with a runtime object; what it stands for is known only once it is sensed",
+        )
+        .with_help(
+            "validate the plan as executed: `cindy execute DOMAIN PROBLEM --observations FILE` \
+             validates every executed prefix against what was sensed",
+        ),
+    )
 }

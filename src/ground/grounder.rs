@@ -58,6 +58,10 @@ pub struct GroundOptions {
     /// Skip mutex pruning (h² reachability, a `facts²` bit table) on tasks
     /// with more facts than this; 0 turns it off.
     pub mutex_max_facts: usize,
+    /// Keep every reachable ground action: no relevance or mutex pruning.
+    /// A validator needs this task (a plan may use an action no goal
+    /// needs); a planner wants the pruned one.
+    pub keep_all_actions: bool,
 }
 
 impl Default for GroundOptions {
@@ -66,6 +70,7 @@ impl Default for GroundOptions {
             max_actions: 2_000_000,
             max_alternatives: 256,
             mutex_max_facts: 20_000,
+            keep_all_actions: false,
         }
     }
 }
@@ -276,9 +281,17 @@ pub(super) fn run(
     out.fluents = g.fluent_keys.iter().map(|k| show_fluent(task, k)).collect();
     let warnings = g.warnings.clone();
     stats.instantiated = out.actions.len();
-    super::relevance::simplify(&mut out);
+    let keep_all = g.options.keep_all_actions;
+    if !keep_all {
+        super::relevance::simplify(&mut out);
+    }
     lap("relevance", &mut stats);
-    let mutex = super::mutex::prune(&mut out, g.options.mutex_max_facts);
+    let mutex_max_facts = if keep_all {
+        0
+    } else {
+        g.options.mutex_max_facts
+    };
+    let mutex = super::mutex::prune(&mut out, mutex_max_facts);
     stats.mutex_pruned = mutex.pruned_actions;
     stats.mutex_pairs = mutex.mutex_pairs;
     stats.unreachable_facts = mutex.unreachable_facts;

@@ -22,7 +22,7 @@
 use super::mutex::{Touch, mutex};
 use super::plan::{PlanStep, fmt_time};
 use super::state::{EPSILON, SAME_TIME};
-use crate::ground::{ActionId, Condition, Effect, GroundTask, Snap};
+use crate::ground::{ActionId, Condition, Effect, GroundAction, GroundTask, Snap};
 use std::fmt;
 
 /// The default tolerance, as the benchmarks run VAL (`Validate -t 0.001`):
@@ -492,16 +492,32 @@ fn run(
         for h in hs.iter().filter(|h| h.kind == Kind::Start) {
             let (started, ended) = step_group[h.step];
             if started <= g && ended > g {
-                let act = c.task.action(h.action.unwrap_or(ActionId(0)));
-                if let Some(why) = c.failure(&act.over_all, h.duration) {
+                let chosen = h.action.unwrap_or(ActionId(0));
+                let act = c.task.action(chosen);
+                // A disjunctive invariant holds while any of its
+                // alternatives does, not only the one that held first.
+                let another_holds = || {
+                    candidates[h.step].iter().any(|&id| {
+                        same_effects(c.task.action(id), act)
+                            && c.failure(&c.task.action(id).over_all, h.duration).is_none()
+                    })
+                };
+                if let Some(why) = c.failure(&act.over_all, h.duration)
+                    && !another_holds()
+                {
                     let at = &hs[(i..j).last().unwrap_or(i)];
                     return Err(Invalid {
                         step: Some(h.step),
                         time: t,
                         happening: format!("over all of ({})", steps[h.step].name),
                         reason: format!(
-                            "its invariant breaks after {}: {why}",
-                            c.describe(at, steps)
+                            "its invariant breaks after {}: {why}{}",
+                            c.describe(at, steps),
+                            if candidates[h.step].len() > 1 {
+                                ", nor does any other alternative of its disjunction hold"
+                            } else {
+                                ""
+                            }
                         ),
                     });
                 }
@@ -589,7 +605,8 @@ fn step_groups(
 
 /// For steps whose name has several ground variants (a split disjunctive
 /// precondition), picks the first variant applicable at its start, for the
-/// start and the end alike.
+/// start and the end alike; at the end, another variant when that one's
+/// at-end condition fails ([`choose_end_variant`]).
 fn choose_variants(
     c: &Checker<'_>,
     hs: &mut [Happening],
@@ -598,8 +615,16 @@ fn choose_variants(
     tolerance: f64,
 ) {
     for k in group {
+        let step = hs[k].step;
+        if step == usize::MAX || candidates[step].len() < 2 {
+            continue;
+        }
+        if hs[k].kind == Kind::End {
+            choose_end_variant(c, &mut hs[k], &candidates[step]);
+            continue;
+        }
         let h = &hs[k];
-        if !matches!(h.kind, Kind::Start | Kind::Instant) || candidates[h.step].len() < 2 {
+        if !matches!(h.kind, Kind::Start | Kind::Instant) {
             continue;
         }
         let (step, d) = (h.step, h.duration);
@@ -616,6 +641,34 @@ fn choose_variants(
             }
         }
     }
+}
+
+/// At a durative step's end, the alternative of its at-end condition that
+/// holds. The grounder writes an action with disjunctive conditions as one
+/// variant per combination of at-start, over-all and at-end alternatives,
+/// all with the same effects, so the end may switch to any variant: which
+/// alternative held at the start says nothing about which holds at the end.
+fn choose_end_variant(c: &Checker<'_>, h: &mut Happening, candidates: &[ActionId]) {
+    let Some(current) = h.action else { return };
+    let act = c.task.action(current);
+    if c.failure(&act.end.pre, h.duration).is_none() {
+        return;
+    }
+    if let Some(id) = candidates.iter().copied().find(|&id| {
+        let other = c.task.action(id);
+        same_effects(other, act) && c.failure(&other.end.pre, h.duration).is_none()
+    }) {
+        h.action = Some(id);
+    }
+}
+
+/// Whether two ground actions change the state alike (variants of one
+/// action differ only in their conditions).
+fn same_effects(a: &GroundAction, b: &GroundAction) -> bool {
+    a.start.eff == b.start.eff
+        && a.start.cond_eff == b.start.cond_eff
+        && a.end.eff == b.end.eff
+        && a.end.cond_eff == b.end.cond_eff
 }
 
 fn check_group(
