@@ -197,10 +197,11 @@ pub fn run(args: Args) -> u8 {
     else {
         return EXIT_ERRORS;
     };
-    let config = RunConfig {
+    let mut config = RunConfig {
         trace: args.trace,
         ..RunConfig::default()
     };
+    config.exec.plan.limits.memory_probe = Some(super::memory::probe());
     let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, &config);
     if args.scripted {
         session.script(&scenario.turns);

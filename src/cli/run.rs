@@ -53,10 +53,11 @@ pub fn run_scenario(
 
 /// Runs `cindy run`.
 pub fn run(args: Args) -> u8 {
-    let config = RunConfig {
+    let mut config = RunConfig {
         trace: args.trace,
         ..RunConfig::default()
     };
+    config.exec.plan.limits.memory_probe = Some(super::memory::probe());
     let (transcript, times) = match run_scenario(&args.scenario, &config, args.seed, args.format) {
         Ok(t) => t,
         Err(code) => return code,

@@ -100,7 +100,8 @@ pub fn parse_script(
             "at" => match words
                 .get(1)
                 .and_then(|w| w.parse::<f64>().ok())
-                .filter(|t| t.is_finite() && *t >= 0.0)
+                // A time the simulated clock can reach (0 to 1e9 s).
+                .filter(|t| Time::parse_seconds(*t).is_ok())
             {
                 Some(t) if words.len() == 2 => rules.push(Rule {
                     trigger: Trigger::At(t),
