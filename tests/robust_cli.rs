@@ -318,3 +318,19 @@ fn a_full_disk_is_one_error_line_not_a_panic() {
     );
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn the_memory_limit_is_the_process_and_is_reported() {
+    let d = "tests/fixtures/planner/validate/either-way.domain.pddl";
+    let p = "tests/fixtures/planner/validate/either-way.problem.pddl";
+    let run = cindy(&["plan", d, p, "--memory", "1"], "");
+    assert_eq!(run.code, Some(1), "{}{}", run.stdout, run.stderr);
+    assert!(
+        run.stdout
+            .contains("; memory limit 1 MB reached after 0 expansions"),
+        "{}",
+        run.stdout
+    );
+    let run = cindy(&["plan", d, p, "--memory", "4096"], "");
+    assert_eq!(run.code, Some(0), "{}{}", run.stdout, run.stderr);
+}

@@ -997,15 +997,15 @@ fn estimated_node_bytes(first: &Node) -> usize {
 }
 
 /// The limit a search loop has hit, if any. The clock and memory are looked
-/// at every 64th turn (they cost a system call and a multiplication); the
-/// node count at every turn, so node-limited runs are deterministic.
+/// at on the first turn and every 64th (they cost a system call); the node
+/// count at every turn, so node-limited runs are deterministic.
 fn limit_hit(
     query: &Query,
     turn: u64,
     used_bytes: usize,
     stats: &SearchStats,
 ) -> Option<StopReason> {
-    if turn.is_multiple_of(64) {
+    if turn == 1 || turn.is_multiple_of(64) {
         if query.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(StopReason::TimeLimit);
         }
