@@ -83,10 +83,11 @@ pub(super) fn write_report(path: &Path, report: &crate::report::Report) -> Resul
 pub fn run(args: Args) -> u8 {
     // The report shows belief changes and problem updates, which only a
     // traced run records; the printed transcript keeps to `--trace`.
-    let config = RunConfig {
+    let mut config = RunConfig {
         trace: args.trace || args.html.is_some(),
         ..RunConfig::default()
     };
+    config.exec.plan.limits.memory_probe = Some(super::memory::probe());
     let played = match play_scenario(&args.scenario, &config, args.seed, args.format) {
         Ok(p) => p,
         Err(code) => return code,

@@ -83,8 +83,11 @@ pub struct Query<'a> {
     pub makespan_bound: Option<f64>,
     /// When to stop.
     pub deadline: Option<Instant>,
-    /// Byte budget for stored states.
+    /// Byte budget (see [`super::Limits::memory_bytes`]).
     pub memory_bytes: Option<usize>,
+    /// Measures memory for `memory_bytes`; without it, stored states are
+    /// estimated.
+    pub memory_probe: Option<super::limits::MemoryProbe>,
     /// Node budget for this search.
     pub nodes: Option<u64>,
     /// Tie-breaking (and pruning under a bound) among equal relaxed-plan
@@ -990,19 +993,23 @@ fn estimated_node_bytes(first: &Node) -> usize {
 }
 
 /// The limit a search loop has hit, if any. The clock and memory are looked
-/// at every 64th turn (they cost a system call and a multiplication); the
-/// node count at every turn, so node-limited runs are deterministic.
+/// at on the first turn and every 64th (they cost a system call); the node
+/// count at every turn, so node-limited runs are deterministic.
 fn limit_hit(
     query: &Query,
     turn: u64,
     used_bytes: usize,
     stats: &SearchStats,
 ) -> Option<StopReason> {
-    if turn.is_multiple_of(64) {
+    if turn == 1 || turn.is_multiple_of(64) {
         if query.deadline.is_some_and(|d| Instant::now() >= d) {
             return Some(StopReason::TimeLimit);
         }
-        if query.memory_bytes.is_some_and(|m| used_bytes > m) {
+        let used = query
+            .memory_probe
+            .and_then(|p| p.bytes())
+            .unwrap_or(used_bytes);
+        if query.memory_bytes.is_some_and(|m| used > m) {
             return Some(StopReason::MemoryLimit);
         }
     }
