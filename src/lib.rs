@@ -22,6 +22,7 @@ pub mod goals;
 pub mod ground;
 pub mod lint;
 pub mod logic;
+pub mod lsp;
 pub mod nl;
 pub mod owq;
 pub mod pddl;

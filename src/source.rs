@@ -91,19 +91,21 @@ impl Sources {
     /// Adds a text and returns its id.
     pub fn add(&mut self, name: impl Into<String>, text: impl Into<String>) -> SourceId {
         let text = text.into();
-        let mut line_starts = vec![0u32];
-        line_starts.extend(
-            text.bytes()
-                .enumerate()
-                .filter(|(_, b)| *b == b'\n')
-                .map(|(i, _)| i as u32 + 1),
-        );
+        let line_starts = line_starts(&text);
         self.files.push(SourceFile {
             name: name.into(),
             text,
             line_starts,
         });
         SourceId(self.files.len() as u32 - 1)
+    }
+
+    /// Replaces the text with id `id` (an editor's new version of a file),
+    /// keeping the id, so that the syntax trees of the other texts stay valid.
+    pub fn replace(&mut self, id: SourceId, text: impl Into<String>) {
+        let file = &mut self.files[id.0 as usize];
+        file.text = text.into();
+        file.line_starts = line_starts(&file.text);
     }
 
     /// The text with id `id`.
@@ -126,6 +128,18 @@ impl Sources {
             .enumerate()
             .map(|(i, f)| (SourceId(i as u32), f))
     }
+}
+
+/// The byte offset of each line's first character.
+fn line_starts(text: &str) -> Vec<u32> {
+    let mut starts = vec![0u32];
+    starts.extend(
+        text.bytes()
+            .enumerate()
+            .filter(|(_, b)| *b == b'\n')
+            .map(|(i, _)| i as u32 + 1),
+    );
+    starts
 }
 
 /// How a front end asks for another file (a KB `include`, a scenario's map).

@@ -10,6 +10,7 @@ mod execute;
 mod fmt;
 mod fs;
 mod ground;
+mod lsp;
 mod output;
 mod plan;
 mod query;
@@ -72,6 +73,8 @@ enum Command {
     Test(test::Args),
     /// Talk to the robot live in a scenario's world while simulated time passes.
     Chat(chat::Args),
+    /// Serve the Language Server Protocol over stdio for .kb, .pddl, .map and .scenario files.
+    Lsp(lsp::Args),
 }
 
 /// Parses the process arguments and runs the chosen subcommand.
@@ -98,6 +101,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Test(args) => test::run(args),
         Command::Chat(args) => chat::run(args),
+        Command::Lsp(args) => lsp::run(args),
     };
     ExitCode::from(status)
 }

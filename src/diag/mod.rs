@@ -43,6 +43,11 @@ pub struct Label {
     pub message: String,
     /// Primary labels mark the mistake; secondary ones give context.
     pub primary: bool,
+    /// On a primary label: a replacement that fixes the mistake, when the
+    /// checker is sure enough to offer one (the predicate a misspelt name is
+    /// closest to); editors apply it as a code action, and the help line
+    /// says the same in words.
+    pub fix: Option<Box<Fix>>,
 }
 
 /// One finding about the user's input.
@@ -64,6 +69,15 @@ pub struct Diagnostic {
     pub help: Option<String>,
     /// Further facts worth knowing.
     pub notes: Vec<String>,
+}
+
+/// Text to put in place of a span.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fix {
+    /// What to replace.
+    pub span: Span,
+    /// The new text.
+    pub replacement: String,
 }
 
 impl Diagnostic {
@@ -95,6 +109,7 @@ impl Diagnostic {
             span,
             message: message.into(),
             primary: true,
+            fix: None,
         });
         self
     }
@@ -105,6 +120,7 @@ impl Diagnostic {
             span,
             message: message.into(),
             primary: false,
+            fix: None,
         });
         self
     }
@@ -113,6 +129,23 @@ impl Diagnostic {
     pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
         self
+    }
+
+    /// Offers `replacement` for the text at `span` as the fix (kept on the
+    /// primary label, which must come first).
+    pub fn with_fix(mut self, span: Span, replacement: impl Into<String>) -> Diagnostic {
+        if let Some(label) = self.labels.iter_mut().find(|l| l.primary) {
+            label.fix = Some(Box::new(Fix {
+                span,
+                replacement: replacement.into(),
+            }));
+        }
+        self
+    }
+
+    /// The fix offered, if any.
+    pub fn fix(&self) -> Option<&Fix> {
+        self.labels.iter().find_map(|l| l.fix.as_deref())
     }
 
     /// Adds a note.

@@ -30,15 +30,17 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
             .iter()
             .min_by_key(|k| edit_distance(k, &s.name.name))
             .filter(|k| edit_distance(k, &s.name.name) <= 3);
-        let help = match closest {
-            Some(k) => format!("did you mean `{k}`?"),
-            None => format!("the known sections are {}", KNOWN_SECTIONS.join(" and ")),
-        };
-        out.push(
-            Diagnostic::warning(CODE, format!("no stage reads section `{}`", s.name.name))
-                .with_primary(s.name.span, "unknown section")
-                .with_help(help),
-        );
+        let d = Diagnostic::warning(CODE, format!("no stage reads section `{}`", s.name.name))
+            .with_primary(s.name.span, "unknown section");
+        out.push(match closest {
+            Some(k) => d
+                .with_help(format!("did you mean `{k}`?"))
+                .with_fix(s.name.span, *k),
+            None => d.with_help(format!(
+                "the known sections are {}",
+                KNOWN_SECTIONS.join(" and ")
+            )),
+        });
     }
     out
 }

@@ -13,6 +13,7 @@
 use super::edit_distance;
 use super::program::{PredicateKey, Program, Role};
 use crate::diag::Diagnostic;
+use crate::source::Span;
 use rustc_hash::FxHashSet;
 use std::collections::BTreeSet;
 
@@ -44,7 +45,16 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
                 },
             );
         d = match suggestion(&u.key, &program.produced) {
-            Some(s) => d.with_help(format!("did you mean `{}`?", s.name)),
+            Some(s) => {
+                // An atom starts with its predicate's name.
+                let name = Span::new(
+                    u.span.source,
+                    u.span.start as usize,
+                    u.span.start as usize + u.key.name.len(),
+                );
+                d.with_help(format!("did you mean `{}`?", s.name))
+                    .with_fix(name, s.name)
+            }
             None => d.with_help(format!(
                 "add facts or rules for `{}`, or declare it: `external {}/{}.`",
                 u.key, u.key.name, u.key.arity

@@ -169,7 +169,7 @@ impl Lowerer {
                     )
                     .with_primary(n.span, "undefined");
                     d = match self.closest(self.task.objects.iter().map(|o| o.name.as_str()), &n.text) {
-                        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                        Some(s) => d.with_help(format!("did you mean `{s}`?")).with_fix(n.span, s),
                         None if self.context.first().is_some_and(|c| c.0.starts_with("in action")) => {
                             d.with_help("actions can only name the domain's `(:constants …)`; use a parameter instead")
                         }
@@ -286,7 +286,9 @@ impl Lowerer {
                 self.task.predicates.iter().map(|p| p.name.as_str()),
                 &a.name.text,
             ) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                Some(s) => d
+                    .with_help(format!("did you mean `{s}`?"))
+                    .with_fix(a.name.span, s),
                 None => d.with_help("declare it in `(:predicates …)`"),
             };
             if self.task.function_id(&a.name.text).is_some() {
@@ -320,7 +322,9 @@ impl Lowerer {
                 self.task.functions.iter().map(|p| p.name.as_str()),
                 &a.name.text,
             ) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                Some(s) => d
+                    .with_help(format!("did you mean `{s}`?"))
+                    .with_fix(a.name.span, s),
                 None => d.with_help("declare it in `(:functions …)`"),
             };
             self.report(d);

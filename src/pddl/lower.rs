@@ -121,7 +121,9 @@ impl Lowerer {
         )
         .with_primary(name.span, "undefined type");
         d = match self.closest(self.task.types.iter().map(|t| t.name.as_str()), &name.text) {
-            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            Some(s) => d
+                .with_help(format!("did you mean `{s}`?"))
+                .with_fix(name.span, s),
             None => d.with_help("declare it in `(:types …)`"),
         };
         self.report(d);
