@@ -314,10 +314,13 @@ fn uses_text(view: &View, symbol: &Symbol) -> String {
         (Role::Uses, "used by"),
         (Role::Mentions, "mentioned in"),
     ];
+    // One pass over the unit's occurrences; a large KB has hundreds of
+    // thousands.
+    let found: Vec<(&FileRef, &Occurrence)> = occurrences(view, symbol).collect();
     for (role, heading) in sections {
         let mut listed = Vec::new();
         let mut total = 0usize;
-        for (file, occurrence) in occurrences(view, symbol).filter(|(_, o)| o.role == role) {
+        for &(file, occurrence) in found.iter().filter(|(_, o)| o.role == role) {
             total += 1;
             if listed.len() < MAX_LISTED
                 && let Some(item) = file.symbols.items.get(occurrence.item)
@@ -337,9 +340,7 @@ fn uses_text(view: &View, symbol: &Symbol) -> String {
             }
         }
     }
-    if symbol.kind == Kind::Predicate
-        && !occurrences(view, symbol).any(|(_, o)| o.role == Role::Defines)
-    {
+    if symbol.kind == Kind::Predicate && !found.iter().any(|(_, o)| o.role == Role::Defines) {
         out.push_str("\n\nnothing produces it");
     }
     out
