@@ -225,3 +225,69 @@ impl KbState {
             .map(|(_, stratum)| *stratum)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lsp::workspace::{Document, Documents, MemoryWorkspace};
+
+    fn workspace() -> MemoryWorkspace {
+        let mut disk = MemoryWorkspace::default();
+        disk.files.insert(
+            "/k/main.kb".into(),
+            "include \"facts.kb\".\nr: robot(R) => busy(R).\n".into(),
+        );
+        disk.files
+            .insert("/k/facts.kb".into(), "robot(cindy).\n".into());
+        disk
+    }
+
+    #[test]
+    fn an_edit_reparses_only_its_file_until_the_includes_change() {
+        let disk = workspace();
+        let mut documents = Documents::new();
+        let overlay = Overlay {
+            documents: &documents,
+            disk: &disk,
+        };
+        let mut state = KbState::load(Path::new("/k"), &overlay);
+        assert_eq!(state.kb.files.len(), 2);
+        let facts = state.file(Path::new("/k/facts.kb")).unwrap();
+        let facts_tree = state.kb.files[facts].ast.clone();
+        assert!(state.diagnostics().is_empty());
+
+        // A misspelt condition: only main.kb is parsed again.
+        let text = "include \"facts.kb\".\nr: robt(R) => busy(R).\n";
+        documents.insert("/k/main.kb".into(), Document::new(text.into(), 2));
+        let overlay = Overlay {
+            documents: &documents,
+            disk: &disk,
+        };
+        state.refresh(&overlay, &["/k/main.kb".into()]);
+        assert_eq!(state.sources.iter().count(), 2, "no new source was added");
+        assert_eq!(state.kb.files[facts].ast, facts_tree);
+        let found = state.diagnostics();
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].code, "W0205");
+        assert_eq!(
+            found[0].fix().map(|f| f.replacement.as_str()),
+            Some("robot")
+        );
+
+        // A new include of an unsaved file: the KB is reloaded with it.
+        let text =
+            "include \"facts.kb\".\ninclude \"more.kb\".\nr: robot(R), fast(R) => busy(R).\n";
+        documents.insert("/k/main.kb".into(), Document::new(text.into(), 3));
+        documents.insert(
+            "/k/more.kb".into(),
+            Document::new("fast(cindy).\n".into(), 1),
+        );
+        let overlay = Overlay {
+            documents: &documents,
+            disk: &disk,
+        };
+        state.refresh(&overlay, &["/k/main.kb".into(), "/k/more.kb".into()]);
+        assert_eq!(state.kb.files.len(), 3);
+        assert!(state.diagnostics().is_empty(), "{:?}", state.diagnostics());
+    }
+}
