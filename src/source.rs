@@ -56,24 +56,94 @@ pub struct SourceFile {
     /// The full text.
     pub text: String,
     line_starts: Vec<u32>,
+    /// Characters before each [`CHAR_BLOCK`]-byte block, so that a column on
+    /// a multi-megabyte line costs at most one block's scan; empty when the
+    /// text is ASCII (a column is then a byte difference).
+    chars_before_block: Vec<u32>,
 }
 
+/// Bytes per block of [`SourceFile::chars_before_block`].
+const CHAR_BLOCK: usize = 4096;
+
 impl SourceFile {
-    /// The 1-based line and column (in characters) of byte `offset`.
+    /// The 1-based line and column (in characters) of byte `offset`. Costs
+    /// a binary search and at most one block's scan, whatever the line's
+    /// length: a flood of diagnostics on one long line stays linear.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
-        let line = match self.line_starts.binary_search(&(offset as u32)) {
-            Ok(i) => i,
-            Err(i) => i - 1,
-        };
+        let offset = self.floor_char_boundary(offset.min(self.text.len()));
+        let line = self.line_index(offset);
         let start = self.line_starts[line] as usize;
-        let mut col_start = offset;
-        while !self.text.is_char_boundary(col_start) {
-            col_start -= 1;
-        }
-        let column = self.text[start..col_start].chars().count() + 1;
+        let column = self.chars_upto(offset) - self.chars_upto(start) + 1;
         (line + 1, column)
     }
+
+    /// The 0-based index of the line holding byte `offset`.
+    fn line_index(&self, offset: usize) -> usize {
+        match self.line_starts.binary_search(&(offset as u32)) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        }
+    }
+
+    /// The byte range of the line holding byte `offset`, without its
+    /// line break.
+    pub fn line_range(&self, offset: usize) -> std::ops::Range<usize> {
+        let offset = offset.min(self.text.len());
+        let line = self.line_index(offset);
+        let start = self.line_starts[line] as usize;
+        let end = self
+            .line_starts
+            .get(line + 1)
+            .map_or(self.text.len(), |&next| next as usize - 1);
+        start..end.max(start)
+    }
+
+    /// The largest char boundary at or before `offset`.
+    pub fn floor_char_boundary(&self, mut offset: usize) -> usize {
+        offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        offset
+    }
+
+    /// The smallest char boundary at or after `offset`.
+    pub fn ceil_char_boundary(&self, mut offset: usize) -> usize {
+        offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset += 1;
+        }
+        offset
+    }
+
+    /// Number of characters before byte `offset` (a char boundary).
+    fn chars_upto(&self, offset: usize) -> usize {
+        if self.chars_before_block.is_empty() {
+            return offset;
+        }
+        let block = offset / CHAR_BLOCK;
+        let from = block * CHAR_BLOCK;
+        self.chars_before_block[block] as usize + count_chars(&self.text.as_bytes()[from..offset])
+    }
+}
+
+/// Characters in `bytes` (any slice of UTF-8: continuation bytes are not
+/// counted).
+fn count_chars(bytes: &[u8]) -> usize {
+    bytes.iter().filter(|&&b| (b as i8) >= -0x40).count()
+}
+
+/// [`SourceFile::chars_before_block`] of `text`.
+fn char_blocks(text: &str) -> Vec<u32> {
+    if text.is_ascii() {
+        return Vec::new();
+    }
+    let mut blocks = vec![0u32];
+    for chunk in text.as_bytes().chunks(CHAR_BLOCK) {
+        let before = *blocks.last().unwrap_or(&0);
+        blocks.push(before + count_chars(chunk) as u32);
+    }
+    blocks
 }
 
 /// Every text a run has loaded, indexed by [`SourceId`].
@@ -98,10 +168,12 @@ impl Sources {
                 .filter(|(_, b)| *b == b'\n')
                 .map(|(i, _)| i as u32 + 1),
         );
+        let chars_before_block = char_blocks(&text);
         self.files.push(SourceFile {
             name: name.into(),
             text,
             line_starts,
+            chars_before_block,
         });
         SourceId(self.files.len() as u32 - 1)
     }
@@ -204,5 +276,21 @@ mod tests {
         assert_eq!(file.line_col(3), (2, 1));
         assert_eq!(file.line_col(7), (2, 4));
         assert_eq!(file.line_col(100), (3, 1));
+        assert_eq!(file.line_range(4), 3..9);
+    }
+
+    #[test]
+    fn columns_on_long_lines_count_characters_across_blocks() {
+        let mut sources = Sources::new();
+        let text = format!("{}x{}y", "é".repeat(5000), "a".repeat(9000));
+        let id = sources.add("a", text.clone());
+        let file = sources.get(id);
+        let x = text.find('x').unwrap();
+        let y = text.find('y').unwrap();
+        assert_eq!(file.line_col(x), (1, 5001));
+        assert_eq!(file.line_col(y), (1, 14002));
+        // Inside a multi-byte character: the character's own column.
+        assert_eq!(file.line_col(1), (1, 1));
+        assert_eq!(file.line_col(3), (1, 2));
     }
 }

@@ -38,6 +38,8 @@ pub mod codes {
     pub const E_FILE: &str = "E1106";
     /// An expectation failed at the end of the run.
     pub const E_EXPECTATION: &str = "E1107";
+    /// The scenario file is not UTF-8 text.
+    pub const E_NOT_UTF8: &str = "E1108";
 }
 
 /// When a human turn is spoken.

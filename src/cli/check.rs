@@ -1,12 +1,11 @@
 //! `cindy check PATH...` — lint knowledge bases and planning files.
 
-use super::fs::DiskLoader;
+use super::check_kinds::{self, Kind};
 use super::fs::collect_files;
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
 use crate::diag::{Diagnostic, Tally};
 use crate::pddl::{self, codes};
-use crate::source::FileLoader;
 use crate::source::Sources;
 use crate::syntax::pddl::{ParseLimits, ast, parse};
 use std::path::{Path, PathBuf};
@@ -14,8 +13,8 @@ use std::path::{Path, PathBuf};
 /// Arguments of `cindy check`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Files or directories (directories are searched recursively for .kb and
-    /// .pddl files).
+    /// Files or directories (directories are searched recursively for .kb,
+    /// .pddl, .map, .scenario, .faults, .obs and .plan files).
     #[arg(required = true)]
     paths: Vec<PathBuf>,
     /// Output format.
@@ -42,36 +41,47 @@ enum DenyClass {
 
 /// Runs the check and returns the exit status.
 pub fn run(args: Args) -> u8 {
-    let (files, missing) = collect_files(&args.paths, &["kb", "pddl"]);
-    if !missing.is_empty() {
-        for path in &missing {
-            eprintln!("error: no such file or directory: {}", path.display());
+    let (files, missing) = collect_files(&args.paths, &Kind::extensions());
+    let unknown: Vec<&PathBuf> = files.iter().filter(|p| Kind::of(p).is_none()).collect();
+    if !missing.is_empty() || !unknown.is_empty() {
+        for unreadable in &missing {
+            eprintln!("error: cannot check {unreadable}");
+        }
+        for path in unknown {
+            eprintln!(
+                "error: cannot check {}: not {}",
+                path.display(),
+                Kind::known_list()
+            );
         }
         return EXIT_USAGE;
     }
     let mut sources = Sources::new();
     let mut diagnostics: Vec<Diagnostic> = Vec::new();
-    let kb_files: Vec<_> = files
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "kb"))
-        .cloned()
-        .collect();
-    let pddl_files: Vec<_> = files
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
-        .cloned()
-        .collect();
+    let of_kind = |kind: Kind| -> Vec<PathBuf> {
+        files
+            .iter()
+            .filter(|p| Kind::of(p) == Some(kind))
+            .cloned()
+            .collect()
+    };
     diagnostics.extend(check_kb(
         &args.paths,
-        &kb_files,
+        &of_kind(Kind::Kb),
         args.max_depth,
         &mut sources,
     ));
     diagnostics.extend(check_pddl(
-        &pddl_files,
+        &of_kind(Kind::Pddl),
         args.domain.as_deref(),
         &mut sources,
     ));
+    for path in &files {
+        match Kind::of(path) {
+            Some(Kind::Kb | Kind::Pddl) | None => {}
+            Some(kind) => diagnostics.extend(check_kinds::check_file(kind, path, &mut sources)),
+        }
+    }
     crate::diag::sort(&mut diagnostics);
     print_diagnostics(&diagnostics, &sources, args.format);
     let tally = Tally::of(&diagnostics);
@@ -220,10 +230,72 @@ pub(super) mod kb_io {
 
     /// The diagnostic for `path`, whose first bad byte is at `offset`.
     pub fn not_utf8(path: &Path, offset: usize, lossy: &str, sources: &mut Sources) -> Diagnostic {
+        not_utf8_coded(codes::NOT_UTF8, path, offset, lossy, sources)
+    }
+
+    /// [`not_utf8`] under the code of the file's own front end.
+    pub fn not_utf8_coded(
+        code: &'static str,
+        path: &Path,
+        offset: usize,
+        lossy: &str,
+        sources: &mut Sources,
+    ) -> Diagnostic {
         let at = bad_byte(path, offset, lossy, sources);
-        Diagnostic::error(codes::NOT_UTF8, not_utf8_message(path))
+        Diagnostic::error(code, not_utf8_message(path))
             .with_primary(at, format!("byte {offset} is not valid UTF-8"))
             .with_help("save the file as UTF-8")
+    }
+
+    /// The "not UTF-8" code of the front end that reads `path`'s kind.
+    pub fn not_utf8_code(path: &Path) -> &'static str {
+        use super::super::fs::has_extension;
+        if has_extension(path, &["pddl"]) {
+            crate::pddl::codes::E_NOT_UTF8
+        } else if has_extension(path, &["scenario"]) {
+            crate::agent::scenario::codes::E_NOT_UTF8
+        } else if has_extension(path, &["map", "faults"]) {
+            crate::sim::map::codes::NOT_UTF8
+        } else if has_extension(path, &["plan"]) {
+            crate::syntax::plan::codes::NOT_UTF8
+        } else if has_extension(path, &["obs"]) {
+            crate::executive::observed::E_NOT_UTF8
+        } else {
+            codes::NOT_UTF8
+        }
+    }
+
+    /// Reads `path` into `sources`. A file that is not UTF-8 gets a
+    /// diagnostic at the line and column of its first bad byte under its
+    /// own front end's code; any other failure, the loader's reason.
+    pub fn read_positioned(
+        path: &Path,
+        sources: &mut Sources,
+    ) -> Result<crate::source::SourceId, ReadFailure> {
+        match DiskLoader.load(path) {
+            Ok(text) => Ok(sources.add(path.display().to_string(), text)),
+            Err(LoadError::NotUtf8 { offset }) => {
+                let bytes = std::fs::read(path).unwrap_or_default();
+                let lossy = String::from_utf8_lossy(&bytes).into_owned();
+                let offset = offset.min(lossy.len());
+                Err(ReadFailure::NotUtf8(not_utf8_coded(
+                    not_utf8_code(path),
+                    path,
+                    offset,
+                    &lossy,
+                    sources,
+                )))
+            }
+            Err(other) => Err(ReadFailure::Io(other)),
+        }
+    }
+
+    /// Why [`read_positioned`] failed.
+    pub enum ReadFailure {
+        /// Bytes that are not UTF-8, as a positioned diagnostic.
+        NotUtf8(Diagnostic),
+        /// The file could not be read at all.
+        Io(LoadError),
     }
 
     /// The diagnostic for an included `path` that is not UTF-8: at the
@@ -333,7 +405,12 @@ fn check_pddl(files: &[PathBuf], domain: Option<&Path>, sources: &mut Sources) -
             diagnostics.push(diag);
         }
     }
-    diagnostics.sort_by_cached_key(|d| format!("{d:?}"));
+    // Equal diagnostics (one domain checked with several problems) end up
+    // side by side; the debug text breaks ties only, so a flood of
+    // warnings is not printed into keys.
+    diagnostics.sort_by(|a, b| {
+        crate::diag::order(a, b).then_with(|| format!("{a:?}").cmp(&format!("{b:?}")))
+    });
     diagnostics.dedup();
     diagnostics
 }
@@ -364,9 +441,13 @@ impl PddlFiles {
         if let Some(&i) = self.by_path.get(&identity) {
             return Some(i);
         }
-        let text = match DiskLoader.load(path) {
-            Ok(text) => text,
-            Err(err) => {
+        let id = match kb_io::read_positioned(path, sources) {
+            Ok(id) => id,
+            Err(kb_io::ReadFailure::NotUtf8(d)) => {
+                diagnostics.push(d);
+                return None;
+            }
+            Err(kb_io::ReadFailure::Io(err)) => {
                 diagnostics.push(Diagnostic::error(
                     codes::E_NOT_DEFINE,
                     format!("cannot read {}: {err}", path.display()),
@@ -374,7 +455,6 @@ impl PddlFiles {
                 return None;
             }
         };
-        let id = sources.add(path.display().to_string(), text);
         let (ast, diags) = parse(&sources.get(id).text, id, &ParseLimits::default());
         diagnostics.extend(diags);
         self.by_path.insert(identity.clone(), self.files.len());

@@ -159,9 +159,15 @@ pub(super) fn plan_open_world(
     format: Format,
     timeout: f64,
 ) -> Option<u8> {
+    // Read quietly: when a file cannot be read, `cindy plan` goes on to
+    // its closed-world path, which reports it once.
     let mut sources = Sources::new();
-    let d = read_source(&mut sources, domain).ok()?;
-    let p = read_source(&mut sources, problem).ok()?;
+    let mut read = |path: &std::path::Path| {
+        let text = crate::source::FileLoader::load(&super::DiskLoader, path).ok()?;
+        Some(sources.add(path.display().to_string(), text))
+    };
+    let d = read(domain)?;
+    let p = read(problem)?;
     let (task, _) = crate::pddl::load(
         &sources.get(d).text.clone(),
         d,

@@ -14,7 +14,8 @@ use std::path::PathBuf;
 /// Arguments of `cindy fmt`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The .kb files to format.
+    /// The .kb files to format (directories are searched recursively for
+    /// .kb files, as `cindy check` does).
     #[arg(required = true)]
     files: Vec<PathBuf>,
     /// Rewrite the files in place instead of printing them.
@@ -40,7 +41,14 @@ pub fn run(args: Args) -> u8 {
         max_depth: args.max_depth,
         ..ParseOptions::default()
     };
-    for path in &args.files {
+    let (files, missing) = super::fs::collect_files(&args.files, &["kb"]);
+    if !missing.is_empty() {
+        for unreadable in &missing {
+            eprintln!("error: cannot format {unreadable}");
+        }
+        return EXIT_USAGE;
+    }
+    for path in &files {
         let loader = Utf8ReportingLoader::default();
         let text = match loader.load(path) {
             Ok(text) => text,

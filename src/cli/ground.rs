@@ -4,12 +4,11 @@
 //! Also holds the loading pipeline the planning commands share:
 //! files → [`crate::pddl::load`] → [`crate::ground::ground`].
 
-use super::fs::DiskLoader;
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK, EXIT_USAGE};
 use crate::diag::Diagnostic;
 use crate::ground::{GroundOptions, GroundStats, GroundTask, ground};
-use crate::source::{FileLoader, SourceId, Sources};
+use crate::source::{SourceId, Sources};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `cindy ground`.
@@ -39,9 +38,14 @@ pub struct Loaded {
 
 /// Reads a file into `sources`, or prints why it cannot.
 pub fn read_source(sources: &mut Sources, path: &Path) -> Result<SourceId, u8> {
-    match DiskLoader.load(path) {
-        Ok(text) => Ok(sources.add(path.display().to_string(), text)),
-        Err(e) => {
+    use super::check::kb_io::{ReadFailure, read_positioned};
+    match read_positioned(path, sources) {
+        Ok(id) => Ok(id),
+        Err(ReadFailure::NotUtf8(d)) => {
+            print_diagnostics(&[d], sources, Format::Human);
+            Err(super::EXIT_ERRORS)
+        }
+        Err(ReadFailure::Io(e)) => {
             let why = match e {
                 crate::source::LoadError::NotFound => "no such file".to_string(),
                 crate::source::LoadError::IsDirectory => "it is a directory".to_string(),

@@ -5,6 +5,7 @@
 
 mod chat;
 mod check;
+mod check_kinds;
 mod dialogue;
 mod execute;
 mod fmt;
@@ -42,6 +43,17 @@ pub const EXIT_USAGE: u8 = 2;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Most diagnostics of one code shown per file (then one "… and N more"
+    /// note); 0 shows every one.
+    #[arg(long, global = true, value_name = "N", default_value_t = crate::diag::Caps::DEFAULT_PER_CODE)]
+    max_diagnostics: usize,
+    /// Most diagnostics shown per file, whatever their codes; 0 shows every one.
+    #[arg(long, global = true, value_name = "N", default_value_t = crate::diag::Caps::DEFAULT_PER_FILE)]
+    max_file_diagnostics: usize,
+    /// Largest input file read, in MiB (a larger one is refused with a
+    /// diagnostic); 0: no limit.
+    #[arg(long, global = true, value_name = "MIB", default_value_t = fs::DEFAULT_MAX_FILE_MB)]
+    max_file_mb: u64,
 }
 
 #[derive(Subcommand, Debug)]
@@ -84,6 +96,11 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if usage { EXIT_USAGE } else { EXIT_OK });
         }
     };
+    output::set_caps(crate::diag::Caps {
+        per_code: cli.max_diagnostics,
+        per_file: cli.max_file_diagnostics,
+    });
+    fs::set_max_file_mb(cli.max_file_mb);
     let status = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Fmt(args) => fmt::run(args),

@@ -60,9 +60,12 @@ pub struct Loaded {
 pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, usize), u8> {
     let mut sources = Sources::new();
     let mut diagnostics = Vec::new();
-    let Some(entries) = entries(&args.kb) else {
-        eprintln!("error: no such file or directory: {}", args.kb.display());
-        return Err(EXIT_USAGE);
+    let entries = match entries(&args.kb) {
+        Ok(entries) => entries,
+        Err(unreadable) => {
+            eprintln!("error: cannot read the knowledge base {unreadable}");
+            return Err(EXIT_USAGE);
+        }
     };
     let mut files = Vec::new();
     let root = if args.kb.is_dir() {
@@ -142,13 +145,14 @@ fn parent(path: &Path) -> PathBuf {
     path.parent().map(PathBuf::from).unwrap_or_default()
 }
 
-fn entries(kb: &Path) -> Option<Vec<PathBuf>> {
-    if kb.is_dir() {
-        Some(collect_files(&[kb.to_path_buf()], &["kb"]).0)
-    } else if kb.is_file() {
-        Some(vec![kb.to_path_buf()])
-    } else {
-        None
+/// The .kb files of `kb` (a file, whatever it is, is read and judged by the
+/// loader: a device or a link loop gets a diagnostic naming it), or why the
+/// path names nothing.
+fn entries(kb: &Path) -> Result<Vec<PathBuf>, super::fs::Unreadable> {
+    let (files, mut missing) = collect_files(&[kb.to_path_buf()], &["kb"]);
+    match missing.pop() {
+        Some(unreadable) => Err(unreadable),
+        None => Ok(files),
     }
 }
 

@@ -38,6 +38,10 @@ pub fn run_scenario(
     format: Format,
 ) -> Result<(Transcript, agent::StageTimes), u8> {
     let mut sources = Sources::new();
+    if let Some(d) = super::check_kinds::scenario_not_utf8(path, &mut sources) {
+        print_diagnostics(&[d], &sources, format);
+        return Err(EXIT_ERRORS);
+    }
     let (prepared, diagnostics) = agent::prepare(path, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
         print_diagnostics(&diagnostics, &sources, format);

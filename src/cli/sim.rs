@@ -102,7 +102,7 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
             // One JSON line, so stdout stays JSON lines.
             Format::Json => out(&serde_json::json!({
                 "event": "diagnostics",
-                "diagnostics": crate::diag::to_json(&diagnostics, &sources),
+                "diagnostics": crate::diag::to_json(&super::output::capped(&diagnostics, &sources), &sources),
             })
             .to_string()),
             Format::Human => print_diagnostics(&diagnostics, &sources, args.format),

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// Arguments of `cindy test`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The directory of scenarios.
+    /// The directory of scenarios, or one .scenario file.
     #[arg(default_value = "domains/usar/scenarios")]
     dir: PathBuf,
     /// Accept the new output as the expectation.
@@ -22,14 +22,21 @@ pub struct Args {
     bless: bool,
 }
 
-/// The scenario files of `dir`, sorted.
+/// The scenario files of `dir`, sorted; a scenario file named directly is
+/// the only one.
 fn scenarios(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    if dir.is_file() {
+        if !super::fs::has_extension(dir, &["scenario"]) {
+            return Err(format!("{} is not a .scenario file", dir.display()));
+        }
+        return Ok(vec![dir.to_path_buf()]);
+    }
     let entries =
         std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "scenario"))
+        .filter(|p| super::fs::has_extension(p, &["scenario"]))
         .collect();
     files.sort();
     Ok(files)
@@ -119,8 +126,9 @@ pub fn run(args: Args) -> u8 {
             None => {
                 failed += 1;
                 println!(
-                    "FAIL {name}: no {} (run `cindy test --bless` to accept the output)",
-                    expected_path.display()
+                    "FAIL {name}: no {} (run `cindy test {} --bless` to accept the output)",
+                    expected_path.display(),
+                    args.dir.display()
                 );
             }
         }

@@ -5,8 +5,10 @@
 //! (serde, for editors and scripts) turn them into text. No other module knows
 //! ariadne.
 
+mod cap;
 mod render;
 
+pub use cap::{Capper, Caps, cap};
 pub use render::{JsonDiagnostic, render, render_one, to_json};
 
 use crate::source::Span;
@@ -135,13 +137,16 @@ impl Diagnostic {
 /// Sorts diagnostics by where they point (source, offset), then code, so that
 /// output never depends on the order checks happened to run in.
 pub fn sort(diagnostics: &mut [Diagnostic]) {
-    diagnostics.sort_by(|a, b| {
-        let key = |d: &Diagnostic| d.primary_span().map(|s| (s.source, s.start, s.end));
-        key(a)
-            .cmp(&key(b))
-            .then_with(|| a.code.cmp(b.code))
-            .then_with(|| a.message.cmp(&b.message))
-    });
+    diagnostics.sort_by(order);
+}
+
+/// The order of [`sort`].
+pub fn order(a: &Diagnostic, b: &Diagnostic) -> std::cmp::Ordering {
+    let key = |d: &Diagnostic| d.primary_span().map(|s| (s.source, s.start, s.end));
+    key(a)
+        .cmp(&key(b))
+        .then_with(|| a.code.cmp(b.code))
+        .then_with(|| a.message.cmp(&b.message))
 }
 
 /// Counts of errors and warnings, for the summary line and exit status.

@@ -99,24 +99,34 @@ fn clamp(label: &super::Label, sources: &Sources) -> std::ops::Range<usize> {
     start..end
 }
 
-/// Longest source line (in bytes) shown as a snippet. A diagnostic on a
-/// 10 MB single-line file must not print 10 MB: past this it is rendered
-/// with positions only.
+/// Longest source line (in bytes) shown as a whole snippet. A diagnostic on
+/// a 10 MB single-line file must not copy or scan 10 MB: past this, each
+/// label shows a window of the line around its span.
 const MAX_SNIPPET_LINE: usize = 1000;
 
-/// Length in bytes of the longest line a label touches.
+/// Bytes of context shown on each side of a span on a long line.
+const WINDOW: usize = 40;
+
+/// Longest stretch of a span shown on a long line.
+const MAX_SPAN_SHOWN: usize = 80;
+
+/// Length in bytes of the longest line a label touches (a binary search
+/// in the line table, independent of the line's length).
 fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
-    let text = &sources.get(label.span.source).text;
+    let file = sources.get(label.span.source);
     let range = clamp(label, sources);
-    let start = text[..range.start].rfind('\n').map_or(0, |i| i + 1);
-    let end = text[range.end..]
-        .find('\n')
-        .map_or(text.len(), |i| range.end + i);
-    end - start
+    let first = file.line_range(range.start);
+    let last = file.line_range(range.end);
+    if first == last {
+        first.len()
+    } else {
+        usize::MAX
+    }
 }
 
-/// The compact form for labels on very long lines: `file:line:col` and the
-/// label's message, no snippet.
+/// The form for labels on very long lines: `file:line:col` and, for each
+/// label, a window of its line around the span with a caret under it.
+/// Costs the window's length, not the line's.
 fn render_located(d: &Diagnostic, sources: &Sources) -> String {
     let kind = match d.severity {
         Severity::Error => "Error",
@@ -127,14 +137,8 @@ fn render_located(d: &Diagnostic, sources: &Sources) -> String {
     for label in &d.labels {
         let file = sources.get(label.span.source);
         let (line, column) = file.line_col(label.span.start as usize);
-        out.push_str(&format!(
-            "   --> {}:{line}:{column} (line too long to show)",
-            file.name
-        ));
-        if !label.message.is_empty() {
-            out.push_str(&format!(": {}", label.message));
-        }
-        out.push('\n');
+        out.push_str(&format!("   --> {}:{line}:{column}\n", file.name));
+        out.push_str(&window(label, sources, line));
     }
     if let Some(help) = &d.help {
         out.push_str(&format!("    help: {help}\n"));
@@ -142,6 +146,42 @@ fn render_located(d: &Diagnostic, sources: &Sources) -> String {
     for note in &d.notes {
         out.push_str(&format!("    note: {note}\n"));
     }
+    out
+}
+
+/// Two lines: up to [`WINDOW`] bytes of the label's line on each side of
+/// its span (elided ends marked `…`), then carets under the span and the
+/// label's message.
+fn window(label: &super::Label, sources: &Sources, line: usize) -> String {
+    let file = sources.get(label.span.source);
+    let range = clamp(label, sources);
+    let start = file.floor_char_boundary(range.start);
+    let span = start..range.end.max(start);
+    let line_range = file.line_range(span.start);
+    let span_end = span
+        .end
+        .min(line_range.end)
+        .min(span.start + MAX_SPAN_SHOWN);
+    let span_end = file.floor_char_boundary(span_end).max(span.start);
+    let from = file.floor_char_boundary(span.start.saturating_sub(WINDOW).max(line_range.start));
+    let to = file.ceil_char_boundary((span_end + WINDOW).min(line_range.end));
+    let show = |text: &str| text.replace(['\t', '\r'], " ");
+    let before = show(&file.text[from..span.start]);
+    let marked = show(&file.text[span.start..span_end]);
+    let after = show(&file.text[span_end..to]);
+    let open = if from > line_range.start { "…" } else { "" };
+    let close = if to < line_range.end { "…" } else { "" };
+    let gutter = line.to_string();
+    let pad = " ".repeat(gutter.len());
+    let indent = " ".repeat(open.chars().count() + before.chars().count());
+    let carets = "^".repeat(marked.chars().count().max(1));
+    let mut out =
+        format!(" {gutter} │ {open}{before}{marked}{after}{close}\n {pad} │ {indent}{carets}");
+    if !label.message.is_empty() {
+        out.push(' ');
+        out.push_str(&label.message);
+    }
+    out.push('\n');
     out
 }
 
@@ -250,16 +290,33 @@ mod tests {
     }
 
     #[test]
-    fn a_label_on_a_huge_line_shows_its_position_not_the_line() {
+    fn a_label_on_a_huge_line_shows_a_window_not_the_line() {
         let mut sources = Sources::new();
         let text = format!("{} oops", "a".repeat(10_000));
         let id = sources.add("big.kb", text);
         let d =
             Diagnostic::error("E0001", "bad").with_primary(Span::new(id, 10_001, 10_005), "here");
         let out = render(&[d], &sources, false);
-        assert!(out.len() < 300, "{out}");
+        assert!(out.len() < 400, "{out}");
         assert!(out.contains("big.kb:1:10002"), "{out}");
-        assert!(out.contains("here"), "{out}");
+        assert!(
+            out.contains(" │ …aaaa") && out.contains("aaaa oops"),
+            "{out}"
+        );
+        assert!(out.contains("^^^^ here"), "{out}");
+    }
+
+    #[test]
+    fn a_window_on_a_long_line_keeps_to_character_boundaries() {
+        let mut sources = Sources::new();
+        let text = format!("{}→ é{}", "é".repeat(3000), "→".repeat(3000));
+        let id = sources.add("big.kb", text.clone());
+        let at = text.find("→ é").unwrap();
+        for (start, end) in [(at, at + 3), (at + 1, at + 2), (at + 4, at + 5), (0, 1)] {
+            let d = Diagnostic::error("E0001", "bad").with_primary(Span::new(id, start, end), "x");
+            let out = render(&[d], &sources, false);
+            assert!(out.len() < 800, "{out}");
+        }
     }
 
     #[test]

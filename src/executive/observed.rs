@@ -15,6 +15,9 @@ use crate::world::{Atom, Command, Failure, Observation, Outcome, Step, Time, Wor
 /// Code: a malformed line in an observation file.
 pub const E_OBSERVATION_SYNTAX: &str = "E0861";
 
+/// Code: an observation file that is not UTF-8 text.
+pub const E_NOT_UTF8: &str = "E0862";
+
 /// When a rule fires.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Trigger {

@@ -11,6 +11,7 @@ mod confidence_range;
 mod duplicate_name;
 mod duplicate_rule;
 mod program;
+mod reserved_builtin;
 mod singleton;
 mod unknown_section;
 mod unproduced;
@@ -108,6 +109,13 @@ pub const REGISTRY: &[Lint] = &[
         severity: Severity::Error,
         summary: "a confidence outside [0, 1], or an interval whose lower bound exceeds its upper",
         run: confidence_range::check,
+    },
+    Lint {
+        code: reserved_builtin::CODE,
+        name: "reserved-builtin",
+        severity: Severity::Error,
+        summary: "a fact, rule or declaration for a built-in predicate (`symbol/1` …)",
+        run: reserved_builtin::check,
     },
     Lint {
         code: unknown_section::CODE,

@@ -28,7 +28,11 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
     let mut reported = FxHashSet::default();
     let mut out = Vec::new();
     for u in &program.uses {
-        if u.role.produces() || produced.contains(&u.key) || !reported.insert(&u.key) {
+        if u.role.produces()
+            || produced.contains(&u.key)
+            || crate::logic::builtins::reserved(u.key.name, u.key.arity).is_some()
+            || !reported.insert(&u.key)
+        {
             continue;
         }
         if produced_names.contains(u.key.name) {

@@ -385,62 +385,72 @@ impl Join<'_, '_> {
     }
 
     fn builtin(&mut self, b: Builtin, args: &[Arg], frame: &mut [TermId]) -> bool {
-        let mut vals = Vec::with_capacity(args.len());
-        for a in args {
-            vals.push(match a {
-                Arg::In(e) => Some(match eval(self.store, e, frame) {
-                    Some(v) => v,
-                    None => return false,
-                }),
-                Arg::Out(_) => None,
-            });
-        }
-        let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i]
-        {
-            Arg::In(_) => vals[i] == Some(value),
-            Arg::Out(p) => matches(store, p, value, frame),
-        };
-        let Some(t) = vals
-            .get(match b {
-                Builtin::Arg => 1,
-                _ => 0,
-            })
-            .copied()
-            .flatten()
-        else {
-            return false;
-        };
-        match b {
-            Builtin::Compound => matches!(self.store.get(t), Term::App(..)),
-            Builtin::Symbol => matches!(self.store.get(t), Term::Sym(_)),
-            Builtin::Number => self.store.number(t).is_some(),
-            Builtin::String => matches!(self.store.get(t), Term::Str(_)),
-            Builtin::Functor => {
-                let (name, arity) = match self.store.get(t).clone() {
-                    Term::App(f, a) => (f, a.len()),
-                    Term::Sym(s) => (s, 0),
-                    _ => {
-                        return out(self.store, frame, 1, t) && {
-                            let zero = self.store.int(0);
-                            out(self.store, frame, 2, zero)
-                        };
-                    }
-                };
-                let f = self.store.intern(Term::Sym(name));
-                let n = self.store.int(arity as i64);
-                out(self.store, frame, 1, f) && out(self.store, frame, 2, n)
-            }
-            Builtin::Arg => {
-                let Some(Number::Int(n)) = vals[0].and_then(|v| self.store.number(v)) else {
-                    return false;
-                };
-                let args_t = self.store.args(t);
-                if n < 1 || n as usize > args_t.len() {
-                    return false;
+        builtin_holds(self.store, b, args, frame)
+    }
+}
+
+/// Whether built-in `b` holds for `args` under `frame`, binding its output
+/// arguments (`functor/3`'s F and N, `arg/3`'s A) in `frame`.
+pub fn builtin_holds(
+    store: &mut TermStore,
+    b: Builtin,
+    args: &[Arg],
+    frame: &mut [TermId],
+) -> bool {
+    let mut vals = Vec::with_capacity(args.len());
+    for a in args {
+        vals.push(match a {
+            Arg::In(e) => Some(match eval(store, e, frame) {
+                Some(v) => v,
+                None => return false,
+            }),
+            Arg::Out(_) => None,
+        });
+    }
+    let out = |store: &TermStore, frame: &mut [TermId], i: usize, value: TermId| match &args[i] {
+        Arg::In(_) => vals[i] == Some(value),
+        Arg::Out(p) => matches(store, p, value, frame),
+    };
+    let Some(t) = vals
+        .get(match b {
+            Builtin::Arg => 1,
+            _ => 0,
+        })
+        .copied()
+        .flatten()
+    else {
+        return false;
+    };
+    match b {
+        Builtin::Compound => matches!(store.get(t), Term::App(..)),
+        Builtin::Symbol => matches!(store.get(t), Term::Sym(_)),
+        Builtin::Number => store.number(t).is_some(),
+        Builtin::String => matches!(store.get(t), Term::Str(_)),
+        Builtin::Functor => {
+            let (name, arity) = match store.get(t).clone() {
+                Term::App(f, a) => (f, a.len()),
+                Term::Sym(s) => (s, 0),
+                _ => {
+                    return out(store, frame, 1, t) && {
+                        let zero = store.int(0);
+                        out(store, frame, 2, zero)
+                    };
                 }
-                let a = args_t[n as usize - 1];
-                out(self.store, frame, 2, a)
+            };
+            let f = store.intern(Term::Sym(name));
+            let n = store.int(arity as i64);
+            out(store, frame, 1, f) && out(store, frame, 2, n)
+        }
+        Builtin::Arg => {
+            let Some(Number::Int(n)) = vals[0].and_then(|v| store.number(v)) else {
+                return false;
+            };
+            let args_t = store.args(t);
+            if n < 1 || n as usize > args_t.len() {
+                return false;
             }
+            let a = args_t[n as usize - 1];
+            out(store, frame, 2, a)
         }
     }
 }

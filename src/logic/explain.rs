@@ -2,10 +2,12 @@
 //! best support (the derivation that gave it its belief) down to asserted
 //! facts, with rule names and where every rule and fact came from.
 
+use super::compile::{Arg, CRule, MPat, Step};
 use super::conf::Conf;
 use super::db::Support;
 use super::engine::{Engine, Origin};
-use super::term::TermId;
+use super::eval;
+use super::term::{TermId, TermStore};
 use crate::source::Span;
 use rustc_hash::FxHashSet;
 use serde::Serialize;
@@ -49,6 +51,9 @@ pub enum Why {
         /// The conclusion, explained.
         conclusion: Box<Explanation>,
     },
+    /// A built-in condition (`symbol(redcross)`) the engine evaluated
+    /// itself: no fact, no rule.
+    BuiltIn,
     /// Already explained higher up this branch (support cycles cannot
     /// arise under max-product, but the printer never loops).
     Repeated,
@@ -110,13 +115,15 @@ fn node(
         },
         Support::Rule { rule, premises } => {
             let r = &engine.compiled().rules[rule as usize];
+            let mut explained: Vec<Explanation> = premises
+                .iter()
+                .filter_map(|p| node(engine, *p, locate, path))
+                .collect();
+            explained.extend(builtin_premises(engine, r, premises));
             Why::Derived {
                 rule: r.name.clone(),
                 at: r.span.map(locate),
-                premises: premises
-                    .iter()
-                    .filter_map(|p| node(engine, *p, locate, path))
-                    .collect(),
+                premises: explained,
             }
         }
     };
@@ -126,6 +133,89 @@ fn node(
         conf: entry.conf,
         why,
     })
+}
+
+/// The built-in conditions of `rule` as they held in the derivation from
+/// `premises`: the rule's variables are bound again by matching its body
+/// against the premises in order, then each built-in is evaluated and shown
+/// with its arguments.
+fn builtin_premises(engine: &Engine, rule: &CRule, premises: &[TermId]) -> Vec<Explanation> {
+    if !rule
+        .full
+        .steps
+        .iter()
+        .any(|s| matches!(s, Step::Builtin(..)))
+    {
+        return Vec::new();
+    }
+    // Built-ins and arithmetic may need terms interned: a scratch copy of
+    // the store, made only for rules that have built-ins.
+    let mut store = engine.store().clone();
+    let mut frame = vec![TermId(u32::MAX); rule.nvars];
+    let mut out = Vec::new();
+    for step in &rule.full.steps {
+        match step {
+            Step::Scan { pat, slot, .. }
+            | Step::Trigger {
+                pat,
+                slot: Some(slot),
+                ..
+            } => {
+                if let Some(&fact) = premises.get(*slot as usize) {
+                    eval::matches(&store, pat, fact, &mut frame);
+                }
+            }
+            Step::Holds(var, slot) => {
+                if let Some(&fact) = premises.get(*slot as usize) {
+                    frame[*var as usize] = fact;
+                }
+            }
+            Step::Unify(pat, expr) => {
+                if let Some(value) = eval::eval(&mut store, expr, &frame) {
+                    eval::matches(&store, pat, value, &mut frame);
+                }
+            }
+            Step::Builtin(builtin, args) => {
+                if !eval::builtin_holds(&mut store, *builtin, args, &mut frame) {
+                    continue;
+                }
+                let values: Option<Vec<TermId>> = args
+                    .iter()
+                    .map(|a| match a {
+                        Arg::In(e) => eval::eval(&mut store, e, &frame),
+                        Arg::Out(p) => pattern_value(&mut store, p, &frame),
+                    })
+                    .collect();
+                if let Some(values) = values {
+                    let atom = store.app(builtin.name(), &values);
+                    out.push(Explanation {
+                        fact: store.show(atom).to_string(),
+                        conf: Conf::ONE,
+                        why: Why::BuiltIn,
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The term a pattern stands for once its variables are bound (`_` for a
+/// wildcard).
+fn pattern_value(store: &mut TermStore, pat: &MPat, frame: &[TermId]) -> Option<TermId> {
+    match pat {
+        MPat::Bind(v) | MPat::Check(v) => Some(frame[*v as usize]).filter(|t| t.0 != u32::MAX),
+        MPat::Wild => Some(store.app("_", &[])),
+        MPat::Const(t) => Some(*t),
+        MPat::App(f, args) => {
+            let values: Option<Vec<TermId>> = args
+                .iter()
+                .map(|a| pattern_value(store, a, frame))
+                .collect();
+            Some(store.app_sym(*f, &values?))
+        }
+    }
 }
 
 impl Explanation {
@@ -164,6 +254,9 @@ impl Explanation {
                     self.fact, self.conf
                 ));
                 conclusion.write(depth + 1, out);
+            }
+            Why::BuiltIn => {
+                out.push_str(&format!("{pad}{} — built-in\n", self.fact));
             }
             Why::Repeated => {
                 out.push_str(&format!("{pad}{} {}  (see above)\n", self.fact, self.conf));

@@ -39,6 +39,7 @@
 //! * Output is deterministic: deltas, queries and fact lists are sorted by
 //!   [`TermStore::compare`].
 
+pub mod builtins;
 pub mod compile;
 pub mod conf;
 pub mod db;

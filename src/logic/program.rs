@@ -106,17 +106,13 @@ pub enum Builtin {
 }
 
 impl Builtin {
-    /// The built-in with this name and arity, if any.
+    /// The built-in with this name and arity, if any (from
+    /// [`super::builtins::REGISTRY`]).
     pub fn find(name: &str, arity: usize) -> Option<Builtin> {
-        Some(match (name, arity) {
-            ("functor", 3) => Builtin::Functor,
-            ("arg", 3) => Builtin::Arg,
-            ("compound", 1) => Builtin::Compound,
-            ("symbol", 1) => Builtin::Symbol,
-            ("number", 1) => Builtin::Number,
-            ("string", 1) => Builtin::String,
-            _ => return None,
-        })
+        match super::builtins::reserved(name, arity)?.kind {
+            super::builtins::BuiltinKind::Predicate(b) => Some(b),
+            _ => None,
+        }
     }
 
     /// Its name.

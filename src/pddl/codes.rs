@@ -15,6 +15,8 @@ pub const E_TOO_DEEP: &str = "E0303";
 pub const E_NOT_DEFINE: &str = "E0304";
 /// A section or action field given twice.
 pub const E_DUPLICATE_SECTION: &str = "E0305";
+/// The file is not UTF-8 text.
+pub const E_NOT_UTF8: &str = "E0306";
 /// An undefined type.
 pub const E_UNDEFINED_TYPE: &str = "E0310";
 /// An undefined predicate.
@@ -73,6 +75,7 @@ pub const REGISTRY: &[(&str, &str)] = &[
         "a file must hold one (define (domain …)) or (define (problem …))",
     ),
     (E_DUPLICATE_SECTION, "a section or action field given twice"),
+    (E_NOT_UTF8, "the file is not UTF-8 text"),
     (E_UNDEFINED_TYPE, "undefined type"),
     (E_UNDEFINED_PREDICATE, "undefined predicate"),
     (E_UNDEFINED_FUNCTION, "undefined function"),

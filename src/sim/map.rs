@@ -210,6 +210,8 @@ pub mod codes {
     pub const UNKNOWN_KEYWORD: &str = "E0701";
     /// A declaration lacks a word or has a wrong one.
     pub const BAD_DECLARATION: &str = "E0702";
+    /// The map (or faults) file is not UTF-8 text.
+    pub const NOT_UTF8: &str = "E0716";
     /// A grid cell uses a character nobody declared.
     pub const UNDECLARED_CELL: &str = "E0703";
     /// Two declarations claim one cell character.

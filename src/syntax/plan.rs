@@ -94,6 +94,8 @@ impl std::fmt::Display for Plan {
 pub mod codes {
     /// A step does not start with a time.
     pub const EXPECTED_TIME: &str = "E0780";
+    /// The plan file is not UTF-8 text.
+    pub const NOT_UTF8: &str = "E0788";
     /// The time is not followed by `:`.
     pub const EXPECTED_COLON: &str = "E0781";
     /// No `(` where the action should start.

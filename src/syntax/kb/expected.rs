@@ -143,7 +143,7 @@ pub(crate) fn syntax_error(
             );
         }
     }
-    if let Some(help) = hint(text, start, pos, &expected) {
+    if let Some(help) = hint(text, start, pos, end, &expected) {
         d = d.with_help(help);
     }
     d
@@ -321,14 +321,16 @@ fn unclosed(text: &str, start: usize, pos: usize, open: char) -> Option<usize> {
     stack.pop()
 }
 
-/// A hint for the mistakes authors make most.
-fn hint(text: &str, start: usize, pos: usize, expected: &[Expected]) -> Option<String> {
+/// A hint for the mistakes authors make most. Looks only inside the item
+/// (`start..end`), so a file of many broken items costs linear time.
+fn hint(text: &str, start: usize, pos: usize, end: usize, expected: &[Expected]) -> Option<String> {
     let pos = pos.min(text.len());
     let rest = &text[pos..];
     if text[..pos].ends_with('-') && rest.starts_with('>') {
         return Some("a belief rule's arrow is `=>`".into());
     }
-    let in_pragmatic = text[start..].contains(":=") && !text[start..pos].contains(":=");
+    let item = &text[start..end.clamp(pos, text.len())];
+    let in_pragmatic = item.contains(":=") && !text[start..pos].contains(":=");
     let utterance_too_short =
         in_pragmatic && rest.starts_with(')') && expected.contains(&Expected::Token(","));
     if utterance_too_short || (rest.starts_with(":=") && !expected.contains(&Expected::Token(":=")))
