@@ -564,6 +564,18 @@ fn fuzz_utterance_pipeline() {
     fuzz("utterance", utterance_seeds(), utterance_target);
 }
 
+/// Found by the long run: `()` as a numeric expression (here an operand
+/// of the metric) indexed past an empty list.
+#[test]
+fn an_empty_list_as_a_numeric_expression_is_a_diagnostic() {
+    for problem in [
+        "(define (problem p) (:domain usar) (:metric minimize (+ () (total-time))))",
+        "(define (problem p) (:domain usar) (:metric minimize ()))",
+    ] {
+        pddl_target(problem, &mut State::default());
+    }
+}
+
 #[test]
 fn mutations_join_back_and_change_texts() {
     let text = "p(a, b). q(X) => r(X).\n";

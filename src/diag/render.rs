@@ -110,18 +110,15 @@ const WINDOW: usize = 40;
 /// Longest stretch of a span shown on a long line.
 const MAX_SPAN_SHOWN: usize = 80;
 
-/// Length in bytes of the longest line a label touches (a binary search
-/// in the line table, independent of the line's length).
+/// Length in bytes of the lines a label touches, from the start of its
+/// first to the end of its last (binary searches in the line table,
+/// independent of the lines' length).
 fn labelled_line_len(label: &super::Label, sources: &Sources) -> usize {
     let file = sources.get(label.span.source);
     let range = clamp(label, sources);
     let first = file.line_range(range.start);
     let last = file.line_range(range.end);
-    if first == last {
-        first.len()
-    } else {
-        usize::MAX
-    }
+    last.end.saturating_sub(first.start)
 }
 
 /// The form for labels on very long lines: `file:line:col` and, for each

@@ -302,7 +302,8 @@ impl Reader {
             }
             SKind::List(items) => {
                 let head = head_word(items);
-                let args = &items[1..];
+                // `()` has no head and no arguments.
+                let args = items.get(1..).unwrap_or_default();
                 let op = match head.as_deref() {
                     Some("+") => Some(BinOp::Add),
                     Some("-") => Some(BinOp::Sub),
