@@ -39,6 +39,8 @@ pub mod codes {
     pub const E_FILE: &str = "E1106";
     /// An expectation failed at the end of the run.
     pub const E_EXPECTATION: &str = "E1107";
+    /// The scenario file is not UTF-8 text.
+    pub const E_NOT_UTF8: &str = "E1108";
 }
 
 /// When a human turn is spoken.
@@ -470,7 +472,8 @@ mod tests {
 
     #[test]
     fn times_become_whole_milliseconds_once_and_out_of_range_ones_are_errors() {
-        let text = "map a.map\nkb k\nlimit 1:30.0004\nat 0.0004 H: a\nat 25.002 H: b\n";
+        let text =
+            "map a.map\nkb k\ndomain d.pddl\nlimit 1:30.0004\nat 0.0004 H: a\nat 25.002 H: b\n";
         let (s, d) = parse_scenario(text, SourceId(0));
         assert!(d.is_empty(), "{d:?}");
         let s = s.unwrap_or_else(|| panic!("no scenario"));
@@ -478,7 +481,10 @@ mod tests {
         let times: Vec<String> = s.turns.iter().map(|t| t.trigger.to_string()).collect();
         assert_eq!(times, ["at 0.000", "at 25.002"]);
         for bad in ["limit 1e308", "limit 1e10", "at 1e300 H: x", "at 2e9 H: x"] {
-            let (_, d) = parse_scenario(&format!("map a.map\nkb k\n{bad}\n"), SourceId(0));
+            let (_, d) = parse_scenario(
+                &format!("map a.map\nkb k\ndomain d.pddl\n{bad}\n"),
+                SourceId(0),
+            );
             assert_eq!(d.len(), 1, "{bad}: {d:?}");
             assert!(d[0].message.contains("out of range"), "{bad}: {d:?}");
             assert!(
@@ -494,7 +500,10 @@ mod tests {
             "at -1 H: x",
             "at inf H: x",
         ] {
-            let (_, d) = parse_scenario(&format!("map a.map\nkb k\n{bad}\n"), SourceId(0));
+            let (_, d) = parse_scenario(
+                &format!("map a.map\nkb k\ndomain d.pddl\n{bad}\n"),
+                SourceId(0),
+            );
             assert_eq!(d.len(), 1, "{bad}: {d:?}");
         }
     }

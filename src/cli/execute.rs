@@ -172,9 +172,15 @@ pub(super) fn plan_open_world(
     timeout: Duration,
     html: Option<&std::path::Path>,
 ) -> Option<u8> {
+    // Read quietly: when a file cannot be read, `cindy plan` goes on to
+    // its closed-world path, which reports it once.
     let mut sources = Sources::new();
-    let d = read_source(&mut sources, domain_path).ok()?;
-    let p = read_source(&mut sources, problem_path).ok()?;
+    let mut read = |path: &std::path::Path| {
+        let text = crate::source::FileLoader::load(&super::DiskLoader, path).ok()?;
+        Some(sources.add(path.display().to_string(), text))
+    };
+    let d = read(domain_path)?;
+    let p = read(problem_path)?;
     let (task, _) = crate::pddl::load(
         &sources.get(d).text.clone(),
         d,

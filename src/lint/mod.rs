@@ -12,6 +12,7 @@ mod duplicate_name;
 mod duplicate_rule;
 mod mapping_domain;
 mod program;
+mod reserved_builtin;
 mod singleton;
 mod unknown_section;
 mod unmapped_goal;
@@ -111,6 +112,13 @@ pub const REGISTRY: &[Lint] = &[
         severity: Severity::Error,
         summary: "a confidence outside [0, 1], or an interval whose lower bound exceeds its upper",
         run: confidence_range::check,
+    },
+    Lint {
+        code: reserved_builtin::CODE,
+        name: "reserved-builtin",
+        severity: Severity::Error,
+        summary: "a fact, rule or declaration for a built-in predicate (`symbol/1` …)",
+        run: reserved_builtin::check,
     },
     Lint {
         code: unknown_section::CODE,
