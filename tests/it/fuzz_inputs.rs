@@ -14,9 +14,6 @@
 //! `CINDY_FUZZ_CASE_MS` the per-case bound (default 10,000). A long run:
 //! `CINDY_FUZZ_CASES=1000000 cargo test --release --test fuzz_inputs -- --nocapture`
 //! (see docs/fuzzing.md).
-
-mod nl_support;
-
 use cindy::source::{MemoryLoader, Sources};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -455,8 +452,8 @@ fn utterance_target(input: &str, state: &mut State) {
     use cindy::nl::discourse::NoMap;
     use cindy::nl::sem::Sem;
     if state.dialogue.is_none() {
-        let files = nl_support::shipped_files();
-        state.dialogue = Some(nl_support::build(&files));
+        let files = crate::nl_support::shipped_files();
+        state.dialogue = Some(crate::nl_support::build(&files));
     }
     let (kb, beliefs) = state.dialogue.as_ref().unwrap();
     let mut dialogue = Dialogue::new(kb, &NoMap, beliefs.clone());

@@ -1,9 +1,6 @@
 //! Property tests: random sequences of lexicon words, punctuation and
 //! random bytes never panic or hang the pipeline (understanding, pragmatic
 //! rules, the belief engine, generation), and every turn gets a reply.
-
-mod nl_support;
-
 use cindy::dialogue::Dialogue;
 use cindy::nl::discourse::NoMap;
 use cindy::nl::sem::Sem;
@@ -19,8 +16,8 @@ struct Fixture {
 fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
     F.get_or_init(|| {
-        let files = nl_support::shipped_files();
-        let (kb, _) = nl_support::build(&files);
+        let files = crate::nl_support::shipped_files();
+        let (kb, _) = crate::nl_support::build(&files);
         let mut words: Vec<String> = kb.lexicon.forms().map(str::to_string).collect();
         words.extend(
             [
@@ -43,7 +40,7 @@ fn fixture() -> &'static Fixture {
 
 fn run(turns: &[String]) {
     let f = fixture();
-    let (kb, beliefs) = nl_support::build(&f.files);
+    let (kb, beliefs) = crate::nl_support::build(&f.files);
     let mut d = Dialogue::new(&kb, &NoMap, beliefs);
     for t in turns {
         let report = d.hear(&Sem::sym("cmdrX"), t, SourceId(0));

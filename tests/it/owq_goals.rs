@@ -9,9 +9,7 @@
 //! (tests/fixtures/owq/goals-unsupported, and a domain with a derived
 //! predicate) is diagnosed with E0860 at the file, line and column of the
 //! construct.
-
-mod common;
-use common::{cindy, execute_usar};
+use crate::common::{cindy, execute_usar};
 
 use std::path::{Path, PathBuf};
 

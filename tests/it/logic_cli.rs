@@ -1,7 +1,5 @@
 //! `cindy query` and `cindy why` end to end: whole outputs snapshotted.
-
-mod common;
-use common::cindy_report as cindy;
+use crate::common::cindy_report as cindy;
 
 const KB: &str = "tests/fixtures/logic/beliefs.kb";
 const FACTS: &str = "tests/fixtures/logic/facts.kb";

@@ -1,8 +1,6 @@
 //! `cindy check` on PDDL files, run as a process: pairing problems with
 //! domains, `--domain`, exit status and output.
-
-mod common;
-use common::cindy;
+use crate::common::cindy;
 
 #[test]
 fn usar_domain_and_problems_are_clean() {

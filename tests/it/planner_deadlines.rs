@@ -2,9 +2,6 @@
 //! time: by their `(within T g)` deadline, or at all when timed initial
 //! literals close the windows their achievers need. The planner reports
 //! them as unsolvable, with the reason, before it searches.
-
-mod common;
-
 use cindy::ground::earliest::late_goals;
 use cindy::ground::{GroundOptions, GroundTask, earliest_times, ground};
 use cindy::source::Sources;
@@ -71,7 +68,7 @@ fn plan_reports_goals_that_cannot_hold_in_time_as_unsolvable() {
     let mut report = String::new();
     for problem in [HARD_DEADLINE, CORRIDOR] {
         report.push_str(&format!("$ cindy plan {DOMAIN} {problem}\n"));
-        let run = common::cindy_report(&["plan", DOMAIN, problem]);
+        let run = crate::common::cindy_report(&["plan", DOMAIN, problem]);
         // The one timing in the report: how long the (skipped) search took.
         let run = without_seconds(&run);
         report.push_str(&run);

@@ -3,10 +3,7 @@
 //! checked through its DOM (rooms, chat lines, one bar per executed action,
 //! the robot moving with the time), with a screenshot kept under
 //! `target/report-html/` for people to look at.
-
-mod common;
-
-use common::cindy;
+use crate::common::cindy;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,9 +2,6 @@
 //! the fact that makes the commander outrank the robot and the deference
 //! rule cannot fire, so the robot acknowledges without asking. Place
 //! descriptions resolve against a map that knows the place.
-
-mod nl_support;
-
 use cindy::nl::discourse::{KnownPlace, KnownPlaces, NoMap, PlaceConstraint};
 use cindy::nl::sem::Sem;
 
@@ -13,9 +10,9 @@ const S1_FIRST: &str =
 
 #[test]
 fn the_question_comes_from_the_deference_rule() {
-    let files = nl_support::shipped_files();
-    let (kb, beliefs) = nl_support::build(&files);
-    let with_rank = nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
+    let files = crate::nl_support::shipped_files();
+    let (kb, beliefs) = crate::nl_support::build(&files);
+    let with_rank = crate::nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
     assert!(
         with_rank.contains("question: itk(self, goal(self, have(cmdrZ, medkit), high))"),
         "{with_rank}"
@@ -25,9 +22,9 @@ fn the_question_comes_from_the_deference_rule() {
         "{with_rank}"
     );
 
-    let files = nl_support::without_facts(&files, "crewman");
-    let (kb, beliefs) = nl_support::build(&files);
-    let without_rank = nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
+    let files = crate::nl_support::without_facts(&files, "crewman");
+    let (kb, beliefs) = crate::nl_support::build(&files);
+    let without_rank = crate::nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
     assert!(!without_rank.contains("question:"), "{without_rank}");
     assert!(
         without_rank.contains("R: Okay. Understood. The commander really needs a medkit.\n"),
@@ -37,9 +34,9 @@ fn the_question_comes_from_the_deference_rule() {
 
 #[test]
 fn a_break_is_not_delivered() {
-    let files = nl_support::shipped_files();
-    let (kb, beliefs) = nl_support::build(&files);
-    let trace = nl_support::run_transcript(
+    let files = crate::nl_support::shipped_files();
+    let (kb, beliefs) = crate::nl_support::build(&files);
+    let trace = crate::nl_support::run_transcript(
         &kb,
         beliefs,
         &NoMap,
@@ -80,13 +77,13 @@ fn map() -> KnownPlaces {
 
 #[test]
 fn places_resolve_against_the_map() {
-    let files = nl_support::shipped_files();
-    let (kb, beliefs) = nl_support::build(&files);
+    let files = crate::nl_support::shipped_files();
+    let (kb, beliefs) = crate::nl_support::build(&files);
     let places = map();
     let text = "H: Commander Z really needs a medical kit. There should be one in the room you are in.\n\
                 H: Yes. He is in the room with the green door.\n\
                 H: There is one in the room at the end of the hallway.";
-    let trace = nl_support::run_transcript(&kb, beliefs, &places, text);
+    let trace = crate::nl_support::run_transcript(&kb, beliefs, &places, text);
     assert!(
         trace.contains("utterance: stmt(cmdrX, self, at(medkit, room1), {should})"),
         "{trace}"

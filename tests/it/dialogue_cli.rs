@@ -1,8 +1,6 @@
 //! `cindy dialogue` end to end: the replies to S1, the JSON trace, and
 //! clear errors for a missing KB or file.
-
-mod common;
-use common::cindy;
+use crate::common::cindy;
 
 #[test]
 fn replies_to_s1() {

@@ -1,7 +1,5 @@
 //! `cindy sim` end to end: whole command output snapshotted.
-
-mod common;
-use common::cindy;
+use crate::common::cindy;
 
 #[test]
 fn sim_runs_a_plan_and_prints_trace_and_renderings() {

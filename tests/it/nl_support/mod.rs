@@ -1,8 +1,6 @@
 //! Shared helpers for the language and dialogue tests: load the shipped KB
 //! from disk (tests may read files; the library does not) and run turns.
 
-#![allow(dead_code)]
-
 use cindy::cli::DiskLoader;
 use cindy::dialogue::beliefs::EngineBeliefs;
 use cindy::dialogue::{Dialogue, DialogueKb};

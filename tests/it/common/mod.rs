@@ -1,8 +1,4 @@
 //! Helpers shared by the integration tests that run the `cindy` binary.
-//!
-//! Each test crate includes this module with `mod common;`, so not every
-//! helper is used by every crate.
-#![allow(dead_code)]
 
 pub mod owq;
 

@@ -2,17 +2,14 @@
 //! column, what was expected, a hint) and the good entries still load.
 //! Every file in tests/fixtures/nl/err/ is a snapshot of its rendered
 //! diagnostics.
-
-mod nl_support;
-
 use cindy::dialogue::DialogueKb;
 use cindy::source::Sources;
 use cindy::syntax::kb::{ParseOptions, parse};
 
 #[test]
 fn bad_entries_are_reported() {
-    let dir = nl_support::root().join("tests/fixtures/nl/err");
-    let fixtures = nl_support::fixtures(&dir, "kb");
+    let dir = crate::nl_support::root().join("tests/fixtures/nl/err");
+    let fixtures = crate::nl_support::fixtures(&dir, "kb");
     assert!(!fixtures.is_empty());
     for path in fixtures {
         let name = path

@@ -10,10 +10,10 @@ use proptest::prelude::*;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 
-const KB: &str = include_str!("../kb/beliefs.kb");
-const DIALOGUE: &str = include_str!("../kb/dialogue.kb");
-const PDDL: &str = include_str!("../domains/usar/domain.pddl");
-const MAP: &str = include_str!("../domains/usar/maps/s4-faulted.map");
+const KB: &str = include_str!("../../kb/beliefs.kb");
+const DIALOGUE: &str = include_str!("../../kb/dialogue.kb");
+const PDDL: &str = include_str!("../../domains/usar/domain.pddl");
+const MAP: &str = include_str!("../../domains/usar/maps/s4-faulted.map");
 
 /// Pieces typed in: characters that open and close things, multi-byte
 /// characters, and fragments of real text.

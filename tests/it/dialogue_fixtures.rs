@@ -4,16 +4,13 @@
 //! trace of each is a snapshot. Files named `paraphrase_*` and `s*_*` must
 //! be understood completely; `not_understood*` files must get an honest
 //! "I did not understand" for every turn.
-
-mod nl_support;
-
 use cindy::nl::discourse::NoMap;
 
 #[test]
 fn dialogue_fixtures() {
-    let files = nl_support::shipped_files();
-    let dir = nl_support::root().join("tests/fixtures/dialogue");
-    let fixtures = nl_support::fixtures(&dir, "dlg");
+    let files = crate::nl_support::shipped_files();
+    let dir = crate::nl_support::root().join("tests/fixtures/dialogue");
+    let fixtures = crate::nl_support::fixtures(&dir, "dlg");
     assert!(
         fixtures.len() >= 15,
         "fixtures missing in {}",
@@ -26,8 +23,8 @@ fn dialogue_fixtures() {
             .unwrap_or("fixture")
             .to_string();
         let text = std::fs::read_to_string(&path).unwrap_or_default();
-        let (kb, beliefs) = nl_support::build(&files);
-        let trace = nl_support::run_transcript(&kb, beliefs, &NoMap, &text);
+        let (kb, beliefs) = crate::nl_support::build(&files);
+        let trace = crate::nl_support::run_transcript(&kb, beliefs, &NoMap, &text);
         if name.starts_with("not_understood") {
             let turns = trace.matches("\nH: ").count() + 1;
             assert_eq!(

@@ -3,9 +3,6 @@
 //! simultaneous; steps at different times need no separation), and the
 //! strict ε reading. Every expected verdict here was checked against VAL's
 //! binary (`/work/shared/tools/peers/validate.sh`) on the same plans.
-
-mod common;
-
 use cindy::ground::{GroundOptions, GroundTask, ground};
 use cindy::planner::PlanStep;
 use cindy::planner::validate::{Separation, ValidateOptions, validate_with};
@@ -157,7 +154,7 @@ fn validate_cli_reads_close_happenings_as_val_does() {
             f.to_str().unwrap_or_default(),
         ];
         args.extend(extra);
-        let (code, stdout, stderr) = common::cindy(&args);
+        let (code, stdout, stderr) = crate::common::cindy(&args);
         let root = dir.display().to_string();
         report.push_str(&format!(
             "$ cindy validate domain.pddl {problem} {plan} {}\nstatus: {code}\n{}{}\n",
@@ -221,7 +218,7 @@ fn validate_cli_checks_the_full_task_and_disjunctions_and_names_runtime_objects(
             dir.join(problem)
         };
         let f = dir.join(plan);
-        let (code, stdout, stderr) = common::cindy(&[
+        let (code, stdout, stderr) = crate::common::cindy(&[
             "validate",
             d.to_str().unwrap_or_default(),
             p.to_str().unwrap_or_default(),

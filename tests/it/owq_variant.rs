@@ -4,14 +4,11 @@
 //! the simulator; every round's plan prefix is validated against the task
 //! it was made for, and each timeline must be the one the base domain
 //! gives (same names, same behaviour on these maps), which is snapshotted.
-
-mod common;
-
+use crate::common::owq::{medkit_owqg, run_validated, soft};
 use cindy::owq::{Domain, Owqg, Quantifier, usar_domain};
 use cindy::source::Sources;
-use common::owq::{medkit_owqg, run_validated, soft};
 
-const VARIANT: &str = include_str!("fixtures/owq/usar-adl.domain.pddl");
+const VARIANT: &str = include_str!("../fixtures/owq/usar-adl.domain.pddl");
 
 /// The ADL variant, loaded through the PDDL front end without errors.
 fn variant() -> Domain {

@@ -1,8 +1,6 @@
 //! `cindy plan` and `cindy validate` as a user runs them: output, exit
 //! codes, and the diagnostic for an invalid plan.
-
-mod common;
-use common::cindy;
+use crate::common::cindy;
 
 use std::path::PathBuf;
 

@@ -3,9 +3,7 @@
 //! snapshotted. `expected.txt` names the code each fixture must produce, so
 //! a fixture that stops finding its mistake fails even if someone accepts
 //! the snapshot. Everything in `tests/fixtures/kb/ok/` must check clean.
-
-mod common;
-use common::cindy_in;
+use crate::common::cindy_in;
 
 use std::path::{Path, PathBuf};
 

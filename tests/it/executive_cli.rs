@@ -2,9 +2,7 @@
 //! observation files of tests/fixtures/execute: `<problem>--<case>.obs` runs
 //! `<problem>.pddl`. Each timeline is snapshotted; the command itself
 //! validates every plan prefix and exits non-zero if one is invalid.
-
-mod common;
-use common::{cindy, execute_usar};
+use crate::common::{cindy, execute_usar};
 
 use std::path::Path;
 

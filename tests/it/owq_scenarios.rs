@@ -1,12 +1,9 @@
 //! S1–S4 without dialogue: the executive drives the grid-world simulator
 //! on the paper's maps; each timeline is snapshotted, and every plan prefix
 //! produced along the way is validated against the task it was made for.
-
-mod common;
-
+use crate::common::owq::{medkit_owqg, run_validated, soft};
 use cindy::executive::{Execution, GoalStatus};
 use cindy::owq::{OpenProblem, Owqg, Quantifier, usar_domain};
-use common::owq::{medkit_owqg, run_validated, soft};
 
 /// Runs the executive on `map_name` with the bundled USAR domain and
 /// `owqgs`; every round's prefix is validated.

@@ -2,10 +2,7 @@
 //! diagnostics are capped, every file kind is checked, built-in predicates
 //! are reserved, and files that are not plain UTF-8 text (devices, link
 //! loops, other encodings, oversized files) get a diagnostic that says so.
-
-mod common;
-
-use common::cindy;
+use crate::common::cindy;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
