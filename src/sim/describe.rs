@@ -2,13 +2,16 @@
 //! you are in", "the room with the green door", "the room at the end of the
 //! hallway".
 //!
-//! [`resolve`] maps a [`Place`] description to the locations it fits, given
-//! where the robot is and what it knows; [`describe`] lists the descriptions
-//! that pick out one location uniquely (for generating answers).
+//! [`describe`] lists the descriptions that pick out one location uniquely
+//! (for generating answers). It resolves them as cognition does: through
+//! the map the robot knows ([`super::export::known_map`]), never the
+//! simulator's own, so a description the robot could not resolve is never
+//! offered.
 
-use super::export::Knowledge;
+use super::export::{Knowledge, known_map};
 use super::model::MapModel;
 use super::topology::LocId;
+use crate::world::map::{PlaceQuery, Resolution};
 
 /// A description of a place, as the dialogue produces it.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -45,78 +48,6 @@ impl std::fmt::Display for Place {
     }
 }
 
-/// What a description refers to.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Resolution {
-    /// Exactly one location.
-    Unique(String),
-    /// Several fit; the names, sorted.
-    Ambiguous(Vec<String>),
-    /// Nothing fits.
-    Nothing,
-    /// The robot does not know (e.g. which room ends the hallway when
-    /// `endroom` is unknown): it must go and look, or ask.
-    Unknown,
-}
-
-impl std::fmt::Display for Resolution {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Resolution::Unique(n) => write!(f, "{n}"),
-            Resolution::Ambiguous(ns) => write!(f, "one of {}", ns.join(", ")),
-            Resolution::Nothing => write!(f, "nothing"),
-            Resolution::Unknown => write!(f, "unknown to the robot"),
-        }
-    }
-}
-
-/// Resolves `place` for a robot at `robot_at` that knows `knowledge`.
-pub fn resolve(
-    model: &MapModel,
-    robot_at: LocId,
-    knowledge: &Knowledge,
-    place: &Place,
-) -> Resolution {
-    let topology = &model.topology;
-    let known = |l: &LocId| knowledge.knows(&topology.locations[*l].name);
-    let candidates: Vec<LocId> = match place {
-        Place::Named(name) => topology.find(name).filter(known).into_iter().collect(),
-        Place::RobotIsIn => Some(robot_at)
-            .filter(|&l| topology.locations[l].kind.is_room())
-            .into_iter()
-            .collect(),
-        Place::WithDoor { colour } => (0..topology.locations.len())
-            .filter(|l| known(l) && topology.locations[*l].kind.is_room())
-            .filter(|&l| topology.door_colours(l).contains(&colour.as_str()))
-            .collect(),
-        Place::EndOfHallway { hallway } => {
-            if !knowledge.knows("endroom") {
-                return Resolution::Unknown;
-            }
-            let end = topology.hallway_ends.iter().find(|h| {
-                hallway
-                    .as_ref()
-                    .is_none_or(|name| topology.locations[h.hallway].name == *name)
-            });
-            match end.and_then(|h| h.room) {
-                Some((room, _)) if known(&room) => vec![room],
-                Some(_) => return Resolution::Unknown,
-                None => Vec::new(),
-            }
-        }
-    };
-    let mut names: Vec<String> = candidates
-        .iter()
-        .map(|&l| topology.locations[l].name.clone())
-        .collect();
-    names.sort();
-    match names.len() {
-        0 => Resolution::Nothing,
-        1 => Resolution::Unique(names.remove(0)),
-        _ => Resolution::Ambiguous(names),
-    }
-}
-
 /// Every description (other than its name) that picks out `location`
 /// uniquely for a robot at `robot_at`, in a fixed order.
 pub fn describe(
@@ -127,6 +58,8 @@ pub fn describe(
 ) -> Vec<Place> {
     let topology = &model.topology;
     let name = &topology.locations[location].name;
+    let map = known_map(model, knowledge);
+    let here = Some(topology.locations[robot_at].name.clone());
     let mut options = vec![Place::RobotIsIn, Place::EndOfHallway { hallway: None }];
     for colour in topology.door_colours(location) {
         options.push(Place::WithDoor {
@@ -135,6 +68,32 @@ pub fn describe(
     }
     options
         .into_iter()
-        .filter(|p| resolve(model, robot_at, knowledge, p) == Resolution::Unique(name.clone()))
+        .filter(|p| map.resolve(&query_of(p, &here)) == Resolution::Unique(name.clone()))
         .collect()
+}
+
+/// What `place` picks out for a robot at `robot_at` that knows
+/// `knowledge`: the known map's answer ([`crate::world::map::KnownMap::resolve`]).
+pub fn resolve(
+    model: &MapModel,
+    robot_at: LocId,
+    knowledge: &Knowledge,
+    place: &Place,
+) -> Resolution {
+    let here = Some(model.topology.locations[robot_at].name.clone());
+    known_map(model, knowledge).resolve(&query_of(place, &here))
+}
+
+/// The known map's query for a description, for a robot at `here` (the
+/// end of the first hallway for any hallway: [`describe`] offers no
+/// other).
+fn query_of(place: &Place, here: &Option<String>) -> PlaceQuery {
+    match place {
+        Place::Named(n) => PlaceQuery::Named(n.clone()),
+        Place::RobotIsIn => PlaceQuery::RobotIsIn { here: here.clone() },
+        Place::WithDoor { colour } => PlaceQuery::WithDoor {
+            colour: colour.clone(),
+        },
+        Place::EndOfHallway { .. } => PlaceQuery::EndOfHallway,
+    }
 }

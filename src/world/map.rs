@@ -92,6 +92,17 @@ pub enum Resolution {
     Unknown,
 }
 
+impl std::fmt::Display for Resolution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Resolution::Unique(n) => write!(f, "{n}"),
+            Resolution::Ambiguous(ns) => write!(f, "one of {}", ns.join(", ")),
+            Resolution::Nothing => write!(f, "nothing"),
+            Resolution::Unknown => write!(f, "unknown to the robot"),
+        }
+    }
+}
+
 impl KnownMap {
     /// The known location called `name`.
     pub fn location(&self, name: &str) -> Option<&KnownLocation> {

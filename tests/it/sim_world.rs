@@ -1,11 +1,13 @@
 //! Behaviour of the simulator through the `World` interface, the topology's
 //! definitions, the export and the reference API, on small inline maps.
 
-use cindy::sim::describe::{self, Place, Resolution};
+use cindy::sim::describe::{self, Place};
+use cindy::sim::export::known_map;
 use cindy::sim::export::{self, Knowledge};
 use cindy::sim::map::parse_faults;
 use cindy::sim::{MapModel, SimConfig, Simulator, load_map, model, trace};
 use cindy::source::SourceId;
+use cindy::world::map::{PlaceQuery, Resolution};
 use cindy::world::{Atom, Command, Failure, Observation, Outcome, Time, World};
 use proptest::prelude::*;
 
@@ -247,42 +249,43 @@ fn rooms_side_by_side_are_connected_by_open_floor() {
 fn references_resolve_against_the_robots_place_and_knowledge() {
     let m = model_of("");
     let k = Knowledge::of_map(&m);
+    let map = known_map(&m, &k);
     let r1 = m.robot_start;
-    let green = Place::WithDoor {
+    let green = PlaceQuery::WithDoor {
         colour: "green".into(),
     };
-    assert_eq!(
-        describe::resolve(&m, r1, &k, &green),
-        Resolution::Unique("r2".into())
-    );
-    assert_eq!(
-        describe::resolve(&m, r1, &k, &Place::RobotIsIn),
-        Resolution::Unique("r1".into())
-    );
-    let hall = m.topology.find("h1").unwrap();
-    assert_eq!(
-        describe::resolve(&m, hall, &k, &Place::RobotIsIn),
-        Resolution::Nothing
-    );
-    let pink = Place::WithDoor {
+    let in_room = |here: &str| PlaceQuery::RobotIsIn {
+        here: Some(here.into()),
+    };
+    assert_eq!(map.resolve(&green), Resolution::Unique("r2".into()));
+    assert_eq!(map.resolve(&in_room("r1")), Resolution::Unique("r1".into()));
+    assert_eq!(map.resolve(&in_room("h1")), Resolution::Nothing);
+    let pink = PlaceQuery::WithDoor {
         colour: "pink".into(),
     };
-    assert_eq!(describe::resolve(&m, r1, &k, &pink), Resolution::Nothing);
+    assert_eq!(map.resolve(&pink), Resolution::Nothing);
     let blind = Knowledge {
         unknown: ["endroom".to_string()].into(),
     };
-    let end = Place::EndOfHallway { hallway: None };
-    assert_eq!(describe::resolve(&m, r1, &blind, &end), Resolution::Unknown);
+    assert_eq!(
+        known_map(&m, &blind).resolve(&PlaceQuery::EndOfHallway),
+        Resolution::Unknown
+    );
     let two_green = GRID.replace("door 'w' white", "door 'w' green");
     let (m2, _) = load_map(&two_green, SourceId(0));
     let m2 = m2.unwrap();
     assert_eq!(
-        describe::resolve(&m2, r1, &k, &green),
+        known_map(&m2, &k).resolve(&green),
         Resolution::Ambiguous(vec!["r1".into(), "r2".into()])
     );
     assert_eq!(
         describe::describe(&m, r1, &k, 2),
-        vec![Place::EndOfHallway { hallway: None }, green]
+        vec![
+            Place::EndOfHallway { hallway: None },
+            Place::WithDoor {
+                colour: "green".into()
+            }
+        ]
     );
 }
 
