@@ -3,31 +3,15 @@
 //! lines and `:wait`, `:state`, a mid-task "Forget the medkit.", and clear
 //! messages for bad commands and a missing scenario.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+use crate::common::cindy_bounded;
 
+/// Runs `cindy chat ARGS` with `input` as what Commander X types.
 fn chat(args: &[&str], input: &str) -> (i32, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cindy"))
-        .arg("chat")
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the cindy binary runs");
-    if let Some(mut stdin) = child.stdin.take() {
-        stdin
-            .write_all(input.as_bytes())
-            .expect("stdin takes the turns");
-    }
-    let out = child.wait_with_output().expect("cindy chat ends");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let args: Vec<&str> = std::iter::once("chat")
+        .chain(args.iter().copied())
+        .collect();
+    let run = cindy_bounded(&args, input);
+    (run.code.unwrap_or(-1), run.stdout, run.stderr)
 }
 
 const S1: &str = "domains/usar/scenarios/s1.scenario";

@@ -5,70 +5,10 @@
 //! closed or full stdout ends the program without a panic. Every run has a
 //! wall-clock bound, so a hang fails the test instead of stalling it.
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+
+use crate::common::{Run, cindy_bounded as cindy};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-/// Longest a run may take (the dev profile on a loaded machine); a hang
-/// is a run past it.
-const BOUND: Duration = Duration::from_secs(60);
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-    took: Duration,
-}
-
-/// Runs `cindy ARGS` with `input` on stdin, killed after [`BOUND`].
-fn cindy(args: &[&str], input: &str) -> Run {
-    let started = Instant::now();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cindy"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("NO_COLOR", "1")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the cindy binary runs");
-    let mut stdin = child.stdin.take().expect("stdin");
-    let input = input.to_string();
-    let writer = std::thread::spawn(move || {
-        let _ = stdin.write_all(input.as_bytes());
-    });
-    let mut stdout = child.stdout.take().expect("stdout");
-    let mut stderr = child.stderr.take().expect("stderr");
-    let out = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stdout.read_to_string(&mut s);
-        s
-    });
-    let err = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stderr.read_to_string(&mut s);
-        s
-    });
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("wait") {
-            break status;
-        }
-        if started.elapsed() > BOUND {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("cindy {args:?} hung (killed after {BOUND:?})");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let _ = writer.join();
-    Run {
-        code: status.code(),
-        stdout: out.join().unwrap_or_default(),
-        stderr: err.join().unwrap_or_default(),
-        took: started.elapsed(),
-    }
-}
 
 const S1: &str = "domains/usar/scenarios/s1.scenario";
 
