@@ -28,7 +28,6 @@ pub mod constraints;
 mod dump;
 pub mod earliest;
 pub mod expr;
-mod extend;
 pub mod grounder;
 mod mutex;
 pub mod nnf;
@@ -40,8 +39,9 @@ pub use constraints::{
     ConstraintOutcome, Formula, GroundConstraint, StateAt, evaluate, unenforced_constraints,
 };
 pub use earliest::earliest_times;
-pub use extend::{Reusable, extend};
-pub use grounder::{GroundOptions, GroundStats, ground, ground_keeping};
+pub use grounder::{
+    Fallback, GroundOptions, GroundStats, Reusable, extend, ground, ground_keeping,
+};
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use nnf::{GroundLit, Nnf, Resolved};

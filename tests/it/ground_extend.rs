@@ -5,7 +5,7 @@
 //! ids; when objects leave and the robot moves (a replan), the extension
 //! keeps every action the cold grounding keeps.
 
-use cindy::ground::{self, GroundOptions, GroundTask, extend, ground_keeping};
+use cindy::ground::{self, Fallback, GroundOptions, GroundTask, extend, ground_keeping};
 use cindy::pddl::{GoalItem, GroundAtom, GroundFluent, Origin, Task};
 use cindy::source::Sources;
 use proptest::prelude::*;
@@ -347,7 +347,7 @@ fn a_changed_domain_grounds_from_scratch_and_says_why() {
     new.actions.pop();
     let (_, stats, _, _) = extend(kept, &new, &GroundOptions::default()).expect("grounds");
     assert!(!stats.incremental);
-    assert_eq!(stats.fallback.as_deref(), Some("the domain changed"));
+    assert_eq!(stats.fallback, Some(Fallback::DomainChanged));
 }
 
 #[test]
@@ -360,7 +360,7 @@ fn a_removed_static_fact_grounds_from_scratch() {
         .expect("atom");
     new.init.facts.remove(&door);
     let (g, stats, _, _) = extend(kept, &new, &GroundOptions::default()).expect("grounds");
-    assert_eq!(stats.fallback.as_deref(), Some("a static fact was removed"));
+    assert_eq!(stats.fallback, Some(Fallback::StaticFactRemoved));
     let (cold, _, _) = ground::ground(&new, &GroundOptions::default()).expect("grounds");
     assert_eq!(canonical(&g), canonical(&cold));
 }
@@ -403,10 +403,7 @@ fn a_forall_a_new_object_could_falsify_grounds_from_scratch() {
     let mut fresh = 0;
     apply(&mut new, &Addition::Medkit { room: 0 }, &mut fresh);
     let (g, stats, _, _) = extend(kept, &new, &GroundOptions::default()).expect("grounds");
-    assert_eq!(
-        stats.fallback.as_deref(),
-        Some("a universally quantified condition ranges over a new object")
-    );
+    assert_eq!(stats.fallback, Some(Fallback::QuantifierOverNewObject));
     let (cold, _, _) = ground::ground(&new, &GroundOptions::default()).expect("grounds");
     assert_eq!(canonical(&g), canonical(&cold));
 }

@@ -34,57 +34,107 @@
 //! analysis (which reasons from the real initial state) prunes them, never
 //! fewer, so every plan of the cold task is a plan of the extended one.
 
-use super::grounder::{
-    GroundOptions, GroundStats, Grounder, Instance, Miss, check_supported, ground_keeping, run,
-    schema_conditions,
+use super::schema::{effects_of, join_atoms, schema_conditions};
+use super::{
+    Fixpoint, GroundOptions, GroundStats, Grounder, Miss, check_supported, ground_keeping, run,
 };
-use super::task::{FactId, FluentId, GroundTask};
 use crate::diag::Diagnostic;
+use crate::ground::GroundTask;
 use crate::pddl::{self, GroundAtom, GroundFluent, ObjectId, Task, TypeId};
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashSet;
+use std::fmt;
 
 /// A grounder's state right after instantiation, kept so that a later
 /// grounding of an extended task can continue from it ([`extend`]).
 #[derive(Clone, Debug)]
 pub struct Reusable {
+    /// The task the state was grounded from.
     task: Task,
-    reached: FxHashSet<GroundAtom>,
+    /// Its static atoms.
     static_atoms: FxHashSet<GroundAtom>,
-    by_pred: Vec<Vec<Vec<ObjectId>>>,
-    facts: FxHashMap<GroundAtom, FactId>,
-    fact_names: Vec<String>,
-    fluents: FxHashMap<GroundFluent, FluentId>,
-    fluent_keys: Vec<GroundFluent>,
-    warnings: Vec<Diagnostic>,
-    order: Vec<(usize, Vec<ObjectId>)>,
-    joined: Vec<Option<Vec<usize>>>,
-    instances: Vec<Instance>,
-    /// Facts in `fact_names` over objects that have left.
-    stale_facts: usize,
+    /// The fixpoint and instantiations (without `seen`, which an
+    /// extension rebuilds from `order`).
+    fix: Fixpoint,
+}
+
+/// Why [`extend`] grounded from scratch instead of continuing the previous
+/// grounding: the new task is not an extension of the old one.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Fallback {
+    /// Predicates, functions or action schemas differ.
+    DomainChanged,
+    /// Either task has timed initial literals.
+    TimedLiterals,
+    /// A type of the old task is not in the new one.
+    TypeRemoved(String),
+    /// A type has another parent.
+    TypeReparented(String),
+    /// An object kept its name but not its types.
+    ObjectRetyped(String),
+    /// A static atom over surviving objects no longer holds.
+    StaticFactRemoved,
+    /// A new static atom could falsify a negated static condition.
+    StaticFactFalsifiesNegation,
+    /// A static value of surviving objects was removed or changed.
+    StaticValueChanged,
+    /// A static value was added for objects the old task had.
+    StaticValueAdded,
+    /// A universally quantified condition that new objects could make
+    /// false ranges over a new object.
+    QuantifierOverNewObject,
+    /// A changing numeric fluent is over an object that left.
+    FluentOfRemovedObject,
+    /// Too many facts of objects that left: regrounding compacts the
+    /// fact table.
+    TooManyStaleFacts,
+}
+
+impl fmt::Display for Fallback {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Fallback::DomainChanged => f.write_str("the domain changed"),
+            Fallback::TimedLiterals => f.write_str("timed initial literals"),
+            Fallback::TypeRemoved(t) => write!(f, "type `{t}` was removed"),
+            Fallback::TypeReparented(t) => write!(f, "type `{t}` has a new parent"),
+            Fallback::ObjectRetyped(o) => write!(f, "object `{o}` changed its type"),
+            Fallback::StaticFactRemoved => f.write_str("a static fact was removed"),
+            Fallback::StaticFactFalsifiesNegation => {
+                f.write_str("a new static fact could falsify a negated static condition")
+            }
+            Fallback::StaticValueChanged => f.write_str("a static value was removed or changed"),
+            Fallback::StaticValueAdded => f.write_str("a static value was added for known objects"),
+            Fallback::QuantifierOverNewObject => {
+                f.write_str("a universally quantified condition ranges over a new object")
+            }
+            Fallback::FluentOfRemovedObject => f.write_str("a numeric fluent of a removed object"),
+            Fallback::TooManyStaleFacts => {
+                f.write_str("too many facts of removed objects (compacting)")
+            }
+        }
+    }
+}
+
+impl serde::Serialize for Fallback {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
 }
 
 impl Reusable {
+    /// The state of `g` after instantiation.
     pub(super) fn keep(g: Grounder<'_>) -> Reusable {
+        let mut fix = g.fix;
+        fix.seen = FxHashSet::default();
         Reusable {
             task: g.task.clone(),
-            reached: g.reached,
-            static_atoms: g.static_atoms,
-            by_pred: g.by_pred,
-            facts: g.facts,
-            fact_names: g.fact_names,
-            fluents: g.fluents,
-            fluent_keys: g.fluent_keys,
-            warnings: g.warnings,
-            order: g.order,
-            joined: g.joined,
-            instances: g.instances,
-            stale_facts: g.stale_facts,
+            static_atoms: g.statics.atoms,
+            fix,
         }
     }
 
     /// Reached bindings (one per ground action before DNF splitting).
     pub fn bindings(&self) -> usize {
-        self.order.len()
+        self.fix.order.len()
     }
 }
 
@@ -126,13 +176,13 @@ pub fn extend(
     }
     let requantify = requantified_schemas(task, &g.new_objects, map.removed);
     run(g, stats, move |g, stats| {
-        let carried = g.instances.len();
+        let carried = g.fix.instances.len();
         for k in 0..carried {
-            let stale = requantify[g.instances[k].schema]
-                || g.instances[k].misses.iter().any(|m| found_now(g, m));
+            let stale = requantify[g.fix.instances[k].schema]
+                || g.fix.instances[k].misses.iter().any(|m| found_now(g, m));
             if stale {
-                let (schema, args) = (g.instances[k].schema, g.instances[k].args.clone());
-                g.instances[k] = g.instantiate_one(schema, args)?;
+                let (schema, args) = (g.fix.instances[k].schema, g.fix.instances[k].args.clone());
+                g.fix.instances[k] = g.instantiate_one(schema, args)?;
                 stats.reinstantiated += 1;
             }
         }
@@ -144,8 +194,8 @@ pub fn extend(
 /// Whether what an instantiation missed is there now.
 fn found_now(g: &Grounder<'_>, m: &Miss) -> bool {
     match m {
-        Miss::Atom(a) => g.reached.contains(a) || g.static_atoms.contains(a),
-        Miss::Value(k) => g.static_values.contains_key(k),
+        Miss::Atom(a) => g.fix.reached.contains(a) || g.statics.atoms.contains(a),
+        Miss::Value(k) => g.statics.values.contains_key(k),
     }
 }
 
@@ -179,28 +229,28 @@ impl ObjectMap {
 
 /// Checks that `task` extends `previous.task` (module docs) and maps the
 /// old objects to the new ids.
-fn extension_map(previous: &Reusable, task: &Task) -> Result<ObjectMap, String> {
+fn extension_map(previous: &Reusable, task: &Task) -> Result<ObjectMap, Fallback> {
     let old = &previous.task;
     if old.domain_name != task.domain_name
         || old.predicates != task.predicates
         || old.functions != task.functions
         || old.actions != task.actions
     {
-        return Err("the domain changed".into());
+        return Err(Fallback::DomainChanged);
     }
     if !old.init.timed.is_empty() || !task.init.timed.is_empty() {
-        return Err("timed initial literals".into());
+        return Err(Fallback::TimedLiterals);
     }
     let type_name = |t: &Task, id: TypeId| t.types.get(id.index()).map(|d| d.name.clone());
     for d in &old.types {
         let Some(new) = task.type_id(&d.name) else {
-            return Err(format!("type `{}` was removed", d.name));
+            return Err(Fallback::TypeRemoved(d.name.clone()));
         };
         let parent =
             |t: &Task, id: TypeId| t.types[id.index()].parent.and_then(|p| type_name(t, p));
         let old_id = old.type_id(&d.name).unwrap_or(new);
         if parent(old, old_id) != parent(task, new) {
-            return Err(format!("type `{}` has a new parent", d.name));
+            return Err(Fallback::TypeReparented(d.name.clone()));
         }
     }
     let mut to_new = Vec::with_capacity(old.objects.len());
@@ -214,7 +264,7 @@ fn extension_map(previous: &Reusable, task: &Task) -> Result<ObjectMap, String> 
                     v
                 };
                 if names(old, &o.types) != names(task, &task.object(id).types) {
-                    return Err(format!("object `{}` changed its type", o.name));
+                    return Err(Fallback::ObjectRetyped(o.name.clone()));
                 }
                 to_new.push(Some(id));
             }
@@ -234,7 +284,7 @@ fn carry_over(
     map: &ObjectMap,
     g: &mut Grounder<'_>,
     stats: &mut GroundStats,
-) -> Result<(), String> {
+) -> Result<(), Fallback> {
     let task = g.task;
     let mut known = vec![false; task.objects.len()];
     for id in map.to_new.iter().flatten() {
@@ -250,44 +300,46 @@ fn carry_over(
         .iter()
         .filter_map(|a| map.atom(a))
         .collect();
-    if !old_static.iter().all(|a| g.static_atoms.contains(a)) {
-        return Err("a static fact was removed".into());
+    if !old_static.iter().all(|a| g.statics.atoms.contains(a)) {
+        return Err(Fallback::StaticFactRemoved);
     }
-    let negated = negated_static_predicates(task, &g.static_pred);
-    if g.static_atoms
+    let negated = negated_static_predicates(task, &g.statics.pred);
+    if g.statics
+        .atoms
         .iter()
         .any(|a| negated[a.predicate.index()] && !old_static.contains(a))
     {
-        return Err("a new static fact could falsify a negated static condition".into());
+        return Err(Fallback::StaticFactFalsifiesNegation);
     }
     let old_task = &previous.task;
     for (k, v) in &old_task.init.values {
-        if !g.static_func[k.function.index()] {
+        if !g.statics.func[k.function.index()] {
             continue;
         }
         if let Some(nk) = map.fluent(k)
-            && g.static_values
+            && g.statics
+                .values
                 .get(&nk)
                 .is_none_or(|n| n.to_bits() != v.to_bits())
         {
-            return Err("a static value was removed or changed".into());
+            return Err(Fallback::StaticValueChanged);
         }
     }
     let old_keys: FxHashSet<GroundFluent> = old_task
         .init
         .values
         .keys()
-        .filter(|k| g.static_func[k.function.index()])
+        .filter(|k| g.statics.func[k.function.index()])
         .filter_map(|k| map.fluent(k))
         .collect();
-    for k in g.static_values.keys() {
+    for k in g.statics.values.keys() {
         let over_old = k.args.iter().all(|o| known[o.index()]);
         if over_old && !old_keys.contains(k) {
-            return Err("a static value was added for known objects".into());
+            return Err(Fallback::StaticValueAdded);
         }
     }
     if any_new
-        && shrinking_quantifier_types(task, &g.static_pred)
+        && shrinking_quantifier_types(task, &g.statics.pred)
             .iter()
             .any(|types| {
                 (0..task.objects.len())
@@ -295,15 +347,21 @@ fn carry_over(
                     .any(|o| task.object_has_type(ObjectId(o as u32), types))
             })
     {
-        return Err("a universally quantified condition ranges over a new object".into());
+        return Err(Fallback::QuantifierOverNewObject);
     }
-    if previous.fluent_keys.iter().any(|k| map.fluent(k).is_none()) {
-        return Err("a numeric fluent of a removed object".into());
+    if previous
+        .fix
+        .fluent_keys
+        .iter()
+        .any(|k| map.fluent(k).is_none())
+    {
+        return Err(Fallback::FluentOfRemovedObject);
     }
 
     // Reached atoms, kept in order so the schemas' join lengths still
     // split old tuples from new ones.
     let mut reached: FxHashSet<GroundAtom> = previous
+        .fix
         .reached
         .iter()
         .filter_map(|a| map.atom(a))
@@ -312,13 +370,13 @@ fn carry_over(
         .init
         .facts
         .iter()
-        .filter(|a| !g.static_pred[a.predicate.index()])
+        .filter(|a| !g.statics.pred[a.predicate.index()])
         .filter_map(|a| map.atom(a))
         .collect();
     stats.over_approximate = map.removed || old_init.iter().any(|a| !task.init.facts.contains(a));
-    let mut by_pred = Vec::with_capacity(previous.by_pred.len());
-    let mut survivors: Vec<Vec<usize>> = Vec::with_capacity(previous.by_pred.len());
-    for (p, tuples) in previous.by_pred.iter().enumerate() {
+    let mut by_pred = Vec::with_capacity(previous.fix.by_pred.len());
+    let mut survivors: Vec<Vec<usize>> = Vec::with_capacity(previous.fix.by_pred.len());
+    for (p, tuples) in previous.fix.by_pred.iter().enumerate() {
         let mut list = Vec::with_capacity(tuples.len());
         let mut prefix = Vec::with_capacity(tuples.len() + 1);
         prefix.push(0);
@@ -328,13 +386,13 @@ fn carry_over(
             }
             prefix.push(list.len());
         }
-        let fresh = g.by_pred.get(p).cloned().unwrap_or_default();
+        let fresh = g.fix.by_pred.get(p).cloned().unwrap_or_default();
         for args in fresh {
             let atom = GroundAtom {
                 predicate: pddl::PredicateId(p as u32),
                 args,
             };
-            let new = if g.static_pred[p] {
+            let new = if g.statics.pred[p] {
                 !old_static.contains(&atom)
             } else {
                 reached.insert(atom.clone())
@@ -346,9 +404,10 @@ fn carry_over(
         by_pred.push(list);
         survivors.push(prefix);
     }
-    g.reached = reached;
-    g.by_pred = by_pred;
-    g.joined = previous
+    g.fix.reached = reached;
+    g.fix.by_pred = by_pred;
+    g.fix.joined = previous
+        .fix
         .joined
         .iter()
         .zip(&task.actions)
@@ -367,39 +426,40 @@ fn carry_over(
     g.object_pass = vec![any_new; task.actions.len()];
 
     // Facts, fluents, bindings and their instantiations.
-    let mut stale = previous.stale_facts;
-    for (a, id) in previous.facts {
+    let mut stale = previous.fix.stale_facts;
+    for (a, id) in previous.fix.facts {
         match map.atom(&a) {
             Some(a) => {
-                g.facts.insert(a, id);
+                g.fix.facts.insert(a, id);
             }
             None => stale += 1,
         }
     }
     if stale > MIN_STALE_COMPACT
-        && stale as f64 > MAX_STALE_SHARE * previous.fact_names.len().max(1) as f64
+        && stale as f64 > MAX_STALE_SHARE * previous.fix.fact_names.len().max(1) as f64
     {
-        return Err("too many facts of removed objects (compacting)".into());
+        return Err(Fallback::TooManyStaleFacts);
     }
-    g.fact_names = previous.fact_names;
-    for (k, id) in previous.fluents {
+    g.fix.fact_names = previous.fix.fact_names;
+    for (k, id) in previous.fix.fluents {
         if let Some(k) = map.fluent(&k) {
-            g.fluents.insert(k, id);
+            g.fix.fluents.insert(k, id);
         }
     }
-    g.fluent_keys = previous
+    g.fix.fluent_keys = previous
+        .fix
         .fluent_keys
         .iter()
         .filter_map(|k| map.fluent(k))
         .collect();
-    g.warnings = previous.warnings;
-    for (ai, args) in previous.order {
+    g.fix.warnings = previous.fix.warnings;
+    for (ai, args) in previous.fix.order {
         if let Some(args) = map.args(&args) {
-            g.seen.insert((ai, args.clone()));
-            g.order.push((ai, args));
+            g.fix.seen.insert((ai, args.clone()));
+            g.fix.order.push((ai, args));
         }
     }
-    for mut i in previous.instances {
+    for mut i in previous.fix.instances {
         let Some(args) = map.args(&i.args) else {
             continue;
         };
@@ -412,15 +472,15 @@ fn carry_over(
                 Miss::Value(k) => map.fluent(k).map(Miss::Value),
             })
             .collect();
-        g.instances.push(i);
+        g.fix.instances.push(i);
     }
-    g.stale_facts = stale;
+    g.fix.stale_facts = stale;
     Ok(())
 }
 
 /// The predicate of each join atom of `a`, in join-atom order.
 fn join_predicates(a: &pddl::Action) -> Vec<usize> {
-    Grounder::join_atoms(a)
+    join_atoms(a)
         .iter()
         .map(|at| at.predicate.index())
         .collect()
@@ -454,7 +514,7 @@ fn negated_static_predicates(task: &Task, static_pred: &[bool]) -> Vec<bool> {
         for c in schema_conditions(a) {
             walk(c, false, &mut out, static_pred);
         }
-        for e in effects(a) {
+        for e in effects_of(a) {
             walk(&e.condition, false, &mut out, static_pred);
         }
     }
@@ -547,7 +607,7 @@ fn requantified_schemas(task: &Task, new_objects: &[bool], removed: bool) -> Vec
         .iter()
         .map(|a| {
             let quantifies = schema_conditions(a).into_iter().any(has_quantifier)
-                || effects(a)
+                || effects_of(a)
                     .iter()
                     .any(|e| !e.forall.is_empty() || has_quantifier(&e.condition));
             if !quantifies {
@@ -577,12 +637,5 @@ fn has_quantifier(c: &pddl::Condition) -> bool {
         C::Imply(x, y) => has_quantifier(x) || has_quantifier(y),
         C::And(ps) | C::Or(ps) => ps.iter().any(has_quantifier),
         C::True | C::Atom(_) | C::Equal(..) | C::Compare(..) => false,
-    }
-}
-
-fn effects(a: &pddl::Action) -> Vec<&pddl::Effect> {
-    match &a.body {
-        pddl::ActionBody::Instant { effects, .. } => effects.iter().collect(),
-        pddl::ActionBody::Durative(d) => d.start_effects.iter().chain(&d.end_effects).collect(),
     }
 }
