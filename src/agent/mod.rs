@@ -950,15 +950,16 @@ impl<'k> Session<'k> {
                 outcome,
                 observations,
             } => {
-                if outcome.starts_with("rejected: interrupted") {
+                if matches!(outcome, StepOutcome::Rejected { reason } if reason.starts_with("interrupted"))
+                {
                     return;
                 }
                 (
                     at.seconds(),
                     EntryKind::Action {
-                        command: command.clone(),
-                        outcome: outcome.clone(),
-                        observations: observations.clone(),
+                        command: command.to_string(),
+                        outcome: outcome.to_string(),
+                        observations: observations.iter().map(ToString::to_string).collect(),
                     },
                 )
             }

@@ -294,7 +294,7 @@ impl Run {
                     return Ok(Next::Replan(reason));
                 }
             }
-            let Some(action) = actions.get(&step.name) else {
+            let Some(action) = step.action.and_then(|id| actions.get(id)) else {
                 return Err(StopCause::UnknownAction(step.name.clone()));
             };
             let command: Command = action.command.clone();
@@ -302,7 +302,7 @@ impl Run {
             self.dispatched += 1;
             self.events.push(Event::Dispatch {
                 at: started,
-                command: command.to_string(),
+                command: command.clone(),
             });
             let result = world.execute(&command);
             // Instructions that arrived while it ran: each replans at its
@@ -344,9 +344,9 @@ impl Run {
             }
             self.events.push(Event::Result {
                 at: result.end,
-                command: command.to_string(),
-                outcome: result.outcome.to_string(),
-                observations: result.observations.iter().map(|o| o.to_string()).collect(),
+                command: command.clone(),
+                outcome: result.outcome.clone(),
+                observations: result.observations.clone(),
             });
             problem.advance_to(result.end.seconds());
             match &result.outcome {
@@ -473,14 +473,12 @@ fn credit_finds(
 /// Validates a round's executed prefix against the task it was made for.
 /// A prefix need not reach the hard goals (the rest of the plan was cut
 /// away), so those are checked only for an uncut plan.
-pub fn validate_round(round: &Round) -> Result<(), String> {
+pub fn validate_round(round: &Round) -> Result<(), planner::Invalid> {
     let mut task = round.replan.grounded.task.clone();
     if round.replan.cut.dropped > 0 || round.replan.cut.sensing.is_some() {
         task.goal = Default::default();
         task.goal_deadlines.clear();
         task.goal_disjunctions.clear();
     }
-    planner::validate(&task, &round.replan.cut.prefix.steps)
-        .map(|_| ())
-        .map_err(|e| e.to_string())
+    planner::validate(&task, &round.replan.cut.prefix.steps).map(|_| ())
 }

@@ -3,7 +3,7 @@
 
 use crate::owq::{Replan, SenseReport};
 use crate::planner::plan::fmt_time;
-use crate::world::Time;
+use crate::world::{Command, Observation, Outcome, Time};
 use std::fmt;
 
 /// Why the executive planned.
@@ -140,18 +140,22 @@ pub enum Event {
         /// World time.
         at: Time,
         /// The command.
-        command: String,
+        #[serde(serialize_with = "as_text")]
+        command: Command,
     },
     /// A command's result.
     Result {
         /// World time at its end.
         at: Time,
         /// The command.
-        command: String,
+        #[serde(serialize_with = "as_text")]
+        command: Command,
         /// How it ended.
-        outcome: String,
+        #[serde(serialize_with = "as_text")]
+        outcome: Outcome,
         /// What was perceived.
-        observations: Vec<String>,
+        #[serde(serialize_with = "all_as_text")]
+        observations: Vec<Observation>,
     },
     /// The problem changed beyond the plan's expectations.
     Update {
@@ -266,6 +270,20 @@ impl fmt::Display for Event {
             Event::Stop { at, cause } => writeln!(f, "[{at}] stop: {cause}"),
         }
     }
+}
+
+/// A value in the timeline's JSON as its text form (`(move cindy r1 h1)`,
+/// `failed: …`), as the text timeline writes it.
+fn as_text<T: fmt::Display, S: serde::Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(value)
+}
+
+/// A list of values in the timeline's JSON, each as its text form.
+fn all_as_text<T: fmt::Display, S: serde::Serializer>(
+    values: &[T],
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.collect_seq(values.iter().map(ToString::to_string))
 }
 
 impl fmt::Display for super::Execution {

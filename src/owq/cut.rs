@@ -23,13 +23,15 @@ pub fn cut_after_sensing(grounded: &Grounded, plan: &Plan) -> Cut {
     let mut steps = plan.steps.clone();
     steps.sort_by(|a, b| a.time.total_cmp(&b.time));
     let closes = |s: &PlanStep| {
-        grounded.actions.get(&s.name).is_some_and(|a| {
-            a.start
-                .add
-                .iter()
-                .chain(&a.end.add)
-                .any(|f| grounded.closures.contains_key(&f.to_string()))
-        })
+        s.action
+            .and_then(|id| grounded.actions.get(id))
+            .is_some_and(|a| {
+                a.start
+                    .add
+                    .iter()
+                    .chain(&a.end.add)
+                    .any(|f| grounded.closures.contains_key(&f.to_string()))
+            })
     };
     let Some(k) = steps.iter().position(closes) else {
         return Cut {

@@ -138,25 +138,30 @@ pub fn from_execution(title: &str, run: &Execution) -> Report {
                     skipped,
                 ));
             }
-            Event::Dispatch { at, command } => dispatched.push((command.clone(), at.seconds())),
+            Event::Dispatch { at, command } => {
+                dispatched.push((command.to_string(), at.seconds()));
+            }
             Event::Result {
                 at,
                 command,
                 outcome,
                 observations,
             } => {
+                let command = command.to_string();
                 let start = dispatched
                     .iter()
-                    .rposition(|(c, _)| c == command)
+                    .rposition(|(c, _)| *c == command)
                     .map(|k| dispatched.remove(k).1)
                     .unwrap_or(at.seconds());
+                let observations: Vec<String> =
+                    observations.iter().map(ToString::to_string).collect();
                 push_action(
                     &mut report,
                     start,
                     at.seconds(),
-                    command,
-                    outcome,
-                    observations,
+                    &command,
+                    &outcome.to_string(),
+                    &observations,
                 );
             }
             Event::Update { at, changes } => {

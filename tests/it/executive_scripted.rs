@@ -177,7 +177,7 @@ fn an_instruction_during_an_action_replans_at_its_time_with_the_action_committed
     assert!(matches!(after[0], Event::Result { .. }), "{run}");
     let first = &round.replan.cut.prefix.steps[0].name;
     assert!(
-        matches!(after[1], Event::Dispatch { command, .. } if command == &format!("({first})")),
+        matches!(after[1], Event::Dispatch { command, .. } if command.to_string() == format!("({first})")),
         "{run}"
     );
     // Times never go backwards in the timeline.
