@@ -11,7 +11,6 @@
 //! layer gives the helpful actions (preferred operators).
 
 use super::state::State;
-use crate::ground::earliest::Ordered;
 use crate::ground::{ActionId, FactId, GroundTask};
 use std::cell::RefCell;
 use std::cmp::Reverse;
@@ -74,6 +73,15 @@ pub(super) fn compressed_ops(task: &GroundTask) -> Vec<RelaxedOp> {
 pub struct Relaxed {
     ops: Vec<RelaxedOp>,
     by_pre: Vec<Vec<u32>>,
+    /// Each operator's cost under [`CostModel::Unit`] and
+    /// [`CostModel::Metric`] (0 for artificial actions).
+    unit_cost: Vec<f64>,
+    metric_cost: Vec<f64>,
+    /// Number of conditions of each operator (copied per call).
+    pre_len: Vec<u32>,
+    /// Buffers of the cost propagation and relaxed-plan extraction, kept
+    /// between calls (they run once per evaluated state).
+    work: RefCell<Work>,
     /// Facts each action's end adds (pending-end achievers).
     end_adds: Vec<Vec<u32>>,
     /// The same actions split at their start and end, for the makespan
@@ -98,7 +106,38 @@ struct Scratch {
     unsat: Vec<u32>,
     ready: Vec<f64>,
     done: Vec<bool>,
-    heap: BinaryHeap<Reverse<(Ordered, u32)>>,
+    is_goal: Vec<bool>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+/// Reused buffers of [`Relaxed::propagate`] and [`Relaxed::extract`]: a
+/// call resets them instead of allocating, so an evaluation allocates
+/// nothing but its result.
+#[derive(Default)]
+struct Work {
+    cost: Vec<f64>,
+    support: Vec<u32>,
+    unsat: Vec<u32>,
+    op_cost: Vec<f64>,
+    done: Vec<bool>,
+    is_goal: Vec<bool>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    marked_op: Vec<bool>,
+    seen: Vec<bool>,
+    counted: Vec<bool>,
+    stack: Vec<u32>,
+}
+
+/// `x` as an integer that orders like [`f64::total_cmp`] (the heaps
+/// compare integers instead of floats); [`from_key`] inverts it exactly.
+fn to_key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 { !b } else { b | 1 << 63 }
+}
+
+/// The inverse of [`to_key`].
+fn from_key(k: u64) -> f64 {
+    f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
 }
 
 /// A relaxed action for the makespan estimate: it may start once its
@@ -166,7 +205,19 @@ impl Relaxed {
                 timed_by_pre[p as usize].push(o as u32);
             }
         }
+        let cost_of = |op: &RelaxedOp, model: CostModel| {
+            let a = task.action(op.action);
+            match model {
+                _ if a.artificial => 0.0,
+                CostModel::Unit => 1.0,
+                CostModel::Metric => a.cost.max(0.0) + 1e-3,
+            }
+        };
         Relaxed {
+            unit_cost: ops.iter().map(|o| cost_of(o, CostModel::Unit)).collect(),
+            metric_cost: ops.iter().map(|o| cost_of(o, CostModel::Metric)).collect(),
+            pre_len: ops.iter().map(|o| o.pre.len() as u32).collect(),
+            work: RefCell::new(Work::default()),
             ops,
             by_pre,
             end_adds,
@@ -205,12 +256,15 @@ impl Relaxed {
             unsat,
             ready,
             done,
+            is_goal,
             heap,
         } = &mut *scratch;
         time.clear();
         time.resize(self.n_facts, f64::INFINITY);
         done.clear();
         done.resize(self.n_facts, false);
+        is_goal.clear();
+        is_goal.resize(self.n_facts, false);
         unsat.clear();
         unsat.extend_from_slice(&self.timed_pre_len);
         ready.clear();
@@ -219,7 +273,7 @@ impl Relaxed {
         let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             if t < time[f as usize] {
                 time[f as usize] = t;
-                heap.push(Reverse((Ordered(t), f)));
+                heap.push(Reverse((to_key(t), f)));
             }
         };
         let fire = |o: usize, at: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
@@ -233,7 +287,9 @@ impl Relaxed {
             }
         };
         let mut goals_left = goal.len();
-        let is_goal = |f: u32| goal.binary_search(&FactId(f)).is_ok();
+        for g in goal {
+            is_goal[g.0 as usize] = true;
+        }
         let mut latest = 0.0f64;
         // The state's facts hold at time 0, before anything the heap can
         // hold: they are settled without going through it (the times, a
@@ -259,7 +315,7 @@ impl Relaxed {
                 next
             } else {
                 match heap.pop() {
-                    Some(Reverse((Ordered(t), f))) => (t, f),
+                    Some(Reverse((t, f))) => (from_key(t), f),
                     None => break,
                 }
             };
@@ -268,7 +324,7 @@ impl Relaxed {
                 continue;
             }
             done[fi] = true;
-            if is_goal(f) {
+            if is_goal[fi] {
                 latest = latest.max(t);
                 goals_left -= 1;
                 if goals_left == 0 {
@@ -311,61 +367,71 @@ impl Relaxed {
         goal: &[FactId],
         model: CostModel,
     ) -> Option<Estimate> {
-        let (cost, support) = self.propagate(task, s, model, Some(goal));
-        if goal.iter().any(|g| !cost[g.0 as usize].is_finite()) {
+        let mut work = self.work.borrow_mut();
+        self.propagate(&mut work, s, model, Some(goal));
+        if goal.iter().any(|g| !work.cost[g.0 as usize].is_finite()) {
             return None;
         }
-        Some(self.extract(task, s, goal, &support, model))
+        Some(self.extract(&mut work, task, s, goal, model))
     }
 
     /// Goal facts that are unreachable from `s` even ignoring deletes.
-    pub fn unreachable(&self, task: &GroundTask, s: &State, goal: &[FactId]) -> Vec<FactId> {
-        let (cost, _) = self.propagate(task, s, CostModel::Unit, None);
+    pub fn unreachable(&self, s: &State, goal: &[FactId]) -> Vec<FactId> {
+        let mut work = self.work.borrow_mut();
+        self.propagate(&mut work, s, CostModel::Unit, None);
         goal.iter()
             .copied()
-            .filter(|g| !cost[g.0 as usize].is_finite())
+            .filter(|g| !work.cost[g.0 as usize].is_finite())
             .collect()
     }
 
     /// Which facts are relaxed-reachable from `s`.
-    pub fn reachable(&self, task: &GroundTask, s: &State) -> Vec<bool> {
-        let (cost, _) = self.propagate(task, s, CostModel::Unit, None);
-        cost.iter().map(|c| c.is_finite()).collect()
+    pub fn reachable(&self, s: &State) -> Vec<bool> {
+        let mut work = self.work.borrow_mut();
+        self.propagate(&mut work, s, CostModel::Unit, None);
+        work.cost.iter().map(|c| c.is_finite()).collect()
     }
 
-    fn op_cost(&self, task: &GroundTask, o: usize, model: CostModel) -> f64 {
-        let a = task.action(self.ops[o].action);
-        if a.artificial {
-            return 0.0;
-        }
-        match model {
-            CostModel::Unit => 1.0,
-            CostModel::Metric => a.cost.max(0.0) + 1e-3,
-        }
-    }
-
-    fn propagate(
-        &self,
-        task: &GroundTask,
-        s: &State,
-        model: CostModel,
-        goal: Option<&[FactId]>,
-    ) -> (Vec<f64>, Vec<u32>) {
-        let mut cost = vec![f64::INFINITY; self.n_facts];
-        let mut support = vec![NO_SUPPORT; self.n_facts];
-        let mut unsat: Vec<u32> = self.ops.iter().map(|o| o.pre.len() as u32).collect();
-        let mut op_cost = vec![0.0f64; self.ops.len()];
-        let mut heap = BinaryHeap::new();
+    /// Additive cost propagation (h_add) from `s` into `work.cost` and
+    /// `work.support`, best first; with `goal`, it stops once every goal
+    /// fact is settled. Equal costs settle in fact order, so ties between
+    /// supporters go to the first one fired.
+    fn propagate(&self, work: &mut Work, s: &State, model: CostModel, goal: Option<&[FactId]>) {
+        let op_cost_of = match model {
+            CostModel::Unit => &self.unit_cost,
+            CostModel::Metric => &self.metric_cost,
+        };
+        let Work {
+            cost,
+            support,
+            unsat,
+            op_cost,
+            done,
+            is_goal,
+            heap,
+            ..
+        } = work;
+        cost.clear();
+        cost.resize(self.n_facts, f64::INFINITY);
+        support.clear();
+        support.resize(self.n_facts, NO_SUPPORT);
+        unsat.clear();
+        unsat.extend_from_slice(&self.pre_len);
+        op_cost.clear();
+        op_cost.resize(self.ops.len(), 0.0);
+        done.clear();
+        done.resize(self.n_facts, false);
+        heap.clear();
         for f in s.facts.iter() {
             cost[f.0 as usize] = 0.0;
-            heap.push(Reverse((Ordered(0.0), f.0)));
+            heap.push(Reverse((to_key(0.0), f.0)));
         }
         for r in &s.running {
             for &f in &self.end_adds[r.action.0 as usize] {
                 if cost[f as usize] > 0.0 {
                     cost[f as usize] = 0.0;
                     support[f as usize] = PENDING;
-                    heap.push(Reverse((Ordered(0.0), f)));
+                    heap.push(Reverse((to_key(0.0), f)));
                 }
             }
         }
@@ -374,31 +440,36 @@ impl Relaxed {
                     cost: &mut Vec<f64>,
                     support: &mut Vec<u32>,
                     heap: &mut BinaryHeap<_>| {
-            let total = c + self.op_cost(task, o, model);
+            let total = c + op_cost_of[o];
             for &f in &self.ops[o].add {
                 if total < cost[f as usize] {
                     cost[f as usize] = total;
                     support[f as usize] = o as u32;
-                    heap.push(Reverse((Ordered(total), f)));
+                    heap.push(Reverse((to_key(total), f)));
                 }
             }
         };
         for o in 0..self.ops.len() {
             if self.ops[o].pre.is_empty() {
-                fire(o, 0.0, &mut cost, &mut support, &mut heap);
+                fire(o, 0.0, cost, support, heap);
             }
         }
+        is_goal.clear();
+        is_goal.resize(self.n_facts, false);
         let mut goals_left = goal.map(|g| g.iter().filter(|f| cost[f.0 as usize] != 0.0).count());
-        let mut done = vec![false; self.n_facts];
-        while let Some(Reverse((Ordered(c), f))) = heap.pop() {
+        for g in goal.unwrap_or_default() {
+            is_goal[g.0 as usize] = true;
+        }
+        while let Some(Reverse((key, f))) = heap.pop() {
+            let c = from_key(key);
             let fi = f as usize;
             if done[fi] || c > cost[fi] {
                 continue;
             }
             done[fi] = true;
-            if let (Some(left), Some(g)) = (goals_left.as_mut(), goal)
+            if let Some(left) = goals_left.as_mut()
                 && c > 0.0
-                && g.contains(&FactId(f))
+                && is_goal[fi]
             {
                 *left -= 1;
                 if *left == 0 {
@@ -411,26 +482,40 @@ impl Relaxed {
                 unsat[o] -= 1;
                 if unsat[o] == 0 {
                     let base = op_cost[o];
-                    fire(o, base, &mut cost, &mut support, &mut heap);
+                    fire(o, base, cost, support, heap);
                 }
             }
         }
-        (cost, support)
     }
 
+    /// The relaxed plan of the best supporters in `work` (after
+    /// [`Relaxed::propagate`]): its actions counted once each, and those
+    /// applicable in `s` as helpful actions.
     fn extract(
         &self,
+        work: &mut Work,
         task: &GroundTask,
         s: &State,
         goal: &[FactId],
-        support: &[u32],
         model: CostModel,
     ) -> Estimate {
-        let mut marked_op = vec![false; self.ops.len()];
-        let mut seen = vec![false; self.n_facts];
-        let mut stack: Vec<u32> = goal.iter().map(|g| g.0).collect();
+        let Work {
+            support,
+            marked_op,
+            seen,
+            counted,
+            stack,
+            ..
+        } = work;
+        marked_op.clear();
+        marked_op.resize(self.ops.len(), false);
+        seen.clear();
+        seen.resize(self.n_facts, false);
+        counted.clear();
+        counted.resize(task.actions.len(), false);
+        stack.clear();
+        stack.extend(goal.iter().map(|g| g.0));
         let mut est = Estimate::default();
-        let mut counted_action = std::collections::HashSet::new();
         while let Some(f) = stack.pop() {
             let fi = f as usize;
             if seen[fi] || s.facts.contains(FactId(f)) {
@@ -447,15 +532,11 @@ impl Relaxed {
                     }
                     marked_op[o] = true;
                     let op = &self.ops[o];
-                    if counted_action.insert(op.action) {
+                    let action = &mut counted[op.action.0 as usize];
+                    if !*action {
+                        *action = true;
                         est.value += match model {
-                            CostModel::Unit => {
-                                if task.action(op.action).artificial {
-                                    0.0
-                                } else {
-                                    1.0
-                                }
-                            }
+                            CostModel::Unit => self.unit_cost[o],
                             CostModel::Metric => task.action(op.action).cost.max(0.0),
                         };
                     }
@@ -471,7 +552,6 @@ impl Relaxed {
         est
     }
 }
-
 /// Each action's duration when its bounds read no fluent that a numeric
 /// effect changes (then it is the same in every state), else `None`.
 fn fixed_durations(task: &GroundTask) -> Vec<Option<f64>> {

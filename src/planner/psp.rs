@@ -92,7 +92,7 @@ fn relaxed_cost(task: &GroundTask, relaxed: &Relaxed, init: &State, soft: &[usiz
 /// Chooses the soft goals to pursue from the initial state.
 pub fn select(task: &GroundTask, relaxed: &Relaxed, init: &State) -> Selection {
     let mut sel = Selection::default();
-    let reachable = relaxed.reachable(task, init);
+    let reachable = relaxed.reachable(init);
     let mut candidates = Vec::new();
     let earliest = task
         .soft_goals
