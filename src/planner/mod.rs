@@ -143,6 +143,11 @@ struct Driver<'t> {
     improvements: Vec<FoundPlan>,
     /// The task's landmarks, generated when a search first asks for them.
     landmarks: Option<std::rc::Rc<landmarks::LandmarkGraph>>,
+    /// When every search stops, whatever its share of the time (the
+    /// polish's time budget, [`polish_time`]); the shares are still taken
+    /// of the whole time left, so a node-bounded polish is not changed by
+    /// it until it binds.
+    stop_searches_at: Option<Instant>,
 }
 
 /// The state space one search of the driver explores.
@@ -308,6 +313,13 @@ impl Driver<'_> {
             nodes,
             guidance,
             landmarks: landmarks.as_deref(),
+        };
+        let query = search::Query {
+            deadline: match (query.deadline, self.stop_searches_at) {
+                (Some(d), Some(s)) => Some(d.min(s)),
+                (d, s) => d.or(s),
+            },
+            ..query
         };
         let mut stats = SearchStats::default();
         let (found, stop) = search::search(&self.dynamics, &self.relaxed, &query, &mut stats);
@@ -477,11 +489,12 @@ pub fn plan_with(
         best: None,
         improvements: Vec::new(),
         landmarks: None,
+        stop_searches_at: None,
     };
     let init = driver.dynamics.initial();
     let mut hard: Vec<_> = task.goal.pos.clone();
     hard.extend(task.goal_deadlines.iter().map(|d| d.fact));
-    let unreachable = driver.relaxed.unreachable(task, &init, &hard);
+    let unreachable = driver.relaxed.unreachable(&init, &hard);
     let outcome = |driver: Driver<'_>, stop, reasons, skipped| PlanOutcome {
         best: driver.best,
         improvements: driver.improvements,
@@ -586,9 +599,24 @@ fn polish(driver: &mut Driver<'_>, goal: &Condition, on_improve: &mut dyn FnMut(
     let spent = driver.stats.expanded;
     let cap = spent.saturating_add(polish_budget(spent));
     driver.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
+    driver.stop_searches_at = Some(Instant::now() + polish_time(driver.started.elapsed()));
     improve(driver, goal, true, on_improve);
     driver.limits.nodes = saved;
+    driver.stop_searches_at = None;
 }
+
+/// The polish's time budget after a first plan that took `first`: as long
+/// again, at least [`POLISH_MIN_TIME`]. On large tasks an expansion costs
+/// far more than on small ones, so the node budget alone let the polish
+/// take several times the first search's time; on small tasks the node
+/// budget ends it long before the floor (so their plans do not depend on
+/// the machine's load).
+pub fn polish_time(first: Duration) -> Duration {
+    first.max(POLISH_MIN_TIME)
+}
+
+/// See [`polish_time`].
+pub const POLISH_MIN_TIME: Duration = Duration::from_millis(500);
 
 /// Whether the best plan's makespan is within [`POLISH_MIN_GAIN`] of the
 /// temporal relaxed lower bound from the initial state (when durations
