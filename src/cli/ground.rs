@@ -73,6 +73,23 @@ pub fn load_and_ground_with(
     format: Format,
     options: &GroundOptions,
 ) -> Result<Loaded, u8> {
+    ground_loaded(load_task(domain, problem, format)?, format, options)
+}
+
+/// A lowered (not yet ground) task, with its sources and the front end's
+/// errors that did not stop lowering.
+pub struct LoadedTask {
+    /// The texts read (for rendering diagnostics).
+    pub sources: Sources,
+    /// The typed task.
+    pub task: crate::pddl::Task,
+    /// The front end's errors; its warnings are `cindy check`'s business.
+    pub errors: Vec<Diagnostic>,
+}
+
+/// Reads and lowers DOMAIN and PROBLEM once, printing the diagnostics when
+/// they do not lower. `Err` carries the exit status.
+pub fn load_task(domain: &Path, problem: &Path, format: Format) -> Result<LoadedTask, u8> {
     let mut sources = Sources::new();
     let d = read_source(&mut sources, domain)?;
     let p = read_source(&mut sources, problem)?;
@@ -86,8 +103,27 @@ pub fn load_and_ground_with(
         print_diagnostics(&diagnostics, &sources, format);
         return Err(EXIT_ERRORS);
     };
-    // Warnings of the front end are `cindy check`'s business; keep errors.
     diagnostics.retain(Diagnostic::is_error);
+    Ok(LoadedTask {
+        sources,
+        task,
+        errors: diagnostics,
+    })
+}
+
+/// Grounds a loaded task with the grounder's `options`, printing the
+/// front end's errors and the grounder's warnings (human output) or the
+/// refusal.
+pub fn ground_loaded(
+    loaded: LoadedTask,
+    format: Format,
+    options: &GroundOptions,
+) -> Result<Loaded, u8> {
+    let LoadedTask {
+        sources,
+        task,
+        errors: mut diagnostics,
+    } = loaded;
     match ground(&task, options) {
         Ok((ground_task, stats, warnings)) => {
             diagnostics.extend(warnings);
