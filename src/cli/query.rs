@@ -101,7 +101,7 @@ pub fn load_and_parse(args: &EngineArgs, pattern: &str) -> Result<(Loaded, Pat, 
             let width = pattern[at..].chars().next().map_or(0, char::len_utf8);
             let span = Span::new(pattern_id, at, at + width);
             diagnostics.push(
-                Diagnostic::error("E0420", "the pattern is not a term")
+                Diagnostic::error(crate::logic::codes::PATTERN_NOT_TERM, "the pattern is not a term")
                     .with_primary(span, e.message)
                     .with_help("write a term in KB syntax, e.g. 'itk(self, G)'; capitalised names are variables"),
             );

@@ -96,7 +96,7 @@ impl LimitError {
     /// The error as a diagnostic (code `E0410`), pointing at the rule.
     pub fn to_diagnostic(&self) -> Diagnostic {
         let mut d = Diagnostic::error(
-            "E0410",
+            super::codes::LIMIT,
             match &self.rule {
                 Some(rule) => format!(
                     "rule `{rule}` grew without bound: {} limit of {} exceeded",

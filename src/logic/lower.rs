@@ -56,7 +56,7 @@ pub fn lower_conf(c: Option<&ast::Confidence>) -> Result<Conf, Diagnostic> {
     };
     Conf::interval(c.lo, c.hi).ok_or_else(|| {
         Diagnostic::error(
-            "E0403",
+            super::codes::BAD_CONFIDENCE,
             format!(
                 "confidence [{}, {}] is not an interval inside [0, 1]",
                 c.lo, c.hi
@@ -78,7 +78,7 @@ pub fn lower_fact(
     match pat {
         Pat::Const(t) => Ok((t, conf, Origin::Source { span: fact.span })),
         _ => Err(Diagnostic::error(
-            "E0404",
+            super::codes::FACT_NOT_GROUND,
             format!("the fact `{}` is not ground", fact.atom.predicate.name),
         )
         .with_primary(fact.atom.span, "contains a variable, `_` or arithmetic")
@@ -104,7 +104,7 @@ fn atom(b: &mut RuleBuilder<'_>, a: &ast::Atom) -> Result<Pat, Diagnostic> {
             && !is_ground_number(t)
         {
             return Err(Diagnostic::error(
-                "E0405",
+                super::codes::ARITHMETIC_IN_ATOM,
                 format!("arithmetic inside the atom `{}`", a.predicate.name),
             )
             .with_primary(t.span, "computed here")
@@ -148,13 +148,14 @@ fn lower_rule(
             }
             Literal::Variable(t) => match &t.kind {
                 TermKind::Variable(v) => Ok(BodyLit::Holds(b.var_id(v))),
-                _ => Err(
-                    Diagnostic::error("E0406", "this literal is not an atom or a variable")
-                        .with_primary(
-                            t.span,
-                            "expected `name(args)` or a variable bound to an atom",
-                        ),
-                ),
+                _ => Err(Diagnostic::error(
+                    super::codes::BAD_LITERAL,
+                    "this literal is not an atom or a variable",
+                )
+                .with_primary(
+                    t.span,
+                    "expected `name(args)` or a variable bound to an atom",
+                )),
             },
         };
         match lowered {

@@ -40,6 +40,7 @@
 //!   [`TermStore::compare`].
 
 pub mod builtins;
+pub mod codes;
 pub mod compile;
 pub mod conf;
 pub mod db;
@@ -49,6 +50,7 @@ pub mod explain;
 pub mod limits;
 pub mod lower;
 pub mod program;
+pub mod strata;
 pub mod term;
 pub mod text;
 
