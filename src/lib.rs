@@ -15,6 +15,7 @@
 
 pub mod agent;
 pub mod cli;
+pub mod codes;
 pub mod diag;
 pub mod dialogue;
 pub mod executive;

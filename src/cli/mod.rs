@@ -8,6 +8,7 @@ mod check;
 mod check_kinds;
 mod dialogue;
 mod execute;
+mod explain;
 mod fmt;
 mod fs;
 mod ground;
@@ -88,6 +89,8 @@ enum Command {
     Test(test::Args),
     /// Talk to the robot live in a scenario's world while simulated time passes.
     Chat(chat::Args),
+    /// Explain a diagnostic code (`cindy explain E0101`; `--list` prints every code).
+    Explain(explain::Args),
     /// Serve the Language Server Protocol over stdio for .kb, .pddl, .map and .scenario files.
     Lsp(lsp::Args),
 }
@@ -122,6 +125,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Test(args) => test::run(args),
         Command::Chat(args) => chat::run(args),
+        Command::Explain(args) => explain::run(args),
         Command::Lsp(args) => lsp::run(args),
     };
     ExitCode::from(status)
