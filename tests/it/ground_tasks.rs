@@ -79,17 +79,8 @@ fn the_json_dump_names_every_part() {
     assert_eq!(json["actions"][0]["duration"]["min"], "5");
 }
 
-fn ipc(track: &str, domain: &str, problem: &str) -> GroundStats {
-    let dir = [
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/ipc"),
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/benchmarks/ipc"),
-        PathBuf::from("/work/shared/benchmarks/ipc"),
-    ]
-    .into_iter()
-    .find(|p| p.is_dir())
-    .expect("IPC benchmarks")
-    .join(track)
-    .join(domain);
+fn ipc(root: &Path, track: &str, domain: &str, problem: &str) -> GroundStats {
+    let dir = root.join(track).join(domain);
     load(
         &dir.join("domain.pddl"),
         &dir.join(format!("{problem}.pddl")),
@@ -99,6 +90,9 @@ fn ipc(track: &str, domain: &str, problem: &str) -> GroundStats {
 
 #[test]
 fn ground_counts_on_small_ipc_problems() {
+    let Some(root) = crate::common::ipc_benchmarks("ground_counts_on_small_ipc_problems") else {
+        return;
+    };
     let mut text = String::new();
     for (track, domain, problem) in [
         ("classical", "blocksworld-2000", "p01"),
@@ -111,7 +105,7 @@ fn ground_counts_on_small_ipc_problems() {
     ] {
         text.push_str(&format!(
             "== {domain} {problem}\n{}",
-            counts(&ipc(track, domain, problem))
+            counts(&ipc(&root, track, domain, problem))
         ));
     }
     insta::assert_snapshot!("ipc_counts", text);
@@ -123,14 +117,9 @@ fn ground_counts_on_small_ipc_problems() {
 /// skips the mutex analysis (beyond `mutex_max_facts`).
 #[test]
 fn every_ipc_problem_grounds() {
-    let root = [
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/ipc"),
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/benchmarks/ipc"),
-        PathBuf::from("/work/shared/benchmarks/ipc"),
-    ]
-    .into_iter()
-    .find(|p| p.is_dir())
-    .expect("IPC benchmarks");
+    let Some(root) = crate::common::ipc_benchmarks("every_ipc_problem_grounds") else {
+        return;
+    };
     let mut problems = Vec::new();
     for track in ["classical", "softgoals", "temporal"] {
         let mut domains: Vec<PathBuf> = std::fs::read_dir(root.join(track))

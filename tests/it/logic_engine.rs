@@ -96,7 +96,9 @@ fn the_papers_rules_derive_deference_and_helping() {
         e.store_mut(),
         "want(cmdrX, bel(self, goal(cmdrZ, have(cmdrZ, medkit), high)))",
     );
-    let delta = e.assert(want, Conf::ONE, "utterance 1").unwrap_or_default();
+    let delta = e
+        .assert(want, Conf::ONE, "utterance 1")
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(delta.show(e.store()), @r"
     + bel(self, goal(cmdrZ, have(cmdrZ, medkit), high)) [1]
     + goal(cmdrZ, have(cmdrZ, medkit), high) [1]
@@ -109,14 +111,18 @@ fn the_papers_rules_derive_deference_and_helping() {
         e.store_mut(),
         "want(cmdrZ, bel(self, goal(self, have(cmdrZ, medkit), high)))",
     );
-    let delta = e.assert(own, Conf::ONE, "utterance 2").unwrap_or_default();
+    let delta = e
+        .assert(own, Conf::ONE, "utterance 2")
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(delta.show(e.store()), @r"
     + bel(self, goal(self, have(cmdrZ, medkit), high)) [1]
     + goal(self, have(cmdrZ, medkit), high) [1]
     + itk(self, goal(self, deliver(self, cmdrZ, medkit), high)) [0.8]
     + want(cmdrZ, bel(self, goal(self, have(cmdrZ, medkit), high))) [1]
     ");
-    let delta = e.retract(own).unwrap_or_default();
+    let delta = e
+        .retract(own)
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(delta.show(e.store()), @r"
     - bel(self, goal(self, have(cmdrZ, medkit), high)) [1]
     - goal(self, have(cmdrZ, medkit), high) [1]
@@ -142,7 +148,9 @@ fn transitive_closure_grows_and_shrinks_exactly() {
     };
     assert_eq!(pa(&e), 6);
     let bc = ground(e.store_mut(), "edge(b, c)");
-    let d = e.retract(bc).unwrap_or_default();
+    let d = e
+        .retract(bc)
+        .expect("the update stays within the engine's limits");
     // a->c survives through edge(a, c); b loses c and d.
     insta::assert_snapshot!(d.show(e.store()), @r"
     - edge(b, c) [1]
@@ -150,7 +158,9 @@ fn transitive_closure_grows_and_shrinks_exactly() {
     - path(b, d) [1]
     ");
     let da = ground(e.store_mut(), "edge(d, a)");
-    let d = e.assert(da, Conf::ONE, "").unwrap_or_default();
+    let d = e
+        .assert(da, Conf::ONE, "")
+        .expect("the update stays within the engine's limits");
     assert_eq!(d.added.len(), 1 + 8, "{}", d.show(e.store()));
     insta::assert_snapshot!("transitive_closure_dump", e.dump());
 }
@@ -176,14 +186,18 @@ fn negation_is_stratified_and_maintained() {
     assert!(facts_text(&e).contains("apart(b, a)"));
     assert!(!facts_text(&e).contains("apart(a, b)"));
     let ab = ground(e.store_mut(), "edge(a, b)");
-    let d = e.retract(ab).unwrap_or_default();
+    let d = e
+        .retract(ab)
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(d.show(e.store()), @r"
     + apart(a, b) [1]
     - edge(a, b) [1]
     - reach(a, b) [1]
     ");
     let ba = ground(e.store_mut(), "edge(b, a)");
-    let d = e.assert(ba, Conf::ONE, "").unwrap_or_default();
+    let d = e
+        .assert(ba, Conf::ONE, "")
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(d.show(e.store()), @r"
     + edge(b, a) [1]
     + reach(b, a) [1]
@@ -208,7 +222,7 @@ fn a_negative_cycle_is_reported_with_the_rule() {
     ];
     let err = Engine::new(store, &Program { rules }, Config::default()).err();
     let messages: Vec<String> = err
-        .unwrap_or_default()
+        .expect("the program is refused")
         .into_iter()
         .map(|d| d.message)
         .collect();
@@ -230,7 +244,7 @@ fn unsafe_rules_are_rejected_with_the_variable() {
             .build(),
     ];
     let err = Engine::new(store, &Program { rules }, Config::default()).err();
-    let d = err.unwrap_or_default();
+    let d = err.expect("the program is refused");
     assert_eq!(d.len(), 1);
     assert!(d[0].message.contains("variable `Y`"), "{}", d[0].message);
 }
@@ -264,11 +278,14 @@ fn confidences_multiply_along_and_max_across_derivations() {
     let b = ground(e.store_mut(), "b(k)");
     let c = ground(e.store_mut(), "c(k)");
     e.assert(b, Conf::interval(0.8, 1.0).unwrap_or(Conf::ONE), "")
-        .unwrap_or_default();
+        .expect("the update stays within the engine's limits");
     assert_eq!(e.conf(c).map(|c| c.to_string()), Some("[0.4, 0.5]".into()));
-    e.assert(a, Conf::point(0.8), "").unwrap_or_default();
+    e.assert(a, Conf::point(0.8), "")
+        .expect("the update stays within the engine's limits");
     assert_eq!(e.conf(c).map(|c| c.to_string()), Some("[0.72]".into()));
-    let d = e.retract(a).unwrap_or_default();
+    let d = e
+        .retract(a)
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(d.show(e.store()), @r"
     - a(k) [0.8]
     ~ c(k) [0.72] -> [0.4, 0.5]
@@ -366,12 +383,16 @@ fn variable_literals_and_term_inspection() {
     );
     assert!(!facts_text(&e).contains("known"));
     let at = ground(e.store_mut(), "at(medkit, room1)");
-    let d = e.assert(at, Conf::ONE, "yes").unwrap_or_default();
+    let d = e
+        .assert(at, Conf::ONE, "yes")
+        .expect("the update stays within the engine's limits");
     insta::assert_snapshot!(d.show(e.store()), @r"
     + at(medkit, room1) [1]
     + known(at(medkit, room1)) [1]
     + shape(at, 2, medkit) [1]
     ");
-    let d = e.update(vec![Change::Retract(at)]).unwrap_or_default();
+    let d = e
+        .update(vec![Change::Retract(at)])
+        .expect("the update stays within the engine's limits");
     assert_eq!(d.removed.len(), 3);
 }

@@ -5,21 +5,6 @@ use cindy::diag::render;
 use cindy::source::Sources;
 use std::path::{Path, PathBuf};
 
-fn benchmark_root() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let candidates = [
-        std::env::var_os("CINDY_IPC_DIR").map(PathBuf::from),
-        Some(manifest.join("../shared/benchmarks/ipc")),
-        Some(manifest.join("../../shared/benchmarks/ipc")),
-        Some(PathBuf::from("/work/shared/benchmarks/ipc")),
-    ];
-    candidates
-        .into_iter()
-        .flatten()
-        .find(|p| p.is_dir())
-        .expect("the IPC benchmarks are missing: set CINDY_IPC_DIR to shared/benchmarks/ipc")
-}
-
 /// (domain, problem) pairs: `pNN.pddl` goes with `domain-pNN.pddl` when
 /// that exists, else with `domain.pddl`.
 fn pairs(root: &Path) -> Vec<(PathBuf, PathBuf)> {
@@ -61,7 +46,10 @@ fn pairs(root: &Path) -> Vec<(PathBuf, PathBuf)> {
 
 #[test]
 fn every_ipc_benchmark_loads_without_errors() {
-    let root = benchmark_root();
+    let Some(root) = crate::common::ipc_benchmarks("every_ipc_benchmark_loads_without_errors")
+    else {
+        return;
+    };
     let pairs = pairs(&root);
     assert!(
         pairs.len() >= 300,
@@ -103,7 +91,11 @@ fn every_ipc_benchmark_loads_without_errors() {
 #[test]
 fn every_file_round_trips_through_the_ast_printer() {
     use cindy::syntax::pddl::{ParseLimits, parse};
-    let root = benchmark_root();
+    let Some(root) =
+        crate::common::ipc_benchmarks("every_file_round_trips_through_the_ast_printer")
+    else {
+        return;
+    };
     let mut files: Vec<PathBuf> = pairs(&root).into_iter().flat_map(|(d, p)| [d, p]).collect();
     let usar = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar");
     files.push(usar.join("domain.pddl"));

@@ -27,7 +27,9 @@ fn corpus() -> Vec<(String, String)> {
             out.push((d, q));
         }
     }
-    let ipc = Path::new("/work/shared/benchmarks/ipc");
+    // Without the shared benchmarks the seeds are the USAR files alone.
+    let ipc = crate::common::ipc_benchmarks("the IPC seeds of the PDDL property tests")
+        .unwrap_or_default();
     for dir in [
         "temporal/tms-2011",
         "softgoals/tpp-simplepref-2006",

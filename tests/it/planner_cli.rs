@@ -78,15 +78,9 @@ fn plan_json_has_the_outcome() {
 
 #[test]
 fn validate_reads_bare_sequential_plans() {
-    let ipc = [
-        "../shared/benchmarks/ipc",
-        "../../shared/benchmarks/ipc",
-        "/work/shared/benchmarks/ipc",
-    ]
-    .iter()
-    .map(|p| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(p))
-    .find(|p| p.is_dir())
-    .expect("IPC benchmarks");
+    let Some(ipc) = crate::common::ipc_benchmarks("validate_reads_bare_sequential_plans") else {
+        return;
+    };
     let dir = ipc.join("classical/gripper-1998");
     let plan = std::env::temp_dir().join(format!("cindy-bare-plan-{}", std::process::id()));
     std::fs::write(
@@ -129,15 +123,15 @@ fn plan_warns_that_hard_constraints_are_checked_not_enforced() {
 }
 
 /// `cindy plan` polishes its first plan unless `--no-polish`: on
-/// driverlog-time p03 the polished plan is shorter (173 against 202 on the
-/// 2026-12-21 build) and both validate.
+/// driverlog-time p03 the polished plan is shorter and both validate.
 #[test]
 fn plan_polishes_by_default_and_no_polish_turns_it_off() {
-    let dir = ["../shared/benchmarks/ipc", "/work/shared/benchmarks/ipc"]
-        .iter()
-        .map(|d| PathBuf::from(d).join("temporal/driverlog-time-2002"))
-        .find(|d| d.exists())
-        .expect("the IPC benchmarks");
+    let Some(ipc) =
+        crate::common::ipc_benchmarks("plan_polishes_by_default_and_no_polish_turns_it_off")
+    else {
+        return;
+    };
+    let dir = ipc.join("temporal/driverlog-time-2002");
     let (d, p) = (dir.join("domain.pddl"), dir.join("p03.pddl"));
     let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
     let makespan = |extra: &[&str]| {

@@ -9,20 +9,6 @@ use cindy::planner::{self, Limits, PlanConfig};
 use cindy::source::Sources;
 use std::path::{Path, PathBuf};
 
-fn ipc_dir() -> PathBuf {
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    [
-        std::env::var_os("CINDY_IPC_DIR").map(PathBuf::from),
-        Some(manifest.join("../shared/benchmarks/ipc")),
-        Some(manifest.join("../../shared/benchmarks/ipc")),
-        Some(PathBuf::from("/work/shared/benchmarks/ipc")),
-    ]
-    .into_iter()
-    .flatten()
-    .find(|p| p.is_dir())
-    .expect("the IPC benchmarks are missing: set CINDY_IPC_DIR to shared/benchmarks/ipc")
-}
-
 fn load(domain: &Path, problem: &Path) -> GroundTask {
     let mut sources = Sources::new();
     let dt = std::fs::read_to_string(domain).expect("domain file");
@@ -85,8 +71,8 @@ fn outcome(task: &GroundTask, anytime: bool) -> String {
 
 /// An IPC problem's ground task, with its own domain file where the
 /// benchmark has one (`domain-p01.pddl`).
-fn ipc_task(track: &str, domain: &str, problem: &str) -> GroundTask {
-    let dir = ipc_dir().join(track).join(domain);
+fn ipc_task(root: &Path, track: &str, domain: &str, problem: &str) -> GroundTask {
+    let dir = root.join(track).join(domain);
     let own = dir.join(format!("domain-{problem}.pddl"));
     let d = if own.exists() {
         own
@@ -94,10 +80,6 @@ fn ipc_task(track: &str, domain: &str, problem: &str) -> GroundTask {
         dir.join("domain.pddl")
     };
     load(&d, &dir.join(format!("{problem}.pddl")))
-}
-
-fn ipc(track: &str, domain: &str, problem: &str) -> String {
-    outcome(&ipc_task(track, domain, problem), false)
 }
 
 fn usar(problem: &str, anytime: bool) -> String {
@@ -118,56 +100,82 @@ macro_rules! snap {
     };
 }
 
-snap!(
+/// A snapshot of an IPC problem's plan; skipped without the benchmarks.
+macro_rules! snap_ipc {
+    ($name:ident, $track:expr, $domain:expr, $problem:expr) => {
+        #[test]
+        fn $name() {
+            let Some(root) = crate::common::ipc_benchmarks(stringify!($name)) else {
+                return;
+            };
+            let task = ipc_task(&root, $track, $domain, $problem);
+            insta::assert_snapshot!(stringify!($name), outcome(&task, false));
+        }
+    };
+}
+
+snap_ipc!(
     matchcellar_p01_required_concurrency,
-    ipc("temporal", "matchcellar-2011", "p01")
+    "temporal",
+    "matchcellar-2011",
+    "p01"
 );
-snap!(
+snap_ipc!(
     turnandopen_p01_required_concurrency,
-    ipc("temporal", "turnandopen-2011", "p01")
+    "temporal",
+    "turnandopen-2011",
+    "p01"
 );
-snap!(
+snap_ipc!(
     driverlog_simpletime_p01,
-    ipc("temporal", "driverlog-simpletime-2002", "p01")
+    "temporal",
+    "driverlog-simpletime-2002",
+    "p01"
 );
-snap!(
+snap_ipc!(
     zenotravel_time_p01_numeric,
-    ipc("temporal", "zenotravel-time-2002", "p01")
+    "temporal",
+    "zenotravel-time-2002",
+    "p01"
 );
-snap!(
-    crewplanning_p01,
-    ipc("temporal", "crewplanning-2008", "p01")
-);
-snap!(
+snap_ipc!(crewplanning_p01, "temporal", "crewplanning-2008", "p01");
+snap_ipc!(
     elevators_p01_static_durations,
-    ipc("temporal", "elevators-2008", "p01")
+    "temporal",
+    "elevators-2008",
+    "p01"
 );
-snap!(
+snap_ipc!(
     elevators_netbenefit_p01,
-    ipc("softgoals", "elevators-netbenefit-2008", "p01")
+    "softgoals",
+    "elevators-netbenefit-2008",
+    "p01"
 );
-snap!(
+snap_ipc!(
     transport_netbenefit_p01_numeric,
-    ipc("softgoals", "transport-netbenefit-2008", "p01")
+    "softgoals",
+    "transport-netbenefit-2008",
+    "p01"
 );
-snap!(
+snap_ipc!(
     rovers_simplepref_p01,
-    ipc("softgoals", "rovers-simplepref-2006", "p01")
+    "softgoals",
+    "rovers-simplepref-2006",
+    "p01"
 );
-snap!(
-    gripper_p01_classical,
-    ipc("classical", "gripper-1998", "p01")
-);
+snap_ipc!(gripper_p01_classical, "classical", "gripper-1998", "p01");
 snap!(usar_deliver, usar("deliver", true));
 snap!(usar_deadline, usar("deadline", true));
 snap!(usar_unprofitable, usar("unprofitable", true));
 snap!(usar_unreachable, usar("unreachable", false));
-snap!(
+snap_ipc!(
     // A plateau with eight players: found once the stalled search draws
     // from its type-based queue (it was not found in 500,000 expansions
     // by the ordered lists alone).
     sokoban_p05_plateau,
-    ipc("temporal", "sokoban-2008", "p05")
+    "temporal",
+    "sokoban-2008",
+    "p05"
 );
 
 /// Plans `task` clock-free with or without the polish; the plan must
@@ -193,7 +201,12 @@ fn plan_polished(task: &GroundTask, polish: bool) -> (f64, u64) {
 /// as short.
 #[test]
 fn polish_keeps_the_first_plan_or_a_shorter_valid_one() {
-    let dir = ipc_dir().join("temporal/parcprinter-2008");
+    let Some(root) =
+        crate::common::ipc_benchmarks("polish_keeps_the_first_plan_or_a_shorter_valid_one")
+    else {
+        return;
+    };
+    let dir = root.join("temporal/parcprinter-2008");
     let task = load(&dir.join("domain.pddl"), &dir.join("p01.pddl"));
     let (first, first_nodes) = plan_polished(&task, false);
     let (polished, polished_nodes) = plan_polished(&task, true);
@@ -232,6 +245,11 @@ fn sequential(plan: &planner::Plan) -> planner::Plan {
 /// sequential versions (checked to be valid first; at least some are).
 #[test]
 fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
+    let Some(root) = crate::common::ipc_benchmarks(
+        "compression_lookup_gives_the_plans_of_validating_every_candidate",
+    ) else {
+        return;
+    };
     use cindy::planner::schedule::{compress, compress_validating_all};
     let problems = [
         ("temporal", "driverlog-simpletime-2002", "p01"),
@@ -245,7 +263,7 @@ fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
     ];
     let (mut sequential_plans, mut compressed_plans) = (0, 0);
     for (track, domain, problem) in problems {
-        let task = ipc_task(track, domain, problem);
+        let task = ipc_task(&root, track, domain, problem);
         let config = PlanConfig {
             limits: clock_free(),
             ..PlanConfig::default()
@@ -285,6 +303,11 @@ fn compression_lookup_gives_the_plans_of_validating_every_candidate() {
 /// skipped: no expansions beyond the first search's.
 #[test]
 fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
+    let Some(root) =
+        crate::common::ipc_benchmarks("the_makespan_lower_bound_never_exceeds_a_valid_plan")
+    else {
+        return;
+    };
     use cindy::planner::{heuristic::Relaxed, state::Dynamics};
     let problems = [
         ("crewplanning-2008", "p01", true),
@@ -295,7 +318,7 @@ fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
         ("rovers-simpletime-2002", "p02", false),
     ];
     for (domain, problem, tight) in problems {
-        let task = ipc_task("temporal", domain, problem);
+        let task = ipc_task(&root, "temporal", domain, problem);
         let mut goal = task.goal.pos.clone();
         goal.sort();
         goal.dedup();
@@ -325,6 +348,11 @@ fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
 /// generation budget.
 #[test]
 fn the_landmark_search_finds_valid_sequential_plans() {
+    let Some(root) =
+        crate::common::ipc_benchmarks("the_landmark_search_finds_valid_sequential_plans")
+    else {
+        return;
+    };
     use cindy::planner::heuristic::Relaxed;
     use cindy::planner::landmarks::{LandmarkLimits, generate};
     use cindy::planner::search::{Evaluation, Guidance, Query, SearchStats, search};
@@ -335,7 +363,7 @@ fn the_landmark_search_finds_valid_sequential_plans() {
         ("zenotravel-time-2002", "p01"),
         ("crewplanning-2008", "p01"),
     ] {
-        let task = ipc_task("temporal", domain, problem);
+        let task = ipc_task(&root, "temporal", domain, problem);
         let graph = generate(&task, &LandmarkLimits::default());
         assert!(!graph.report.truncated, "{domain} {problem}");
         for g in &task.goal.pos {

@@ -45,18 +45,6 @@ fn run_s2() -> (PathBuf, String) {
     page_of(&["run", "domains/usar/scenarios/s2.scenario"], "s2")
 }
 
-fn ipc_dir() -> Option<PathBuf> {
-    [
-        std::env::var_os("CINDY_IPC_DIR").map(PathBuf::from),
-        Some(root().join("../shared/benchmarks/ipc")),
-        Some(root().join("../../shared/benchmarks/ipc")),
-        Some(PathBuf::from("/work/shared/benchmarks/ipc")),
-    ]
-    .into_iter()
-    .flatten()
-    .find(|p| p.is_dir())
-}
-
 #[test]
 fn the_run_page_is_self_contained_and_its_data_is_the_run() {
     let (_, page) = run_s2();
@@ -163,8 +151,9 @@ fn the_execute_page_has_the_rounds_and_actions_of_the_timeline() {
 
 #[test]
 fn the_plan_page_shows_concurrency_and_the_makespan() {
-    let Some(ipc) = ipc_dir() else {
-        eprintln!("skipped: the IPC benchmarks are missing (set CINDY_IPC_DIR)");
+    let Some(ipc) =
+        crate::common::ipc_benchmarks("the_plan_page_shows_concurrency_and_the_makespan")
+    else {
         return;
     };
     let dir = ipc.join("temporal/matchcellar-2011");
@@ -341,8 +330,7 @@ fn chromium_renders_the_run_and_the_slider_moves_the_robot() {
 #[test]
 fn chromium_renders_the_plan_gantt_chart() {
     let Some(browser) = chromium() else { return };
-    let Some(ipc) = ipc_dir() else {
-        eprintln!("skipped: the IPC benchmarks are missing (set CINDY_IPC_DIR)");
+    let Some(ipc) = crate::common::ipc_benchmarks("chromium_renders_the_plan_gantt_chart") else {
         return;
     };
     let dir = ipc.join("temporal/matchcellar-2011");

@@ -114,3 +114,27 @@ pub fn cindy_bounded(args: &[&str], input: &str) -> Run {
         took: started.elapsed(),
     }
 }
+
+/// The IPC benchmarks of the shared checkout: `CINDY_IPC_DIR`, else
+/// `shared/benchmarks/ipc` next to the crate or one folder further up.
+/// `None` (after saying on stderr that `test` is skipped and why) when
+/// none of them is there, so that a checkout without the benchmarks runs
+/// every other test.
+pub fn ipc_benchmarks(test: &str) -> Option<std::path::PathBuf> {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let found = [
+        std::env::var_os("CINDY_IPC_DIR").map(std::path::PathBuf::from),
+        Some(manifest.join("../shared/benchmarks/ipc")),
+        Some(manifest.join("../../shared/benchmarks/ipc")),
+    ]
+    .into_iter()
+    .flatten()
+    .find(|p| p.is_dir());
+    if found.is_none() {
+        eprintln!(
+            "skipped {test}: the IPC benchmarks are not in ../shared/benchmarks/ipc or \
+             ../../shared/benchmarks/ipc; set CINDY_IPC_DIR to run it"
+        );
+    }
+    found
+}
