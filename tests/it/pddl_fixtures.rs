@@ -27,13 +27,17 @@ fn fixtures(kind: &str) -> Vec<PathBuf> {
         .unwrap()
         .flatten()
         .map(|e| e.path())
-        .filter(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().to_string();
-            name.ends_with(".pddl") && !name.starts_with('_') && !name.ends_with(".domain.pddl")
-        })
+        .filter(|p| is_fixture(p))
         .collect();
     files.sort();
     files
+}
+
+/// Whether `path` is a fixture, not a helper domain (`_domain.pddl`,
+/// `NAME.domain.pddl`).
+fn is_fixture(path: &Path) -> bool {
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    name.ends_with(".pddl") && !name.starts_with('_') && !name.ends_with(".domain.pddl")
 }
 
 /// Loads a fixture (with its domain if it is a problem).
@@ -77,6 +81,8 @@ fn snapshot(kind: &str, path: &Path, body: &str) {
     settings.set_snapshot_path(format!("snapshots/pddl_{kind}"));
     settings.set_prepend_module_to_snapshot(false);
     settings.set_input_file(path);
+    // Inside `insta::glob!` the snapshot keeps its name: no `@file` suffix.
+    settings.remove_snapshot_suffix();
     settings
         .bind(|| insta::assert_snapshot!(name, format!("--- input\n{input}\n--- output\n{body}")));
 }
@@ -85,34 +91,47 @@ fn snapshot(kind: &str, path: &Path, body: &str) {
 fn bad_fixtures_report_their_mistakes() {
     let files = fixtures("bad");
     assert!(files.len() >= 20, "only {} bad fixtures", files.len());
-    for path in &files {
+    // Each fixture is its own case: failures are collected, the walk goes on.
+    let mut failures = Vec::new();
+    insta::glob!("../fixtures/pddl/bad", "*.pddl", |path| {
+        if !is_fixture(path) {
+            return;
+        }
         let (sources, _, diagnostics) = check("bad", path);
-        assert!(
-            !diagnostics.is_empty(),
-            "{} gives no diagnostic",
-            path.display()
-        );
+        if diagnostics.is_empty() {
+            failures.push(format!("{} gives no diagnostic", path.display()));
+        }
         snapshot("bad", path, &render(&diagnostics, &sources, false));
-    }
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
 fn ok_fixtures_load_cleanly() {
-    for path in &fixtures("ok") {
+    assert!(!fixtures("ok").is_empty(), "no ok fixtures");
+    let mut failures = Vec::new();
+    insta::glob!("../fixtures/pddl/ok", "*.pddl", |path| {
+        if !is_fixture(path) {
+            return;
+        }
         let (sources, task, diagnostics) = check("ok", path);
         let errors: Vec<Diagnostic> = diagnostics
             .iter()
             .filter(|d| d.is_error())
             .cloned()
             .collect();
-        assert!(errors.is_empty(), "{}", render(&errors, &sources, false));
-        let task = task.expect("no task without errors");
+        let Some(task) = task.filter(|_| errors.is_empty()) else {
+            let why = render(&errors, &sources, false);
+            failures.push(format!("{}: {why}", path.display()));
+            return;
+        };
         snapshot(
             "ok",
             path,
             &format!("{task}{}", render(&diagnostics, &sources, false)),
         );
-    }
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
