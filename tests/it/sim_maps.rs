@@ -116,20 +116,26 @@ fn scenario_maps_topology_renderings_and_traces() {
 fn malformed_maps_get_diagnostics() {
     let maps = files("tests/fixtures/maps/err", "map");
     assert!(maps.len() >= 10);
-    for path in maps {
-        let name = stem(&path);
-        let text = std::fs::read_to_string(&path).unwrap();
+    // Each map is its own case: failures are collected, the walk goes on.
+    let mut failures = Vec::new();
+    insta::glob!("../fixtures/maps/err", "*.map", |path| {
+        let name = stem(path);
+        let text = std::fs::read_to_string(path).expect("a readable fixture");
         let mut sources = Sources::new();
         let id = sources.add(format!("{name}.map"), text.clone());
         let (model, diagnostics) = load_map(&text, id);
-        assert!(!diagnostics.is_empty(), "{name} should be reported");
+        if diagnostics.is_empty() {
+            failures.push(format!("{name} should be reported"));
+        }
         let has_error = diagnostics.iter().any(|d| d.is_error());
-        assert_eq!(
-            model.is_none(),
-            has_error,
-            "{name}: a model exactly when there is no error"
-        );
+        if model.is_none() != has_error {
+            failures.push(format!("{name}: a model exactly when there is no error"));
+        }
         let rendered = diag::render(&diagnostics, &sources, false);
-        insta::assert_snapshot!(format!("err_{name}"), format!("{text}\n---\n{rendered}"));
-    }
+        // The snapshot keeps its name: no `@file` suffix from the glob.
+        insta::with_settings!({ snapshot_suffix => "" }, {
+            insta::assert_snapshot!(format!("err_{name}"), format!("{text}\n---\n{rendered}"));
+        });
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
