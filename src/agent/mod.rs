@@ -197,6 +197,9 @@ pub fn prepare(
         line_of(&scenario.kb),
     );
     // The KB's goal mappings must speak the domain's language.
+    if let (Some(task), Some(m)) = (&domain_task, &model) {
+        diagnostics.extend(crate::sim::domain_check::check(m, task));
+    }
     if let Some(task) = &domain_task {
         let vocabulary = crate::lint::DomainVocabulary::of_task(task);
         diagnostics.extend(crate::lint::check_mappings(&mappings, &vocabulary));
@@ -475,6 +478,7 @@ impl<'k> Session<'k> {
         let problem = problem_from_map(&scenario.name, &domain, &export(model, &knowledge));
         let sim = Simulator::new(
             model.clone(),
+            domain.task(),
             SimConfig {
                 seed: scenario.seed,
             },

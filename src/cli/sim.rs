@@ -28,6 +28,10 @@ pub struct Args {
     /// Seed of the failure-probability generator.
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// The PDDL domain whose actions the simulator runs (default: the map's
+    /// `domain` line, relative to the map).
+    #[arg(long, value_name = "FILE")]
+    domain: Option<PathBuf>,
     /// A side file of `fault …` lines added to the map's faults.
     #[arg(long, value_name = "FILE")]
     faults: Option<PathBuf>,
@@ -77,6 +81,30 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
         }
         diagnostics.extend(more);
     }
+    let domain = match model.as_ref() {
+        Some(m) => {
+            let path = args.domain.clone().or_else(|| {
+                m.domain
+                    .as_ref()
+                    .map(|d| args.map.parent().unwrap_or(Path::new("")).join(d))
+            });
+            let Some(path) = path else {
+                eprintln!(
+                    "error: {} names no domain: add a line `domain FILE` to the map or pass --domain FILE",
+                    args.map.display()
+                );
+                return Err(EXIT_USAGE);
+            };
+            let id = load(&path, &mut sources)?;
+            let (task, more) = crate::pddl::load_domain(&sources.get(id).text.clone(), id);
+            diagnostics.extend(more.into_iter().filter(Diagnostic::is_error));
+            if let Some(t) = &task {
+                diagnostics.extend(crate::sim::domain_check::check(m, t));
+            }
+            task
+        }
+        None => None,
+    };
     let plan = match &args.plan {
         Some(path) => {
             let id = load(path, &mut sources)?;
@@ -86,8 +114,8 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
         }
         None => None,
     };
-    if let (Some(m), Some(p)) = (model.as_ref(), plan.as_ref()) {
-        diagnostics.extend(run::check_plan(m, p));
+    if let (Some(m), Some(d), Some(p)) = (model.as_ref(), domain.as_ref(), plan.as_ref()) {
+        diagnostics.extend(run::check_plan(m, d, p));
     }
     crate::diag::sort(&mut diagnostics);
     let failed = diagnostics.iter().any(Diagnostic::is_error);
@@ -102,7 +130,7 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
             Format::Human => print_diagnostics(&diagnostics, &sources, args.format),
         }
     }
-    let Some(model) = model.filter(|_| !failed) else {
+    let (Some(model), Some(domain)) = (model.filter(|_| !failed), domain) else {
         return Err(EXIT_ERRORS);
     };
     if args.topology && args.format == Format::Human {
@@ -112,7 +140,7 @@ fn run_inner(args: &Args) -> Result<u8, u8> {
         out(&export::export(&model, &knowledge).to_string());
         out(&references(&model, &knowledge));
     }
-    let mut sim = Simulator::new(model, SimConfig { seed: args.seed });
+    let mut sim = Simulator::new(model, &domain, SimConfig { seed: args.seed });
     let Some(plan) = plan else {
         print_frame(
             &sim,

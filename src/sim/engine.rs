@@ -1,5 +1,6 @@
-//! The simulator: the hidden world on a discrete-event clock, executing the
-//! USAR actions through the [`World`] interface.
+//! The simulator: the hidden world on a discrete-event clock, executing any
+//! domain's actions (from its PDDL, [`super::act`]) through the [`World`]
+//! interface.
 //!
 //! Timing rules: scripted events (faults) at time `t` happen before an action
 //! that starts or ends at `t`. An action's conditions are checked when it
@@ -7,14 +8,19 @@
 //! events during it (a failure then takes the whole duration). A scripted
 //! failure probability is rolled once per run of the action, from the
 //! seeded [`Rng`], whether or not the action would otherwise succeed, so a
-//! seed fixes the whole run. The robot perceives its own location: humans who
-//! are there when it arrives, humans who come or go while it is there, and,
-//! when it looks for something, every item really in the room.
+//! seed fixes the whole run. At the end, the conditions that held at the start
+//! must still hold, then the end's; an action's start and end effects apply
+//! together when it succeeds. The robot perceives the changes it made, its own
+//! location (humans who are there when it arrives, humans who come or go
+//! while it is there) and, when it senses, what is really there.
 
+use super::act::{self, Bound, Eval, Unmet};
 use super::model::{Fault, MapModel};
 use super::rng::Rng;
 use super::topology::LocId;
 use super::trace::{EventKind, TraceEvent};
+use super::truth::{PLACED, Truth};
+use crate::pddl::{Condition, Effect, Task};
 use crate::world::{Atom, Command, Failure, Observation, Outcome, Step, Time, World};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -74,6 +80,12 @@ enum Event {
 #[derive(Clone, Debug)]
 pub struct Simulator {
     model: MapModel,
+    domain: Task,
+    truth: Truth,
+    /// Predicates whose truth the world decides (see [`act::decided_predicates`]).
+    decided: BTreeSet<String>,
+    /// What the robot knows: what it knew at the start, then what it saw.
+    told: BTreeSet<Atom>,
     state: State,
     pending: BTreeMap<(Time, usize), Event>,
     fail: BTreeMap<String, f64>,
@@ -83,8 +95,10 @@ pub struct Simulator {
 }
 
 impl Simulator {
-    /// A simulator at time 0 with the model's hidden truth and faults.
-    pub fn new(model: MapModel, config: SimConfig) -> Simulator {
+    /// A simulator at time 0 with the model's hidden truth and faults,
+    /// acting by `domain`'s action schemas (check the map against the domain
+    /// first with [`super::domain_check::check`]).
+    pub fn new(model: MapModel, domain: &Task, config: SimConfig) -> Simulator {
         let mut pending = BTreeMap::new();
         let mut fail = BTreeMap::new();
         for (seq, fault) in model.faults.iter().enumerate() {
@@ -97,7 +111,7 @@ impl Simulator {
                     ref action,
                     probability,
                 } => {
-                    fail.insert(action.clone(), probability);
+                    fail.insert(action.text.clone(), probability);
                     continue;
                 }
             };
@@ -127,8 +141,23 @@ impl Simulator {
             believed_humans,
             running: None,
         };
+        let truth = Truth::of_map(&model, domain);
+        let decided = act::decided_predicates(domain, &truth);
+        let knowledge = super::export::Knowledge::of_map(&model);
+        let told = super::export::export(&model, &knowledge)
+            .init
+            .into_iter()
+            .filter_map(|f| match f {
+                super::export::InitFact::Atom(a) => Some(a),
+                super::export::InitFact::Distance(..) => None,
+            })
+            .collect();
         let mut sim = Simulator {
             model,
+            domain: domain.clone(),
+            truth,
+            decided,
+            told,
             state,
             pending,
             fail,
@@ -188,40 +217,66 @@ impl Simulator {
     }
 
     fn apply_event(&mut self, event: Event, observations: &mut Vec<Observation>) -> String {
-        let name = |l: LocId| self.model.location_name(l).to_string();
-        match event {
+        let name = |s: &Simulator, l: LocId| s.model.location_name(l).to_string();
+        let description = match event {
             Event::Block((a, b)) => {
                 self.state.blocked.insert((a, b));
-                format!("the passage between {} and {} is blocked", name(a), name(b))
+                let (na, nb) = (name(self, a), name(self, b));
+                self.truth.facts.retain(|f| {
+                    !(f.args == [na.clone(), nb.clone()] || f.args == [nb.clone(), na.clone()])
+                        || f.predicate != super::truth::CONNECTED
+                });
+                format!("the passage between {na} and {nb} is blocked")
             }
             Event::Absent(i) => {
+                let item = self.model.items[i].name.clone();
                 if self.state.items[i] != ItemPlace::Held {
-                    self.state.items[i] = ItemPlace::Gone;
+                    self.truth.facts.retain(|f| !f.args.contains(&item));
                 }
-                format!("{} is gone", self.model.items[i].name)
+                format!("{item} is gone")
             }
             Event::Relocate(i, to) => {
+                let item = self.model.items[i].name.clone();
                 if self.state.items[i] != ItemPlace::Held {
-                    self.state.items[i] = ItemPlace::At(to);
+                    self.unplace(&item);
+                    let place = Atom::new(PLACED, &[&item, &name(self, to)]);
+                    self.truth.facts.insert(place);
                 }
-                format!("{} is now in {}", self.model.items[i].name, name(to))
+                format!("{item} is now in {}", name(self, to))
             }
             Event::MoveHuman(h, to) => {
                 let from = self.state.humans[h];
-                self.state.humans[h] = to;
                 let human = self.model.humans[h].0.clone();
+                let (nf, nt) = (name(self, from), name(self, to));
+                self.truth.facts.remove(&Atom::new(PLACED, &[&human, &nf]));
+                self.truth.facts.insert(Atom::new(PLACED, &[&human, &nt]));
+                self.state.humans[h] = to;
                 let here = self.state.robot_at;
                 if from == here && to != here {
-                    observations.push(not_holds("at", &[&human, &name(from)]));
-                    self.state.believed_humans.remove(&h);
+                    self.see(not_holds(PLACED, &[&human, &nf]), observations);
                 }
                 if to == here && from != here {
-                    observations.push(holds("at", &[&human, &name(to)]));
-                    self.state.believed_humans.insert(h, to);
+                    self.see(holds(PLACED, &[&human, &nt]), observations);
                 }
-                format!("{human} walks from {} to {}", name(from), name(to))
+                format!("{human} walks from {nf} to {nt}")
             }
-        }
+        };
+        self.refresh();
+        description
+    }
+
+    /// Takes an item out of wherever it is: its place, and its relations to
+    /// other objects of the world (in a cabinet, on a table).
+    fn unplace(&mut self, item: &str) {
+        let truth = &self.truth;
+        let placed = |f: &Atom| {
+            f.args.len() == 2
+                && f.args[0] == item
+                && (f.predicate == PLACED || truth.type_of(&f.args[1]).is_some())
+                && self.decided.contains(&f.predicate)
+        };
+        let keep: BTreeSet<Atom> = truth.facts.iter().filter(|f| !placed(f)).cloned().collect();
+        self.truth.facts = keep;
     }
 
     fn record_observations(&mut self, observations: &[Observation]) {
@@ -236,176 +291,274 @@ impl Simulator {
         }
     }
 
-    fn location(&self, name: &str) -> Option<LocId> {
-        self.model.topology.find(name)
-    }
-
-    fn item(&self, name: &str) -> Option<usize> {
-        self.model.items.iter().position(|i| i.name == name)
-    }
-
-    fn human(&self, name: &str) -> Option<usize> {
-        self.model.humans.iter().position(|h| h.0 == name)
-    }
-
-    /// Checks names and arity; returns the action's duration.
-    fn admit(&self, command: &Command) -> Result<Action, String> {
-        let arity = match command.name.as_str() {
-            "move" | "lookfor" | "pickup" => 3,
-            "handover" => 4,
-            other => return Err(format!("`{other}` is not an action of the USAR domain")),
-        };
-        if command.args.len() != arity {
-            return Err(format!(
-                "`{}` takes {arity} arguments, not {}",
-                command.name,
-                command.args.len()
-            ));
+    /// Recomputes the state's view (where the robot, humans and items are,
+    /// what the robot believes) from the true facts and what it was told.
+    fn refresh(&mut self) {
+        let topology = &self.model.topology;
+        let find = |t: &Truth, who: &str| t.place_of(who).and_then(|l| topology.find(l));
+        if let Some(l) = find(&self.truth, &self.model.robot) {
+            self.state.robot_at = l;
         }
-        if command.args[0] != self.model.robot {
-            return Err(format!("`{}` is not the robot", command.args[0]));
-        }
-        let place = |i: usize| {
-            self.location(&command.args[i])
-                .ok_or_else(|| format!("`{}` is not a location of the map", command.args[i]))
-        };
-        match command.name.as_str() {
-            "move" => Ok(Action::Move {
-                from: place(1)?,
-                to: place(2)?,
-            }),
-            "lookfor" => {
-                let room = place(2)?;
-                if !self.model.topology.locations[room].kind.is_room() {
-                    return Err(format!("`{}` is not a room", command.args[2]));
-                }
-                Ok(Action::LookFor {
-                    sought: command.args[1].clone(),
-                    room,
-                })
+        for (h, (human, _)) in self.model.humans.iter().enumerate() {
+            if let Some(l) = find(&self.truth, human) {
+                self.state.humans[h] = l;
             }
-            "pickup" => Ok(Action::Pickup {
-                item: command.args[1].clone(),
-                at: place(2)?,
-            }),
-            _ => Ok(Action::Handover {
-                item: command.args[1].clone(),
-                human: command.args[2].clone(),
-                at: place(3)?,
-            }),
+        }
+        let robot = &self.model.robot;
+        let mut holding = None;
+        for (i, item) in self.model.items.iter().enumerate() {
+            let with = |who: &str| {
+                self.truth
+                    .facts
+                    .iter()
+                    .any(|a| a.args.len() == 2 && a.args[0] == who && a.args[1] == item.name)
+            };
+            let place = if with(robot) {
+                ItemPlace::Held
+            } else if let Some(h) = self.model.humans.iter().position(|(h, _)| with(h)) {
+                ItemPlace::With(h)
+            } else if let Some(l) = find(&self.truth, &item.name) {
+                ItemPlace::At(l)
+            } else {
+                ItemPlace::Gone
+            };
+            if place == ItemPlace::Held && holding.is_none() {
+                holding = Some(i);
+            }
+            self.state.items[i] = place;
+        }
+        self.state.holding = holding;
+        let told = |who: &str| {
+            self.told
+                .iter()
+                .find(|a| a.predicate == PLACED && a.args.len() == 2 && a.args[0] == who)
+                .and_then(|a| topology.find(&a.args[1]))
+        };
+        self.state.seen_items = (0..self.model.items.len())
+            .filter_map(|i| told(&self.model.items[i].name).map(|l| (i, l)))
+            .collect();
+        self.state.believed_humans = (0..self.model.humans.len())
+            .filter_map(|h| told(&self.model.humans[h].0).map(|l| (h, l)))
+            .collect();
+    }
+
+    /// The robot perceives `o`: it goes into `out` and into what it knows.
+    fn see(&mut self, o: Observation, out: &mut Vec<Observation>) {
+        learn(&mut self.told, &o);
+        out.push(o);
+    }
+
+    fn eval<'a>(&'a self, facts: &'a BTreeSet<Atom>) -> Eval<'a> {
+        Eval {
+            domain: &self.domain,
+            truth: &self.truth,
+            facts,
         }
     }
 
-    fn duration(&self, action: &Action) -> Time {
-        let seconds = match action {
-            Action::Move { from, to } => self
-                .model
-                .topology
-                .passage_seconds(*from, *to)
-                .unwrap_or(0.0),
-            Action::LookFor { .. } => self.model.duration("lookfor"),
-            Action::Pickup { .. } => self.model.duration("pickup"),
-            Action::Handover { .. } => self.model.duration("handover"),
-        };
+    fn duration(&self, bound: &Bound) -> Time {
+        let action = &self.domain.actions[bound.action];
+        let seconds = self
+            .model
+            .duration(&action.name)
+            .unwrap_or_else(|| self.eval(&self.truth.facts).duration(bound));
         Time::from_seconds(seconds)
     }
 
-    /// The conditions of `action` in the current hidden state.
-    fn check(&self, action: &Action) -> Result<(), (Failure, Vec<Observation>)> {
-        let name = |l: LocId| self.model.location_name(l).to_string();
-        let at = |l: LocId| {
-            if self.state.robot_at == l {
-                Ok(())
-            } else {
-                Err((Failure::RobotNotAt { location: name(l) }, Vec::new()))
-            }
+    /// Checks `conditions` on `facts`: the first unmet literal becomes the
+    /// failure, and what the robot learns by failing (the literal's truth; a
+    /// blocked passage both ways).
+    fn check(
+        &self,
+        conditions: &[&Condition],
+        facts: &BTreeSet<Atom>,
+        bound: &Bound,
+    ) -> Result<(), (Failure, Vec<Observation>)> {
+        let eval = self.eval(facts);
+        let Some(unmet) = conditions.iter().find_map(|c| eval.unmet(c, bound)) else {
+            return Ok(());
         };
-        match action {
-            Action::Move { from, to } => {
-                at(*from)?;
-                let (a, b) = ((*from).min(*to), (*from).max(*to));
-                let (f, t) = (name(*from), name(*to));
-                if self.model.topology.passage(a, b).is_none() {
-                    return Err((Failure::NotConnected { from: f, to: t }, Vec::new()));
-                }
-                if self.state.blocked.contains(&(a, b)) {
+        match unmet {
+            Unmet::Literal(atom, false) => {
+                if let Some((from, to)) = self.blocked_passage(&atom) {
+                    let back = Atom {
+                        predicate: atom.predicate.clone(),
+                        args: vec![to.clone(), from.clone()],
+                    };
                     let seen = vec![
-                        not_holds("connected", &[&f, &t]),
-                        not_holds("connected", &[&t, &f]),
+                        Observation::NotHolds { atom },
+                        Observation::NotHolds { atom: back },
                     ];
-                    return Err((Failure::Blocked { from: f, to: t }, seen));
+                    return Err((Failure::Blocked { from, to }, seen));
                 }
-                Ok(())
+                let seen = vec![Observation::NotHolds { atom: atom.clone() }];
+                Err((Failure::Unmet { atom, holds: false }, seen))
             }
-            Action::LookFor { room, .. } => at(*room),
-            Action::Pickup { item, at: l } => {
-                at(*l)?;
-                if self.state.holding.is_some() {
-                    return Err((Failure::HandFull, Vec::new()));
-                }
-                let here = self.item(item).map(|i| self.state.items[i]) == Some(ItemPlace::At(*l));
-                if !here {
-                    let seen = vec![not_holds("at", &[item, &name(*l)])];
-                    let failure = Failure::NotThere {
-                        what: item.clone(),
-                        location: name(*l),
-                    };
-                    return Err((failure, seen));
-                }
-                Ok(())
+            Unmet::Literal(atom, true) => {
+                let seen = vec![Observation::Holds { atom: atom.clone() }];
+                Err((Failure::Unmet { atom, holds: true }, seen))
             }
-            Action::Handover { item, human, at: l } => {
-                at(*l)?;
-                if self.state.holding.is_none() || self.state.holding != self.item(item) {
-                    return Err((Failure::NotHolding { item: item.clone() }, Vec::new()));
-                }
-                if self.human(human).map(|h| self.state.humans[h]) != Some(*l) {
-                    let seen = vec![not_holds("at", &[human, &name(*l)])];
-                    let failure = Failure::NotThere {
-                        what: human.clone(),
-                        location: name(*l),
-                    };
-                    return Err((failure, seen));
-                }
-                Ok(())
-            }
+            Unmet::Formula => Err((
+                Failure::Condition {
+                    action: self.domain.actions[bound.action].name.clone(),
+                },
+                Vec::new(),
+            )),
         }
     }
 
-    /// Applies the effects of a successful action; returns what the robot
-    /// perceives.
-    fn apply(&mut self, action: &Action) -> Vec<Observation> {
+    /// The two locations of a blocked passage an atom names, if it does.
+    fn blocked_passage(&self, atom: &Atom) -> Option<(String, String)> {
+        let [a, b] = atom.args.as_slice() else {
+            return None;
+        };
+        let (la, lb) = (self.model.topology.find(a)?, self.model.topology.find(b)?);
+        let joins = (la.min(lb), la.max(lb));
+        self.state
+            .blocked
+            .contains(&joins)
+            .then(|| (a.clone(), b.clone()))
+    }
+
+    /// Applies a successful action's effects to the truth; returns what the
+    /// robot perceives: the changes (first what it did to other objects at
+    /// its end, then the rest of the end, then the start), except its own
+    /// place, which it perceives by arriving; for a sensing action then what
+    /// it finds and the closure.
+    fn apply(&mut self, bound: &Bound) -> Vec<Observation> {
+        let action = &self.domain.actions[bound.action];
+        let sensing = act::sensing(action);
+        let (start, end) = act::effects(action);
+        let all: Vec<Effect> = start.iter().chain(&end).map(|e| (*e).clone()).collect();
+        let all: Vec<&Effect> = all.iter().collect();
+        let starts = start.len();
+        let skip = |i: usize| sensing.closures.contains(&i) || sensing.claims.contains(&i);
+        let before = self.truth.facts.clone();
+        let eval = self.eval(&before);
+        let start_changes: Vec<(Atom, bool)> = (0..starts)
+            .filter(|&i| !skip(i))
+            .flat_map(|i| eval.changes(all[i], bound))
+            .collect();
+        let closures: Vec<Atom> = sensing
+            .closures
+            .iter()
+            .flat_map(|&i| eval.changes(all[i], bound))
+            .map(|(a, _)| a)
+            .collect();
+        let mut middle = before.clone();
+        apply_changes(&mut middle, &start_changes);
+        let eval = self.eval(&middle);
+        let end_changes: Vec<(Atom, bool)> = (starts..all.len())
+            .filter(|&i| !skip(i))
+            .flat_map(|i| eval.changes(all[i], bound))
+            .collect();
+        let mut facts = middle;
+        apply_changes(&mut facts, &end_changes);
+        self.truth.facts = facts;
         let robot = self.model.robot.clone();
-        let name = |s: &Simulator, l: LocId| s.model.location_name(l).to_string();
-        match action {
-            Action::Move { to, .. } => {
-                self.state.robot_at = *to;
-                self.arrival_observations(*to)
-            }
-            Action::LookFor { sought, room } => self.look(sought, *room),
-            Action::Pickup { item, at } => {
-                let i = self.item(item).unwrap_or(usize::MAX);
-                if let Some(place) = self.state.items.get_mut(i) {
-                    *place = ItemPlace::Held;
-                    self.state.holding = Some(i);
-                    self.state.seen_items.remove(&i);
+        let own_place = |a: &Atom| a.predicate == PLACED && a.args.first() == Some(&robot);
+        let mut out = Vec::new();
+        let (first, rest): (Vec<_>, Vec<_>) = end_changes
+            .iter()
+            .partition(|(a, add)| *add && a.args.iter().any(|x| *x != robot));
+        let mut moved_to = None;
+        for (atom, add) in first.into_iter().chain(rest).chain(&start_changes) {
+            if own_place(atom) {
+                if *add {
+                    moved_to = self.model.topology.find(&atom.args[1]);
                 }
-                vec![
-                    holds("holding", &[&robot, item]),
-                    not_holds("handempty", &[&robot]),
-                    not_holds("at", &[item, &name(self, *at)]),
-                ]
+                continue;
             }
-            Action::Handover { item, human, .. } => {
-                if let (Some(i), Some(h)) = (self.state.holding, self.human(human)) {
-                    self.state.items[i] = ItemPlace::With(h);
+            let o = if *add {
+                Observation::Holds { atom: atom.clone() }
+            } else {
+                Observation::NotHolds { atom: atom.clone() }
+            };
+            self.see(o, &mut out);
+        }
+        if sensing.sought.is_some() {
+            self.sense(bound, &all, &sensing, &mut out);
+            for atom in closures {
+                self.truth.facts.insert(atom.clone());
+                self.see(Observation::Holds { atom }, &mut out);
+            }
+        }
+        self.refresh();
+        if let Some(to) = moved_to {
+            out.extend(self.arrival_observations(to));
+        }
+        out
+    }
+
+    /// Sensing: every object of the sought parameter's type for which the
+    /// world's decided claims hold is seen (new, its claims and what the map
+    /// says of it); one believed so, or asked for by name, that does not is
+    /// reported not so.
+    fn sense(
+        &mut self,
+        bound: &Bound,
+        all: &[&Effect],
+        sensing: &act::Sensing,
+        out: &mut Vec<Observation>,
+    ) {
+        let Some(sought) = sensing.sought else {
+            return;
+        };
+        let action = &self.domain.actions[bound.action];
+        let types = action.vars[sought.index()].types.clone();
+        let asked = bound.names[sought.index()].clone();
+        let candidates: Vec<String> = self
+            .truth
+            .objects
+            .iter()
+            .map(|(n, _)| n.clone())
+            .filter(|n| self.truth.has_type(&self.domain, n, &types))
+            .collect();
+        for object in candidates {
+            let facts = self.truth.facts.clone();
+            let claims = act::claims_of(&self.eval(&facts), all, sensing, bound, &object);
+            let (decided, open): (Vec<Atom>, Vec<Atom>) = claims
+                .into_iter()
+                .partition(|a| self.decided.contains(&a.predicate));
+            let seen = !decided.is_empty() && decided.iter().all(|a| facts.contains(a));
+            if seen {
+                let known = self.told.iter().any(|a| {
+                    a.predicate == PLACED && a.args.first().map(String::as_str) == Some(&object)
+                });
+                if !known {
+                    let type_name = self
+                        .model
+                        .items
+                        .iter()
+                        .find(|i| i.name == object)
+                        .map(|i| i.type_name.clone())
+                        .or_else(|| self.truth.type_of(&object).map(str::to_string))
+                        .unwrap_or_default();
+                    out.push(Observation::NewObject {
+                        name: object.clone(),
+                        type_name,
+                    });
                 }
-                self.state.holding = None;
-                vec![
-                    holds("has", &[human, item]),
-                    not_holds("holding", &[&robot, item]),
-                    holds("handempty", &[&robot]),
-                ]
+                let described: Vec<Atom> = self
+                    .truth
+                    .ordered
+                    .iter()
+                    .filter(|a| a.args.first() == Some(&object) && facts.contains(a))
+                    .cloned()
+                    .collect();
+                let mut shown: BTreeSet<Atom> = BTreeSet::new();
+                for atom in decided.into_iter().chain(described).chain(open) {
+                    if shown.insert(atom.clone()) {
+                        self.truth.facts.insert(atom.clone());
+                        self.see(Observation::Holds { atom }, out);
+                    }
+                }
+            } else if asked.as_ref() == Some(&object)
+                || decided.iter().any(|a| self.told.contains(a))
+            {
+                for atom in decided.into_iter().filter(|a| !facts.contains(a)) {
+                    self.see(Observation::NotHolds { atom }, out);
+                }
             }
         }
     }
@@ -413,46 +566,17 @@ impl Simulator {
     fn arrival_observations(&mut self, to: LocId) -> Vec<Observation> {
         let here = self.model.location_name(to).to_string();
         let mut out = Vec::new();
-        for (h, (human, _)) in self.model.humans.iter().enumerate() {
+        let humans = self.model.humans.clone();
+        for (h, (human, _)) in humans.iter().enumerate() {
             let there = self.state.humans[h] == to;
             let believed = self.state.believed_humans.get(&h) == Some(&to);
             if there {
-                out.push(holds("at", &[human, &here]));
-                self.state.believed_humans.insert(h, to);
+                self.see(holds(PLACED, &[human, &here]), &mut out);
             } else if believed {
-                out.push(not_holds("at", &[human, &here]));
-                self.state.believed_humans.remove(&h);
+                self.see(not_holds(PLACED, &[human, &here]), &mut out);
             }
         }
-        out
-    }
-
-    /// Sensing: every item really in the room, facts about what was believed
-    /// there and is not, and the closure fact `(lookedfor sought room)`.
-    fn look(&mut self, sought: &str, room: LocId) -> Vec<Observation> {
-        let here = self.model.location_name(room).to_string();
-        let mut out = Vec::new();
-        for (i, item) in self.model.items.iter().enumerate() {
-            let there = self.state.items[i] == ItemPlace::At(room);
-            if there {
-                if !self.state.seen_items.contains_key(&i) {
-                    out.push(Observation::NewObject {
-                        name: item.name.clone(),
-                        type_name: item.type_name.clone(),
-                    });
-                }
-                out.push(holds("at", &[&item.name, &here]));
-                for (predicate, value) in &item.attributes {
-                    out.push(holds(predicate, &[&item.name, value]));
-                }
-                out.push(holds("found", &[&item.name, &here]));
-                self.state.seen_items.insert(i, room);
-            } else if self.state.seen_items.get(&i) == Some(&room) || item.name == sought {
-                out.push(not_holds("at", &[&item.name, &here]));
-                self.state.seen_items.remove(&i);
-            }
-        }
-        out.push(holds("lookedfor", &[sought, &here]));
+        self.refresh();
         out
     }
 
@@ -467,6 +591,10 @@ impl Simulator {
         outcome: Outcome,
         observations: Vec<Observation>,
     ) -> Step {
+        for o in &observations {
+            learn(&mut self.told, o);
+        }
+        self.refresh();
         self.state.running = None;
         self.snapshot(self.state.now);
         self.trace.push(TraceEvent::at(
@@ -487,26 +615,26 @@ impl Simulator {
     }
 }
 
-/// A command checked against the map.
-#[derive(Clone, Debug, PartialEq)]
-enum Action {
-    Move {
-        from: LocId,
-        to: LocId,
-    },
-    LookFor {
-        sought: String,
-        room: LocId,
-    },
-    Pickup {
-        item: String,
-        at: LocId,
-    },
-    Handover {
-        item: String,
-        human: String,
-        at: LocId,
-    },
+/// What the robot knows after perceiving `o`.
+fn learn(told: &mut BTreeSet<Atom>, o: &Observation) {
+    match o {
+        Observation::Holds { atom } => {
+            told.insert(atom.clone());
+        }
+        Observation::NotHolds { atom } => {
+            told.remove(atom);
+        }
+        Observation::NewObject { .. } => {}
+    }
+}
+
+fn apply_changes(facts: &mut BTreeSet<Atom>, changes: &[(Atom, bool)]) {
+    for (atom, _) in changes.iter().filter(|(_, add)| !add) {
+        facts.remove(atom);
+    }
+    for (atom, _) in changes.iter().filter(|(_, add)| *add) {
+        facts.insert(atom.clone());
+    }
 }
 
 fn holds(predicate: &str, args: &[&str]) -> Observation {
@@ -528,18 +656,21 @@ impl World for Simulator {
 
     fn execute(&mut self, command: &Command) -> Step {
         let start = self.state.now;
-        let action = match self.admit(command) {
-            Ok(action) => action,
-            Err(reason) => {
+        let bound = match act::bind(&self.domain, &self.truth, &command.name, &command.args) {
+            Ok(bound) => bound,
+            Err(rejection) => {
+                let reason = rejection.reason;
                 return self.finish(command, start, Outcome::Rejected { reason }, Vec::new());
             }
         };
         let mut seen = Vec::new();
         self.apply_events_until(start, &mut seen);
-        let duration = self.duration(&action);
+        let duration = self.duration(&bound);
         let probability = self.failure_probability(&command.name);
         let chance_failure = probability > 0.0 && self.rng.next_f64() < probability;
-        if let Err((failure, learned)) = self.check(&action) {
+        let action = self.domain.actions[bound.action].clone();
+        let at_start = act::start_conditions(&action);
+        if let Err((failure, learned)) = self.check(&at_start, &self.truth.facts, &bound) {
             self.trace.push(TraceEvent::at(
                 start,
                 EventKind::Start {
@@ -562,7 +693,11 @@ impl World for Simulator {
         let end = start.after(duration);
         self.apply_events_until(end, &mut seen);
         self.state.now = end;
-        if let Err((failure, learned)) = self.check(&action) {
+        // What held at the start must still hold (the world did not change
+        // under the action), then what the end needs.
+        let mut at_end = at_start;
+        at_end.extend(act::end_conditions(&action));
+        if let Err((failure, learned)) = self.check(&at_end, &self.truth.facts, &bound) {
             seen.extend(learned);
             return self.finish(command, start, Outcome::Failed { failure }, seen);
         }
@@ -576,7 +711,7 @@ impl World for Simulator {
                 seen,
             );
         }
-        seen.extend(self.apply(&action));
+        seen.extend(self.apply(&bound));
         self.finish(command, start, Outcome::Succeeded, seen)
     }
 

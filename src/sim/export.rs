@@ -1,10 +1,11 @@
 //! The map as PDDL objects and init facts for a USAR problem, limited to
 //! what the robot may know at the start.
 //!
-//! What is exported (the USAR vocabulary contract): the robot, known humans
-//! and known locations as typed objects; door colours as `color` objects;
-//! `(at cindy L)`, `(handempty cindy)`, `(at H L)` for humans whose place is
-//! known; `(connected A B)` both ways for every passage between known
+//! What is exported (the map's vocabulary, [`super::truth`]): the robot,
+//! humans, known locations and the map's `object`s as typed objects; door
+//! colours as `color` objects; `(at cindy L)`, `(at H L)` for humans whose
+//! place is known, `(at O L)` for objects; the `fact` lines that name no
+//! item and nothing unknown; `(connected A B)` both ways for every passage between known
 //! locations; `(doorcolor R C)`; `(= (distance A B) S)` for every connected
 //! pair, from the shortest walk through the passage. Never exported: items
 //! (they are hidden until sensed), blocked doors and other faults. When
@@ -108,10 +109,28 @@ pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
     for (human, _) in &model.humans {
         add("human", human);
     }
+    for thing in &model.objects {
+        add(&thing.type_name, &thing.name);
+    }
     let mut atoms = BTreeSet::new();
     let robot_at = topology.locations[model.robot_start].name.as_str();
     atoms.insert(Atom::new("at", &[&model.robot, robot_at]));
-    atoms.insert(Atom::new("handempty", &[&model.robot]));
+    for fact in &model.facts {
+        let known_arg = |a: &String| {
+            !model.is_item(a) && knowledge.knows(a) && topology.find(a).is_none_or(&known)
+        };
+        if fact.atom.args.iter().all(known_arg) {
+            atoms.insert(fact.atom.clone());
+        }
+    }
+    for thing in &model.objects {
+        if known(thing.location) {
+            atoms.insert(Atom::new(
+                "at",
+                &[&thing.name, &topology.locations[thing.location].name],
+            ));
+        }
+    }
     for (human, l) in &model.humans {
         if knowledge.knows(human) && known(*l) {
             atoms.insert(Atom::new("at", &[human, &topology.locations[*l].name]));

@@ -4,8 +4,8 @@
 use super::map::{self, FaultDecl, MapFile, Name, codes};
 use super::topology::{self, LocId, Topology};
 use crate::diag::Diagnostic;
-use crate::source::SourceId;
-use crate::world::Time;
+use crate::source::{SourceId, Span};
+use crate::world::{Atom, Time};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// An item of the hidden truth.
@@ -19,6 +19,28 @@ pub struct Item {
     pub location: LocId,
     /// Visual attributes as (predicate, value), in declaration order.
     pub attributes: Vec<(&'static str, String)>,
+}
+
+/// A thing the robot knows from the start (an `object` line).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Thing {
+    /// Its name.
+    pub name: String,
+    /// Its type in the domain.
+    pub type_name: String,
+    /// Where it stands.
+    pub location: LocId,
+    /// Where its type is written (for the domain check).
+    pub type_span: Span,
+}
+
+/// An initial fact of the world (a `fact` line).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapFact {
+    /// The fact.
+    pub atom: Atom,
+    /// Where it is written (for the domain check).
+    pub span: Span,
 }
 
 /// A resolved fault.
@@ -58,23 +80,12 @@ pub enum Fault {
     },
     /// Each run of an action fails with a probability.
     Fail {
-        /// The action's name.
-        action: String,
+        /// The action's name, as written (checked against the domain by
+        /// [`super::domain_check`]).
+        action: map::Name,
         /// The probability.
         probability: f64,
     },
-}
-
-/// The actions the simulator executes (the USAR domain).
-pub const ACTIONS: [&str; 4] = ["move", "lookfor", "pickup", "handover"];
-
-/// The durations of domains/usar/domain.pddl, used when a map declares none.
-pub fn default_duration(action: &str) -> f64 {
-    match action {
-        "lookfor" => 5.0,
-        "pickup" | "handover" => 2.0,
-        _ => 1.0,
-    }
 }
 
 /// A map ready to simulate.
@@ -90,8 +101,16 @@ pub struct MapModel {
     pub humans: Vec<(String, LocId)>,
     /// Items of the hidden truth, in declaration order.
     pub items: Vec<Item>,
-    /// Seconds of `lookfor`, `pickup`, `handover` declared by the map.
-    pub durations: BTreeMap<String, f64>,
+    /// Things the robot knows from the start, in declaration order.
+    pub objects: Vec<Thing>,
+    /// Initial facts of the `fact` lines, in declaration order.
+    pub facts: Vec<MapFact>,
+    /// The `domain` line's path (relative to the map), if any.
+    pub domain: Option<String>,
+    /// Seconds per action declared by the map's `duration` lines (they
+    /// override the domain's duration expressions), with where each is
+    /// written.
+    pub durations: BTreeMap<String, (f64, Span)>,
     /// Names the robot does not know at the start (locations, humans,
     /// `endroom`).
     pub unknown: BTreeSet<String>,
@@ -100,13 +119,14 @@ pub struct MapModel {
 }
 
 impl MapModel {
-    /// The duration in seconds of a non-move action: the map's `duration`
-    /// line, else the USAR domain's (lookfor 5, pickup 2, handover 2).
-    pub fn duration(&self, action: &str) -> f64 {
-        self.durations
-            .get(action)
-            .copied()
-            .unwrap_or_else(|| default_duration(action))
+    /// The duration in seconds the map declares for `action`, if any.
+    pub fn duration(&self, action: &str) -> Option<f64> {
+        self.durations.get(action).map(|d| d.0)
+    }
+
+    /// Whether `name` is an item (hidden until sensed).
+    pub fn is_item(&self, name: &str) -> bool {
+        self.items.iter().any(|i| i.name == name)
     }
 
     /// The name of location `id`.
@@ -139,6 +159,8 @@ pub fn add_faults(model: &mut MapModel, faults: &[FaultDecl], diagnostics: &mut 
 
 /// Every declared name and what it is.
 struct Names {
+    /// Every declared name (locations, robot, humans, items, objects).
+    all: BTreeSet<String>,
     locations: BTreeMap<String, LocId>,
     humans: BTreeMap<String, usize>,
     items: BTreeMap<String, usize>,
@@ -146,7 +168,14 @@ struct Names {
 
 impl Names {
     fn of_model(model: &MapModel) -> Names {
+        let all = std::iter::once(model.robot.clone())
+            .chain(model.topology.locations.iter().map(|l| l.name.clone()))
+            .chain(model.humans.iter().map(|h| h.0.clone()))
+            .chain(model.items.iter().map(|i| i.name.clone()))
+            .chain(model.objects.iter().map(|o| o.name.clone()))
+            .collect();
         Names {
+            all,
             locations: model
                 .topology
                 .locations
@@ -247,6 +276,18 @@ fn check(map: &MapFile, topology: Topology, diagnostics: &mut Vec<Diagnostic>) -
             })
         })
         .collect();
+    let objects: Vec<Thing> = map
+        .objects
+        .iter()
+        .filter_map(|o| {
+            Some(Thing {
+                name: o.name.text.clone(),
+                type_name: o.type_name.text.clone(),
+                location: locate(&o.location, diagnostics)?,
+                type_span: o.type_name.span,
+            })
+        })
+        .collect();
     let (robot, robot_start) = robot?;
     let mut model = MapModel {
         topology,
@@ -254,15 +295,19 @@ fn check(map: &MapFile, topology: Topology, diagnostics: &mut Vec<Diagnostic>) -
         robot_start,
         humans,
         items,
+        objects,
+        facts: Vec::new(),
+        domain: map.domain.as_ref().map(|d| d.text.clone()),
         durations: map
             .durations
             .iter()
-            .map(|d| (d.action.text.clone(), d.seconds.value))
+            .map(|d| (d.action.text.clone(), (d.seconds.value, d.action.span)))
             .collect(),
         unknown: BTreeSet::new(),
         faults: Vec::new(),
     };
     let names = Names::of_model(&model);
+    model.facts = facts(map, &names, diagnostics);
     for u in &map.unknown {
         let known = u.text == "endroom"
             || names.locations.contains_key(&u.text)
@@ -285,6 +330,28 @@ fn check(map: &MapFile, topology: Topology, diagnostics: &mut Vec<Diagnostic>) -
     Some(model)
 }
 
+/// The `fact` lines whose arguments all name declared things.
+fn facts(map: &MapFile, names: &Names, diagnostics: &mut Vec<Diagnostic>) -> Vec<MapFact> {
+    let mut out = Vec::new();
+    for f in &map.facts {
+        let mut ok = true;
+        for a in &f.args {
+            if !names.all.contains(&a.text) {
+                ok = false;
+                diagnostics.push(unknown_name(a, "object", names.all.iter().collect()));
+            }
+        }
+        if ok {
+            let args: Vec<&str> = f.args.iter().map(|a| a.text.as_str()).collect();
+            out.push(MapFact {
+                atom: Atom::new(&f.predicate.text, &args),
+                span: f.span,
+            });
+        }
+    }
+    out
+}
+
 fn duplicate_names(map: &MapFile, diagnostics: &mut Vec<Diagnostic>) {
     let mut seen: BTreeMap<&str, &Name> = BTreeMap::new();
     let all = map
@@ -293,7 +360,8 @@ fn duplicate_names(map: &MapFile, diagnostics: &mut Vec<Diagnostic>) {
         .map(|l| &l.name)
         .chain(map.robots.iter().map(|a| &a.name))
         .chain(map.humans.iter().map(|a| &a.name))
-        .chain(map.items.iter().map(|i| &i.name));
+        .chain(map.items.iter().map(|i| &i.name))
+        .chain(map.objects.iter().map(|o| &o.name));
     for name in all {
         if let Some(first) = seen.get(name.text.as_str()) {
             diagnostics.push(
@@ -303,7 +371,7 @@ fn duplicate_names(map: &MapFile, diagnostics: &mut Vec<Diagnostic>) {
                 )
                 .with_primary(name.span, "declared again here")
                 .with_secondary(first.span, "first declared here")
-                .with_help("locations, the robot, humans and items share one namespace (they are PDDL objects)"),
+                .with_help("locations, the robot, humans, items and objects share one namespace (they are PDDL objects)"),
             );
         } else {
             seen.insert(&name.text, name);
@@ -371,23 +439,10 @@ fn resolve_fault(
         FaultDecl::Fail {
             action,
             probability,
-        } => {
-            if !ACTIONS.contains(&action.text.as_str()) {
-                diagnostics.push(
-                    Diagnostic::error(
-                        codes::UNKNOWN_NAME,
-                        format!("`{}` is not an action the simulator runs", action.text),
-                    )
-                    .with_primary(action.span, "unknown action")
-                    .with_help(format!("the actions are {}", ACTIONS.join(", "))),
-                );
-                return None;
-            }
-            Some(Fault::Fail {
-                action: action.text.clone(),
-                probability: probability.value,
-            })
-        }
+        } => Some(Fault::Fail {
+            action: action.clone(),
+            probability: probability.value,
+        }),
     }
 }
 

@@ -125,76 +125,31 @@ impl RunReport {
     }
 }
 
-/// Warns about plan steps the simulator will reject (unknown action, wrong
-/// number of arguments, another robot, a location the map does not have),
-/// pointing into the plan file. Item and human arguments are not checked:
-/// plans may name runtime objects such as `medkit!1`.
-pub fn check_plan(model: &super::MapModel, plan: &Plan) -> Vec<crate::diag::Diagnostic> {
+/// Warns about plan steps the simulator will reject (an action the domain
+/// lacks, the wrong number of arguments, an argument the world does not have
+/// or of the wrong type), pointing into the plan file. Runtime objects such
+/// as `medkit!1` are accepted where a sensing action looks for them.
+pub fn check_plan(
+    model: &super::MapModel,
+    domain: &crate::pddl::Task,
+    plan: &Plan,
+) -> Vec<crate::diag::Diagnostic> {
     use crate::diag::Diagnostic;
+    let truth = super::truth::Truth::of_map(model, domain);
     let code = super::map::codes::PLAN_STEP_REJECTED;
     let mut out = Vec::new();
     for step in &plan.steps {
         let name = step.name.text.to_ascii_lowercase();
-        let (arity, places): (usize, &[usize]) = match name.as_str() {
-            "move" => (3, &[1, 2]),
-            "lookfor" => (3, &[2]),
-            "pickup" => (3, &[2]),
-            "handover" => (4, &[3]),
-            _ => {
-                out.push(
-                    Diagnostic::warning(
-                        code,
-                        format!("`{}` is not an action the simulator runs", step.name.text),
-                    )
-                    .with_primary(step.name.span, "will be rejected")
-                    .with_help(format!(
-                        "the actions are {}",
-                        super::model::ACTIONS.join(", ")
-                    )),
-                );
-                continue;
-            }
-        };
-        if step.args.len() != arity {
+        let args: Vec<String> = step.args.iter().map(|a| a.text.clone()).collect();
+        if let Err(rejection) = super::act::bind(domain, &truth, &name, &args) {
+            let span = match rejection.arg {
+                Some(k) => step.args[k].span,
+                None if domain.action(&name).is_none() => step.name.span,
+                None => step.span,
+            };
             out.push(
-                Diagnostic::warning(
-                    code,
-                    format!("`{name}` takes {arity} arguments, not {}", step.args.len()),
-                )
-                .with_primary(step.span, "will be rejected"),
+                Diagnostic::warning(code, rejection.reason).with_primary(span, "will be rejected"),
             );
-            continue;
-        }
-        if step.args[0].text != model.robot {
-            out.push(
-                Diagnostic::warning(
-                    code,
-                    format!("`{}` is not the map's robot", step.args[0].text),
-                )
-                .with_primary(step.args[0].span, "will be rejected")
-                .with_help(format!("the robot is `{}`", model.robot)),
-            );
-        }
-        for &i in places {
-            let arg = &step.args[i];
-            match model.topology.find(&arg.text) {
-                None => out.push(
-                    Diagnostic::warning(
-                        code,
-                        format!("`{}` is not a location of the map", arg.text),
-                    )
-                    .with_primary(arg.span, "will be rejected"),
-                ),
-                Some(l) if name == "lookfor" && !model.topology.locations[l].kind.is_room() => out
-                    .push(
-                        Diagnostic::warning(
-                            code,
-                            format!("`{}` is not a room; `lookfor` searches rooms", arg.text),
-                        )
-                        .with_primary(arg.span, "will be rejected"),
-                    ),
-                Some(_) => {}
-            }
         }
     }
     out

@@ -3,7 +3,7 @@
 //! This is a contract: the simulator ([`crate::sim::Simulator`]) implements
 //! [`World`], tests implement it with [`ScriptedWorld`], and the executive
 //! drives either one without knowing which. Values are small and printable:
-//! a [`Command`] is a ground action in the USAR vocabulary
+//! a [`Command`] is a ground action in the domain's vocabulary
 //! (`(move cindy r1 h1)`), a [`Step`] says when it ran, how it ended
 //! ([`Outcome`]) and what the robot perceived ([`Observation`]s, in PDDL
 //! terms so they can update a planning problem directly).
@@ -107,7 +107,7 @@ impl std::fmt::Display for Time {
 /// A ground action to execute: `(name arg…)`.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 pub struct Command {
-    /// The action's name (`move`, `lookfor`, `pickup`, `handover`).
+    /// The action's name in the domain.
     pub name: String,
     /// Its arguments in the domain's order.
     pub args: Vec<String>,
@@ -201,17 +201,19 @@ impl std::fmt::Display for Observation {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum Failure {
-    /// The robot was not where the action says it starts.
-    RobotNotAt {
-        /// Where the action assumed it was.
-        location: String,
+    /// A condition of the action is a literal that is false in the world:
+    /// `atom` does not hold (`holds` false) or holds but must not.
+    Unmet {
+        /// The condition's atom.
+        atom: Atom,
+        /// Whether it holds in the world.
+        holds: bool,
     },
-    /// No passage joins the two locations.
-    NotConnected {
-        /// From.
-        from: String,
-        /// To.
-        to: String,
+    /// A condition that is not a literal (a disjunction, a quantifier, a
+    /// comparison) is false.
+    Condition {
+        /// The action.
+        action: String,
     },
     /// The passage is blocked.
     Blocked {
@@ -220,20 +222,6 @@ pub enum Failure {
         /// To.
         to: String,
     },
-    /// An item or human is not at the location.
-    NotThere {
-        /// The item or human.
-        what: String,
-        /// Where it was expected.
-        location: String,
-    },
-    /// The robot's hand is not empty.
-    HandFull,
-    /// The robot does not hold the item.
-    NotHolding {
-        /// The item.
-        item: String,
-    },
     /// The action failed by chance (a scripted failure probability).
     Chance,
 }
@@ -241,14 +229,14 @@ pub enum Failure {
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Failure::RobotNotAt { location } => write!(f, "the robot is not at {location}"),
-            Failure::NotConnected { from, to } => write!(f, "no passage joins {from} and {to}"),
+            Failure::Unmet { atom, holds: false } => write!(f, "{atom} does not hold"),
+            Failure::Unmet { atom, holds: true } => write!(f, "{atom} holds"),
+            Failure::Condition { action } => {
+                write!(f, "a condition of {action} does not hold")
+            }
             Failure::Blocked { from, to } => {
                 write!(f, "the passage between {from} and {to} is blocked")
             }
-            Failure::NotThere { what, location } => write!(f, "{what} is not at {location}"),
-            Failure::HandFull => write!(f, "the robot's hand is not empty"),
-            Failure::NotHolding { item } => write!(f, "the robot does not hold {item}"),
             Failure::Chance => write!(f, "the action failed (scripted failure probability)"),
         }
     }

@@ -89,7 +89,7 @@ fn scenario_maps_topology_renderings_and_traces() {
         let plan_text = std::fs::read_to_string(&plan_path).unwrap();
         let (plan, plan_diags) = parse_plan(&plan_text, id);
         assert!(plan_diags.is_empty());
-        let mut sim = Simulator::new(model, SimConfig { seed: 3 });
+        let mut sim = Simulator::new(model, &crate::common::usar_task(), SimConfig { seed: 3 });
         let report = run::run_plan(&mut sim, &plan, Some(Time::from_seconds(10.0)));
         let mut out = trace::to_text(sim.trace());
         out.push_str(&format!(

@@ -24,6 +24,7 @@ room r2 'b'
 door 'w' white
 door 'g' green
 robot cindy in r1
+fact handempty cindy
 ";
 
 fn model_of(extra: &str) -> MapModel {
@@ -34,7 +35,11 @@ fn model_of(extra: &str) -> MapModel {
 }
 
 fn sim(extra: &str) -> Simulator {
-    Simulator::new(model_of(extra), SimConfig { seed: 0 })
+    Simulator::new(
+        model_of(extra),
+        &crate::common::usar_task(),
+        SimConfig { seed: 0 },
+    )
 }
 
 fn cmd(text: &str) -> Command {
@@ -143,7 +148,7 @@ fn a_human_who_leaves_during_the_handover_is_missed() {
     assert!(matches!(
         step.outcome,
         Outcome::Failed {
-            failure: Failure::NotThere { .. }
+            failure: Failure::Unmet { holds: false, .. }
         }
     ));
     assert!(
@@ -195,9 +200,9 @@ fn malformed_commands_are_rejected_without_time_passing() {
     assert_eq!(
         step.outcome,
         Outcome::Failed {
-            failure: Failure::NotConnected {
-                from: "r1".into(),
-                to: "r2".into()
+            failure: Failure::Unmet {
+                atom: Atom::new("connected", &["r1", "r2"]),
+                holds: false
             }
         }
     );
@@ -207,7 +212,11 @@ fn malformed_commands_are_rejected_without_time_passing() {
 fn runs_are_deterministic_for_a_seed() {
     let extra = "item mk1 medkit in r2\nfault fail move with 0.5\nfault fail lookfor with 0.5\n";
     let run = |seed| {
-        let mut world = Simulator::new(model_of(extra), SimConfig { seed });
+        let mut world = Simulator::new(
+            model_of(extra),
+            &crate::common::usar_task(),
+            SimConfig { seed },
+        );
         for _ in 0..6 {
             world.execute(&cmd("move cindy r1 h1"));
             world.execute(&cmd("move cindy h1 r1"));

@@ -114,3 +114,11 @@ pub fn cindy_bounded(args: &[&str], input: &str) -> Run {
         took: started.elapsed(),
     }
 }
+
+/// The typed task of `domains/usar/domain.pddl`, for the simulator.
+pub fn usar_task() -> cindy::pddl::Task {
+    let id = cindy::source::SourceId(0);
+    cindy::pddl::load_domain(cindy::owq::USAR_PDDL, id)
+        .0
+        .expect("the USAR domain loads")
+}

@@ -66,8 +66,10 @@ pub fn run_validated(map_name: &str, domain: Domain, owqgs: Vec<Owqg>) -> (Execu
     for o in owqgs {
         problem.add_owqg(o);
     }
+    let task = domain.task().clone();
+    let domain_task = &task;
     let mut grounder = Grounder::new(domain);
-    let mut world = Simulator::new(model, SimConfig { seed: 0 });
+    let mut world = Simulator::new(model, domain_task, SimConfig { seed: 0 });
     let run = execute(
         &mut world,
         &mut grounder,
