@@ -96,7 +96,7 @@ pub fn sensing(action: &Action) -> Sensing {
     for (i, e) in all.iter().enumerate() {
         if let EffectKind::Add(a) = &e.kind
             && e.forall.is_empty()
-            && negated.iter().any(|n| *n == a)
+            && negated.contains(&a)
         {
             out.closures.insert(i);
             if out.sought.is_none()

@@ -6,6 +6,7 @@ use super::*;
 use crate::diag::Diagnostic;
 use crate::sim::map::codes;
 
+#[allow(clippy::too_many_arguments)]
 pub(super) fn hallway_ends(
     map: &MapFile,
     rows: &[Vec<char>],

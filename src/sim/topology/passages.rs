@@ -184,8 +184,6 @@ pub(super) fn through_door(
         .min()
 }
 
-#[allow(clippy::too_many_arguments)]
-
 pub(super) fn all_pairs(n: usize, passages: &[Passage], scale: f64) -> Vec<Vec<Option<f64>>> {
     let mut graph: UnGraph<LocId, f64> = UnGraph::with_capacity(n, passages.len());
     let nodes: Vec<NodeIndex> = (0..n).map(|i| graph.add_node(i)).collect();
