@@ -138,3 +138,11 @@ pub fn ipc_benchmarks(test: &str) -> Option<std::path::PathBuf> {
     }
     found
 }
+
+/// The typed task of `domains/usar/domain.pddl`, for the simulator.
+pub fn usar_task() -> cindy::pddl::Task {
+    let id = cindy::source::SourceId(0);
+    cindy::pddl::load_domain(cindy::owq::USAR_PDDL, id)
+        .0
+        .expect("the USAR domain loads")
+}
