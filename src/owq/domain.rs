@@ -4,17 +4,13 @@
 //! together with the problem as it stands and grounds through
 //! [`crate::ground`].
 //!
-//! The built-in USAR domain is `domains/usar/domain.pddl` itself, parsed by
-//! the PDDL front end ([`usar_domain`]); there is no second copy in Rust.
+//! A domain comes from a domain file through the PDDL front end
+//! ([`super::from_task`]); Rust holds no domain of its own.
 
-use crate::diag::Diagnostic;
 use crate::pddl::{self as m, Task, TypeId};
 use crate::world::{Atom, Command};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
-
-/// The text of the USAR domain the planner ships with.
-pub const USAR_PDDL: &str = include_str!("../../domains/usar/domain.pddl");
 
 /// A planning domain: a typed task holding only the domain's part.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,21 +20,6 @@ pub struct Domain {
     /// Type → parent, for every type but `object` (problems start from these).
     pub types: Vec<(String, String)>,
     task: Task,
-}
-
-/// The USAR domain (`domains/usar/domain.pddl`) through the PDDL front end;
-/// errors are the front end's or [`super::from_task`]'s diagnostics.
-pub fn usar_domain() -> Result<Domain, Vec<Diagnostic>> {
-    let mut sources = crate::source::Sources::new();
-    let id = sources.add("domains/usar/domain.pddl", USAR_PDDL);
-    let (task, diagnostics) = crate::pddl::load_domain(USAR_PDDL, id);
-    match task {
-        Some(task) => super::lower::from_task(&task).map(|(d, _)| d),
-        None => Err(diagnostics
-            .into_iter()
-            .filter(Diagnostic::is_error)
-            .collect()),
-    }
 }
 
 impl Domain {

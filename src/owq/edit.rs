@@ -5,14 +5,21 @@
 //! Each keeps the problem's invariants (a runtime object lives exactly as
 //! long as its instance is open; a withdrawn OWQG makes no new instances).
 
-use super::problem::{GoalId, GoalSource, InstanceState, OpenProblem, Owqg};
+pub use super::problem::OwqgId;
+use super::problem::{GoalId, GoalSource, InstanceId, InstanceState, OpenProblem, Owqg};
 use crate::world::Atom;
 
-/// The identity of a submitted OWQG. OWQGs are never removed from a
-/// problem (a withdrawn one keeps its place with no goals), so an id is
-/// never reused and stays valid for the whole run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct OwqgId(pub usize);
+/// How an OWQG's instances stand: what the robot has sensed for it.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct OwqgProgress {
+    /// Instances still to be sensed.
+    pub open: usize,
+    /// Real objects sensed for it.
+    pub found: Vec<String>,
+    /// Where it sensed and found nothing: each closure's arguments other
+    /// than the runtime object (`[room1]` for `(lookedfor medkit!1 room1)`).
+    pub empty: Vec<Vec<String>>,
+}
 
 impl OpenProblem {
     /// Adds an OWQG (instances over the objects known now) and returns its
@@ -34,18 +41,13 @@ impl OpenProblem {
         let open: Vec<_> = self
             .instances
             .iter()
-            .filter(|(_, i)| i.owqg == id.0 && i.state == InstanceState::Open)
+            .filter(|(_, i)| i.owqg == id && i.state == InstanceState::Open)
             .map(|(k, _)| *k)
             .collect();
         for k in open {
             self.drop_instance(k, reason);
         }
-        let made: Vec<GoalId> = self
-            .goals
-            .iter()
-            .filter(|(_, g)| matches!(g.source, GoalSource::Owqg { instance } if self.instances.get(&instance).is_some_and(|i| i.owqg == id.0)))
-            .map(|(k, _)| *k)
-            .collect();
+        let made = self.goals_of_owqg(id);
         for k in &made {
             self.remove_goal(*k);
         }
@@ -53,6 +55,58 @@ impl OpenProblem {
             o.goals.clear();
         }
         made
+    }
+
+    /// What the robot has sensed for an OWQG so far.
+    pub fn owqg_progress(&self, id: OwqgId) -> OwqgProgress {
+        let mut p = OwqgProgress::default();
+        for (k, i) in self.instances.iter().filter(|(_, i)| i.owqg == id) {
+            match &i.state {
+                InstanceState::Open => p.open += 1,
+                InstanceState::Closed { found } if found.is_empty() => {
+                    p.empty.extend(self.searched_at(*k));
+                }
+                InstanceState::Closed { found } => p.found.extend(found.iter().cloned()),
+                InstanceState::Dropped { .. } => {}
+            }
+        }
+        p
+    }
+
+    /// The goals of the problem an OWQG's instances made.
+    pub fn goals_of_owqg(&self, id: OwqgId) -> Vec<GoalId> {
+        self.goals
+            .iter()
+            .filter(|(_, g)| matches!(g.source, GoalSource::Owqg { instance } if self.instances.get(&instance).is_some_and(|i| i.owqg == id)))
+            .map(|(k, _)| *k)
+            .collect()
+    }
+
+    /// Drops the open instances of an OWQG over places already searched
+    /// (a wider search after a hint proved wrong does not look again
+    /// where it looked).
+    pub fn skip_searched(&mut self, id: OwqgId, searched: &[Vec<String>]) {
+        let again: Vec<_> = self
+            .instances
+            .iter()
+            .filter(|(_, i)| i.owqg == id && i.state == InstanceState::Open)
+            .map(|(k, _)| *k)
+            .filter(|k| {
+                self.searched_at(*k)
+                    .is_some_and(|at| searched.contains(&at))
+            })
+            .collect();
+        for k in again {
+            self.drop_instance(k, "already searched");
+        }
+    }
+
+    /// Where an instance senses: its closure's arguments other than its
+    /// runtime object.
+    fn searched_at(&self, id: InstanceId) -> Option<Vec<String>> {
+        let runtime = &self.instances.get(&id)?.runtime;
+        let closure = self.closure_of(id)?;
+        Some(closure.args.into_iter().filter(|a| a != runtime).collect())
     }
 
     /// Every goal, and every goal an OWQG will make, has this deadline.
@@ -130,7 +184,7 @@ mod tests {
         let open_of = |p: &OpenProblem, id: OwqgId| {
             p.instances
                 .values()
-                .filter(|i| i.owqg == id.0 && i.state == InstanceState::Open)
+                .filter(|i| i.owqg == id && i.state == InstanceState::Open)
                 .count()
         };
         assert_eq!(open_of(&p, first), 0);

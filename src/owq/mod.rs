@@ -18,8 +18,8 @@
 //! Public API: [`OpenProblem`] (update methods `add_object`, `remove_object`,
 //! `add_fact`, `remove_fact`, `set_value`, `add_goal`, `remove_goal`,
 //! `set_reward`, `set_deadline`, `advance_to`, `add_owqg`), [`Grounder`],
-//! [`replan`], [`replan_warm`], [`apply_observations`], [`Domain`] (built-in:
-//! [`usar_domain`], parsed from `domains/usar/domain.pddl`).
+//! [`replan`], [`replan_warm`], [`apply_observations`], [`Domain`] (from a
+//! domain file's typed task, [`from_task`]).
 
 pub mod cut;
 pub mod domain;
@@ -32,8 +32,8 @@ pub mod problem;
 pub mod sense;
 
 pub use cut::{Cut, cut_after_sensing};
-pub use domain::{Domain, USAR_PDDL, usar_domain};
-pub use edit::OwqgId;
+pub use domain::Domain;
+pub use edit::{OwqgId, OwqgProgress};
 pub use formula::{GoalExpr, GoalFormula, GroundGoal};
 pub use from_map::problem_from_map;
 pub use ground::{
@@ -158,7 +158,7 @@ fn existential_groups(problem: &OpenProblem) -> Vec<Vec<InstanceId>> {
             problem
                 .instances
                 .iter()
-                .filter(|(_, i)| i.owqg == k && i.state == InstanceState::Open)
+                .filter(|(_, i)| i.owqg == OwqgId(k) && i.state == InstanceState::Open)
                 .map(|(id, _)| *id)
                 .collect::<Vec<_>>()
         })

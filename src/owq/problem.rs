@@ -108,6 +108,13 @@ pub struct Object {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 pub struct GoalId(pub u32);
 
+/// The identity of a submitted OWQG: its place in [`OpenProblem::owqgs`].
+/// OWQGs are never removed from a problem (a withdrawn one keeps its place
+/// with no goals), so an id is never reused and stays valid for the whole
+/// run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct OwqgId(pub usize);
+
 /// Stable identity of an OWQG instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 pub struct InstanceId(pub u32);
@@ -201,8 +208,8 @@ pub enum InstanceState {
 /// runtime object.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Instance {
-    /// Index of the OWQG in [`OpenProblem::owqgs`].
-    pub owqg: usize,
+    /// The OWQG it instantiates.
+    pub owqg: OwqgId,
     /// The quantified variables' values.
     pub binding: Binding,
     /// The runtime object's name (`medkit!1`).
@@ -311,8 +318,8 @@ impl OpenProblem {
             },
         );
         let mut created = Vec::new();
-        for k in 0..self.owqgs.len() {
-            if self.owqgs[k]
+        for k in (0..self.owqgs.len()).map(OwqgId) {
+            if self.owqgs[k.0]
                 .over
                 .iter()
                 .any(|(_, t)| self.is_subtype(type_name, t))
@@ -435,12 +442,12 @@ impl OpenProblem {
     pub fn add_owqg(&mut self, owqg: Owqg) -> Vec<InstanceId> {
         self.add_type(&owqg.sense.1, "object");
         self.owqgs.push(owqg);
-        self.instantiate_owqg(self.owqgs.len() - 1, None)
+        self.instantiate_owqg(OwqgId(self.owqgs.len() - 1), None)
     }
 
     /// Whether an existential OWQG already found its object.
-    pub fn existential_satisfied(&self, owqg: usize) -> bool {
-        self.owqgs[owqg].quantifier == Quantifier::Exists
+    pub fn existential_satisfied(&self, owqg: OwqgId) -> bool {
+        self.owqgs[owqg.0].quantifier == Quantifier::Exists
             && self.instances.values().any(|i| {
                 i.owqg == owqg
                     && matches!(&i.state, InstanceState::Closed { found } if !found.is_empty())
@@ -449,9 +456,9 @@ impl OpenProblem {
 
     /// Creates instances of OWQG `k` for every binding of its quantified
     /// variables (restricted to bindings that use `with`, when given).
-    fn instantiate_owqg(&mut self, k: usize, with: Option<&str>) -> Vec<InstanceId> {
+    fn instantiate_owqg(&mut self, k: OwqgId, with: Option<&str>) -> Vec<InstanceId> {
         let mut bindings = vec![Binding::new()];
-        for (var, type_name) in &self.owqgs[k].over {
+        for (var, type_name) in &self.owqgs[k.0].over {
             let objects: Vec<String> = self
                 .objects
                 .iter()
@@ -488,10 +495,10 @@ impl OpenProblem {
 
     /// One instance: a runtime object `type!n`, its sense facts and its
     /// goals.
-    fn create_instance(&mut self, k: usize, binding: Binding) -> InstanceId {
+    fn create_instance(&mut self, k: OwqgId, binding: Binding) -> InstanceId {
         let id = InstanceId(self.next_instance);
         self.next_instance += 1;
-        let (var, sense_type) = self.owqgs[k].sense.clone();
+        let (var, sense_type) = self.owqgs[k.0].sense.clone();
         let counter = self.runtime_counter.entry(sense_type.clone()).or_insert(0);
         *counter += 1;
         let runtime = format!("{sense_type}!{counter}");
@@ -504,7 +511,7 @@ impl OpenProblem {
         );
         let mut full = binding.clone();
         full.insert(var, runtime.clone());
-        let owqg = self.owqgs[k].clone();
+        let owqg = self.owqgs[k.0].clone();
         for fact in &owqg.facts {
             if let Some(a) = fact.instantiate(&full) {
                 self.facts.insert(a);
@@ -573,7 +580,7 @@ impl OpenProblem {
     /// The ground closure condition of an instance.
     pub fn closure_of(&self, id: InstanceId) -> Option<Atom> {
         let i = self.instances.get(&id)?;
-        let o = self.owqgs.get(i.owqg)?;
+        let o = self.owqgs.get(i.owqg.0)?;
         let mut b = i.binding.clone();
         b.insert(o.sense.0.clone(), i.runtime.clone());
         o.closure.instantiate(&b)

@@ -129,7 +129,7 @@ pub fn close_instances(
         let Some(instance) = problem.instances.get(&id).cloned() else {
             continue;
         };
-        let owqg = problem.owqgs[instance.owqg].clone();
+        let owqg = problem.owqgs[instance.owqg.0].clone();
         let places: Vec<String> = closure
             .args
             .iter()

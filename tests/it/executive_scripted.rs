@@ -1,9 +1,10 @@
 //! The executive against `world::ScriptedWorld`: a world that answers from a
 //! script and rejects any command it does not expect.
 
+use crate::common::usar_domain;
 use cindy::executive::{ExecConfig, StopCause, execute, validate_round};
 use cindy::owq::{
-    GoalTemplate, Grounder, OpenProblem, Owqg, Quantifier, Template, problem_from_map, usar_domain,
+    GoalTemplate, Grounder, OpenProblem, Owqg, Quantifier, Template, problem_from_map,
 };
 use cindy::sim::export::{Knowledge, export};
 use cindy::source::SourceId;

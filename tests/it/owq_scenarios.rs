@@ -2,8 +2,9 @@
 //! on the paper's maps; each timeline is snapshotted, and every plan prefix
 //! produced along the way is validated against the task it was made for.
 use crate::common::owq::{medkit_owqg, run_validated, soft};
+use crate::common::usar_domain;
 use cindy::executive::{Execution, GoalStatus};
-use cindy::owq::{OpenProblem, Owqg, Quantifier, usar_domain};
+use cindy::owq::{OpenProblem, Owqg, Quantifier};
 
 /// Runs the executive on `map_name` with the bundled USAR domain and
 /// `owqgs`; every round's prefix is validated.

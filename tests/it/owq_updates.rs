@@ -2,6 +2,7 @@
 //! problem dump: runtime objects for known and later-discovered objects,
 //! closure, existential drop, and the goal changes the executive relies on.
 
+use crate::common::usar_domain;
 use cindy::owq::*;
 use cindy::world::{Atom, Observation};
 

@@ -5,7 +5,8 @@
 //! it was made for, and each timeline must be the one the base domain
 //! gives (same names, same behaviour on these maps), which is snapshotted.
 use crate::common::owq::{medkit_owqg, run_validated, soft};
-use cindy::owq::{Domain, Owqg, Quantifier, usar_domain};
+use crate::common::usar_domain;
+use cindy::owq::{Domain, Owqg, Quantifier};
 use cindy::source::Sources;
 
 const VARIANT: &str = include_str!("../fixtures/owq/usar-adl.domain.pddl");

@@ -3,6 +3,7 @@
 //! when the short search finds nothing better; steps the new task does not
 //! have are dropped; whatever is returned validates.
 
+use crate::common::usar_domain;
 use cindy::owq::*;
 use cindy::planner::{self, PlanConfig, PlanStep, WarmStart, plan_warm};
 use cindy::world::{Atom, Observation};
