@@ -11,6 +11,7 @@ mod confidence_range;
 mod duplicate_name;
 mod duplicate_rule;
 mod mapping_domain;
+mod noun_type;
 mod program;
 mod reserved_builtin;
 mod singleton;
@@ -140,6 +141,13 @@ pub const REGISTRY: &[Lint] = &[
         severity: Severity::Error,
         summary: "a goal mapping names a predicate, type or action the domain lacks",
         run: mapping_domain::check,
+    },
+    Lint {
+        code: noun_type::CODE,
+        name: "noun-type-outside-domain",
+        severity: Severity::Warning,
+        summary: "a noun names a type the domain lacks and no `new_types` entry makes it a runtime type",
+        run: noun_type::check,
     },
 ];
 
