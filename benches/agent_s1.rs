@@ -2,7 +2,7 @@
 //! the goal is under 100 ms of real time. Prints the median of repeated
 //! runs per stage (the machine is shared: medians, not single runs).
 
-use cindy::agent::{self, RunConfig};
+use cindy::agent::RunConfig;
 use cindy::cli::DiskLoader;
 use cindy::source::Sources;
 use std::path::PathBuf;
@@ -21,14 +21,14 @@ fn main() {
     for _ in 0..runs {
         let started = Instant::now();
         let mut sources = Sources::new();
-        let (prepared, _) = agent::prepare(&path, &DiskLoader, &mut sources);
+        let (prepared, _) = cindy::play::prepare(&path, &DiskLoader, &mut sources);
         let Some(prepared) = prepared else {
             eprintln!("S1 did not load");
             return;
         };
         load.push(started.elapsed());
         let started = Instant::now();
-        let (t, times) = agent::run(prepared, &RunConfig::default());
+        let (t, times) = cindy::play::run(prepared, &RunConfig::default());
         total.push(started.elapsed());
         assert!(t.outcome.holdings.iter().any(|h| h == "cmdrZ has mk1"));
         dialogue.push(times.dialogue);

@@ -27,6 +27,7 @@ pub mod nl;
 pub mod owq;
 pub mod pddl;
 pub mod planner;
+pub mod play;
 pub mod report;
 pub mod sim;
 pub mod source;

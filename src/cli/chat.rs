@@ -12,7 +12,10 @@
 use super::fs::DiskLoader;
 use super::output::{Format, print_diagnostics};
 use super::{EXIT_ERRORS, EXIT_OK};
-use crate::agent::{self, Prepared, RunConfig, Session};
+use crate::agent::{RunConfig, Session};
+use crate::goals::PlaceView;
+use crate::play;
+use crate::sim::Simulator;
 use crate::source::Sources;
 use crate::world::Time;
 use std::io::{BufRead, IsTerminal, Write};
@@ -166,7 +169,7 @@ impl Lines {
 
 /// Prints the transcript entries after the first `from`; returns the new
 /// count.
-fn print_new(session: &Session<'_>, from: usize) -> usize {
+fn print_new(session: &Session<'_, Simulator>, from: usize) -> usize {
     let entries = &session.transcript().entries;
     let mut out = std::io::stdout().lock();
     for e in entries.iter().skip(from) {
@@ -183,27 +186,25 @@ const MAX_RUN_TICKS: usize = 10_000;
 /// Runs `cindy chat`.
 pub fn run(args: Args) -> u8 {
     let mut sources = Sources::new();
-    let (prepared, diagnostics) = agent::prepare(&args.scenario, &DiskLoader, &mut sources);
+    let (prepared, diagnostics) = play::prepare(&args.scenario, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
         print_diagnostics(&diagnostics, &sources, Format::Human);
     }
-    let Some(Prepared {
-        scenario,
-        model,
-        kb,
-        beliefs,
-        domain,
-        mappings,
-    }) = prepared
-    else {
+    let Some(prepared) = prepared else {
         return EXIT_ERRORS;
     };
+    let start = play::robot_start(&prepared.model);
+    let view = PlaceView {
+        map: &start.map,
+        here: None,
+    };
+    let scenario: &crate::agent::Scenario = &prepared.scenario;
     let mut config = RunConfig {
         trace: args.trace,
         ..RunConfig::default()
     };
     config.exec.plan.limits.memory_probe = Some(super::memory::probe());
-    let mut session = Session::new(&scenario, &model, &kb, beliefs, domain, mappings, &config);
+    let mut session = play::session(&prepared, &view, &config);
     if args.scripted {
         session.script(&scenario.turns);
     }
@@ -211,8 +212,8 @@ pub fn run(args: Args) -> u8 {
         "scenario {}: {}\n{} is in {}. Type what {} says; :help lists the commands.\n",
         scenario.name,
         scenario.title,
-        model.robot,
-        session.outcome(&[]).robot_at,
+        start.robot,
+        play::outcome(&session, &[]).robot_at,
         args.speaker
     );
     let mut shown = 0;
@@ -225,7 +226,7 @@ pub fn run(args: Args) -> u8 {
             Input::Bad(message) => println!("{message}"),
             Input::State => {
                 shown = print_new(&session, shown);
-                print!("{}", session.outcome(&[]));
+                print!("{}", play::outcome(&session, &[]));
             }
             Input::Say { speaker, text } => {
                 let speaker = speaker.as_deref().unwrap_or(&args.speaker);

@@ -89,7 +89,7 @@ fn check_scenario(path: &Path, sources: &mut Sources) -> Vec<Diagnostic> {
     if let Some(d) = scenario_not_utf8(path, sources) {
         return vec![d];
     }
-    crate::agent::prepare(path, &DiskLoader, sources).1
+    crate::play::prepare(path, &DiskLoader, sources).1
 }
 
 /// The positioned diagnostic of a scenario file that is not UTF-8 (E1108),

@@ -52,13 +52,13 @@ fn play_scenario(
     config: &RunConfig,
     seed: Option<u64>,
     format: Format,
-) -> Result<agent::Played, u8> {
+) -> Result<crate::play::Played, u8> {
     let mut sources = Sources::new();
     if let Some(d) = super::check_kinds::scenario_not_utf8(path, &mut sources) {
         print_diagnostics(&[d], &sources, format);
         return Err(EXIT_ERRORS);
     }
-    let (prepared, diagnostics) = agent::prepare(path, &DiskLoader, &mut sources);
+    let (prepared, diagnostics) = crate::play::prepare(path, &DiskLoader, &mut sources);
     if !diagnostics.is_empty() {
         print_diagnostics(&diagnostics, &sources, format);
     }
@@ -68,7 +68,7 @@ fn play_scenario(
     if let Some(seed) = seed {
         prepared.scenario.seed = seed;
     }
-    Ok(agent::play(prepared, config))
+    Ok(crate::play::play(prepared, config))
 }
 
 /// Writes `report` as a page to `path`; the error is printed.

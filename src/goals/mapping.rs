@@ -14,6 +14,11 @@
 //! - `reward(Priority, N)`: the reward of a goal of that priority (first
 //!   match; `_` for any).
 //! - `robot_at(at(self, L))`: the problem fact that says where the robot is.
+//! - `deadline(Belief, N, U)`: a belief that sets a deadline of `N` units
+//!   `U` from when it is heard; `unit(U, Seconds)`: one unit's length.
+//! - `hint_failed(ask)` / `hint_failed(widen)`: when the place a hint
+//!   named held nothing, ask whether to look elsewhere ("Should I look
+//!   elsewhere?", the default) or look everywhere else and say so.
 //! - `new_types(T)`: a goal over a type the domain lacks makes it a runtime
 //!   subtype of `T`; without this entry the robot says it cannot look for
 //!   such a thing (`refused(G, cannot_sense(X))`).
@@ -31,7 +36,9 @@
 //!   `if(Condition)`, `refuse(Why)`, `as(OtherForm)`, `achieve(Atom)`,
 //!   `provided(Atom)`, `meanwhile(Atom)`, `ask(Question)`,
 //!   `exists(V, T)` / `forall(V, T)`, `describe(T, Question)`,
-//!   `hint(R, Belief)`, `search(Closure, R, Type)`.
+//!   `hint(R, Belief)`, `search(Closure, R, Type)`, `place(P)` (the form's
+//!   `P` names a place: resolved in the robot's map first; a place it
+//!   does not know is refused as `unknown_place(P)`).
 //!
 //! Conditions: `object(X, T)` (X is a known object of a subtype of T),
 //! `type(X, T)` (X is a type below T), `believed(P)`, `fact(Atom)` (a
@@ -43,6 +50,16 @@ use crate::syntax::kb::ast::{Section, Term, TermKind};
 
 /// The code of a malformed entry of `section goals`.
 pub const E_MAPPING: &str = "E0840";
+
+/// What the robot does when a hinted place held nothing (`hint_failed`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HintPolicy {
+    /// Says so and asks whether to look elsewhere.
+    #[default]
+    Ask,
+    /// Says so and searches every other place.
+    Widen,
+}
 
 /// Whether an OWQG is universal or existential.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,6 +124,10 @@ pub struct Mapping {
     pub hint: Option<(String, Term)>,
     /// `search(…)`.
     pub search: Option<Search>,
+    /// `place(P)`: variables of the form that name places, resolved in the
+    /// robot's map before the conditions are checked ("the kitchen" →
+    /// `kitchen`).
+    pub places: Vec<String>,
     /// The entry.
     pub span: Span,
 }
@@ -186,6 +207,13 @@ pub struct GoalMappings {
     pub new_types: Option<String>,
     /// Where `new_types` was written.
     pub new_types_span: Option<Span>,
+    /// `deadline(Belief, N, U)`: a belief that sets a deadline of `N`
+    /// units `U` from when it is heard.
+    pub deadline: Option<(Term, String, String)>,
+    /// `unit(U, Seconds)`: how long one unit of time is.
+    pub units: Vec<(String, f64)>,
+    /// `hint_failed(ask)` or `hint_failed(widen)`.
+    pub hint_failed: HintPolicy,
 }
 
 /// The name of a variable term.
@@ -211,7 +239,7 @@ fn bad(term: &Term, message: &str, help: &str) -> Diagnostic {
         .with_help(help.to_string())
 }
 
-const ENTRIES: &str = "entries are reward/2, robot_at/1, new_types/1, appearance/3, learn/4, report/3 and map/2 (see docs/kb-language.md, section goals)";
+const ENTRIES: &str = "entries are reward/2, robot_at/1, deadline/3, unit/2, hint_failed/1, new_types/1, appearance/3, learn/4, report/3 and map/2 (see docs/kb-language.md, section goals)";
 
 impl GoalMappings {
     /// Reads every `section goals` of `sections`.
@@ -257,6 +285,48 @@ impl GoalMappings {
                 self.rewards.push((priority.clone(), n));
             }
             ("robot_at", [pattern]) => self.robot_at = Some(pattern.clone()),
+            ("deadline", [belief, amount, unit]) => {
+                let help = "write `deadline(bel(_, deadline(N, U)), N, U).`";
+                let (Some(n), Some(u)) = (var_name(amount), var_name(unit)) else {
+                    return Err(bad(
+                        term,
+                        "`deadline` names its amount and unit by variables",
+                        help,
+                    ));
+                };
+                self.deadline = Some((belief.clone(), n.to_string(), u.to_string()));
+            }
+            ("hint_failed", [policy]) => {
+                self.hint_failed = match parts(policy) {
+                    Some(("ask", [])) => HintPolicy::Ask,
+                    Some(("widen", [])) => HintPolicy::Widen,
+                    _ => {
+                        return Err(bad(
+                            policy,
+                            "`hint_failed` is `ask` or `widen`",
+                            "write `hint_failed(ask).` (ask whether to look elsewhere) or `hint_failed(widen).` (look everywhere else and say so)",
+                        ));
+                    }
+                };
+            }
+            ("unit", [name, seconds]) => {
+                let help = "write `unit(minute, 60).`";
+                let TermKind::Symbol(u) = &name.kind else {
+                    return Err(bad(name, "a time unit is a word", help));
+                };
+                let n = match seconds.kind {
+                    TermKind::Integer(i) if i > 0 => i as f64,
+                    TermKind::Decimal(x) if x > 0.0 && x.is_finite() => x,
+                    _ => {
+                        return Err(bad(
+                            seconds,
+                            "a unit's length is a positive number of seconds",
+                            help,
+                        ));
+                    }
+                };
+                self.units.push((u.clone(), n));
+            }
             ("new_types", [parent]) => {
                 let TermKind::Symbol(t) = &parent.kind else {
                     return Err(bad(
@@ -347,7 +417,7 @@ fn report_when(t: &Term) -> Result<ReportWhen, Diagnostic> {
     }
 }
 
-const CLAUSES: &str = "clauses are if/1, refuse/1, as/1, achieve/1, provided/1, meanwhile/1, ask/1, exists/2, forall/2, describe/2, hint/2 and search/3";
+const CLAUSES: &str = "clauses are if/1, refuse/1, as/1, place/1, achieve/1, provided/1, meanwhile/1, ask/1, exists/2, forall/2, describe/2, hint/2 and search/3";
 
 fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnostic> {
     if parts(form).is_none() {
@@ -373,6 +443,7 @@ fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnos
         describe: None,
         hint: None,
         search: None,
+        places: Vec::new(),
         span: entry.span,
     };
     for c in items {
@@ -405,6 +476,7 @@ fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnos
             }
             ("describe", [t, q]) => m.describe = Some((t.clone(), q.clone())),
             ("hint", [r, b]) => m.hint = Some((var(r)?, b.clone())),
+            ("place", [p]) => m.places.push(var(p)?),
             ("search", [closure, r, over]) => {
                 m.search = Some(Search {
                     closure: closure.clone(),

@@ -27,14 +27,18 @@
 //! accepted it. It sees the world only as the robot knows it: the
 //! [`KnownMap`] and the planning problem.
 
+mod key;
 pub mod mapping;
 pub mod places;
 mod report;
+mod setback;
 mod terms;
 
+pub use key::BeliefKey;
 pub use mapping::GoalMappings;
 pub use places::{PlaceView, Placed};
 pub use report::reports;
+pub use setback::Setback;
 
 use crate::nl::pattern::{Bindings, instantiate, match_term};
 use crate::nl::sem::Sem;
@@ -180,18 +184,25 @@ pub struct Context<'a> {
 #[derive(Clone, Debug, Default)]
 pub struct GoalManager {
     mappings: GoalMappings,
-    /// Supported beliefs by their text (`Sem` has no order: it holds floats).
-    beliefs: BTreeMap<String, Sem>,
-    goals: BTreeMap<String, (Sem, GoalState)>,
+    /// Supported beliefs.
+    beliefs: BTreeMap<BeliefKey, Sem>,
+    goals: BTreeMap<BeliefKey, (Sem, GoalState)>,
     learned: BTreeSet<Atom>,
-    deadline: Option<String>,
-    /// Deadline beliefs by their text, in the order they arrived: the
-    /// newest one still believed holds ("You have one minute." then "I
-    /// need it within 30 seconds.").
-    deadlines: Vec<String>,
-    asked: BTreeSet<String>,
+    deadline: Option<BeliefKey>,
+    /// Deadline beliefs in the order they arrived: the newest one still
+    /// believed holds ("You have one minute." then "I need it within 30
+    /// seconds.").
+    deadlines: Vec<BeliefKey>,
+    asked: BTreeSet<BeliefKey>,
     /// Places said to be unknown, so each is said once.
-    unplaced: BTreeSet<String>,
+    unplaced: BTreeSet<BeliefKey>,
+    /// Setbacks already handled, per goal.
+    set_back: BTreeSet<(BeliefKey, Setback)>,
+    /// Goals submitted to search first where a hint said, with the hint's
+    /// place as it was said.
+    hinted: BTreeMap<BeliefKey, Sem>,
+    /// Goals whose hint proved wrong: searched for everywhere.
+    unhinted: BTreeSet<BeliefKey>,
 }
 
 enum Blocked {
@@ -219,7 +230,7 @@ impl GoalManager {
     }
 
     /// The belief goals it knows and where they stand.
-    pub fn goals(&self) -> &BTreeMap<String, (Sem, GoalState)> {
+    pub fn goals(&self) -> &BTreeMap<BeliefKey, (Sem, GoalState)> {
         &self.goals
     }
 
@@ -231,28 +242,29 @@ impl GoalManager {
     /// Takes in belief changes (added and removed facts).
     pub fn observe(&mut self, added: &[Sem], removed: &[Sem]) {
         for r in removed {
-            self.beliefs.remove(&r.to_string());
+            self.beliefs.remove(&BeliefKey::from(r));
         }
         for a in added {
-            if deadline_of(a).is_some() {
-                self.deadlines.retain(|d| *d != a.to_string());
-                self.deadlines.push(a.to_string());
+            let key = BeliefKey::from(a);
+            if self.deadline_of(a).is_some() {
+                self.deadlines.retain(|d| *d != key);
+                self.deadlines.push(key.clone());
             }
-            self.beliefs.insert(a.to_string(), a.clone());
+            self.beliefs.insert(key, a.clone());
         }
     }
 
     /// Decides what to do now.
     pub fn decide(&mut self, ctx: &Context<'_>) -> Vec<Decision> {
         let mut out = Vec::new();
-        let gone: Vec<String> = self
+        let gone: Vec<BeliefKey> = self
             .goals
             .keys()
             .filter(|k| !self.beliefs.contains_key(*k))
             .cloned()
             .collect();
-        for text in gone {
-            match self.goals.remove(&text) {
+        for gone_key in gone {
+            match self.goals.remove(&gone_key) {
                 Some((key, GoalState::Submitted)) => {
                     out.push(Decision::Say(withdrawn(&key)));
                     out.push(Decision::Withdraw { key });
@@ -263,6 +275,7 @@ impl GoalManager {
         }
         self.learn_places(ctx, &mut out);
         self.learn_deadline(ctx, &mut out);
+        self.look_elsewhere(ctx, &mut out);
         let candidates: Vec<Sem> = self
             .beliefs
             .values()
@@ -270,25 +283,28 @@ impl GoalManager {
             .cloned()
             .collect();
         for key in candidates {
-            if let Some((_, GoalState::Submitted | GoalState::Refused(_))) =
-                self.goals.get(&key.to_string())
-            {
+            let slot = BeliefKey::from(&key);
+            if let Some((_, GoalState::Submitted | GoalState::Refused(_))) = self.goals.get(&slot) {
                 continue;
             }
-            let first = !self.goals.contains_key(&key.to_string());
+            let first = !self.goals.contains_key(&slot);
             let mut notes = Vec::new();
             let compiled = self.compile(&key, ctx, &mut notes);
             // A place that matches nothing the robot knows is said, once,
             // before the search covers every place.
             for note in notes {
-                if !matches!(note, Decision::Say(_)) || self.unplaced.insert(note.to_string()) {
-                    out.push(note);
+                match &note {
+                    Decision::Say(term) if !self.unplaced.insert(BeliefKey::from(term)) => {}
+                    _ => out.push(note),
                 }
             }
             let state = match compiled {
                 Ok(submission) => {
                     if first {
                         out.push(Decision::Commit(key.clone()));
+                    }
+                    if let Some(place) = self.hinted_place(&key, ctx) {
+                        self.hinted.insert(slot.clone(), place);
                     }
                     out.push(Decision::Submit {
                         key: key.clone(),
@@ -300,7 +316,7 @@ impl GoalManager {
                     if first {
                         out.push(Decision::Commit(key.clone()));
                     }
-                    if self.asked.insert(question.to_string()) {
+                    if self.asked.insert(BeliefKey::from(&question)) {
                         out.push(Decision::Ask(question.clone()));
                     }
                     GoalState::Waiting(question)
@@ -312,7 +328,7 @@ impl GoalManager {
                 }
                 Err(Blocked::Served) => continue,
             };
-            self.goals.insert(key.to_string(), (key, state));
+            self.goals.insert(slot, (key, state));
         }
         out
     }
@@ -386,7 +402,7 @@ impl GoalManager {
                 });
             } else if let Some(q) = m.ask.as_ref().and_then(|q| instantiate(q, &b)) {
                 let question = Sem::app("itk", vec![Sem::sym("self"), q]);
-                if self.asked.insert(question.to_string()) {
+                if self.asked.insert(BeliefKey::from(&question)) {
                     out.push(Decision::Ask(question));
                 }
             }
@@ -449,20 +465,38 @@ impl GoalManager {
     /// `bel(self, deadline(5, minute))` → an absolute deadline, from the
     /// moment it was heard; a newer deadline replaces an older one.
     fn learn_deadline(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
-        let Some((text, seconds)) = self.deadlines.iter().rev().find_map(|d| {
+        let Some((key, seconds)) = self.deadlines.iter().rev().find_map(|d| {
             let belief = self.beliefs.get(d)?;
-            Some((d.clone(), deadline_of(belief)?))
+            Some((d.clone(), self.deadline_of(belief)?))
         }) else {
             return;
         };
-        if self.deadline.as_ref() != Some(&text) {
-            self.deadline = Some(text);
+        if self.deadline.as_ref() != Some(&key) {
+            self.deadline = Some(key);
             out.push(Decision::Deadline(ctx.now + seconds));
         }
     }
 
+    /// A deadline belief in seconds, by the mappings' `deadline` and
+    /// `unit` entries (`bel(_, deadline(5, minute))` → 300).
+    fn deadline_of(&self, belief: &Sem) -> Option<f64> {
+        let (pattern, amount, unit) = self.mappings.deadline.as_ref()?;
+        let mut b = Bindings::new();
+        if !match_term(pattern, belief, &mut b) {
+            return None;
+        }
+        let n = match b.get(amount)? {
+            Sem::Int(i) => *i as f64,
+            Sem::Num(x) => *x,
+            _ => return None,
+        };
+        let unit = b.get(unit)?.as_sym()?;
+        let scale = self.mappings.units.iter().find(|(u, _)| u == unit)?.1;
+        Some(n * scale)
+    }
+
     fn holds(&self, fact: &Sem) -> bool {
-        self.beliefs.contains_key(&fact.to_string())
+        self.beliefs.contains_key(&BeliefKey::from(fact))
     }
 
     /// Whether `belief` is a goal of the robot's that a mapping covers.
@@ -496,11 +530,30 @@ impl GoalManager {
             .map_or(0.0, |(_, r)| *r)
     }
 
+    /// Binds each `place(P)` variable of `m` to the one known location its
+    /// term resolves to in the robot's map; the place term it could not
+    /// resolve, if any.
+    fn resolve_places(&self, m: &Mapping, b: &mut Bindings, ctx: &Context<'_>) -> Result<(), Sem> {
+        for p in &m.places {
+            let Some(term) = b.get(p).cloned() else {
+                continue;
+            };
+            match self.view(ctx).place(&term) {
+                Placed::At(rooms) if rooms.len() == 1 => {
+                    b.insert(p.clone(), Sem::sym(&rooms[0]));
+                }
+                _ => return Err(term),
+            }
+        }
+        Ok(())
+    }
+
     /// The first mapping of `wanted`'s form whose conditions hold.
     fn applying(&self, wanted: &Sem, urgency: &Sem, ctx: &Context<'_>) -> Option<Applied<'_>> {
         self.mappings.maps.iter().find_map(|m| {
             let mut b = Bindings::new();
             (match_term(&m.form, wanted, &mut b)
+                && self.resolve_places(m, &mut b, ctx).is_ok()
                 && m.conditions.iter().all(|c| self.condition(c, &b, ctx)))
             .then(|| Applied {
                 mapping: m,
@@ -542,6 +595,9 @@ impl GoalManager {
             let mut b = Bindings::new();
             if m.same_as.is_some() || !match_term(&m.form, &wanted, &mut b) {
                 continue;
+            }
+            if let Err(place) = self.resolve_places(m, &mut b, ctx) {
+                return Err(Blocked::Refused(Sem::app("unknown_place", vec![place])));
             }
             if !m.conditions.iter().all(|c| self.condition(c, &b, ctx)) {
                 if let Some(why) = m.refuse.as_ref().and_then(|r| instantiate(r, &b)) {
@@ -611,7 +667,15 @@ impl GoalManager {
         let rooms = match &hinted {
             Some(place) => match self.view(ctx).place(place) {
                 Placed::At(rooms) => Some(rooms),
-                Placed::Unknown => None,
+                // The robot cannot tell which place is meant: it says so
+                // before the search covers every place.
+                Placed::Unknown => {
+                    notes.push(Decision::Say(Sem::app(
+                        "unresolved",
+                        vec![Sem::sym(&thing), place.clone()],
+                    )));
+                    None
+                }
                 Placed::Nothing => {
                     notes.push(Decision::Say(Sem::app(
                         "unplaced",
@@ -667,9 +731,25 @@ impl GoalManager {
         }))
     }
 
+    /// The place a goal's hint names, when the robot's map resolves it
+    /// (the search starts there).
+    fn hinted_place(&self, key: &Sem, ctx: &Context<'_>) -> Option<Sem> {
+        let Some(("goal", [_, wanted, urgency])) = key.functor() else {
+            return None;
+        };
+        let applied = self.applying(wanted, urgency, ctx)?;
+        let (r, belief) = applied.mapping.hint.as_ref()?;
+        let place = self.hint(key, r, belief, &applied.bindings)?;
+        matches!(self.view(ctx).place(&place), Placed::At(_)).then_some(place)
+    }
+
     /// Where the goal's hint says to look: the `owqg_openvar` belief of the
-    /// goal's OWQG, or the belief the mapping names (`bel(_, at(X, R))`).
+    /// goal's OWQG, or the belief the mapping names (`bel(_, at(X, R))`);
+    /// nothing once the hint proved wrong.
     fn hint(&self, key: &Sem, place: &str, belief: &Term, b: &Bindings) -> Option<Sem> {
+        if self.unhinted.contains(&BeliefKey::from(key)) {
+            return None;
+        }
         let owqg = Sem::app(
             "owqg",
             key.functor().map(|(_, a)| a.to_vec()).unwrap_or_default(),
@@ -758,26 +838,4 @@ impl GoalManager {
 /// `withdrawn(G)`: what the robot says when it drops the belief goal `G`.
 fn withdrawn(key: &Sem) -> Sem {
     Sem::app("withdrawn", vec![key.clone()])
-}
-
-/// `bel(_, deadline(N, Unit))` → N in seconds.
-fn deadline_of(belief: &Sem) -> Option<f64> {
-    let Some(("bel", [_, inner])) = belief.functor() else {
-        return None;
-    };
-    let Some(("deadline", [amount, unit])) = inner.functor() else {
-        return None;
-    };
-    let n = match amount {
-        Sem::Int(i) => *i as f64,
-        Sem::Num(x) => *x,
-        _ => return None,
-    };
-    let scale = match unit.as_sym()? {
-        "minute" | "minutes" => 60.0,
-        "second" | "seconds" => 1.0,
-        "hour" | "hours" => 3600.0,
-        _ => return None,
-    };
-    Some(n * scale)
 }

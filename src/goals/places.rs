@@ -79,6 +79,38 @@ impl PlaceView<'_> {
     }
 }
 
+impl PlaceView<'_> {
+    /// A known location as words can name it: by its door's colour when no
+    /// other known room has a door of that colour ("the room with the blue
+    /// door"), else by its name.
+    pub fn words_for(&self, name: &str) -> Sem {
+        let Some(location) = self.map.location(name) else {
+            return Sem::sym(name);
+        };
+        let unique = location.door_colours.iter().find(|c| {
+            matches!(
+                self.map.resolve(&PlaceQuery::WithDoor {
+                    colour: (*c).clone()
+                }),
+                Resolution::Unique(_)
+            )
+        });
+        match (location.kind, unique) {
+            (PlaceKind::Room, Some(c)) => Sem::app(
+                "described",
+                vec![
+                    Sem::sym("room"),
+                    Sem::app(
+                        "has",
+                        vec![Sem::sym("door"), Sem::app("hascolor", vec![Sem::sym(c)])],
+                    ),
+                ],
+            ),
+            _ => Sem::sym(name),
+        }
+    }
+}
+
 impl PlaceMap for PlaceView<'_> {
     fn resolve(&self, description: &PlaceDescription) -> Option<Sem> {
         match self.place(&description.described()) {

@@ -1,10 +1,10 @@
 //! The initial open-world problem from what the robot knows of a map
-//! ([`crate::sim::export::ProblemFacts`]): objects, init atoms, distances.
+//! ([`crate::world::known::ProblemFacts`]): objects, init atoms, distances.
 
 use super::domain::Domain;
 use super::problem::{OpenProblem, Origin};
-use crate::sim::export::{InitFact, ProblemFacts};
 use crate::world::Atom;
+use crate::world::known::{InitFact, ProblemFacts};
 
 /// A problem named `name` over `domain`'s types with the exported objects
 /// and facts.

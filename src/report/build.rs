@@ -1,15 +1,16 @@
 //! Builds a [`Report`] from what each command already has: a played
-//! scenario ([`crate::agent::Played`]), an executive run
+//! scenario ([`crate::play::Played`]), an executive run
 //! ([`crate::executive::Execution`]) or a plan ([`crate::planner::FoundPlan`]).
 
 use super::{
     ActionBar, ChatLine, GoalView, KnowledgeEvent, KnowledgeSource, Marker, PlanBar, PlanRound,
     Report, ReportKind, StatusKind,
 };
-use crate::agent::{EntryKind, Played};
+use crate::agent::EntryKind;
 use crate::executive::{Event, Execution, GoalRecord, GoalStatus};
 use crate::planner::FoundPlan;
 use crate::planner::psp::SkippedGoal;
+use crate::play::Played;
 use crate::sim::trace::EventKind;
 use crate::source::SourceId;
 use crate::world::Time;

@@ -38,48 +38,7 @@ impl Knowledge {
     }
 }
 
-/// One init fact.
-#[derive(Clone, Debug, PartialEq, PartialOrd)]
-pub enum InitFact {
-    /// A true atom.
-    Atom(Atom),
-    /// `(= (distance a b) seconds)`.
-    Distance(String, String, f64),
-}
-
-impl std::fmt::Display for InitFact {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            InitFact::Atom(a) => write!(f, "{a}"),
-            InitFact::Distance(a, b, s) => write!(f, "(= (distance {a} {b}) {s:.3})"),
-        }
-    }
-}
-
-/// The objects and init facts of a USAR problem.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ProblemFacts {
-    /// Objects by type, names sorted within each type.
-    pub objects: BTreeMap<String, Vec<String>>,
-    /// Init facts: atoms sorted, then distances sorted.
-    pub init: Vec<InitFact>,
-}
-
-impl std::fmt::Display for ProblemFacts {
-    /// PDDL `(:objects …)` and `(:init …)` sections.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "(:objects")?;
-        for (type_name, names) in &self.objects {
-            writeln!(f, "  {} - {type_name}", names.join(" "))?;
-        }
-        writeln!(f, ")")?;
-        writeln!(f, "(:init")?;
-        for fact in &self.init {
-            writeln!(f, "  {fact}")?;
-        }
-        writeln!(f, ")")
-    }
-}
+pub use crate::world::known::{InitFact, ProblemFacts};
 
 /// Exports what the robot may know of `model`.
 pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {

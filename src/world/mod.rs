@@ -22,6 +22,7 @@
 //!   object, by type and visual attributes, is the executive's job. The
 //!   closure fact `(lookedfor medkit!1 r1)` names the object looked for.
 
+pub mod known;
 pub mod map;
 
 use serde::Serialize;

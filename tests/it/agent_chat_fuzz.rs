@@ -9,8 +9,10 @@
 //! `CINDY_CHAT_CASES` sets the number of cases (default 12, a few seconds);
 //! docs/robustness.md describes a long run.
 
-use cindy::agent::{self, Prepared, RunConfig, Session};
+use cindy::agent::RunConfig;
 use cindy::cli::DiskLoader;
+use cindy::goals::PlaceView;
+use cindy::play::{self, Prepared};
 use cindy::source::Sources;
 use cindy::world::Time;
 use proptest::prelude::*;
@@ -135,7 +137,7 @@ fn prepared() -> &'static Prepared {
 fn load_s1() -> Prepared {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s1.scenario");
     let mut sources = Sources::new();
-    let (prepared, diagnostics) = agent::prepare(&path, &DiskLoader, &mut sources);
+    let (prepared, diagnostics) = play::prepare(&path, &DiskLoader, &mut sources);
     prepared.unwrap_or_else(|| panic!("S1 loads: {diagnostics:?}"))
 }
 
@@ -147,15 +149,12 @@ const MAX_RUN_TICKS: usize = 200;
 fn drive(lines: &[Line], scripted: bool) -> Time {
     let p = prepared();
     let config = RunConfig::default();
-    let mut session = Session::new(
-        &p.scenario,
-        &p.model,
-        &p.kb,
-        p.beliefs.clone(),
-        p.domain.clone(),
-        p.mappings.clone(),
-        &config,
-    );
+    let start = play::robot_start(&p.model);
+    let view = PlaceView {
+        map: &start.map,
+        here: None,
+    };
+    let mut session = play::session(p, &view, &config);
     if scripted {
         session.script(&p.scenario.turns);
     }
@@ -192,7 +191,7 @@ fn drive(lines: &[Line], scripted: bool) -> Time {
             "time overflowed"
         );
     }
-    let _ = session.outcome(&p.scenario.expect);
+    let _ = play::outcome(&session, &p.scenario.expect);
     session.now()
 }
 

@@ -1,11 +1,11 @@
 //! The goal manager plans by the KB's goal mappings and sees the building
 //! only as the robot knows it.
 
-use cindy::agent::{self, Prepared};
 use cindy::cli::DiskLoader;
 use cindy::goals::{Context, Decision, GoalManager};
 use cindy::nl::sem::Sem;
 use cindy::owq::{OpenProblem, problem_from_map};
+use cindy::play::{self, Prepared};
 use cindy::sim::export::{Knowledge, export, known_map};
 use cindy::sim::{MapModel, load_map};
 use cindy::source::{SourceId, Sources};
@@ -14,7 +14,7 @@ use std::path::PathBuf;
 fn prepared() -> Prepared {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s1.scenario");
     let mut sources = Sources::new();
-    let (p, d) = agent::prepare(&path, &DiskLoader, &mut sources);
+    let (p, d) = play::prepare(&path, &DiskLoader, &mut sources);
     assert!(!d.iter().any(|d| d.is_error()), "{d:?}");
     p.expect("s1 loads")
 }
@@ -250,4 +250,85 @@ fn mappings_are_checked_against_the_domain() {
             "{d:?}"
         );
     }
+}
+
+/// The whole loop, not only the goal manager: with the hint pointing at the
+/// robot's own room and the medkit hidden elsewhere, everything the robot
+/// says and does is the same whether the medkit is in room3 or in room4,
+/// because it never senses either. A goal manager (or agent) that could see
+/// the simulator's items would plan differently.
+#[test]
+fn the_robot_acts_the_same_wherever_an_unsensed_item_is() {
+    let run_with_item_in = |room: &str| {
+        let mut p = prepared();
+        p.model = building(room);
+        let t = play::run(p, &cindy::agent::RunConfig::default()).0;
+        let text = t.to_string();
+        // The outcome names the true holdings; the run before it is what
+        // the robot did.
+        text.split("outcome after").next().unwrap_or("").to_string()
+    };
+    let a = run_with_item_in("room3");
+    let b = run_with_item_in("room4");
+    assert!(a.contains("(lookfor cindy medkit!1 room1)"), "{a}");
+    assert!(!a.contains("mk1"), "the robot never saw the medkit: {a}");
+    assert_eq!(a, b);
+}
+
+#[test]
+fn go_to_a_place_resolves_it_in_the_robots_map() {
+    let p = prepared();
+    let d = texts(&decide(
+        &p,
+        &building("room1"),
+        &["goal(self, at(self, described(room, has(door, hascolor(green)))), normal)"],
+    ));
+    assert!(
+        d.iter().any(|t| t.ends_with("goal (at cindy room2) [100]")),
+        "{d:?}"
+    );
+    let nowhere = texts(&decide(
+        &p,
+        &building("room1"),
+        &["goal(self, at(self, cellar), normal)"],
+    ));
+    assert!(
+        nowhere.iter().any(|t| t.contains("unknown_place(cellar)")),
+        "{nowhere:?}"
+    );
+    assert!(
+        !nowhere.iter().any(|t| t.starts_with("submit")),
+        "{nowhere:?}"
+    );
+}
+
+/// A noun's type reaches the planner only if the domain has it or the
+/// mappings make it a runtime type: `cindy check --domain` says which
+/// nouns would not, where, and the closest domain type.
+#[test]
+fn a_noun_whose_type_the_domain_lacks_is_a_warning_without_new_types() {
+    let dir = std::env::temp_dir().join(format!("cindy-noun-type-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let kb = dir.join("robot.kb");
+    let text = "section lexicon {\n    word(radio, noun, radio).\n    word(\"medical kit\", noun, medkt).\n    word(medkit, noun, medkit).\n}\n";
+    std::fs::write(&kb, text).expect("the KB is written");
+    let domain = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/usar/domain.pddl");
+    let kb_path = kb.to_string_lossy().into_owned();
+    let (_, out, err) = crate::common::cindy(&["check", &kb_path, "--domain", domain]);
+    let all = format!("{out}{err}");
+    assert_eq!(all.matches("W0214").count(), 2, "{all}");
+    assert!(all.contains("robot.kb:2:"), "{all}");
+    assert!(
+        all.contains("did you mean the domain's type `medkit`?"),
+        "{all}"
+    );
+    // With `new_types`, a new noun is a runtime subtype: no warning.
+    std::fs::write(
+        &kb,
+        format!("{text}section goals {{\n    new_types(item).\n}}\n"),
+    )
+    .expect("the KB is written");
+    let (_, out, err) = crate::common::cindy(&["check", &kb_path, "--domain", domain]);
+    assert!(!format!("{out}{err}").contains("W0214"), "{out}{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,0 +1,102 @@
+//! Which submitted goals can no longer go on, and why: read from the
+//! executive's goal records, what owq sensed for each OWQG, and the
+//! world's last typed failure; the goal manager says it and asks for help
+//! ([`crate::goals::Setback`]).
+
+use super::Session;
+use crate::executive::{GoalStatus, SkipCause};
+use crate::goals::{GoalManager, Setback};
+use crate::world::{Failure, World};
+
+impl<W: World> Session<'_, W> {
+    /// Tells the goal manager of every submitted goal that has stopped
+    /// short; returns what the robot is to say.
+    pub(super) fn report_setbacks(&mut self, spoken: &mut Vec<String>) {
+        let stuck: Vec<_> = self
+            .ledger
+            .submitted
+            .iter()
+            .filter_map(|(key, s)| Some((key.0.clone(), self.setback_of(s)?)))
+            .collect();
+        for (key, why) in stuck {
+            let decisions = {
+                let ctx = crate::goals::Context {
+                    map: &self.map,
+                    robot: &self.robot,
+                    problem: &self.problem,
+                    now: self.world.now().seconds(),
+                };
+                GoalManager::setback(&mut self.goals, &key, &why, &ctx)
+            };
+            for d in decisions {
+                self.apply(d, spoken);
+            }
+        }
+    }
+
+    /// Why a submission stopped short, or `None` while any of its goals is
+    /// pursued, achieved or not yet planned for.
+    fn setback_of(&self, s: &super::decide::Submitted) -> Option<Setback> {
+        let mut ids = s.goals.clone();
+        let progress = s.owqg.map(|o| {
+            ids.extend(self.problem.goals_of_owqg(o));
+            self.problem.owqg_progress(o)
+        });
+        let statuses: Vec<Option<&GoalStatus>> = ids
+            .iter()
+            .filter(|id| self.problem.goals.contains_key(id))
+            .map(|id| self.ledger.records.get(id).map(|r| &r.status))
+            .collect();
+        let going = statuses.iter().any(|st| {
+            matches!(
+                st,
+                None | Some(GoalStatus::Pursuing | GoalStatus::Achieved { .. })
+            )
+        });
+        if going {
+            return None;
+        }
+        if statuses.is_empty() {
+            // Every goal is gone: an OWQG that sensed everywhere it could
+            // and found nothing.
+            let p = progress?;
+            return (p.open == 0 && p.found.is_empty() && !p.empty.is_empty())
+                .then_some(Setback::NothingFound);
+        }
+        let deadline = statuses.iter().any(|st| {
+            matches!(
+                st,
+                Some(GoalStatus::Skipped {
+                    cause: SkipCause::Deadline
+                })
+            )
+        });
+        let unreachable = statuses.iter().any(|st| {
+            matches!(
+                st,
+                Some(
+                    GoalStatus::Skipped {
+                        cause: SkipCause::Unreachable
+                    } | GoalStatus::Failed { .. }
+                )
+            )
+        });
+        if deadline {
+            return Some(Setback::Deadline);
+        }
+        if !unreachable {
+            return None;
+        }
+        Some(match &self.ledger.last_failure {
+            Some(Failure::Blocked { from, to }) => Setback::Blocked {
+                from: from.clone(),
+                to: to.clone(),
+            },
+            Some(Failure::NotThere { what, location }) => Setback::NotThere {
+                what: what.clone(),
+                place: location.clone(),
+            },
+            _ => Setback::Unreachable,
+        })
+    }
+}

@@ -1,0 +1,237 @@
+//! What the goal manager says and does when a goal it submitted cannot go
+//! on (paper, section 6: failures are said, and help is asked for).
+//!
+//! The agent tells it a [`Setback`] (typed, from the executive's records
+//! and the world's failures); the manager words it as a term,
+//! `setback(G, Why)`, that the KB's `say` templates put in words, and
+//! decides what comes next: after a hint proved wrong, by the mappings'
+//! `hint_failed` policy, it asks whether to look elsewhere or widens the
+//! search and says so; after a person was not where it was told, it asks
+//! where they are and forgets the wrong place.
+
+use super::key::BeliefKey;
+use super::mapping::HintPolicy;
+use super::{Context, Decision, GoalManager, GoalState};
+use crate::nl::pattern::instantiate;
+use crate::nl::sem::Sem;
+
+/// Why a submitted goal cannot go on.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Setback {
+    /// The robot sensed everywhere it was to look and found nothing.
+    NothingFound,
+    /// The way there is blocked.
+    Blocked {
+        /// From.
+        from: String,
+        /// To.
+        to: String,
+    },
+    /// Someone or something was not where the robot was told.
+    NotThere {
+        /// Who or what.
+        what: String,
+        /// Where the robot looked for them.
+        place: String,
+    },
+    /// No plan reaches it.
+    Unreachable,
+    /// Its deadline cannot be met.
+    Deadline,
+}
+
+impl GoalManager {
+    /// A submitted belief goal `key` met `why`: what to say and do. Each
+    /// setback of a goal is handled once.
+    pub fn setback(&mut self, key: &Sem, why: &Setback, ctx: &Context<'_>) -> Vec<Decision> {
+        let slot = BeliefKey::from(key);
+        if !self.set_back.insert((slot.clone(), why.clone())) {
+            return Vec::new();
+        }
+        let Some(("goal", [_, wanted, urgency])) = key.functor() else {
+            return Vec::new();
+        };
+        let (sought, question) = {
+            let applied = self.applying(wanted, urgency, ctx);
+            let sought = applied
+                .as_ref()
+                .and_then(|a| Some((a.mapping.open.as_ref()?, &a.bindings)))
+                .and_then(|(open, b)| instantiate(&open.of, b))
+                .unwrap_or_else(|| wanted.clone());
+            // The mapping's question, when it asks about whoever was not there.
+            let question = match why {
+                Setback::NotThere { what, .. } => applied
+                    .as_ref()
+                    .and_then(|a| Some((a.mapping.ask.as_ref()?, &a.bindings)))
+                    .and_then(|(q, b)| instantiate(q, b))
+                    .filter(|q| mentions(q, what)),
+                _ => None,
+            };
+            (sought, question)
+        };
+        let said = |why: Sem| Decision::Say(Sem::app("setback", vec![key.clone(), why]));
+        let mut out = Vec::new();
+        match why {
+            Setback::NothingFound => match self.hinted.remove(&slot) {
+                Some(place) => {
+                    // A place the dialogue resolved to a name is said as
+                    // the robot can describe it.
+                    let place = match place.as_sym() {
+                        Some(name) => self.place_words(ctx, name),
+                        None => place,
+                    };
+                    out.push(said(Sem::app("hint_wrong", vec![sought.clone(), place])));
+                    self.after_wrong_hint(key, &slot, wanted, urgency, &sought, ctx, &mut out);
+                }
+                None => out.push(said(Sem::app("nothing_found", vec![sought]))),
+            },
+            Setback::Blocked { from, to } => out.push(said(Sem::app(
+                "blocked",
+                vec![self.place_words(ctx, from), self.place_words(ctx, to)],
+            ))),
+            Setback::NotThere { what, place } => {
+                out.push(said(Sem::app(
+                    "not_there",
+                    vec![Sem::sym(what), self.place_words(ctx, place)],
+                )));
+                // The place it was told is wrong: a new answer, even the
+                // same words again, is learned anew.
+                self.learned.retain(|a| !a.args.iter().any(|x| x == what));
+                if let Some(q) = question {
+                    let question = Sem::app("itk", vec![Sem::sym("self"), q]);
+                    self.asked.insert(BeliefKey::from(&question));
+                    out.push(Decision::Ask(question));
+                }
+            }
+            Setback::Unreachable => out.push(said(Sem::sym("unreachable"))),
+            Setback::Deadline => out.push(said(Sem::sym("too_late"))),
+        }
+        out
+    }
+
+    /// A hint proved wrong: ask whether to look elsewhere, or widen the
+    /// search and say so, as the mappings' `hint_failed` entry says.
+    #[allow(clippy::too_many_arguments)]
+    fn after_wrong_hint(
+        &mut self,
+        key: &Sem,
+        slot: &BeliefKey,
+        wanted: &Sem,
+        urgency: &Sem,
+        sought: &Sem,
+        ctx: &Context<'_>,
+        out: &mut Vec<Decision>,
+    ) {
+        match self.mappings.hint_failed {
+            HintPolicy::Ask => {
+                let elsewhere = Sem::app(
+                    "goal",
+                    vec![
+                        Sem::sym("self"),
+                        Sem::app(ELSEWHERE, vec![wanted.clone()]),
+                        urgency.clone(),
+                    ],
+                );
+                let question = Sem::app("itk", vec![Sem::sym("self"), elsewhere]);
+                self.asked.insert(BeliefKey::from(&question));
+                out.push(Decision::Ask(question.clone()));
+                self.goals
+                    .insert(slot.clone(), (key.clone(), GoalState::Waiting(question)));
+            }
+            HintPolicy::Widen => {
+                out.push(Decision::Say(Sem::app(
+                    "setback",
+                    vec![key.clone(), Sem::app("widened", vec![sought.clone()])],
+                )));
+                self.widen(key, slot, ctx, out);
+            }
+        }
+    }
+
+    /// Searches for the goal without its hint: a new submission, which the
+    /// agent makes in place of the old one (skipping where it looked).
+    pub(super) fn widen(
+        &mut self,
+        key: &Sem,
+        slot: &BeliefKey,
+        ctx: &Context<'_>,
+        out: &mut Vec<Decision>,
+    ) {
+        self.unhinted.insert(slot.clone());
+        // The wider search may find nothing too: that is said again.
+        self.set_back.remove(&(slot.clone(), Setback::NothingFound));
+        let mut notes = Vec::new();
+        if let Ok(submission) = self.compile(key, ctx, &mut notes) {
+            out.push(Decision::Submit {
+                key: key.clone(),
+                submission,
+            });
+            self.goals
+                .insert(slot.clone(), (key.clone(), GoalState::Submitted));
+        }
+    }
+
+    /// "Yes." to "Should I look elsewhere?" believes
+    /// `goal(self, elsewhere(W), U)`: the goal over `W` waiting for that
+    /// answer is searched for without its hint.
+    pub(super) fn look_elsewhere(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
+        let agreed: Vec<Sem> = self
+            .beliefs
+            .values()
+            .filter_map(|b| match b.functor() {
+                Some(("goal", [me, inner, _])) if me.as_sym() == Some("self") => {
+                    match inner.functor() {
+                        Some((f, [w])) if f == ELSEWHERE => Some(w.clone()),
+                        _ => None,
+                    }
+                }
+                _ => None,
+            })
+            .collect();
+        for wanted in agreed {
+            let waiting: Vec<(BeliefKey, Sem)> = self
+                .goals
+                .iter()
+                .filter(|(_, (k, st))| {
+                    matches!(st, GoalState::Waiting(_))
+                        && matches!(k.functor(), Some(("goal", [_, w, _])) if *w == wanted)
+                        && !self.unhinted.contains(&BeliefKey::from(k))
+                })
+                .map(|(slot, (k, _))| (slot.clone(), k.clone()))
+                .collect();
+            for (slot, key) in waiting {
+                let sought = match key.functor() {
+                    Some(("goal", [_, w, u])) => self
+                        .applying(w, u, ctx)
+                        .and_then(|a| Some((a.mapping.open.as_ref()?.of.clone(), a.bindings)))
+                        .and_then(|(of, b)| instantiate(&of, &b))
+                        .unwrap_or_else(|| wanted.clone()),
+                    _ => wanted.clone(),
+                };
+                out.push(Decision::Say(Sem::app(
+                    "setback",
+                    vec![key.clone(), Sem::app("widened", vec![sought])],
+                )));
+                self.widen(&key, &slot, ctx, out);
+            }
+        }
+    }
+
+    /// A known location as words can name it: by its door's colour when
+    /// that tells it from every other room the robot knows, else by name.
+    fn place_words(&self, ctx: &Context<'_>, name: &str) -> Sem {
+        self.view(ctx).words_for(name)
+    }
+}
+
+/// Whether `term` has the constant `name` among its parts.
+fn mentions(term: &Sem, name: &str) -> bool {
+    match term {
+        Sem::Sym(s) => s == name,
+        Sem::App(_, args) | Sem::Set(args) => args.iter().any(|a| mentions(a, name)),
+        _ => false,
+    }
+}
+
+/// The goal form "Yes." to "Should I look elsewhere?" believes.
+const ELSEWHERE: &str = "elsewhere";
