@@ -129,7 +129,7 @@ impl<W: World> Session<'_, W> {
         let now = self.now().seconds();
         if !matches!(
             decision,
-            Decision::Ask(_) | Decision::Say(_) | Decision::Commit(_)
+            Decision::Ask(_) | Decision::AskAgain(_) | Decision::Say(_) | Decision::Commit(_)
         ) {
             self.transcript.push(
                 now,
@@ -140,6 +140,7 @@ impl<W: World> Session<'_, W> {
         }
         match decision {
             Decision::Ask(q) => spoken.extend(self.dialogue.ask(&q)),
+            Decision::AskAgain(q) => spoken.extend(self.dialogue.ask_again(&q)),
             // A goal with no `say` template is taken on silently.
             Decision::Commit(goal) => spoken.extend(self.dialogue.say(&goal)),
             Decision::Say(term) => {

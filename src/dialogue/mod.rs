@@ -299,6 +299,13 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         Some(text)
     }
 
+    /// Asks a question again although it was asked before: its answer
+    /// proved wrong (the person was not where the robot was told).
+    pub fn ask_again(&mut self, question: &Sem) -> Option<String> {
+        self.state.asked.retain(|q| q != question);
+        self.ask(question)
+    }
+
     /// Says a conclusion or report another component made (the goal
     /// manager: `goal(self, have(cmdrZ, medkit), high)` → "Okay. I will
     /// get one for him.", `report(found(medkit))` → "I found a medkit.")

@@ -103,6 +103,8 @@ impl fmt::Display for Submission {
 pub enum Decision {
     /// Ask the human (through the dialogue) and wait for the answer.
     Ask(Sem),
+    /// Ask a question again whose earlier answer proved wrong.
+    AskAgain(Sem),
     /// Announce that the robot takes on this belief goal (said with the
     /// KB's `say` template for the goal, if it has one).
     Commit(Sem),
@@ -145,6 +147,7 @@ impl fmt::Display for Decision {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Decision::Ask(q) => write!(f, "ask {q}"),
+            Decision::AskAgain(q) => write!(f, "ask again {q}"),
             Decision::Commit(g) => write!(f, "commit {g}"),
             Decision::Say(s) => write!(f, "say {s}"),
             Decision::Submit { key, submission } => write!(f, "submit {key}: {submission}"),

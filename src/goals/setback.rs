@@ -94,13 +94,12 @@ impl GoalManager {
                     "not_there",
                     vec![Sem::sym(what), self.place_words(ctx, place)],
                 )));
-                // The place it was told is wrong: a new answer, even the
-                // same words again, is learned anew.
-                self.learned.retain(|a| !a.args.iter().any(|x| x == what));
+                // The wrong place stays learned, so the belief it came from
+                // is not taken up again; a new answer names a new place.
                 if let Some(q) = question {
                     let question = Sem::app("itk", vec![Sem::sym("self"), q]);
                     self.asked.insert(BeliefKey::from(&question));
-                    out.push(Decision::Ask(question));
+                    out.push(Decision::AskAgain(question));
                 }
             }
             Setback::Unreachable => out.push(said(Sem::sym("unreachable"))),

@@ -16,7 +16,8 @@ fn scenario_path(name: &str) -> PathBuf {
 
 fn run_with(name: &str, config: &RunConfig) -> Transcript {
     let mut sources = Sources::new();
-    let (prepared, diagnostics) = agent::prepare(&scenario_path(name), &DiskLoader, &mut sources);
+    let (prepared, diagnostics) =
+        cindy::play::prepare(&scenario_path(name), &DiskLoader, &mut sources);
     let errors: Vec<String> = diagnostics
         .iter()
         .filter(|d| d.is_error())
@@ -24,7 +25,7 @@ fn run_with(name: &str, config: &RunConfig) -> Transcript {
         .collect();
     assert!(errors.is_empty(), "{name}: {errors:?}");
     let prepared = prepared.unwrap_or_else(|| panic!("{name} did not load"));
-    agent::run(prepared, config).0
+    cindy::play::run(prepared, config).0
 }
 
 fn run(name: &str) -> Transcript {
@@ -71,6 +72,48 @@ snapshot_scenario!(s3_deadline_mid_task, "s3-deadline");
 snapshot_scenario!(s3_relocated, "s3-relocated");
 snapshot_scenario!(s4_commander_moved, "s4-commander-moved");
 snapshot_scenario!(s5_insists, "s5-insists");
+snapshot_scenario!(h1_hint_wrong, "h1-hint-wrong");
+snapshot_scenario!(h1_told_wrong_room, "h1-told-wrong-room");
+snapshot_scenario!(h1_door_blocked, "h1-door-blocked");
+
+/// A KB whose `hint_failed` policy is `widen`: when the hinted room holds
+/// nothing the robot says so, says it looks elsewhere, and does, without
+/// asking and without searching the hinted room again.
+#[test]
+fn a_wrong_hint_widens_the_search_by_the_kbs_policy() {
+    let mut sources = Sources::new();
+    let (prepared, diagnostics) =
+        cindy::play::prepare(&scenario_path("h1-hint-wrong"), &DiskLoader, &mut sources);
+    let mut prepared = prepared.unwrap_or_else(|| panic!("h1 loads: {diagnostics:?}"));
+    prepared.mappings.hint_failed = cindy::goals::mapping::HintPolicy::Widen;
+    let t = cindy::play::run(prepared, &RunConfig::default()).0;
+    assert!(
+        said_in_order(
+            &t,
+            &[
+                "There was no medkit in the room with the green door.",
+                "I will look for one in the other rooms.",
+                "I found a medkit.",
+                "Where is he?"
+            ]
+        ),
+        "{t}"
+    );
+    assert!(
+        !t.robot_lines()
+            .any(|l| l.contains("Should I look elsewhere?")),
+        "{t}"
+    );
+    let store_searches = t
+        .entries
+        .iter()
+        .filter(|e| matches!(&e.kind, agent::EntryKind::Action { command, .. } if command.starts_with("(lookfor") && command.ends_with(" store)")))
+        .count();
+    assert_eq!(store_searches, 1, "the store is searched once: {t}");
+    // The scenario's next turn answers "Should I look elsewhere?", which this
+    // policy never asks: the robot ends holding the medkit.
+    assert!(holds(&t, "cindy holds mk1"), "{t}");
+}
 
 #[test]
 fn s1_questions_come_in_the_papers_order_and_the_commander_gets_the_medkit() {
@@ -329,7 +372,7 @@ fn a_scenario_plans_with_its_own_domain_file_and_reports_its_mistakes() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/scenarios/broken-domain.scenario");
     let mut sources = Sources::new();
-    let (prepared, diagnostics) = agent::prepare(&path, &DiskLoader, &mut sources);
+    let (prepared, diagnostics) = cindy::play::prepare(&path, &DiskLoader, &mut sources);
     assert!(prepared.is_none(), "a broken domain must stop the run");
     let rendered = cindy::diag::render(&diagnostics, &sources, false);
     assert!(rendered.contains("nowhere"), "{rendered}");
