@@ -3,7 +3,8 @@
 //! and its transcript must match the stored `.expected`, as `cindy test`
 //! checks.
 
-use cindy::agent::{self, RunConfig};
+use cindy::agent::RunConfig;
+use cindy::play;
 use cindy::cli::DiskLoader;
 use cindy::source::Sources;
 use std::path::PathBuf;
@@ -12,10 +13,10 @@ fn dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/household/scenarios")
 }
 
-fn play(name: &str) {
+fn play_scenario(name: &str) {
     let mut sources = Sources::new();
     let path = dir().join(format!("{name}.scenario"));
-    let (prepared, diagnostics) = agent::prepare(&path, &DiskLoader, &mut sources);
+    let (prepared, diagnostics) = play::prepare(&path, &DiskLoader, &mut sources);
     let errors: Vec<String> = diagnostics
         .iter()
         .filter(|d| d.is_error())
@@ -23,7 +24,7 @@ fn play(name: &str) {
         .collect();
     assert!(errors.is_empty(), "{name}: {errors:?}");
     let prepared = prepared.unwrap_or_else(|| panic!("{name} did not load"));
-    let t = agent::run(prepared, &RunConfig::default()).0;
+    let t = play::run(prepared, &RunConfig::default()).0;
     assert!(
         t.outcome.failed_expectations.is_empty(),
         "{name}: {:?}\n{t}",
@@ -42,7 +43,7 @@ macro_rules! scenario {
     ($test:ident, $name:expr) => {
         #[test]
         fn $test() {
-            play($name);
+            play_scenario($name);
         }
     };
 }
