@@ -50,7 +50,7 @@ use std::time::{Duration, Instant};
 /// fallback runs. A concurrent search that finds a plan mostly finds it
 /// early; one that has not found it after this many is usually stuck on a
 /// plateau that the sequential space, with rescheduling afterwards, leaves
-/// faster. `benches/README.md` gives the measurements behind the value.
+/// faster.
 const FIRST_PHASE_NODES: u64 = 10_000;
 
 /// Expansions the sequential search without landmarks gets before the

@@ -50,7 +50,7 @@ impl Order {
 /// its type-based queue. Below it the ordered lists alone decide, so the
 /// plans of searches that progress steadily do not change; above it a
 /// plateau is left through exploration instead of through the heuristic's
-/// ties. `benches/README.md` gives the measurements behind the value.
+/// ties.
 pub(super) const STALL_EXPANSIONS: u64 = 2000;
 
 /// Novelty of evaluated states within their heuristic value (the
