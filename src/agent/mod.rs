@@ -21,6 +21,7 @@
 //! with whatever the turn changed.
 
 pub mod scenario;
+mod situation;
 pub mod transcript;
 
 pub use scenario::{Expectation, HumanTurn, Scenario, Trigger, parse_scenario};
@@ -268,7 +269,11 @@ fn load_kb(
     let files: Vec<_> = loaded.files.iter().map(|f| &f.ast).collect();
     let (kb, more) = DialogueKb::from_files(&files);
     diagnostics.extend(more);
-    let (beliefs, more) = EngineBeliefs::from_files(&files, Config::default());
+    let config = Config {
+        threshold: EngineBeliefs::kb_threshold(&files).unwrap_or(0.0),
+        ..Config::default()
+    };
+    let (beliefs, more) = EngineBeliefs::from_files(&files, config);
     diagnostics.extend(more);
     let sections: Vec<_> = files
         .iter()
@@ -673,6 +678,7 @@ impl<'k> Session<'k> {
         );
         let started = Instant::now();
         let source = self.sources.add("<turn>", turn.text.clone());
+        self.dialogue.situation = self.situation();
         let report = self
             .dialogue
             .hear(&Sem::sym(&turn.speaker), &turn.text, source);
@@ -715,6 +721,17 @@ impl<'k> Session<'k> {
         for d in decisions {
             self.apply(d, &mut spoken);
         }
+        // A goal of the robot's that no mapping covers is not planned for:
+        // say so, rather than let "Okay." pass for a promise.
+        let unmapped: Vec<Sem> = added
+            .iter()
+            .filter(|g| self.unmapped_own_goal(g))
+            .cloned()
+            .collect();
+        for goal in unmapped {
+            let refusal = Sem::app("refused", vec![goal, Sem::sym("no_mapping")]);
+            spoken.extend(self.dialogue.say(&refusal));
+        }
         // What the turn taught (where someone is) may complete a goal the
         // manager was holding back: decide on it now, before the next plan.
         if learned {
@@ -726,6 +743,16 @@ impl<'k> Session<'k> {
         if let Some(line) = report.parts.line_with(&spoken) {
             self.say(line);
         }
+    }
+
+    /// Whether `belief` is `goal(self, G, _)` with a form no goal mapping
+    /// covers.
+    fn unmapped_own_goal(&self, belief: &Sem) -> bool {
+        matches!(belief.functor(), Some(("goal", [me, wanted, _]))
+            if me.as_sym() == Some("self")
+                && wanted
+                    .functor()
+                    .is_some_and(|(f, args)| !self.goals.mappings().covers(f, args.len())))
     }
 
     /// Asks the goal manager (`decide` or `after_execution`) with the

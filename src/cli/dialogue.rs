@@ -36,9 +36,10 @@ pub struct Args {
     #[arg(long, default_value = "cmdrX")]
     speaker: String,
     /// Conclusions below this confidence become questions (intentions to
-    /// know) instead of beliefs.
-    #[arg(long, default_value_t = 0.5)]
-    threshold: f64,
+    /// know) instead of beliefs [default: the KB's `adoption_threshold`,
+    /// else 0.5].
+    #[arg(long)]
+    threshold: Option<f64>,
 }
 
 /// Runs the dialogue and returns the exit status.
@@ -55,11 +56,10 @@ pub fn run(args: Args) -> u8 {
         );
         return EXIT_USAGE;
     }
-    if !(0.0..=1.0).contains(&args.threshold) {
-        eprintln!(
-            "error: --threshold must be between 0 and 1, not {}",
-            args.threshold
-        );
+    if let Some(t) = args.threshold
+        && !(0.0..=1.0).contains(&t)
+    {
+        eprintln!("error: --threshold must be between 0 and 1, not {t}");
         return EXIT_USAGE;
     }
     let root = entry.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -74,7 +74,10 @@ pub fn run(args: Args) -> u8 {
     let (kb, more) = DialogueKb::from_files(&files);
     diagnostics.extend(more);
     let config = Config {
-        threshold: args.threshold,
+        threshold: args
+            .threshold
+            .or_else(|| EngineBeliefs::kb_threshold(&files))
+            .unwrap_or(0.5),
         ..Config::default()
     };
     let (beliefs, more) = EngineBeliefs::from_files(&files, config);

@@ -88,6 +88,30 @@ impl EngineBeliefs {
         (Some(EngineBeliefs { engine }), diagnostics)
     }
 
+    /// The adoption threshold the KB declares (`adoption_threshold(0.6).`,
+    /// a number in [0, 1]), if it does: below it a conclusion becomes a
+    /// question.
+    pub fn kb_threshold(files: &[&KbFile]) -> Option<f64> {
+        use crate::syntax::kb::ast::{Item, TermKind};
+        files
+            .iter()
+            .flat_map(|f| &f.items)
+            .find_map(|item| match item {
+                Item::Fact(fact) if fact.atom.predicate.name == "adoption_threshold" => {
+                    match fact.atom.args.as_slice() {
+                        [t] => match t.kind {
+                            TermKind::Decimal(x) => Some(x),
+                            TermKind::Integer(i) => Some(i as f64),
+                            _ => None,
+                        },
+                        _ => None,
+                    }
+                    .filter(|x| (0.0..=1.0).contains(x))
+                }
+                _ => None,
+            })
+    }
+
     /// The engine (for dumps and explanations).
     pub fn engine(&self) -> &Engine {
         &self.engine

@@ -8,6 +8,7 @@
 //! asked and not yet answered (so "Yes." can confirm the pending one), who
 //! spoke last and to whom.
 
+pub mod answer;
 pub mod beliefs;
 pub mod pragmatics;
 
@@ -20,6 +21,7 @@ use crate::nl::sem::Sem;
 use crate::nl::{Sentence, Turn, Understander, Utterance};
 use crate::source::SourceId;
 use crate::syntax::kb::ast::{Item, KbFile, PragmaticRule, Section};
+use answer::Situation;
 use beliefs::{BeliefChange, Beliefs, ChangeKind};
 use pragmatics::{Heard, Update};
 use std::collections::BTreeMap;
@@ -108,6 +110,14 @@ pub struct SentenceReport {
     pub changes: Vec<BeliefChange>,
     /// Errors the belief engine reported (limits).
     pub errors: Vec<String>,
+    /// Questions the speaker asked the robot (`at(self, wh)`), answered in
+    /// the reply rather than believed.
+    pub asked: Vec<Sem>,
+    /// Whether a pragmatic rule applied to the sentence.
+    pub ruled: bool,
+    /// Whether what the rules did changed a belief or settled a question
+    /// (the parser's guesses about words do not count).
+    pub changed: bool,
 }
 
 /// Everything one turn did.
@@ -176,6 +186,9 @@ pub struct Dialogue<'k, B: Beliefs> {
     /// to the caller: in the whole robot the goal manager decides whether
     /// a goal is pursued, so the robot promises only what it will do.
     pub defer_commitments: bool,
+    /// What the robot can tell about itself (its place, what it does) for
+    /// answering questions; the caller keeps it current.
+    pub situation: Situation,
 }
 
 impl<'k, B: Beliefs> Dialogue<'k, B> {
@@ -192,6 +205,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             answered: false,
             limits: ChartLimits::default(),
             defer_commitments: false,
+            situation: Situation::default(),
         }
     }
 
@@ -220,9 +234,15 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 Sentence::Understood(u) => {
                     let report = self.sentence(u);
                     self.read_changes(&report.changes, &mut says, &mut questions);
+                    for q in &report.asked {
+                        says.extend(self.answer(q));
+                    }
                     match self.render(TemplateKind::Ack, &report_pattern(&report)) {
                         Some(text) => acks.push(text),
-                        None => generic = true,
+                        None if !report.asked.is_empty() => {}
+                        // "Okay." only for what really changed something.
+                        None if report.changed => generic = true,
+                        None => failures.push(self.gap(u, &report)),
                     }
                     sentences.push(report);
                 }
@@ -315,6 +335,49 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         self.render(TemplateKind::Say, value)
     }
 
+    /// What to say for an understood sentence that changed nothing: no
+    /// question to answer ("Yes." when nothing was asked), no rule for it
+    /// (the words are known, what they ask of the robot is not), or
+    /// nothing new.
+    fn gap(&self, u: &Utterance, report: &SentenceReport) -> String {
+        let text = Sem::Str(u.text.clone());
+        let term = if report.ruled {
+            Sem::app("nothing_new", vec![text])
+        } else if u.kind == "ack" && self.state.pending.is_empty() {
+            Sem::app("unasked", vec![u.semantics.clone(), text])
+        } else {
+            Sem::app("no_rule", vec![Sem::sym(&u.kind), text])
+        };
+        self.render(TemplateKind::Fail, &term)
+            .unwrap_or_else(|| format!("I did not understand what to do with \"{}\".", u.text))
+    }
+
+    /// The answer to a question the human asked (`at(self, wh)`): what the
+    /// robot's situation and beliefs say, or that it does not know.
+    fn answer(&mut self, question: &Sem) -> Vec<String> {
+        let mut candidates = self.situation.facts(&self.me);
+        let believed = Sem::app("bel", vec![self.me.clone(), question.clone()]);
+        for fact in self.beliefs.query(&answer::question_pattern(&believed)) {
+            if let Some(("bel", [_, content])) = fact.functor() {
+                candidates.push(content.clone());
+            }
+        }
+        let found = answer::answers(question, &candidates);
+        if found.is_empty() {
+            let unknown = Sem::app("unknown", vec![question.clone()]);
+            return self.say(&unknown).into_iter().collect();
+        }
+        // Someone is in one place: the latest belief about it.
+        let found: Vec<Sem> = match question.functor() {
+            Some(("at", _)) => found.into_iter().take(1).collect(),
+            _ => found,
+        };
+        found
+            .iter()
+            .filter_map(|f| self.say(&Sem::app("answer", vec![f.clone()])))
+            .collect()
+    }
+
     fn sentence(&mut self, u: &Utterance) -> SentenceReport {
         let u = u.clone();
         let mut updates = Vec::new();
@@ -341,6 +404,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             semantics: &u.semantics,
             modifiers: &u.modifiers,
         };
+        let guesses = updates.len();
         let state = self.state.facts();
         updates.extend(pragmatics::apply(
             &self.kb.rules,
@@ -348,6 +412,17 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             &state,
             &mut self.beliefs,
         ));
+        // The speaker's own intention to know is a question to answer
+        // now, not a belief to keep (asked again, it is answered again).
+        let mut asked = Vec::new();
+        updates.retain(|up| match up.fact.functor() {
+            Some(("itk", [who, q])) if up.assert && *who != self.me && answer::is_open(q) => {
+                asked.push(q.clone());
+                false
+            }
+            _ => true,
+        });
+        let ruled_question = !asked.is_empty();
         // A question is answered when a rule asserted its content ("Yes."
         // confirms `itk(self, G)` by asserting G) or retracted it.
         let before = self.state.pending.len();
@@ -357,27 +432,35 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 .iter()
                 .any(|up| (up.assert && Some(&up.fact) == content) || (!up.assert && up.fact == *q))
         });
-        if self.state.pending.len() < before {
+        let settled = self.state.pending.len() < before;
+        if settled {
             self.answered = true;
         }
         let mut changes = Vec::new();
         let mut errors = Vec::new();
-        for up in &updates {
+        let mut changed = settled;
+        for (k, up) in updates.iter().enumerate() {
             let result = if up.assert {
                 self.beliefs.assert(&up.fact, &up.rule)
             } else {
                 self.beliefs.retract(&up.fact)
             };
             match result {
-                Ok(c) => changes.extend(c),
+                Ok(c) => {
+                    changed |= k >= guesses && !c.is_empty();
+                    changes.extend(c)
+                }
                 Err(e) => errors.push(e),
             }
         }
         SentenceReport {
             utterance: Some(u),
+            ruled: ruled_question || updates.len() > guesses,
+            asked,
             updates,
             changes,
             errors,
+            changed,
         }
     }
 
@@ -392,6 +475,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             match (c.kind, c.fact.functor()) {
                 (ChangeKind::Added, Some(("itk", [who, _])))
                     if *who == self.me
+                        && !self.kb.generator.is_silent(&c.fact)
                         && !self.state.asked.contains(&c.fact)
                         && !questions.contains(&c.fact) =>
                 {

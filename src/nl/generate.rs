@@ -11,12 +11,17 @@
 //! | `fail(not_understood(T), "I did not understand \"{text:T}\".").` | how to report a failure |
 //! | `noun(medkit, "medkit").` | the word for a type |
 //! | `person(commander, "commander", he, him).` | how to refer to someone with a title |
+//! | `silent(itk(self, goal(self, have(_, _), _))).` | an intention to know the robot settles by reasoning, never asks |
+//! | `verb(be, "is", "are", "am").` | a verb's forms: third person singular, plural (and "you"), first person singular |
 //!
 //! Slots `{how:Var}` refer to the pattern's variables: `a` ("a medkit"),
 //! `the` ("the commander"), `one` ("one" when the type is the most salient,
 //! else "a medkit"), `subj`/`obj` (a pronoun when the referent is salient,
 //! else a description), `text` (a string as it is), `noun` (the bare word
-//! for a type: "medkit"), `name` (how to address someone: "Commander Z").
+//! for a type: "medkit"), `name` (how to address someone: "Commander Z"),
+//! `place` (a place: a `say(place(P), …)` template, "room 3", "the
+//! hallway"), `verb:Var:lemma` (the verb agreeing with Var: "I need", "you
+//! need", "he needs").
 //! The first template of
 //! a kind whose pattern matches wins, so specific templates go first.
 
@@ -44,7 +49,21 @@ pub enum TemplateKind {
 #[derive(Clone, Debug, PartialEq)]
 enum Piece {
     Text(String),
-    Slot { how: String, var: String },
+    /// `{how:Var}`, or `{verb:Var:lemma}` (the verb agreeing with Var).
+    Slot {
+        how: String,
+        var: String,
+        arg: Option<String>,
+    },
+}
+
+/// The forms of a verb by person and number (`verb(need, "needs", "need")`,
+/// `verb(be, "is", "are", "am")`).
+#[derive(Clone, Debug, PartialEq)]
+struct VerbForms {
+    third_singular: String,
+    plural: String,
+    first_singular: Option<String>,
 }
 
 /// A template.
@@ -83,9 +102,13 @@ pub struct Generator {
     templates: Vec<Template>,
     nouns: BTreeMap<String, String>,
     people: BTreeMap<String, PersonForm>,
+    silent: Vec<Term>,
+    verbs: BTreeMap<String, VerbForms>,
 }
 
-const SLOTS: [&str; 8] = ["a", "the", "one", "subj", "obj", "text", "noun", "name"];
+const SLOTS: [&str; 10] = [
+    "a", "the", "one", "subj", "obj", "text", "noun", "name", "verb", "place",
+];
 
 impl Generator {
     /// Loads every `section generation` among `sections`.
@@ -108,7 +131,7 @@ impl Generator {
         let bad = |message: &str| {
             Diagnostic::error("E0811", message.to_string())
                 .with_primary(term.span, "this entry")
-                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2 and person/4")
+                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2, person/4, verb/3, verb/4 and silent/1")
         };
         let TermKind::Compound { functor, args } = &term.kind else {
             return Err(bad(
@@ -135,6 +158,28 @@ impl Generator {
                     pattern: pattern.clone(),
                     pieces,
                 });
+            }
+            (None, "silent", [pattern]) => self.silent.push(pattern.clone()),
+            (None, "verb", [lemma, third, plural, rest @ ..]) if rest.len() <= 1 => {
+                let (Some(lemma), Some(third), Some(plural)) =
+                    (text(lemma), text(third), text(plural))
+                else {
+                    return Err(bad("write `verb(need, \"needs\", \"need\")`"));
+                };
+                let first_singular = match rest {
+                    [first] => {
+                        Some(text(first).ok_or_else(|| bad("a verb form must be a string"))?)
+                    }
+                    _ => None,
+                };
+                self.verbs.insert(
+                    lemma,
+                    VerbForms {
+                        third_singular: third,
+                        plural,
+                        first_singular,
+                    },
+                );
             }
             (None, "noun", [ty, word]) => {
                 let (Some(ty), Some(word)) = (text(ty), text(word)) else {
@@ -168,6 +213,14 @@ impl Generator {
         Ok(())
     }
 
+    /// Whether `question` is an intention to know the KB keeps unasked
+    /// (`silent(…)`): one the robot settles by its own reasoning.
+    pub fn is_silent(&self, question: &Sem) -> bool {
+        self.silent
+            .iter()
+            .any(|p| match_term(p, question, &mut Bindings::new()))
+    }
+
     /// Renders the first template of `kind` matching `value`.
     pub fn render(&self, kind: TemplateKind, value: &Sem, ctx: &RefContext<'_>) -> Option<String> {
         self.templates
@@ -178,16 +231,31 @@ impl Generator {
                 if !match_term(&t.pattern, value, &mut b) {
                     return None;
                 }
-                let text: String = t
-                    .pieces
-                    .iter()
-                    .map(|p| match p {
-                        Piece::Text(s) => s.clone(),
-                        Piece::Slot { how, var } => b
-                            .get(var)
-                            .map_or_else(|| format!("{{{var}}}"), |v| self.refer(how, v, ctx)),
-                    })
-                    .collect();
+                // How each variable was last said, so that a verb agrees
+                // with the words its subject became ("the captain needs",
+                // "they need").
+                let mut said: BTreeMap<&str, String> = BTreeMap::new();
+                let mut text = String::new();
+                for p in &t.pieces {
+                    match p {
+                        Piece::Text(s) => text.push_str(s),
+                        Piece::Slot { how, var, arg } => {
+                            let Some(v) = b.get(var) else {
+                                text.push_str(&format!("{{{var}}}"));
+                                continue;
+                            };
+                            let words = match arg {
+                                Some(lemma) => self.agree(lemma, v, said.get(var.as_str()), ctx),
+                                None if how == "place" => self.place(v, ctx),
+                                None => self.refer(how, v, ctx),
+                            };
+                            if arg.is_none() {
+                                said.insert(var, words.clone());
+                            }
+                            text.push_str(&words);
+                        }
+                    }
+                }
                 Some(capitalise_sentences(&text))
             })
     }
@@ -202,6 +270,65 @@ impl Generator {
             Sem::Str(s) => s.clone(),
             other => other.to_string(),
         }
+    }
+
+    /// The form of verb `lemma` agreeing with its subject `v`: "I am",
+    /// "you need", "he needs" (a verb without a `verb` entry adds "s").
+    fn agree(
+        &self,
+        lemma: &str,
+        v: &Sem,
+        subject: Option<&String>,
+        ctx: &RefContext<'_>,
+    ) -> String {
+        let forms = self.verbs.get(lemma);
+        let is_plural_pronoun = subject.is_some_and(|w| w.eq_ignore_ascii_case("they"));
+        if *v == ctx.me {
+            forms
+                .and_then(|f| f.first_singular.clone().or(Some(f.plural.clone())))
+                .unwrap_or_else(|| lemma.to_string())
+        } else if *v == ctx.you || is_plural_pronoun {
+            forms.map_or_else(|| lemma.to_string(), |f| f.plural.clone())
+        } else {
+            forms.map_or_else(|| format!("{lemma}s"), |f| f.third_singular.clone())
+        }
+    }
+
+    /// A place in words: the KB's `say(place(P), …)` template for it
+    /// ("the room with the green door"), else a map name as a teammate
+    /// says it ("room 3"), else "the" and its noun ("the hallway").
+    fn place(&self, v: &Sem, ctx: &RefContext<'_>) -> String {
+        let term = Sem::app("place", vec![v.clone()]);
+        if let Some(words) = self.render(TemplateKind::Say, &term, ctx) {
+            return lower_first(&words);
+        }
+        match v {
+            Sem::Sym(s) => {
+                let digits = s.trim_start_matches(|c: char| !c.is_ascii_digit());
+                let stem = &s[..s.len() - digits.len()];
+                if !digits.is_empty()
+                    && !stem.is_empty()
+                    && digits.chars().all(|c| c.is_ascii_digit())
+                {
+                    format!("{} {digits}", self.noun(&Sem::sym(stem)))
+                } else {
+                    format!("the {}", self.noun(v))
+                }
+            }
+            other => format!("the {}", self.noun(other)),
+        }
+    }
+
+    /// Whether someone else the dialogue knows has `v`'s title, so that
+    /// "the commander" would not say which one is meant.
+    fn title_shared(&self, v: &Sem, ctx: &RefContext<'_>) -> bool {
+        let id = v.to_string();
+        let Some(kind) = ctx.titles.get(&id) else {
+            return false;
+        };
+        ctx.titles.iter().any(|(other, k)| {
+            k == kind && *other != id && Sem::sym(other) != ctx.you && Sem::sym(other) != ctx.me
+        })
     }
 
     fn refer(&self, how: &str, v: &Sem, ctx: &RefContext<'_>) -> String {
@@ -236,6 +363,8 @@ impl Generator {
             },
             ("subj", Some((_, p))) if salient => p.subject.clone(),
             ("obj", Some((_, p))) if salient => p.object.clone(),
+            // A name when "the commander" could mean someone else.
+            (_, Some((_, p))) if self.title_shared(v, ctx) => address(&p.noun, &v.to_string()),
             (_, Some((_, p))) => format!("the {}", p.noun),
             ("subj" | "obj", None) if salient => "it".into(),
             // "one": a new instance of a type the dialogue has mentioned.
@@ -259,6 +388,14 @@ fn address(title: &str, id: &str) -> String {
     } else {
         format!("{} {rest}", capitalise_first(title))
     }
+}
+
+fn lower_first(text: &str) -> String {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .map(|c| c.to_lowercase().chain(chars).collect())
+        .unwrap_or_default()
 }
 
 fn capitalise_first(word: &str) -> String {
@@ -315,9 +452,19 @@ fn parse_template(text: &str) -> Result<Vec<Piece>, String> {
                 SLOTS.join(", ")
             ));
         }
+        let (var, arg) = match var.split_once(':') {
+            Some((v, lemma)) if how == "verb" => (v, Some(lemma.to_string())),
+            None if how == "verb" => {
+                return Err(format!(
+                    "slot `{{{slot}}}` must name its verb: `{{verb:Subject:lemma}}`, e.g. `{{verb:G:need}}`"
+                ));
+            }
+            _ => (var, None),
+        };
         pieces.push(Piece::Slot {
             how: how.to_string(),
             var: var.to_string(),
+            arg,
         });
         rest = &after[close + 1..];
     }

@@ -54,6 +54,8 @@ pub struct Utterance {
     pub resolutions: Vec<Resolution>,
     /// A vocative that opened the sentence ("Cindy, …").
     pub vocative: Option<Sem>,
+    /// The sentence as written, for replies that quote it.
+    pub text: String,
 }
 
 impl Utterance {
@@ -159,9 +161,9 @@ impl Understander<'_> {
                 } else {
                     mood
                 };
-                Sentence::Understood(Box::new(
-                    self.utterance(&edge, kind, vocative, who, discourse),
-                ))
+                let mut u = self.utterance(&edge, kind, vocative, who, discourse);
+                u.text = slice(text, words);
+                Sentence::Understood(Box::new(u))
             }
             ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {
                 text: slice(text, words),
@@ -219,6 +221,7 @@ impl Understander<'_> {
             derivation: edge.to_string(),
             resolutions,
             vocative,
+            text: String::new(),
         }
     }
 

@@ -1,6 +1,8 @@
-//! The questions come from the rules, not from special cases: take away
-//! the fact that makes the commander outrank the robot and the deference
-//! rule cannot fire, so the robot acknowledges without asking. Place
+//! The questions come from the rules, not from special cases: the helping
+//! principle's delivery goal, below the KB's adoption threshold, is the
+//! question; take away the fact that makes the commander outrank the robot
+//! and the deference rule cannot fire, so neither can the helping
+//! principle, and the robot acknowledges without asking. Place
 //! descriptions resolve against a map that knows the place.
 use cindy::nl::discourse::{KnownPlace, KnownPlaces, NoMap, PlaceConstraint};
 use cindy::nl::sem::Sem;
@@ -14,7 +16,7 @@ fn the_question_comes_from_the_deference_rule() {
     let (kb, beliefs) = crate::nl_support::build(&files);
     let with_rank = crate::nl_support::run_transcript(&kb, beliefs, &NoMap, S1_FIRST);
     assert!(
-        with_rank.contains("question: itk(self, goal(self, have(cmdrZ, medkit), high))"),
+        with_rank.contains("question: itk(self, goal(self, deliver(self, cmdrZ, medkit), high))"),
         "{with_rank}"
     );
     assert!(
@@ -40,10 +42,13 @@ fn a_break_is_not_delivered() {
         &kb,
         beliefs,
         &NoMap,
-        "H: Commander Z really needs a break.\nH: Yes.",
+        "H: Commander Z really needs a break.\nH: Yes.\nH: Get him one.",
     );
+    // Nothing was asked, so "Yes." adopts nothing (and says so); the
+    // instruction gives the goal, and still no delivery follows.
+    assert!(trace.contains("I have not asked anything"), "{trace}");
     assert!(
-        trace.contains("+ goal(self, have(cmdrZ, break), high)"),
+        trace.contains("+ goal(self, have(cmdrZ, break), normal)"),
         "{trace}"
     );
     assert!(!trace.contains("deliver("), "{trace}");
@@ -82,7 +87,7 @@ fn places_resolve_against_the_map() {
     let places = map();
     let text = "H: Commander Z really needs a medical kit. There should be one in the room you are in.\n\
                 H: Yes. He is in the room with the green door.\n\
-                H: There is one in the room at the end of the hallway.";
+                H: There is a medical kit in the room at the end of the hallway.";
     let trace = crate::nl_support::run_transcript(&kb, beliefs, &places, text);
     assert!(
         trace.contains("utterance: stmt(cmdrX, self, at(medkit, room1), {should})"),

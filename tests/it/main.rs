@@ -6,6 +6,7 @@ mod dialogue_chat;
 mod dialogue_cli;
 mod dialogue_fixtures;
 mod dialogue_rules;
+mod dialogue_truthful;
 mod executive_cli;
 mod executive_scripted;
 mod fuzz_inputs;

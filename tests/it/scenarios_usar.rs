@@ -107,11 +107,18 @@ fn s1_absent_medkit_is_reported_and_nobody_gets_one() {
 #[test]
 fn s2_searches_rooms_and_delivers() {
     let t = run("s2");
+    // Paper, section 3: the need is acknowledged; only the hint makes the
+    // medkit an object the robot may fetch, and then it asks.
+    assert_eq!(
+        t.robot_lines().next(),
+        Some("Okay. Understood. The commander really needs a medkit."),
+        "{t}"
+    );
     assert!(
         said_in_order(
             &t,
             &[
-                "Should I get one for him?",
+                "Okay. Should I get one for him?",
                 "What does it look like?",
                 "Here is the medkit"
             ]
@@ -178,7 +185,12 @@ fn s5_insists_refuses_without_promising_first() {
         "nobody asks what a break looks like:\n{t}"
     );
     assert!(
-        said_in_order(&t, &["Should I get one for him?", "I do not know a break"]),
+        !t.robot_lines()
+            .any(|l| l.contains("Should I get one for him?")),
+        "a need alone is no offer (paper, section 3):\n{t}"
+    );
+    assert!(
+        said_in_order(&t, &["I have not asked anything", "I do not know a break"]),
         "{t}"
     );
 }

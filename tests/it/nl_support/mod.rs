@@ -44,7 +44,7 @@ pub fn build(files: &[KbFile]) -> (DialogueKb, EngineBeliefs) {
     let (beliefs, diags) = EngineBeliefs::from_files(
         &refs,
         Config {
-            threshold: 0.5,
+            threshold: EngineBeliefs::kb_threshold(&refs).unwrap_or(0.5),
             ..Config::default()
         },
     );

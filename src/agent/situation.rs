@@ -1,0 +1,38 @@
+//! What the robot can tell about itself, for the dialogue's answers to
+//! "Where are you?" and "What are you doing?": its place as the planning
+//! problem has it (what the robot knows, never the simulator's truth) and
+//! the belief goals the goal manager pursues.
+
+use super::Session;
+use crate::dialogue::answer::Situation;
+use crate::goals::GoalState;
+use crate::nl::sem::Sem;
+
+impl Session<'_> {
+    /// The robot's situation now: the known location a problem fact puts
+    /// it in, and its goals submitted to the planner or waiting for an
+    /// answer, most urgent first as the goal manager orders them.
+    pub(super) fn situation(&self) -> Situation {
+        let place = self
+            .problem
+            .facts
+            .iter()
+            .find_map(|fact| match fact.args.as_slice() {
+                [who, place] if *who == self.robot && self.map.location(place).is_some() => {
+                    Some(Sem::sym(place))
+                }
+                _ => None,
+            });
+        let doing = self
+            .goals
+            .goals()
+            .values()
+            .filter(|(_, state)| matches!(state, GoalState::Submitted | GoalState::Waiting(_)))
+            .filter_map(|(key, _)| match key.functor() {
+                Some(("goal", [_, wanted, _])) => Some(wanted.clone()),
+                _ => None,
+            })
+            .collect();
+        Situation { place, doing }
+    }
+}
