@@ -54,6 +54,7 @@ impl<W: World> Session<'_, W> {
         );
         let started = Instant::now();
         let source = self.sources.add("<turn>", turn.text.clone());
+        self.dialogue.situation = self.situation();
         let report = self
             .dialogue
             .hear(&Sem::sym(&turn.speaker), &turn.text, source);
@@ -96,6 +97,17 @@ impl<W: World> Session<'_, W> {
         for d in decisions {
             self.apply(d, &mut spoken);
         }
+        // A goal of the robot's that no mapping covers is not planned for:
+        // say so, rather than let "Okay." pass for a promise.
+        let unmapped: Vec<Sem> = added
+            .iter()
+            .filter(|g| self.unmapped_own_goal(g))
+            .cloned()
+            .collect();
+        for goal in unmapped {
+            let refusal = Sem::app("refused", vec![goal, Sem::sym("no_mapping")]);
+            spoken.extend(self.dialogue.say(&refusal));
+        }
         // What the turn taught (where someone is) may complete a goal the
         // manager was holding back: decide on it now, before the next plan.
         if learned {
@@ -107,6 +119,16 @@ impl<W: World> Session<'_, W> {
         if let Some(line) = report.parts.line_with(&spoken) {
             self.say(line);
         }
+    }
+
+    /// Whether `belief` is `goal(self, G, _)` with a form no goal mapping
+    /// covers.
+    fn unmapped_own_goal(&self, belief: &Sem) -> bool {
+        matches!(belief.functor(), Some(("goal", [me, wanted, _]))
+            if me.as_sym() == Some("self")
+                && wanted
+                    .functor()
+                    .is_some_and(|(f, args)| !self.goals.mappings().covers(f, args.len())))
     }
 
     /// Asks the goal manager (`decide` or `after_execution`) with the

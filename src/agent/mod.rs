@@ -28,6 +28,7 @@ mod act;
 mod decide;
 mod fate;
 pub mod scenario;
+mod situation;
 pub mod transcript;
 mod turns;
 

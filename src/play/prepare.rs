@@ -203,7 +203,11 @@ fn load_kb(
     let files: Vec<_> = loaded.files.iter().map(|f| &f.ast).collect();
     let (kb, more) = DialogueKb::from_files(&files);
     diagnostics.extend(more);
-    let (beliefs, more) = EngineBeliefs::from_files(&files, Config::default());
+    let config = Config {
+        threshold: EngineBeliefs::kb_threshold(&files).unwrap_or(0.0),
+        ..Config::default()
+    };
+    let (beliefs, more) = EngineBeliefs::from_files(&files, config);
     diagnostics.extend(more);
     let sections: Vec<_> = files
         .iter()
