@@ -196,6 +196,16 @@ fn others() -> Vec<Code> {
             MAP,
         ),
         code(
+            map::NOT_IN_DOMAIN,
+            "a map `object` or `fact` names a type, predicate or action the domain lacks, or has the wrong arity",
+            MAP,
+        ),
+        code(
+            map::FACT_TYPE,
+            "a map `fact` argument whose type does not fit the predicate's parameter",
+            MAP,
+        ),
+        code(
             plan::EXPECTED_TIME,
             "a plan step does not start with a time",
             MAP,

@@ -121,14 +121,17 @@ impl<W: World> Session<'_, W> {
         }
     }
 
-    /// Whether `belief` is `goal(self, G, _)` with a form no goal mapping
-    /// covers.
+    /// Whether `belief` is `goal(self, G, _)` with a form neither a goal
+    /// mapping nor the goal manager itself takes.
     fn unmapped_own_goal(&self, belief: &Sem) -> bool {
         matches!(belief.functor(), Some(("goal", [me, wanted, _]))
-            if me.as_sym() == Some("self")
-                && wanted
-                    .functor()
-                    .is_some_and(|(f, args)| !self.goals.mappings().covers(f, args.len())))
+        if me.as_sym() == Some("self")
+            && wanted
+                .functor()
+                .is_some_and(|(f, args)| {
+                    !self.goals.mappings().covers(f, args.len())
+                        && !crate::goals::is_manager_form(f, args.len())
+                }))
     }
 
     /// Asks the goal manager (`decide` or `after_execution`) with the

@@ -92,9 +92,9 @@ impl<W: World> Session<'_, W> {
                 from: from.clone(),
                 to: to.clone(),
             },
-            Some(Failure::Unmet { atom, holds: false }) => self
-                .not_at_place(atom)
-                .unwrap_or(Setback::Unreachable),
+            Some(Failure::Unmet { atom, holds: false }) => {
+                self.not_at_place(atom).unwrap_or(Setback::Unreachable)
+            }
             _ => Setback::Unreachable,
         })
     }

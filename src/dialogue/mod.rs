@@ -385,6 +385,32 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             .collect()
     }
 
+    /// A description the robot's map resolved to one of its places
+    /// ("the room at the end of the hallway" → `room4`) says what kind of
+    /// place that is (`room(room4)`), as the description would have: the
+    /// belief rules about located things need it. Background, like a
+    /// guess: not a change the speaker made.
+    fn places_named(&self, u: &Utterance) -> Vec<Update> {
+        let kinds = self.kb.lexicon.place_kinds();
+        u.resolutions
+            .iter()
+            .filter_map(|r| {
+                let (Sem::App(the, inner), Sem::Sym(_)) = (&r.from, &r.to) else {
+                    return None;
+                };
+                if the != "the" || inner.len() != 1 {
+                    return None;
+                }
+                let description = crate::nl::discourse::place_description(&inner[0], kinds)?;
+                Some(Update {
+                    rule: "place".into(),
+                    assert: true,
+                    fact: Sem::app(&description.kind, vec![r.to.clone()]),
+                })
+            })
+            .collect()
+    }
+
     fn sentence(&mut self, u: &Utterance) -> SentenceReport {
         let u = u.clone();
         let mut updates = Vec::new();
@@ -404,6 +430,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 fact: g.clone(),
             });
         }
+        updates.extend(self.places_named(&u));
         let heard = Heard {
             kind: &u.kind,
             speaker: &u.speaker,

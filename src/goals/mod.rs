@@ -39,6 +39,7 @@ pub use mapping::GoalMappings;
 pub use places::{PlaceView, Placed};
 pub use report::reports;
 pub use setback::Setback;
+pub use setback::is_manager_form;
 
 use crate::nl::pattern::{Bindings, instantiate, match_term};
 use crate::nl::sem::Sem;

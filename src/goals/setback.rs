@@ -234,3 +234,9 @@ fn mentions(term: &Sem, name: &str) -> bool {
 
 /// The goal form "Yes." to "Should I look elsewhere?" believes.
 const ELSEWHERE: &str = "elsewhere";
+
+/// Whether the goal manager takes a robot goal of this form itself, without
+/// a goal mapping (the answer to its own question after a setback).
+pub fn is_manager_form(functor: &str, arity: usize) -> bool {
+    functor == ELSEWHERE && arity == 1
+}

@@ -4,8 +4,8 @@
 //! checks.
 
 use cindy::agent::RunConfig;
-use cindy::play;
 use cindy::cli::DiskLoader;
+use cindy::play;
 use cindy::source::Sources;
 use std::path::PathBuf;
 

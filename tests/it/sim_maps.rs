@@ -86,7 +86,11 @@ fn scenario_maps_topology_renderings_and_traces() {
         insta::assert_snapshot!(format!("{name}_topology"), topology_report(&model));
 
         let plan_path = path.with_file_name(format!("{}.plan", name.trim_end_matches("-faulted")));
-        let plan_text = std::fs::read_to_string(&plan_path).unwrap();
+        // Maps without a reference plan (scenario-only buildings) are
+        // checked for their topology only.
+        let Ok(plan_text) = std::fs::read_to_string(&plan_path) else {
+            continue;
+        };
         let (plan, plan_diags) = parse_plan(&plan_text, id);
         assert!(plan_diags.is_empty());
         let mut sim = Simulator::new(model, &crate::common::usar_task(), SimConfig { seed: 3 });
