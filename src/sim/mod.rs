@@ -18,7 +18,9 @@
 //!             fact handempty cindy\nitem mk1 medkit in r1 color white\n";
 //! let (model, diagnostics) = load_map(text, SourceId(0));
 //! assert!(diagnostics.is_empty());
-//! let domain = cindy::pddl::load_domain(cindy::owq::USAR_PDDL, SourceId(1)).0.unwrap();
+//! let pddl = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/usar/domain.pddl");
+//! let text = std::fs::read_to_string(pddl).unwrap();
+//! let domain = cindy::pddl::load_domain(&text, SourceId(1)).0.unwrap();
 //! let mut world = Simulator::new(model.unwrap(), &domain, SimConfig { seed: 1 });
 //! let step = world.execute(&Command::new("move", &["cindy", "h1", "r1"]));
 //! assert_eq!(step.outcome, Outcome::Succeeded);
