@@ -55,9 +55,14 @@ impl FactSet {
     /// The facts that hold, in id order.
     pub fn iter(&self) -> impl Iterator<Item = FactId> + '_ {
         self.words.iter().enumerate().flat_map(|(wi, &w)| {
-            (0..64)
-                .filter(move |b| w & (1u64 << b) != 0)
-                .map(move |b| FactId((wi * 64 + b) as u32))
+            let mut bits = w;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let b = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    FactId((wi * 64 + b) as u32)
+                })
+            })
         })
     }
 

@@ -85,7 +85,7 @@ pub struct Relaxed {
     /// Facts each action's end adds (pending-end achievers).
     end_adds: Vec<Vec<u32>>,
     /// The same actions split at their start and end, for the makespan
-    /// estimate.
+    /// estimates: `timed[o]` is `ops[o]` split.
     timed: Vec<TimedOp>,
     timed_by_pre: Vec<Vec<u32>>,
     /// Number of conditions of each timed operator (copied per call).
@@ -126,6 +126,15 @@ struct Work {
     seen: Vec<bool>,
     counted: Vec<bool>,
     stack: Vec<u32>,
+    /// When each operator fired in the last propagation (a sequence
+    /// number; read only for operators of the relaxed plan, which all
+    /// fired in it, so it is never reset).
+    fired: Vec<u32>,
+    /// The relaxed plan's operators, in the order they were marked.
+    plan_ops: Vec<u32>,
+    /// The relaxed schedule's time of each fact its plan achieves
+    /// (written before it is read, never reset).
+    fact_time: Vec<f64>,
 }
 
 /// `x` as an integer that orders like [`f64::total_cmp`] (the heaps
@@ -171,6 +180,13 @@ pub struct Estimate {
     pub helpful: Vec<ActionId>,
     /// Whether the relaxed plan relies on an end of a running action.
     pub needs_pending_end: bool,
+    /// How long after the state's `now` the relaxed plan's last goal
+    /// holds when each of its actions starts as soon as its plan
+    /// supporters give its start conditions (see
+    /// [`Relaxed::schedule_plan`]): never below
+    /// [`Relaxed::makespan_left`], which takes the earliest achiever of
+    /// each fact instead of the plan's.
+    pub time_left: f64,
 }
 
 const NO_SUPPORT: u32 = u32::MAX;
@@ -199,6 +215,8 @@ impl Relaxed {
             }
         }
         let timed = timed_ops(task);
+        debug_assert!(timed.iter().zip(&ops).all(|(t, o)| t.action == o.action));
+        debug_assert_eq!(timed.len(), ops.len());
         let mut timed_by_pre = vec![Vec::new(); n_facts];
         for (o, op) in timed.iter().enumerate() {
             for &p in &op.pre {
@@ -409,8 +427,11 @@ impl Relaxed {
             done,
             is_goal,
             heap,
+            fired,
             ..
         } = work;
+        fired.resize(self.ops.len(), 0);
+        let mut sequence = 0u32;
         cost.clear();
         cost.resize(self.n_facts, f64::INFINITY);
         support.clear();
@@ -449,8 +470,10 @@ impl Relaxed {
                 }
             }
         };
-        for o in 0..self.ops.len() {
-            if self.ops[o].pre.is_empty() {
+        for (o, op) in self.ops.iter().enumerate() {
+            if op.pre.is_empty() {
+                fired[o] = sequence;
+                sequence += 1;
                 fire(o, 0.0, cost, support, heap);
             }
         }
@@ -481,6 +504,8 @@ impl Relaxed {
                 op_cost[o] += c;
                 unsat[o] -= 1;
                 if unsat[o] == 0 {
+                    fired[o] = sequence;
+                    sequence += 1;
                     let base = op_cost[o];
                     fire(o, base, cost, support, heap);
                 }
@@ -505,8 +530,10 @@ impl Relaxed {
             seen,
             counted,
             stack,
+            plan_ops,
             ..
         } = work;
+        plan_ops.clear();
         marked_op.clear();
         marked_op.resize(self.ops.len(), false);
         seen.clear();
@@ -531,6 +558,7 @@ impl Relaxed {
                         continue;
                     }
                     marked_op[o] = true;
+                    plan_ops.push(o as u32);
                     let op = &self.ops[o];
                     let action = &mut counted[op.action.0 as usize];
                     if !*action {
@@ -549,7 +577,65 @@ impl Relaxed {
         }
         est.helpful.sort();
         est.helpful.dedup();
+        if task.is_temporal() {
+            est.time_left = self.schedule_plan(work, task, s, goal);
+        }
         est
+    }
+
+    /// The relaxed plan in `work` (after [`Relaxed::extract`]) scheduled
+    /// as early as its own supports allow: each operator starts once the
+    /// facts of its split form ([`TimedOp`]: at-start and over-all
+    /// conditions) hold, its start effects hold then and its end effects
+    /// after its duration in `s`; state facts hold at once, pending ends
+    /// when their action ends. Returns when the last of `goal` holds. A
+    /// critical path over the plan, linear in its size: operators are
+    /// taken in the order they fired, after each of their supporters.
+    fn schedule_plan(&self, work: &mut Work, task: &GroundTask, s: &State, goal: &[FactId]) -> f64 {
+        let Work {
+            support,
+            fired,
+            plan_ops,
+            fact_time,
+            ..
+        } = work;
+        plan_ops.sort_unstable_by_key(|&o| fired[o as usize]);
+        fact_time.resize(self.n_facts, 0.0);
+        let time_of = |f: u32, fact_time: &[f64]| match support[f as usize] {
+            NO_SUPPORT => 0.0,
+            PENDING => self.pending_end(s, f),
+            _ => fact_time[f as usize],
+        };
+        for &o in plan_ops.iter() {
+            let op = &self.timed[o as usize];
+            let start = op
+                .pre
+                .iter()
+                .map(|&p| time_of(p, fact_time))
+                .fold(0.0, f64::max);
+            let end = start + self.duration_in(task, op.action, s);
+            // Start effects last: a fact both ends add holds from the start.
+            for (adds, at) in [(&op.end_add, end), (&op.start_add, start)] {
+                for &f in adds {
+                    if support[f as usize] == o {
+                        fact_time[f as usize] = at;
+                    }
+                }
+            }
+        }
+        goal.iter()
+            .map(|g| time_of(g.0, fact_time))
+            .fold(0.0, f64::max)
+    }
+
+    /// How long after `s.now` the first running action whose end adds
+    /// `f` ends.
+    fn pending_end(&self, s: &State, f: u32) -> f64 {
+        s.running
+            .iter()
+            .filter(|r| self.end_adds[r.action.0 as usize].contains(&f))
+            .map(|r| (r.end() - s.now).max(0.0))
+            .fold(f64::INFINITY, f64::min)
     }
 }
 /// Each action's duration when its bounds read no fluent that a numeric

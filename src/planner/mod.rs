@@ -723,6 +723,12 @@ fn improve(
         if stop.is_limit() {
             break stop;
         }
+        // The polish's own time is up: each later search would stop at
+        // once as a share that ran out, and the loop would go on until the
+        // whole run's limit.
+        if driver.stop_searches_at.is_some_and(|t| Instant::now() >= t) {
+            break StopReason::TimeLimit;
+        }
         if let Some(raw) = driver.last_raw.filter(|&r| r < b) {
             bound = Some(raw);
             exhausted_in_a_row = 0;

@@ -141,27 +141,35 @@ fn eventual_end(state: &State) -> f64 {
         .map_or(state.makespan, |r| r.end().max(state.makespan))
 }
 
-/// The estimated makespan of the best plan through `state`, when the query
-/// asks for makespan guidance; `Err(())` when the state is a dead end or
-/// cannot beat the makespan bound.
+/// The estimated makespan of the best plan through `state` (whose relaxed
+/// plan is `est`), when the query asks for makespan guidance; `Err(())`
+/// when the state is a dead end or cannot beat the makespan bound.
+///
+/// Without a bound (a first plan is wanted) it is the relaxed plan's own
+/// schedule ([`Estimate::time_left`]): no second propagation, and it only
+/// breaks ties. Under a bound (the search for a shorter plan) it is the
+/// earliest-achiever estimate [`Relaxed::makespan_left`], which never
+/// exceeds the schedule, so pruning by it loses no state that could beat
+/// the bound in the relaxation, and orders states near the bound finely.
 fn makespan_estimate(
     query: &Query<'_>,
     relaxed: &Relaxed,
     dynamics: &Dynamics<'_>,
     state: &State,
     goal_facts: &[FactId],
+    est: &Estimate,
 ) -> Result<Option<f64>, ()> {
     if query.guidance != Guidance::Makespan || !dynamics.task.is_temporal() {
         return Ok(None);
     }
+    let Some(bound) = query.makespan_bound else {
+        return Ok(Some(eventual_end(state).max(state.now + est.time_left)));
+    };
     let left = relaxed
         .makespan_left(dynamics.task, state, goal_facts)
         .ok_or(())?;
     let estimate = eventual_end(state).max(state.now + left);
-    if query
-        .makespan_bound
-        .is_some_and(|b| estimate >= b - EPSILON / 2.0)
-    {
+    if estimate >= bound - EPSILON / 2.0 {
         return Err(());
     }
     Ok(Some(estimate))
@@ -191,14 +199,15 @@ impl Context<'_, '_> {
             .evaluate(self.task(), state, &self.goal_facts, CostModel::Unit)
     }
 
-    /// [`makespan_estimate`] of `state`.
-    fn makespan(&self, state: &State) -> Result<Option<f64>, ()> {
+    /// [`makespan_estimate`] of `state`, whose relaxed plan is `est`.
+    fn makespan(&self, state: &State, est: &Estimate) -> Result<Option<f64>, ()> {
         makespan_estimate(
             self.query,
             self.relaxed,
             self.dynamics,
             state,
             &self.goal_facts,
+            est,
         )
     }
 
@@ -243,7 +252,7 @@ pub fn search(
             StopReason::Solved,
         );
     }
-    let Ok(t0) = makespan_estimate(query, relaxed, dynamics, &root, &goal_facts) else {
+    let Ok(t0) = makespan_estimate(query, relaxed, dynamics, &root, &goal_facts, &h0) else {
         return (None, StopReason::Exhausted);
     };
     let mut cx = Context {

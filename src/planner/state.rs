@@ -115,6 +115,31 @@ fn achievers(task: &GroundTask) -> Vec<Vec<ActionId>> {
     by_fact
 }
 
+/// Each action listed under one of its positive start needs, the one the
+/// fewest actions need (see [`Dynamics::startable`]); actions without one
+/// apart.
+fn watch_lists(
+    n_facts: usize,
+    start_needs: &[(Vec<FactId>, Vec<FactId>)],
+) -> (Vec<Vec<ActionId>>, Vec<ActionId>) {
+    let mut needed_by = vec![0u32; n_facts];
+    for (pos, _) in start_needs {
+        for f in pos {
+            needed_by[f.0 as usize] += 1;
+        }
+    }
+    let mut watchers = vec![Vec::new(); n_facts];
+    let mut unwatched = Vec::new();
+    for (i, (pos, _)) in start_needs.iter().enumerate() {
+        let a = ActionId(i as u32);
+        match pos.iter().min_by_key(|f| needed_by[f.0 as usize]) {
+            Some(f) => watchers[f.0 as usize].push(a),
+            None => unwatched.push(a),
+        }
+    }
+    (watchers, unwatched)
+}
+
 /// The precomputed facts about a task the successor function needs.
 pub struct Dynamics<'t> {
     /// The task.
@@ -130,6 +155,13 @@ pub struct Dynamics<'t> {
     /// start now: its at-start condition plus the part of its invariant its
     /// own start does not establish.
     start_needs: Vec<(Vec<FactId>, Vec<FactId>)>,
+    /// Per fact, the actions that watch it: each action with a positive
+    /// start need is listed under the one of its needs that the fewest
+    /// actions need, so [`Dynamics::startable`] looks only at actions
+    /// whose watched fact holds.
+    watchers: Vec<Vec<ActionId>>,
+    /// Actions with no positive start need (looked at in every state).
+    unwatched: Vec<ActionId>,
     /// Whether sequential (classical) steps are 1 time unit apart.
     pub sequential: bool,
 }
@@ -138,6 +170,28 @@ impl<'t> Dynamics<'t> {
     /// Precomputes touch sets for `task`.
     pub fn new(task: &'t GroundTask) -> Dynamics<'t> {
         let n = task.actions.len();
+        let start_needs: Vec<(Vec<FactId>, Vec<FactId>)> = task
+            .actions
+            .iter()
+            .map(|a| {
+                let mut pos = a.start.pre.pos.clone();
+                pos.extend(
+                    a.over_all
+                        .pos
+                        .iter()
+                        .filter(|f| !a.start.eff.add.contains(f)),
+                );
+                let mut neg = a.start.pre.neg.clone();
+                neg.extend(
+                    a.over_all
+                        .neg
+                        .iter()
+                        .filter(|f| !a.start.eff.del.contains(f)),
+                );
+                (pos, neg)
+            })
+            .collect();
+        let (watchers, unwatched) = watch_lists(task.facts.len(), &start_needs);
         Dynamics {
             task,
             end_touch: (0..n).map(|a| Touch::of_end(task, a)).collect(),
@@ -149,28 +203,25 @@ impl<'t> Dynamics<'t> {
             sequential: !task.is_temporal(),
             ever_added: ever_added(task),
             achievers: achievers(task),
-            start_needs: task
-                .actions
-                .iter()
-                .map(|a| {
-                    let mut pos = a.start.pre.pos.clone();
-                    pos.extend(
-                        a.over_all
-                            .pos
-                            .iter()
-                            .filter(|f| !a.start.eff.add.contains(f)),
-                    );
-                    let mut neg = a.start.pre.neg.clone();
-                    neg.extend(
-                        a.over_all
-                            .neg
-                            .iter()
-                            .filter(|f| !a.start.eff.del.contains(f)),
-                    );
-                    (pos, neg)
-                })
-                .collect(),
+            start_needs,
+            watchers,
+            unwatched,
         }
+    }
+
+    /// The actions that may start in `s` as far as facts go
+    /// ([`Dynamics::may_start`]), in id order, into `out`: only actions
+    /// whose watched fact holds are tested, so the cost follows the
+    /// state's facts, not the number of actions.
+    pub fn startable(&self, s: &State, out: &mut Vec<ActionId>) {
+        out.clear();
+        let watched = s.facts.iter().flat_map(|f| &self.watchers[f.0 as usize]);
+        for &a in self.unwatched.iter().chain(watched) {
+            if self.may_start(s, a) {
+                out.push(a);
+            }
+        }
+        out.sort_unstable();
     }
 
     /// Whether `a` may start in `s` as far as facts go (a cheap filter

@@ -123,7 +123,7 @@ fn plan_warns_that_hard_constraints_are_checked_not_enforced() {
 }
 
 /// `cindy plan` polishes its first plan unless `--no-polish`: on
-/// driverlog-time p03 the polished plan is shorter and both validate.
+/// elevators p02 the polished plan is shorter and both validate.
 #[test]
 fn plan_polishes_by_default_and_no_polish_turns_it_off() {
     let Some(ipc) =
@@ -131,8 +131,8 @@ fn plan_polishes_by_default_and_no_polish_turns_it_off() {
     else {
         return;
     };
-    let dir = ipc.join("temporal/driverlog-time-2002");
-    let (d, p) = (dir.join("domain.pddl"), dir.join("p03.pddl"));
+    let dir = ipc.join("temporal/elevators-2008");
+    let (d, p) = (dir.join("domain.pddl"), dir.join("p02.pddl"));
     let (d, p) = (d.to_string_lossy(), p.to_string_lossy());
     let makespan = |extra: &[&str]| {
         let mut args = vec!["plan", &d, &p, "--format", "json"];

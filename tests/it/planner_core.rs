@@ -511,6 +511,44 @@ fn the_makespan_estimate_runs_independent_actions_in_parallel() {
     assert_eq!(relaxed.makespan_left(&c.task, &init, &nowhere), None);
 }
 
+/// The relaxed plan's own schedule (`Estimate::time_left`, the first
+/// search's tie-breaker) runs the two robots' moves side by side, waits
+/// for a pending end, and chains the corridor's legs.
+#[test]
+fn the_relaxed_plan_schedule_runs_independent_actions_in_parallel() {
+    use cindy::planner::heuristic::{CostModel, Relaxed};
+    use cindy::planner::state::Dynamics;
+    let mut b = two_robots_moving_a_to_b();
+    let mut goal = b.facts(&["(at r1 b)", "(at r2 b)"]);
+    goal.sort();
+    let r1_goal = b.facts(&["(at r1 b)"]);
+    let relaxed = Relaxed::new(&b.task);
+    let dynamics = Dynamics::new(&b.task);
+    let init = dynamics.initial();
+    let left = |s: &cindy::planner::state::State, goal: &[FactId]| {
+        relaxed
+            .evaluate(&b.task, s, goal, CostModel::Unit)
+            .map(|e| e.time_left)
+    };
+    assert_eq!(left(&init, &goal), Some(5.0));
+    let (started, _) = dynamics
+        .start(&init, ActionId(0), true)
+        .expect("move r1 starts");
+    assert_eq!(left(&started, &goal), Some(5.0));
+    let pending = left(&started, &r1_goal);
+    assert!(
+        pending.is_some_and(|l| (l - 4.999).abs() < 1e-9),
+        "{pending:?}"
+    );
+
+    let mut c = corridor();
+    let r2 = c.facts(&["(at cindy r2)"]);
+    let relaxed = Relaxed::new(&c.task);
+    let init = Dynamics::new(&c.task).initial();
+    let est = relaxed.evaluate(&c.task, &init, &r2, CostModel::Unit);
+    assert_eq!(est.map(|e| e.time_left), Some(7.0));
+}
+
 #[test]
 fn both_guidances_find_the_parallel_plan_in_anytime_mode() {
     // One job per worker runs in parallel (makespan 5); chaining both jobs

@@ -341,6 +341,67 @@ fn the_makespan_lower_bound_never_exceeds_a_valid_plan() {
     }
 }
 
+/// The relaxed plan's schedule, the first search's makespan estimate,
+/// never falls below the earliest-achiever estimate the bounded searches
+/// prune by (so pruning by the latter loses nothing the former keeps), on
+/// the states of a walk that starts the first startable action and
+/// advances time every third step, in domains with required concurrency,
+/// conditional effects, numeric durations and timed literals.
+#[test]
+fn the_relaxed_plan_schedule_is_never_below_the_earliest_time_estimate() {
+    let Some(root) = crate::common::ipc_benchmarks(
+        "the_relaxed_plan_schedule_is_never_below_the_earliest_time_estimate",
+    ) else {
+        return;
+    };
+    use cindy::planner::heuristic::{CostModel, Relaxed};
+    use cindy::planner::state::Dynamics;
+    for (domain, problem) in [
+        ("turnandopen-2011", "p02"),
+        ("driverlog-time-2002", "p03"),
+        ("elevators-2008", "p02"),
+        ("parcprinter-2008", "p02"),
+        ("matchcellar-2011", "p02"),
+        ("satellite-simpletime-2002", "p03"),
+    ] {
+        let task = ipc_task(&root, "temporal", domain, problem);
+        let mut goal = task.goal.pos.clone();
+        goal.sort();
+        goal.dedup();
+        let dynamics = Dynamics::new(&task);
+        let relaxed = Relaxed::new(&task);
+        let mut state = dynamics.initial();
+        let mut starts = Vec::new();
+        let mut compared = 0;
+        for step in 0..40 {
+            let Some(est) = relaxed.evaluate(&task, &state, &goal, CostModel::Unit) else {
+                break;
+            };
+            let earliest = relaxed
+                .makespan_left(&task, &state, &goal)
+                .expect("reachable in the compressed relaxation, so in the split one");
+            assert!(
+                est.time_left >= earliest - 1e-9,
+                "{domain} {problem} step {step}: schedule {} below earliest {earliest}",
+                est.time_left
+            );
+            compared += 1;
+            dynamics.startable(&state, &mut starts);
+            let next = if step % 3 == 2 {
+                dynamics.advance(&state)
+            } else {
+                starts
+                    .iter()
+                    .find_map(|&a| dynamics.start(&state, a, true))
+                    .or_else(|| dynamics.advance(&state))
+            };
+            let Some((s, _)) = next else { break };
+            state = s;
+        }
+        assert!(compared > 1, "{domain} {problem}: the walk moved");
+    }
+}
+
 /// The sequential search with landmarks (the phase after the plain
 /// sequential search, see `PLAIN_SEQUENTIAL_NODES`) on its own: on small
 /// IPC problems it finds plans within a node budget, and every plan

@@ -5,7 +5,6 @@ use super::{
     Context, Found, Node, Op, Root, SearchStats, estimated_node_bytes, extract, key_of, limit_hit,
     over_bound,
 };
-use crate::ground::ActionId;
 use crate::planner::limits::StopReason;
 use crate::planner::state::Step;
 use std::cmp::Reverse;
@@ -42,6 +41,7 @@ pub(super) fn run(
     let mut boost = 0i64;
     let node_bytes = estimated_node_bytes(&nodes[0]);
     let mut turn = 0u64;
+    let mut starts = Vec::new();
     loop {
         turn += 1;
         let used = nodes.len() * node_bytes;
@@ -71,11 +71,8 @@ pub(super) fn run(
         let depth = nodes[id as usize].depth + 1;
         // Mark expanded (an entry may sit in several queues).
         nodes[id as usize].depth = u32::MAX;
-        let mut ops: Vec<Op> = (0..task.actions.len())
-            .map(|i| ActionId(i as u32))
-            .filter(|&a| dynamics.may_start(&parent, a))
-            .map(Op::Start)
-            .collect();
+        dynamics.startable(&parent, &mut starts);
+        let mut ops: Vec<Op> = starts.iter().copied().map(Op::Start).collect();
         ops.push(Op::Advance);
         for op in ops {
             let child = match op {
@@ -103,7 +100,7 @@ pub(super) fn run(
                 stats.dead_ends += 1;
                 continue;
             };
-            let Ok(t) = cx.makespan(&state) else {
+            let Ok(t) = cx.makespan(&state, &est) else {
                 stats.dead_ends += 1;
                 continue;
             };

@@ -57,7 +57,7 @@ pub(super) fn run(
     let mut open = LazyOpen::new(count.is_some());
     let nov0 = novelty.rank(&root.state, key_of(root.h.value));
     let mut starts = Vec::new();
-    fill_startable(dynamics, &root.state, &mut starts);
+    dynamics.startable(&root.state, &mut starts);
     let lm0 = count
         .as_ref()
         .zip(accepted0.as_ref())
@@ -130,11 +130,11 @@ pub(super) fn run(
             stats.dead_ends += 1;
             continue;
         };
-        let Ok(t) = cx.makespan(&state) else {
+        let Ok(t) = cx.makespan(&state, &est) else {
             stats.dead_ends += 1;
             continue;
         };
-        fill_startable(dynamics, &state, &mut starts);
+        dynamics.startable(&state, &mut starts);
         let accepted = count
             .as_ref()
             .zip(parent_node.accepted.as_ref())
@@ -181,18 +181,6 @@ pub(super) fn run(
             depth,
             accepted,
         });
-    }
-}
-
-/// The actions that may start in `state` as far as facts go.
-/// (Into a buffer kept between expansions.)
-fn fill_startable(dynamics: &Dynamics<'_>, state: &State, out: &mut Vec<ActionId>) {
-    out.clear();
-    for i in 0..dynamics.task.actions.len() {
-        let a = ActionId(i as u32);
-        if dynamics.may_start(state, a) {
-            out.push(a);
-        }
     }
 }
 
