@@ -27,6 +27,7 @@
 //! own wall time on the workload, so a peer is never stopped before it had
 //! as long as cindy took.
 
+use cindy::logic::test_support::RuleText;
 use cindy::logic::{Conf, Config, Engine, Limits, Origin, Program, RuleBuilder, TermId, TermStore};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -169,7 +170,7 @@ fn tree(n: u32) -> Vec<(u32, u32)> {
 
 fn ours_tc(edges: &[(u32, u32)]) -> (Times, usize) {
     let mut store = TermStore::new();
-    let rules = cindy::logic::program::transitive_closure(&mut store);
+    let rules = cindy::logic::test_support::transitive_closure(&mut store);
     timed(|| {
         let mut e = new_engine(store, rules);
         let facts = edges

@@ -528,7 +528,7 @@ mod tests {
     #[test]
     fn compacting_premises_keeps_every_derivation() {
         let mut store = TermStore::new();
-        let rules = crate::logic::program::transitive_closure(&mut store);
+        let rules = crate::logic::test_support::transitive_closure(&mut store);
         let mut e = match Engine::new(store, &Program { rules }, Config::default()) {
             Ok(e) => e,
             Err(d) => panic!("{d:?}"),

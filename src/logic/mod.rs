@@ -52,6 +52,8 @@ pub mod lower;
 pub mod program;
 pub mod strata;
 pub mod term;
+#[doc(hidden)]
+pub mod test_support;
 pub mod text;
 
 pub use conf::Conf;
@@ -59,5 +61,5 @@ pub use engine::{Change, Config, Delta, Engine, Origin};
 pub use explain::{Explanation, Why, explain};
 pub use limits::{LimitError, LimitKind, Limits};
 pub use lower::{Lowered, lower, lower_pattern};
-pub use program::{BodyLit, Builtin, Pat, Program, Rule, RuleBuilder, Var, ground};
+pub use program::{BodyLit, Builtin, Pat, Program, Rule, RuleBuilder, Var};
 pub use term::{Pred, Sym, Term, TermId, TermStore};

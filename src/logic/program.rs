@@ -168,7 +168,8 @@ pub struct Program {
     pub rules: Vec<Rule>,
 }
 
-/// Builds one rule with named variables, for tests and the lowering.
+/// Builds one rule with named variables: the lowering builds its rules
+/// through it ([`super::test_support::RuleText`] adds text forms for tests).
 pub struct RuleBuilder<'a> {
     store: &'a mut TermStore,
     rule: Rule,
@@ -224,18 +225,6 @@ impl<'a> RuleBuilder<'a> {
         Pat::app(self.store, functor, args)
     }
 
-    /// Parses a pattern in the KB's term syntax, with capitalised names as
-    /// variables: `want(A, bel(self, X))`. Only for tests and benches:
-    /// malformed text is a programming error there, so this panics.
-    pub fn pat(&mut self, text: &str) -> Pat {
-        let mut parser = super::text::PatParser::new(text);
-        let term = match parser.term() {
-            Ok(t) => t,
-            Err(e) => panic!("bad pattern {text:?}: {e}"),
-        };
-        self.from_ast(&term)
-    }
-
     /// Lowers an AST term, numbering its variables in this rule.
     pub fn from_ast(&mut self, term: &crate::syntax::kb::ast::Term) -> Pat {
         use crate::syntax::kb::ast::TermKind;
@@ -275,50 +264,9 @@ impl<'a> RuleBuilder<'a> {
         self
     }
 
-    /// Adds a positive body atom written as text.
-    pub fn when(mut self, text: &str) -> Self {
-        let p = self.pat(text);
-        let lit = match p {
-            Pat::Var(v) => BodyLit::Holds(v),
-            p => match p
-                .pred(self.store)
-                .map(|q| (Builtin::find(self.store.name(q.name), q.arity as usize), q))
-            {
-                Some((Some(b), _)) => match p {
-                    Pat::App(_, args) => BodyLit::Builtin(b, args),
-                    _ => BodyLit::Pos(p),
-                },
-                _ => BodyLit::Pos(p),
-            },
-        };
-        self.rule.body.push(lit);
-        self
-    }
-
-    /// Adds `not atom`.
-    pub fn unless(mut self, text: &str) -> Self {
-        let p = self.pat(text);
-        self.rule.body.push(BodyLit::Neg(p));
-        self
-    }
-
-    /// Adds a comparison `lhs op rhs`.
-    pub fn cmp(mut self, lhs: &str, op: CompareOp, rhs: &str) -> Self {
-        let (l, r) = (self.pat(lhs), self.pat(rhs));
-        self.rule.body.push(BodyLit::Cmp(op, l, r));
-        self
-    }
-
     /// Adds any literal.
     pub fn lit(mut self, lit: BodyLit) -> Self {
         self.rule.body.push(lit);
-        self
-    }
-
-    /// Adds a head atom written as text.
-    pub fn then(mut self, text: &str) -> Self {
-        let p = self.pat(text);
-        self.rule.heads.push(p);
         self
     }
 
@@ -343,33 +291,4 @@ impl<'a> RuleBuilder<'a> {
     pub fn build(self) -> Rule {
         self.rule
     }
-}
-
-/// Parses a ground term written as text (tests and benches; panics on bad
-/// text or variables).
-pub fn ground(store: &mut TermStore, text: &str) -> TermId {
-    let mut b = RuleBuilder::new(store, "ground");
-    match b.pat(text) {
-        Pat::Const(t) => t,
-        other => panic!("{text:?} is not ground: {other:?}"),
-    }
-}
-
-/// The transitive-closure program `path(X, Y) :- edge(X, Y).` (rule
-/// `base`) and `path(X, Z) :- path(X, Y), edge(Y, Z).` (rule `step`): the
-/// one copy the engine's unit tests, the integration tests and the
-/// benchmark build their graphs on.
-#[doc(hidden)]
-pub fn transitive_closure(store: &mut TermStore) -> Vec<Rule> {
-    vec![
-        RuleBuilder::new(store, "base")
-            .when("edge(X, Y)")
-            .then("path(X, Y)")
-            .build(),
-        RuleBuilder::new(store, "step")
-            .when("path(X, Y)")
-            .when("edge(Y, Z)")
-            .then("path(X, Z)")
-            .build(),
-    ]
 }

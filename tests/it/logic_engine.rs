@@ -1,9 +1,10 @@
 //! Behaviour of the belief engine: the paper's rules, recursion, negation,
 //! confidences and intentions-to-know, truth maintenance, limits, dumps.
 
+use cindy::logic::test_support::{RuleText, ground};
 use cindy::logic::{
     Change, Conf, Config, Engine, LimitKind, Limits, Origin, Program, RuleBuilder, TermId,
-    TermStore, ground,
+    TermStore,
 };
 use cindy::syntax::kb::ast::CompareOp;
 
@@ -134,7 +135,7 @@ fn the_papers_rules_derive_deference_and_helping() {
 #[test]
 fn transitive_closure_grows_and_shrinks_exactly() {
     let mut store = TermStore::new();
-    let rules = cindy::logic::program::transitive_closure(&mut store);
+    let rules = cindy::logic::test_support::transitive_closure(&mut store);
     let mut e = engine(store, rules, Config::default());
     load(
         &mut e,

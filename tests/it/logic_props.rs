@@ -5,8 +5,9 @@
 //! confidences must equal those of a fresh engine loaded with the current
 //! base facts, and the reported delta must be exactly the difference.
 
+use cindy::logic::test_support::{RuleText, ground};
 use cindy::logic::{
-    Change, Conf, Config, Engine, Origin, Program, Rule, RuleBuilder, TermId, TermStore, ground,
+    Change, Conf, Config, Engine, Origin, Program, Rule, RuleBuilder, TermId, TermStore,
 };
 use cindy::syntax::kb::ast::CompareOp;
 use proptest::prelude::*;
