@@ -89,6 +89,15 @@ impl Conf {
         self.lo > old.lo || self.hi > old.hi
     }
 
+    /// Whether two confidences are equal up to rounding: the same
+    /// derivation's product taken in another order (an update rederives
+    /// along other paths than the load did) differs in the last bits, and
+    /// that is no change of belief.
+    pub fn same(self, other: Conf) -> bool {
+        const ROUNDING: f64 = 1e-12;
+        (self.lo - other.lo).abs() <= ROUNDING && (self.hi - other.hi).abs() <= ROUNDING
+    }
+
     /// Whether this is a point confidence.
     pub fn is_point(self) -> bool {
         self.lo == self.hi

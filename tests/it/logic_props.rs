@@ -11,6 +11,7 @@ use cindy::logic::{
 };
 use cindy::syntax::kb::ast::CompareOp;
 use proptest::prelude::*;
+use proptest::test_runner::{RngSeed, TestCaseError};
 use std::collections::BTreeMap;
 
 const CONSTS: [&str; 3] = ["a", "b", "c"];
@@ -175,75 +176,236 @@ fn from_scratch(
     snapshot(&fresh)
 }
 
-proptest! {
-    // A fixed seed: a random one found a case (rules with a join and a
-    // distinct on one head) where the incremental update and a load from
-    // scratch disagree; that engine bug is open.
-    #![proptest_config(ProptestConfig {
-        cases: 512,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0),
+/// Runs `ops` on an engine with the rules of `specs`, checking after
+/// every update (batches end where `join_next` is false) that the facts
+/// equal a load from scratch and that the delta is exactly the difference.
+fn check_updates(specs: &[RuleSpec], ops: Vec<(Op, bool)>) -> Result<(), TestCaseError> {
+    let mut store = TermStore::new();
+    let rules: Vec<Rule> = specs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| build(&mut store, i, s))
+        .collect();
+    let mut engine = match Engine::new(
+        store.clone(),
+        &Program {
+            rules: rules.clone(),
+        },
+        config(),
+    ) {
+        Ok(e) => e,
+        Err(d) => panic!("{d:?}"),
+    };
+    let mut base: BTreeMap<TermId, Conf> = BTreeMap::new();
+    let mut pending = Vec::new();
+    let last = ops.len() - 1;
+    for (i, (op, join_next)) in ops.into_iter().enumerate() {
+        let (fact, change) = match op {
+            Op::Assert(p, x, y, low) => {
+                let f = ground(
+                    engine.store_mut(),
+                    &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y]),
+                );
+                let c = if low {
+                    Conf::interval(0.7, 0.95).unwrap_or(Conf::ONE)
+                } else {
+                    Conf::ONE
+                };
+                base.insert(f, c);
+                (
+                    f,
+                    Change::Assert(
+                        f,
+                        c,
+                        Origin::Update {
+                            seq: 0,
+                            label: String::new(),
+                        },
+                    ),
+                )
+            }
+            Op::Retract(p, x, y, n) => {
+                let f = match base.keys().nth(n % base.len().max(1)) {
+                    Some(f) if n % 4 != 0 => *f,
+                    _ => ground(
+                        engine.store_mut(),
+                        &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y]),
+                    ),
+                };
+                base.remove(&f);
+                (f, Change::Retract(f))
+            }
+            Op::Nested(x, y, z) => {
+                let f = ground(
+                    engine.store_mut(),
+                    &format!("w({}, g({}, {}))", CONSTS[x], CONSTS[y], CONSTS[z]),
+                );
+                base.insert(f, Conf::ONE);
+                (
+                    f,
+                    Change::Assert(
+                        f,
+                        Conf::ONE,
+                        Origin::Update {
+                            seq: 0,
+                            label: String::new(),
+                        },
+                    ),
+                )
+            }
+        };
+        let _ = fact;
+        pending.push(change);
+        if join_next && i < last {
+            continue;
+        }
+        let before = snapshot(&engine);
+        let delta = match engine.update(std::mem::take(&mut pending)) {
+            Ok(d) => d,
+            Err(e) => panic!("{e}"),
+        };
+        let after = snapshot(&engine);
+        let expected = from_scratch(&rules, engine.store(), &base);
+        prop_assert_eq!(&after, &expected);
+        // The delta is exactly the difference.
+        let added: Vec<String> = after
+            .keys()
+            .filter(|k| !before.contains_key(*k))
+            .cloned()
+            .collect();
+        let removed: Vec<String> = before
+            .keys()
+            .filter(|k| !after.contains_key(*k))
+            .cloned()
+            .collect();
+        let mut d_added: Vec<String> = delta
+            .added
+            .iter()
+            .map(|(f, _)| engine.store().show(*f).to_string())
+            .collect();
+        let mut d_removed: Vec<String> = delta
+            .removed
+            .iter()
+            .map(|(f, _)| engine.store().show(*f).to_string())
+            .collect();
+        d_added.sort();
+        d_removed.sort();
+        prop_assert_eq!(d_added, added);
+        prop_assert_eq!(d_removed, removed);
+        let changed = after
+            .iter()
+            .filter(|(k, v)| before.get(*k).is_some_and(|b| b != *v))
+            .count();
+        prop_assert_eq!(
+            delta.changed.len(),
+            changed,
+            "{}",
+            delta.show(engine.store())
+        );
+    }
+    Ok(())
+}
+
+/// The property test's settings: 2,048 cases from a fixed seed, so CI is
+/// deterministic; `PROPTEST_CASES=N` runs N cases and
+/// `LOGIC_PROPS_RANDOM=1` draws a random seed (how the regressions below
+/// were found).
+fn props_config() -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(2048);
+    let rng_seed = match std::env::var_os("LOGIC_PROPS_RANDOM") {
+        Some(_) => RngSeed::Random,
+        None => RngSeed::Fixed(0),
+    };
+    ProptestConfig {
+        cases,
+        rng_seed,
+        failure_persistence: None,
         ..ProptestConfig::default()
-    })]
+    }
+}
+
+proptest! {
+    #![proptest_config(props_config())]
     #[test]
     fn incremental_equals_from_scratch(
         specs in prop::collection::vec(rule_spec(), 1..6),
         ops in prop::collection::vec((op(), prop::bool::weighted(0.3)), 1..24),
     ) {
-        let mut store = TermStore::new();
-        let rules: Vec<Rule> = specs.iter().enumerate().map(|(i, s)| build(&mut store, i, s)).collect();
-        let mut engine = match Engine::new(store.clone(), &Program { rules: rules.clone() }, config()) {
-            Ok(e) => e,
-            Err(d) => panic!("{d:?}"),
-        };
-        let mut base: BTreeMap<TermId, Conf> = BTreeMap::new();
-        let mut pending = Vec::new();
-        let last = ops.len() - 1;
-        for (i, (op, join_next)) in ops.into_iter().enumerate() {
-            let (fact, change) = match op {
-                Op::Assert(p, x, y, low) => {
-                    let f = ground(engine.store_mut(), &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y]));
-                    let c = if low { Conf::interval(0.7, 0.95).unwrap_or(Conf::ONE) } else { Conf::ONE };
-                    base.insert(f, c);
-                    (f, Change::Assert(f, c, Origin::Update { seq: 0, label: String::new() }))
-                }
-                Op::Retract(p, x, y, n) => {
-                    let f = match base.keys().nth(n % base.len().max(1)) {
-                        Some(f) if n % 4 != 0 => *f,
-                        _ => ground(engine.store_mut(), &format!("{}({}, {})", PREDS[p], CONSTS[x], CONSTS[y])),
-                    };
-                    base.remove(&f);
-                    (f, Change::Retract(f))
-                }
-                Op::Nested(x, y, z) => {
-                    let f = ground(engine.store_mut(), &format!("w({}, g({}, {}))", CONSTS[x], CONSTS[y], CONSTS[z]));
-                    base.insert(f, Conf::ONE);
-                    (f, Change::Assert(f, Conf::ONE, Origin::Update { seq: 0, label: String::new() }))
-                }
-            };
-            let _ = fact;
-            pending.push(change);
-            if join_next && i < last {
-                continue;
-            }
-            let before = snapshot(&engine);
-            let delta = match engine.update(std::mem::take(&mut pending)) {
-                Ok(d) => d,
-                Err(e) => panic!("{e}"),
-            };
-            let after = snapshot(&engine);
-            let expected = from_scratch(&rules, engine.store(), &base);
-            prop_assert_eq!(&after, &expected);
-            // The delta is exactly the difference.
-            let added: Vec<String> = after.keys().filter(|k| !before.contains_key(*k)).cloned().collect();
-            let removed: Vec<String> = before.keys().filter(|k| !after.contains_key(*k)).cloned().collect();
-            let mut d_added: Vec<String> = delta.added.iter().map(|(f, _)| engine.store().show(*f).to_string()).collect();
-            let mut d_removed: Vec<String> = delta.removed.iter().map(|(f, _)| engine.store().show(*f).to_string()).collect();
-            d_added.sort();
-            d_removed.sort();
-            prop_assert_eq!(d_added, added);
-            prop_assert_eq!(d_removed, removed);
-            let changed = after.iter().filter(|(k, v)| before.get(*k).is_some_and(|b| b != *v)).count();
-            prop_assert_eq!(delta.changed.len(), changed);
-        }
+        check_updates(&specs, ops)?;
     }
+}
+
+fn spec(head: usize, b1: usize, b2: usize, shape: Shape, conf: f64) -> RuleSpec {
+    RuleSpec {
+        head,
+        b1,
+        b2,
+        shape,
+        conf,
+    }
+}
+
+/// A fact whose confidence the update leaves as it was, reached again by
+/// another order of the same products (`0.9 · (0.9 · 0.7)` against
+/// `(0.9 · 0.9) · 0.7`): not a change.
+#[test]
+fn rederived_confidence_is_no_change() -> Result<(), TestCaseError> {
+    let specs = [
+        spec(2, 2, 0, Shape::Swap, 0.9),
+        spec(2, 2, 0, Shape::Nested, 1.0),
+        spec(2, 2, 2, Shape::Join, 0.9),
+    ];
+    let ops = vec![
+        Op::Assert(0, 0, 0, false),
+        Op::Retract(0, 0, 0, 0),
+        Op::Assert(0, 0, 0, false),
+        Op::Assert(0, 0, 1, false),
+        Op::Assert(0, 0, 2, false),
+        Op::Assert(0, 1, 0, false),
+        Op::Assert(0, 0, 0, false),
+        Op::Nested(2, 0, 0),
+        Op::Assert(0, 1, 1, false),
+        Op::Assert(2, 0, 2, true),
+        Op::Assert(2, 0, 0, true),
+        Op::Nested(1, 0, 0),
+        Op::Retract(0, 0, 0, 31),
+    ];
+    check_updates(&specs, ops.into_iter().map(|o| (o, false)).collect())
+}
+
+/// Cases random runs found before (shrunk): variable literals over a
+/// swapped head, negation over a variable literal's predicate, a derived
+/// fact also asserted and then retracted, negation of a base predicate.
+#[test]
+fn earlier_regressions() -> Result<(), TestCaseError> {
+    let single = |ops: Vec<Op>| ops.into_iter().map(|o| (o, false)).collect::<Vec<_>>();
+    check_updates(
+        &[
+            spec(3, 3, 0, Shape::Swap, 1.0),
+            spec(3, 3, 3, Shape::Holds, 1.0),
+        ],
+        single(vec![Op::Assert(3, 2, 0, false), Op::Assert(3, 2, 2, true)]),
+    )?;
+    check_updates(
+        &[
+            spec(4, 0, 3, Shape::Neg, 1.0),
+            spec(3, 0, 0, Shape::Holds, 1.0),
+        ],
+        single(vec![Op::Assert(0, 0, 0, false)]),
+    )?;
+    check_updates(
+        &[spec(5, 2, 0, Shape::Copy, 1.0)],
+        single(vec![
+            Op::Assert(5, 0, 2, false),
+            Op::Assert(2, 0, 2, false),
+            Op::Retract(5, 0, 2, 0),
+        ]),
+    )?;
+    check_updates(
+        &[spec(2, 0, 1, Shape::Neg, 1.0)],
+        single(vec![Op::Assert(0, 0, 2, false), Op::Assert(1, 2, 0, false)]),
+    )
 }

@@ -450,7 +450,7 @@ impl Engine {
             match (self.view_at(tx, t, true), self.view_at(tx, t, false)) {
                 (None, Some(c)) => d.added.push((t, c)),
                 (Some(c), None) => d.removed.push((t, c)),
-                (Some(a), Some(b)) if a != b => d.changed.push((t, a, b)),
+                (Some(a), Some(b)) if !a.same(b) => d.changed.push((t, a, b)),
                 _ => {}
             }
         }
