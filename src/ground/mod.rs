@@ -46,6 +46,6 @@ pub use grounder::{
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use nnf::{GroundLit, Nnf, Resolved};
 pub use task::{
-    ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId, GoalDeadline,
-    GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
+    ActionCall, ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId,
+    GoalDeadline, GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
 };

@@ -7,6 +7,7 @@
 //! nothing of PDDL syntax.
 
 use super::expr::{NumCond, NumEffect, NumExpr};
+use crate::pddl::{GroundAtom, ObjectId};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -156,12 +157,27 @@ impl DurationBounds {
     }
 }
 
+/// Which schema a ground action instantiates and with which objects, by
+/// their ids in the typed task it was grounded from: what later stages
+/// (the open-world wrapper, the executive) read instead of the name.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ActionCall {
+    /// The schema's index in [`crate::pddl::Task::actions`].
+    pub schema: u32,
+    /// The objects bound to its parameters, in order.
+    pub args: Vec<ObjectId>,
+}
+
 /// A ground action. Instantaneous actions use only `start`; durative ones
 /// have all three parts and a duration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundAction {
-    /// The action's name and arguments, e.g. `move cindy r1 h1`.
+    /// The action's name and arguments, e.g. `move cindy r1 h1` (for
+    /// printing plans).
     pub name: String,
+    /// Its schema and arguments as ids; `None` for artificial actions and
+    /// actions built by hand.
+    pub call: Option<ActionCall>,
     /// `Some` for durative actions.
     pub duration: Option<DurationBounds>,
     /// At start (or the whole action, when instantaneous).
@@ -203,6 +219,7 @@ impl GroundAction {
                     },
                     cond_eff: Vec::new(),
                 },
+                call: None,
                 over_all: Condition::default(),
                 end: Snap::default(),
                 cost: 0.0,
@@ -348,6 +365,11 @@ pub struct GroundTask {
     pub problem: String,
     /// Fact names, `(at cindy r1)`, indexed by [`FactId`].
     pub facts: Vec<String>,
+    /// The typed atom of each fact, indexed by [`FactId`] (predicate and
+    /// object ids of the task it was grounded from); `None`, or past the
+    /// end, for artificial facts, facts over objects that left, and tasks
+    /// built by hand. Read it with [`GroundTask::atom`].
+    pub atoms: Vec<Option<GroundAtom>>,
     /// Fluent names, `(fuel plane1)`, indexed by [`FluentId`].
     pub fluents: Vec<String>,
     /// Facts true initially.
@@ -460,6 +482,11 @@ impl GroundTask {
                 if empty.is_finite() { v - empty } else { v }
             }
         }
+    }
+
+    /// The typed atom of a fact, if it has one (see [`GroundTask::atoms`]).
+    pub fn atom(&self, f: FactId) -> Option<&GroundAtom> {
+        self.atoms.get(f.0 as usize).and_then(Option::as_ref)
     }
 
     /// The printed name of a fact.

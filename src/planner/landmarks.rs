@@ -439,6 +439,7 @@ mod tests {
         let ids = |v: &[u32]| v.iter().map(|&f| FactId(f)).collect::<Vec<_>>();
         GroundAction {
             name: name.to_string(),
+            call: None,
             duration: None,
             start: Snap {
                 pre: Condition {

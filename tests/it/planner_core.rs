@@ -76,6 +76,7 @@ impl Builder {
         };
         self.task.actions.push(GroundAction {
             name: name.to_string(),
+            call: None,
             duration: Some(DurationBounds::fixed(d)),
             start,
             over_all,
@@ -93,6 +94,7 @@ impl Builder {
         };
         self.task.actions.push(GroundAction {
             name: name.to_string(),
+            call: None,
             duration: None,
             start,
             over_all: Condition::default(),

@@ -441,6 +441,12 @@ fn carry_over(
         return Err(Fallback::TooManyStaleFacts);
     }
     g.fix.fact_names = previous.fix.fact_names;
+    g.fix.fact_atoms = previous
+        .fix
+        .fact_atoms
+        .iter()
+        .map(|a| a.as_ref().and_then(|a| map.atom(a)))
+        .collect();
     for (k, id) in previous.fix.fluents {
         if let Some(k) = map.fluent(&k) {
             g.fix.fluents.insert(k, id);
@@ -463,6 +469,11 @@ fn carry_over(
         let Some(args) = map.args(&i.args) else {
             continue;
         };
+        for action in &mut i.actions {
+            if let Some(call) = &mut action.call {
+                call.args.clone_from(&args);
+            }
+        }
         i.args = args;
         i.misses = i
             .misses

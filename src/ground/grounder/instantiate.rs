@@ -8,7 +8,7 @@ use crate::diag::Diagnostic;
 use crate::ground::expr::NumEffect;
 use crate::ground::expr::UpdateOp;
 use crate::ground::task::{
-    Condition, ConditionalEffect, DurationBounds, Effect, GroundAction, Snap,
+    ActionCall, Condition, ConditionalEffect, DurationBounds, Effect, GroundAction, Snap,
 };
 use crate::pddl::{
     self, Action, ActionBody, AssignOp, CompareOp, EffectKind, GroundFluent, ObjectId,
@@ -87,6 +87,10 @@ impl Grounder<'_> {
                 name.push(' ');
                 name.push_str(&task.object(*o).name);
             }
+            let call = Some(ActionCall {
+                schema: ai as u32,
+                args: args.to_vec(),
+            });
             match &a.body {
                 ActionBody::Instant {
                     precondition,
@@ -101,6 +105,7 @@ impl Grounder<'_> {
                     for pre in pres {
                         actions.push(GroundAction {
                             name: name.clone(),
+                            call: call.clone(),
                             duration: None,
                             start: Snap {
                                 pre,
@@ -130,6 +135,7 @@ impl Grounder<'_> {
                             for ep in &e {
                                 actions.push(GroundAction {
                                     name: name.clone(),
+                                    call: call.clone(),
                                     duration: Some(duration.clone()),
                                     start: Snap {
                                         pre: sp.clone(),

@@ -213,6 +213,9 @@ struct Fixpoint {
     facts: FxHashMap<GroundAtom, FactId>,
     /// Fact names by id (artificial facts included).
     fact_names: Vec<String>,
+    /// Typed atoms by fact id (`None`: artificial, or over an object that
+    /// left).
+    fact_atoms: Vec<Option<GroundAtom>>,
     /// Fluent ids of the changing fluents.
     fluents: FxHashMap<GroundFluent, FluentId>,
     /// Changing fluents by id.
@@ -387,6 +390,7 @@ fn run(
 
     let mut out = std::mem::take(&mut g.out);
     out.facts = g.fix.fact_names.clone();
+    out.atoms = g.fix.fact_atoms.clone();
     out.fluents = g
         .fix
         .fluent_keys
@@ -424,6 +428,7 @@ fn run(
     // What goals, constraints and the metric added is theirs alone: the
     // state kept for an extension is the one right after instantiation.
     g.fix.fact_names.truncate(kept_facts);
+    g.fix.fact_atoms.truncate(kept_facts);
     g.fix.facts.retain(|_, id| (id.0 as usize) < kept_facts);
     g.fix.fluent_keys.truncate(kept_fluents);
     g.fix.fluents.retain(|_, id| (id.0 as usize) < kept_fluents);
@@ -484,6 +489,7 @@ impl<'t> Grounder<'t> {
         }
         let id = FactId(self.fix.fact_names.len() as u32);
         self.fix.fact_names.push(show_atom(self.task, &a));
+        self.fix.fact_atoms.push(Some(a.clone()));
         self.fix.facts.insert(a, id);
         id
     }
@@ -491,6 +497,7 @@ impl<'t> Grounder<'t> {
     fn artificial_fact(&mut self, name: String) -> FactId {
         let id = FactId(self.fix.fact_names.len() as u32);
         self.fix.fact_names.push(name);
+        self.fix.fact_atoms.push(None);
         self.out.artificial_facts.push(id);
         id
     }

@@ -36,6 +36,7 @@ mod atoms;
 mod goals;
 mod task;
 
+use atoms::Names;
 pub use atoms::{AtomAction, AtomActions, AtomPart, WhenEffect};
 
 use super::domain::Domain;
@@ -399,16 +400,19 @@ impl Grounder {
         init.sort();
         // Closure conditions no longer open: an action adding one senses
         // for a runtime object that left.
-        let closed: Vec<bool> = cache
-            .task
-            .facts
-            .iter()
-            .map(|n| {
-                let predicate = n.trim_start_matches('(').split([' ', ')']).next();
-                predicate.is_some_and(|p| closure_predicates.contains(p))
-                    && !closures.contains_key(n)
+        let names = cache.actions.names();
+        let is_closure = names.predicate_mask(closure_predicates);
+        let closed: Vec<bool> = (0..cache.task.facts.len())
+            .map(|i| {
+                let f = FactId(i as u32);
+                cache
+                    .task
+                    .atom(f)
+                    .is_some_and(|a| is_closure[a.predicate.index()])
+                    && !closures.contains_key(cache.task.fact_name(f))
             })
             .collect();
+        let removed_ids = names.object_ids(&removed);
         let closes = |snap: &ground::Snap| {
             snap.eff
                 .add
@@ -424,10 +428,9 @@ impl Grounder {
             .filter(|(_, a)| {
                 !a.artificial
                     && (a
-                        .name
-                        .split_whitespace()
-                        .skip(1)
-                        .any(|x| removed.contains(x))
+                        .call
+                        .as_ref()
+                        .is_some_and(|c| c.args.iter().any(|o| removed_ids.contains(o)))
                         || closes(&a.start)
                         || closes(&a.end))
             })
@@ -485,6 +488,7 @@ impl Grounder {
             ));
         };
         let lowered = lower_problem(&gated.task, problem, open, goals);
+        let names = Arc::new(Names::of(&lowered));
         let (task, ground_stats, _, reusable) = match self.reusable.take() {
             Some(previous) => ground::extend(previous, &lowered, &self.options)?,
             None => ground::ground_keeping(&lowered, &self.options)?,
@@ -500,7 +504,7 @@ impl Grounder {
                 .collect(),
         );
         let task = Arc::new(task);
-        let actions = AtomActions::new(Arc::clone(&task), closure_predicates);
+        let actions = AtomActions::new(Arc::clone(&task), names, closure_predicates);
         self.cache = Some(Cache {
             closure_predicates: closure_predicates.clone(),
             objects: object_types(problem),
