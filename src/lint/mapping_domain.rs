@@ -17,7 +17,6 @@ use super::edit_distance;
 use super::program::Program;
 use crate::diag::Diagnostic;
 use crate::goals::GoalMappings;
-use crate::syntax::kb::ast::{Item, Section};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The code.
@@ -58,16 +57,7 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
     let Some(domain) = program.domain else {
         return Vec::new();
     };
-    let sections: Vec<&Section> = program
-        .kb
-        .items()
-        .filter_map(|i| match i {
-            Item::Section(s) => Some(s),
-            _ => None,
-        })
-        .collect();
-    let (mappings, _) = GoalMappings::load(&sections);
-    check_mappings(&mappings, domain)
+    check_mappings(&program.goal_mappings(), domain)
 }
 
 /// The findings for loaded mappings against a domain.

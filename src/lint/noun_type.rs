@@ -18,8 +18,7 @@
 use super::edit_distance;
 use super::program::Program;
 use crate::diag::Diagnostic;
-use crate::goals::GoalMappings;
-use crate::syntax::kb::ast::{Item, Section, TermKind};
+use crate::syntax::kb::ast::TermKind;
 
 /// The code.
 pub const CODE: &str = "W0214";
@@ -29,16 +28,8 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
     let Some(domain) = program.domain else {
         return Vec::new();
     };
-    let sections: Vec<&Section> = program
-        .kb
-        .items()
-        .filter_map(|i| match i {
-            Item::Section(s) => Some(s),
-            _ => None,
-        })
-        .collect();
-    let (mappings, _) = GoalMappings::load(&sections);
-    if mappings.new_types.is_some() {
+    let sections = program.sections();
+    if program.goal_mappings().new_types.is_some() {
         return Vec::new();
     }
     let mut out = Vec::new();

@@ -166,6 +166,24 @@ impl<'a> Program<'a> {
         })
     }
 
+    /// Every section, in load order.
+    pub fn sections(&self) -> Vec<&'a Section> {
+        self.kb
+            .items()
+            .filter_map(|i| match i {
+                Item::Section(s) => Some(s),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The goal mappings of the KB's `section goals`, read as the goal
+    /// manager reads them (its own diagnostics are the loader's, not the
+    /// lints').
+    pub fn goal_mappings(&self) -> crate::goals::GoalMappings {
+        crate::goals::GoalMappings::load(&self.sections()).0
+    }
+
     /// Every pragmatic rule.
     pub fn pragmatics(&self) -> impl Iterator<Item = &'a PragmaticRule> {
         self.kb.items().filter_map(|i| match i {

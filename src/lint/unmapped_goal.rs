@@ -15,8 +15,7 @@
 
 use super::program::Program;
 use crate::diag::Diagnostic;
-use crate::goals::GoalMappings;
-use crate::syntax::kb::ast::{Effect, Item, Section, Term, TermKind};
+use crate::syntax::kb::ast::{Effect, Item, Term, TermKind};
 use std::collections::BTreeSet;
 
 /// The code.
@@ -24,18 +23,10 @@ pub const CODE: &str = "W0211";
 
 /// Runs the lint.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
-    let sections: Vec<&Section> = program
-        .kb
-        .items()
-        .filter_map(|i| match i {
-            Item::Section(s) => Some(s),
-            _ => None,
-        })
-        .collect();
-    if !sections.iter().any(|s| s.name.name == "goals") {
+    if !program.sections().iter().any(|s| s.name.name == "goals") {
         return Vec::new();
     }
-    let (mappings, _) = GoalMappings::load(&sections);
+    let mappings = program.goal_mappings();
     let mut seen = BTreeSet::new();
     let mut out = Vec::new();
     for item in program.kb.items() {

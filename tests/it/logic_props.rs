@@ -63,13 +63,7 @@ fn rule_spec() -> impl Strategy<Value = RuleSpec> {
                 Shape::Neg => b2.min(head - 1),
                 _ => b2.min(head),
             };
-            RuleSpec {
-                head,
-                b1,
-                b2,
-                shape,
-                conf,
-            }
+            spec(head, b1, b2, shape, conf)
         })
 }
 
