@@ -2,10 +2,11 @@
 //! domain of tests/fixtures/sim (conditions, durations, effects, sensing by
 //! the hidden truth), and the diagnostics of maps that do not fit a domain.
 
+use crate::common::world::{cmd, holds, not_holds};
 use cindy::diag;
 use cindy::sim::{SimConfig, Simulator, domain_check, load_map};
 use cindy::source::Sources;
-use cindy::world::{Atom, Command, Failure, Observation, Outcome, Time, World};
+use cindy::world::{Atom, Failure, Observation, Outcome, Time, World};
 
 fn fixture(name: &str) -> String {
     std::fs::read_to_string(format!(
@@ -27,23 +28,6 @@ fn lab() -> Simulator {
     let model = model.unwrap();
     assert!(domain_check::check(&model, &domain).is_empty());
     Simulator::new(model, &domain, SimConfig { seed: 0 })
-}
-
-fn cmd(text: &str) -> Command {
-    let words: Vec<&str> = text.split_whitespace().collect();
-    Command::new(words[0], &words[1..])
-}
-
-fn holds(p: &str, args: &[&str]) -> Observation {
-    Observation::Holds {
-        atom: Atom::new(p, args),
-    }
-}
-
-fn not_holds(p: &str, args: &[&str]) -> Observation {
-    Observation::NotHolds {
-        atom: Atom::new(p, args),
-    }
 }
 
 #[test]

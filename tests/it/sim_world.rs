@@ -1,6 +1,7 @@
 //! Behaviour of the simulator through the `World` interface, the topology's
 //! definitions, the export and the reference API, on small inline maps.
 
+use crate::common::world::{cmd, holds, not_holds};
 use cindy::sim::describe::{self, Place};
 use cindy::sim::export::known_map;
 use cindy::sim::export::{self, Knowledge};
@@ -8,7 +9,7 @@ use cindy::sim::map::parse_faults;
 use cindy::sim::{MapModel, SimConfig, Simulator, load_map, model, trace};
 use cindy::source::SourceId;
 use cindy::world::map::{PlaceQuery, Resolution};
-use cindy::world::{Atom, Command, Failure, Observation, Outcome, Time, World};
+use cindy::world::{Atom, Failure, Observation, Outcome, Time, World};
 use proptest::prelude::*;
 
 const GRID: &str = "grid
@@ -40,23 +41,6 @@ fn sim(extra: &str) -> Simulator {
         &crate::common::usar_task(),
         SimConfig { seed: 0 },
     )
-}
-
-fn cmd(text: &str) -> Command {
-    let words: Vec<&str> = text.split_whitespace().collect();
-    Command::new(words[0], &words[1..])
-}
-
-fn holds(p: &str, args: &[&str]) -> Observation {
-    Observation::Holds {
-        atom: Atom::new(p, args),
-    }
-}
-
-fn not_holds(p: &str, args: &[&str]) -> Observation {
-    Observation::NotHolds {
-        atom: Atom::new(p, args),
-    }
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests that run the `cindy` binary.
 
 pub mod owq;
+pub mod world;
 
 use std::io::{Read, Write};
 use std::path::Path;
