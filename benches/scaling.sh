@@ -12,6 +12,7 @@
 #   MEMORY        MB per run (default 4096)
 #   ENGINES       space-separated, of: cindy cindy-base kairos (default "cindy kairos")
 #   CINDY_BASE_BIN  the second cindy binary for cindy-base
+#   CINDY_FLAGS   extra flags for every cindy run (e.g. --no-polish: the first plan only)
 #   BUDGET        stop starting problems after this many seconds in total (default 3600)
 #   PEERS_VENV    where kairos and VAL live (default /tmp/peers-venv)
 #
@@ -26,6 +27,7 @@ LIST="${2:?usage: scaling.sh OUT.csv PROBLEM_LIST}"
 HERE="$(cd "$(dirname "$0")/.." && pwd)"
 CINDY="${CINDY_BIN:-$HERE/target/release/cindy}"
 BASE="${CINDY_BASE_BIN:-}"
+read -r -a CINDY_EXTRA <<< "${CINDY_FLAGS:-}"
 T="${TIMEOUT:-10}"
 MEM="${MEMORY:-4096}"
 ENGINES="${ENGINES:-cindy kairos}"
@@ -56,7 +58,7 @@ while read -r set dom prob; do
       cindy|cindy-base)
         bin="$CINDY"; [ "$eng" = cindy-base ] && bin="$BASE"
         timeout $((T + 10)) "$bin" plan "$dom" "$prob" --timeout "$T" --memory "$MEM" \
-          --output "$plan" > "$WORK/stdout" 2>/dev/null ;;
+          --output "$plan" "${CINDY_EXTRA[@]}" > "$WORK/stdout" 2>/dev/null ;;
       kairos)
         timeout $((T + 10)) "$VENV/bin/kairos" solve "$dom" "$prob" --timeout "$T" --threads 1 \
           --no-anytime --memory "$MEM" --output "$WORK/kout" > /dev/null 2>&1
