@@ -383,8 +383,16 @@ mod tests {
     /// unreachable: the pruning only removes what no state allows.
     #[test]
     fn no_walk_reaches_a_pruned_action() {
-        let root = std::path::Path::new("/work/shared/benchmarks/ipc");
+        let root = std::env::var_os("CINDY_IPC_DIR")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| {
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/ipc")
+            });
         if !root.is_dir() {
+            eprintln!(
+                "skipped no_walk_reaches_a_pruned_action: no IPC benchmarks at {}; set CINDY_IPC_DIR",
+                root.display()
+            );
             return;
         }
         let problems = [
