@@ -194,9 +194,12 @@ pub fn run(args: Args) -> u8 {
         return EXIT_ERRORS;
     };
     let start = play::robot_start(&prepared.model);
+    let types = play::domain_types(&prepared.domain);
     let view = PlaceView {
         map: &start.map,
         here: None,
+        words: &prepared.mappings.places,
+        types: &types,
     };
     let scenario: &crate::agent::Scenario = &prepared.scenario;
     let mut config = RunConfig {

@@ -32,6 +32,20 @@
 //!   reports `Term` (said with the KB's `say(report(Term), …)`) when `When`
 //!   holds: `always`, `each_new(X)` (once per new object of X's type),
 //!   `none(C…)` with `C` one of `new(X)`, `seen(Atom)`.
+//! - `place_word(Word, Type)`: a place description's word (`room` in
+//!   `described(room, …)`) stands for the known locations of the domain
+//!   type `Type` or below; a word no entry declares is a location's name
+//!   ("the kitchen" → `kitchen`).
+//! - `door_colour(Part, Property)`: `has(Part, Property(C))` in a place
+//!   description (`has(door, hascolor(green))`) picks the known locations
+//!   with a door of colour `C`.
+//! - `referent(Constraint, E, Type, Closure, Goal)`: a place description
+//!   whose constraint matches `Constraint` (`end_of(H)`) and which the
+//!   robot's map cannot resolve (it does not know which room ends the
+//!   hallway) is a runtime object `E` of `Type` (`endroom`), found by the
+//!   sensing action whose closure is `Closure` (`walked(E, H)`) for the
+//!   goal `Goal` (`endof(E, H)`); the constraint's other variables name
+//!   known places. A search hinted there covers the objects of `Type`.
 //! - `map(Form, {Clause, …})`: a goal form and how to plan for it. Clauses:
 //!   `if(Condition)`, `refuse(Why)`, `as(OtherForm)`, `achieve(Atom)`,
 //!   `provided(Atom)`, `meanwhile(Atom)`, `ask(Question)`,
@@ -187,6 +201,49 @@ pub struct Appearance {
     pub fact: Term,
 }
 
+/// The place vocabulary: how the words of a place description
+/// (`place_word`, `door_colour` entries) name what the robot's map knows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlaceWords {
+    /// `place_word(Word, Type)` in order: the word and the domain type it
+    /// stands for, with where the type was written.
+    pub kinds: Vec<(String, String, Span)>,
+    /// `door_colour(Part, Property)`: the part and the property functor
+    /// that say a door's colour.
+    pub doors: Vec<(String, String)>,
+}
+
+impl PlaceWords {
+    /// The domain type a place word stands for.
+    pub fn kind(&self, word: &str) -> Option<&str> {
+        self.kinds
+            .iter()
+            .find(|(w, _, _)| w == word)
+            .map(|(_, t, _)| t.as_str())
+    }
+
+    /// Whether `has(part, property(C))` says a door's colour.
+    pub fn is_door_colour(&self, part: &str, property: &str) -> bool {
+        self.doors.iter().any(|(p, q)| p == part && q == property)
+    }
+}
+
+/// `referent(Constraint, E, Type, Closure, Goal)`: how a place the robot
+/// cannot yet identify becomes a runtime object it senses for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Referent {
+    /// The description's constraint (`end_of(H)`).
+    pub constraint: Term,
+    /// The runtime object's variable (`E`).
+    pub var: String,
+    /// Its type (`endroom`).
+    pub type_name: Term,
+    /// The sensing action's closure (`walked(E, H)`).
+    pub closure: Term,
+    /// The goal that sends the robot to sense (`endof(E, H)`).
+    pub goal: Term,
+}
+
 /// Every entry of the KB's `goals` sections.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GoalMappings {
@@ -214,6 +271,10 @@ pub struct GoalMappings {
     pub units: Vec<(String, f64)>,
     /// `hint_failed(ask)` or `hint_failed(widen)`.
     pub hint_failed: HintPolicy,
+    /// `place_word(…)` and `door_colour(…)`.
+    pub places: PlaceWords,
+    /// `referent(…)` in order.
+    pub referents: Vec<Referent>,
 }
 
 /// The name of a variable term.
@@ -239,7 +300,7 @@ fn bad(term: &Term, message: &str, help: &str) -> Diagnostic {
         .with_help(help.to_string())
 }
 
-const ENTRIES: &str = "entries are reward/2, robot_at/1, deadline/3, unit/2, hint_failed/1, new_types/1, appearance/3, learn/4, report/3 and map/2 (see docs/kb-language.md, section goals)";
+const ENTRIES: &str = "entries are reward/2, robot_at/1, deadline/3, unit/2, hint_failed/1, new_types/1, appearance/3, learn/4, report/3, place_word/2, door_colour/2, referent/5 and map/2 (see docs/kb-language.md, section goals)";
 
 impl GoalMappings {
     /// Reads every `section goals` of `sections`.
@@ -380,6 +441,41 @@ impl GoalMappings {
                     action: action.clone(),
                     when,
                     term: report.clone(),
+                });
+            }
+            ("place_word", [word, kind]) => {
+                let help = "write `place_word(room, room).` (the word, then the domain type it stands for)";
+                let (TermKind::Symbol(w), TermKind::Symbol(t)) = (&word.kind, &kind.kind) else {
+                    return Err(bad(term, "`place_word` takes a word and a type name", help));
+                };
+                self.places.kinds.push((w.clone(), t.clone(), kind.span));
+            }
+            ("door_colour", [part, property]) => {
+                let help = "write `door_colour(door, hascolor).` (the part, then the property that gives its colour)";
+                let (TermKind::Symbol(p), TermKind::Symbol(q)) = (&part.kind, &property.kind)
+                else {
+                    return Err(bad(term, "`door_colour` takes two words", help));
+                };
+                self.places.doors.push((p.clone(), q.clone()));
+            }
+            ("referent", [constraint, var, kind, closure, goal]) => {
+                let help = "write `referent(end_of(H), E, endroom, walked(E, H), endof(E, H)).`";
+                let (Some(v), TermKind::Symbol(_)) = (var_name(var), &kind.kind) else {
+                    return Err(bad(
+                        term,
+                        "`referent` takes a constraint, the runtime object's variable and its type",
+                        help,
+                    ));
+                };
+                if parts(closure).is_none() || parts(goal).is_none() {
+                    return Err(bad(term, "a referent's closure and goal are atoms", help));
+                }
+                self.referents.push(Referent {
+                    constraint: constraint.clone(),
+                    var: v.to_string(),
+                    type_name: kind.clone(),
+                    closure: closure.clone(),
+                    goal: goal.clone(),
                 });
             }
             ("map", [form, clauses]) => self.maps.push(mapping(term, form, clauses)?),
@@ -536,6 +632,16 @@ impl GoalMappings {
         }
         if let (Some(t), Some(span)) = (&self.new_types, self.new_types_span) {
             v.types.push((t.clone(), span));
+        }
+        for (_, t, span) in &self.places.kinds {
+            v.types.push((t.clone(), *span));
+        }
+        for r in &self.referents {
+            if let TermKind::Symbol(t) = &r.type_name.kind {
+                v.types.push((t.clone(), r.type_name.span));
+            }
+            atom(&r.closure, &mut v);
+            atom(&r.goal, &mut v);
         }
         for a in &self.appearances {
             atom(&a.fact, &mut v);

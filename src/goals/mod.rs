@@ -510,7 +510,7 @@ impl GoalManager {
     }
 
     /// The robot's view of the map from where it believes it is.
-    fn view<'c>(&self, ctx: &Context<'c>) -> PlaceView<'c> {
+    fn view<'c>(&'c self, ctx: &Context<'c>) -> PlaceView<'c> {
         let here = self.mappings.robot_at.as_ref().and_then(|pattern| {
             ctx.problem.facts.iter().find_map(|fact| {
                 let mut b = Bindings::new();
@@ -522,7 +522,12 @@ impl GoalManager {
                 fact.args.iter().find(|a| *a == place).map(String::as_str)
             })
         });
-        PlaceView { map: ctx.map, here }
+        PlaceView {
+            map: ctx.map,
+            here,
+            words: &self.mappings.places,
+            types: &ctx.problem.types,
+        }
     }
 
     /// The reward of a priority.

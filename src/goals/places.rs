@@ -5,17 +5,25 @@
 //! [`PlaceView`] is also the dialogue's [`PlaceMap`], so a description
 //! resolves the same way in both stages.
 
+use super::mapping::PlaceWords;
 use crate::nl::discourse::{PlaceDescription, PlaceMap};
 use crate::nl::sem::Sem;
-use crate::world::map::{KnownMap, PlaceKind, PlaceQuery, Resolution};
+use crate::world::map::{KnownLocation, KnownMap, PlaceKind, PlaceQuery, Resolution};
+use std::collections::BTreeMap;
 
-/// The known map with where the robot believes it is.
+/// The known map with where the robot believes it is, read with the KB's
+/// place words.
 #[derive(Clone, Copy, Debug)]
 pub struct PlaceView<'a> {
     /// The map.
     pub map: &'a KnownMap,
     /// The robot's location, if it knows it.
     pub here: Option<&'a str>,
+    /// What the words of a description name (`place_word`, `door_colour`).
+    pub words: &'a PlaceWords,
+    /// The domain's types, type → parent, for "a room" covering its
+    /// subtypes.
+    pub types: &'a BTreeMap<String, String>,
 }
 
 /// What a place term comes to.
@@ -24,27 +32,49 @@ pub enum Placed {
     /// These known locations (one, or several that fit).
     At(Vec<String>),
     /// The robot cannot tell which place is meant without looking (which
-    /// room ends the hallway, when it does not know): the search covers
-    /// every place of the mapping's type.
+    /// room ends the hallway, when it does not know).
     Unknown,
     /// Nothing the robot knows fits the description: it says so.
     Nothing,
 }
 
+/// Whether `sub` is `sup` or below it in `types` (type → parent).
+pub fn is_subtype(types: &BTreeMap<String, String>, sub: &str, sup: &str) -> bool {
+    let mut t = sub;
+    for _ in 0..=types.len() {
+        if t == sup {
+            return true;
+        }
+        match types.get(t) {
+            Some(parent) => t = parent,
+            None => return false,
+        }
+    }
+    false
+}
+
 impl PlaceView<'_> {
     /// Resolves a place term of the dialogue.
     pub fn place(&self, term: &Sem) -> Placed {
-        let query = match term.functor() {
+        let (query, kind) = match term.functor() {
             Some(("described", [kind, constraint])) => {
-                self.query(kind.as_sym().unwrap_or(""), Some(constraint))
+                let kind = kind.as_sym().unwrap_or("");
+                (self.query(kind, Some(constraint)), self.words.kind(kind))
             }
-            Some(("described", [kind])) => self.query(kind.as_sym().unwrap_or(""), None),
-            _ => term.as_sym().map(|s| PlaceQuery::Named(s.to_string())),
+            Some(("described", [kind])) => {
+                let kind = kind.as_sym().unwrap_or("");
+                (self.query(kind, None), self.words.kind(kind))
+            }
+            _ => (
+                term.as_sym().map(|s| PlaceQuery::Named(s.to_string())),
+                None,
+            ),
         };
         let Some(query) = query else {
             return Placed::Nothing;
         };
-        match self.map.resolve(&query) {
+        let fits = |l: &KnownLocation| kind.is_none_or(|k| self.is_a(l, k));
+        match self.map.resolve_among(&query, &fits) {
             Resolution::Unique(r) => Placed::At(vec![r]),
             Resolution::Ambiguous(rs) => Placed::At(rs),
             Resolution::Nothing => Placed::Nothing,
@@ -52,15 +82,19 @@ impl PlaceView<'_> {
         }
     }
 
-    /// The query a description makes: a place word that is a known
-    /// location's name is that location ("the kitchen"); `room` and
-    /// `hallway` with a constraint pick by the constraint.
+    /// Whether a known location is of the domain type `kind` or below.
+    fn is_a(&self, location: &KnownLocation, kind: &str) -> bool {
+        is_subtype(self.types, &location.type_name, kind)
+    }
+
+    /// The query a description makes: a word the KB declares a place word
+    /// (`place_word(room, room)`) picks by the constraint, any other word
+    /// is a known location's name ("the kitchen").
     fn query(&self, kind: &str, constraint: Option<&Sem>) -> Option<PlaceQuery> {
         let Some(c) = constraint else {
-            return Some(match kind {
-                "room" => PlaceQuery::Any(PlaceKind::Room),
-                "hallway" => PlaceQuery::Any(PlaceKind::Hallway),
-                name => PlaceQuery::Named(name.to_string()),
+            return Some(match self.words.kind(kind) {
+                Some(_) => PlaceQuery::Any,
+                None => PlaceQuery::Named(kind.to_string()),
             });
         };
         match c.functor()? {
@@ -68,45 +102,61 @@ impl PlaceView<'_> {
                 here: self.here.map(str::to_string),
             }),
             ("end_of", [_]) => Some(PlaceQuery::EndOfHallway),
-            ("has", [door, colour]) if door.as_sym() == Some("door") => match colour.functor()? {
-                ("hascolor", [c]) => Some(PlaceQuery::WithDoor {
-                    colour: c.as_sym()?.to_string(),
-                }),
-                _ => None,
-            },
+            ("has", [part, property]) => {
+                let (property, [colour]) = property.functor()? else {
+                    return None;
+                };
+                self.words
+                    .is_door_colour(part.as_sym()?, property)
+                    .then(|| PlaceQuery::WithDoor {
+                        colour: colour.as_sym().unwrap_or("").to_string(),
+                    })
+            }
             _ => None,
         }
     }
 }
 
 impl PlaceView<'_> {
-    /// A known location as words can name it: by its door's colour when no
-    /// other known room has a door of that colour ("the room with the blue
-    /// door"), else by its name.
+    /// A known room as words can name it: by its door's colour when no
+    /// other known location of its kind has a door of that colour ("the
+    /// room with the blue door"), else by its name.
     pub fn words_for(&self, name: &str) -> Sem {
-        let Some(location) = self.map.location(name) else {
+        let Some(location) = self
+            .map
+            .location(name)
+            .filter(|l| l.kind == PlaceKind::Room)
+        else {
             return Sem::sym(name);
         };
+        let (Some((word, kind, _)), Some((part, property))) = (
+            self.words
+                .kinds
+                .iter()
+                .find(|(_, k, _)| self.is_a(location, k)),
+            self.words.doors.first(),
+        ) else {
+            return Sem::sym(name);
+        };
+        let fits = |l: &KnownLocation| self.is_a(l, kind);
         let unique = location.door_colours.iter().find(|c| {
-            matches!(
-                self.map.resolve(&PlaceQuery::WithDoor {
-                    colour: (*c).clone()
-                }),
-                Resolution::Unique(_)
-            )
+            let query = PlaceQuery::WithDoor {
+                colour: (*c).clone(),
+            };
+            self.map.resolve_among(&query, &fits) == Resolution::Unique(name.to_string())
         });
-        match (location.kind, unique) {
-            (PlaceKind::Room, Some(c)) => Sem::app(
+        match unique {
+            Some(c) => Sem::app(
                 "described",
                 vec![
-                    Sem::sym("room"),
+                    Sem::sym(word),
                     Sem::app(
                         "has",
-                        vec![Sem::sym("door"), Sem::app("hascolor", vec![Sem::sym(c)])],
+                        vec![Sem::sym(part), Sem::app(property, vec![Sem::sym(c)])],
                     ),
                 ],
             ),
-            _ => Sem::sym(name),
+            None => Sem::sym(name),
         }
     }
 }
@@ -124,12 +174,14 @@ impl PlaceMap for PlaceView<'_> {
 mod tests {
     use super::*;
     use crate::nl::discourse::PlaceConstraint;
-    use crate::world::map::{EndRoom, HallwayEnd, KnownLocation};
+    use crate::source::Span;
+    use crate::world::map::{EndRoom, HallwayEnd};
 
     fn map() -> KnownMap {
         let room = |name: &str, colour: &str| KnownLocation {
             name: name.into(),
             kind: PlaceKind::Room,
+            type_name: "room".into(),
             door_colours: vec![colour.into()],
         };
         KnownMap {
@@ -139,7 +191,8 @@ mod tests {
                 KnownLocation {
                     name: "hall".into(),
                     kind: PlaceKind::Hallway,
-                    door_colours: Vec::new(),
+                    type_name: "hallway".into(),
+                    door_colours: vec!["green".into(), "blue".into()],
                 },
             ],
             hallway_ends: vec![HallwayEnd {
@@ -149,12 +202,59 @@ mod tests {
         }
     }
 
+    fn words() -> PlaceWords {
+        PlaceWords {
+            kinds: vec![
+                (
+                    "room".into(),
+                    "room".into(),
+                    Span::new(crate::source::SourceId(0), 0, 0),
+                ),
+                (
+                    "hallway".into(),
+                    "hallway".into(),
+                    Span::new(crate::source::SourceId(0), 0, 0),
+                ),
+            ],
+            doors: vec![("door".into(), "hascolor".into())],
+        }
+    }
+
+    fn types() -> BTreeMap<String, String> {
+        [
+            ("room", "location"),
+            ("hallway", "location"),
+            ("location", "object"),
+        ]
+        .into_iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect()
+    }
+
+    fn with_door(colour: &str) -> Sem {
+        Sem::app(
+            "described",
+            vec![
+                Sem::sym("room"),
+                Sem::app(
+                    "has",
+                    vec![
+                        Sem::sym("door"),
+                        Sem::app("hascolor", vec![Sem::sym(colour)]),
+                    ],
+                ),
+            ],
+        )
+    }
+
     #[test]
     fn map_names_door_colours_and_the_robots_room_resolve() {
-        let map = map();
+        let (map, words, types) = (map(), words(), types());
         let view = PlaceView {
             map: &map,
             here: Some("lab"),
+            words: &words,
+            types: &types,
         };
         let kitchen = PlaceDescription {
             kind: "kitchen".into(),
@@ -174,14 +274,56 @@ mod tests {
             constraints: vec![PlaceConstraint::Contains(Sem::sym("self"))],
         };
         assert_eq!(view.resolve(&here), Some(Sem::sym("lab")));
+        assert_eq!(view.words_for("lab"), with_door("blue"));
+        assert_eq!(view.words_for("hall"), Sem::sym("hall"));
+    }
+
+    #[test]
+    fn the_kb_words_decide_what_a_description_names() {
+        let (map, types) = (map(), types());
+        // Another vocabulary: "chamber" for rooms, a "gate" with a "tint".
+        let words = PlaceWords {
+            kinds: vec![(
+                "chamber".into(),
+                "room".into(),
+                Span::new(crate::source::SourceId(0), 0, 0),
+            )],
+            doors: vec![("gate".into(), "tint".into())],
+        };
+        let view = PlaceView {
+            map: &map,
+            here: None,
+            words: &words,
+            types: &types,
+        };
+        let tinted = Sem::app(
+            "described",
+            vec![
+                Sem::sym("chamber"),
+                Sem::app(
+                    "has",
+                    vec![Sem::sym("gate"), Sem::app("tint", vec![Sem::sym("blue")])],
+                ),
+            ],
+        );
+        assert_eq!(view.place(&tinted), Placed::At(vec!["lab".into()]));
+        // `door`/`hascolor` mean nothing to this KB.
+        assert_eq!(view.place(&with_door("blue")), Placed::Nothing);
+        let chambers = Sem::app("described", vec![Sem::sym("chamber")]);
+        assert_eq!(
+            view.place(&chambers),
+            Placed::At(vec!["kitchen".into(), "lab".into()])
+        );
     }
 
     #[test]
     fn what_the_robot_cannot_know_is_not_guessed() {
-        let map = map();
+        let (map, words, types) = (map(), words(), types());
         let view = PlaceView {
             map: &map,
             here: Some("hall"),
+            words: &words,
+            types: &types,
         };
         let end = Sem::app(
             "described",
@@ -191,20 +333,7 @@ mod tests {
             ],
         );
         assert_eq!(view.place(&end), Placed::Unknown);
-        let purple = Sem::app(
-            "described",
-            vec![
-                Sem::sym("room"),
-                Sem::app(
-                    "has",
-                    vec![
-                        Sem::sym("door"),
-                        Sem::app("hascolor", vec![Sem::sym("purple")]),
-                    ],
-                ),
-            ],
-        );
-        assert_eq!(view.place(&purple), Placed::Nothing);
+        assert_eq!(view.place(&with_door("purple")), Placed::Nothing);
         assert_eq!(view.place(&Sem::sym("cellar")), Placed::Nothing);
         // The robot is in the hallway: "the room you are in" is no room.
         let here = Sem::app(

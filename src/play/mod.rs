@@ -98,6 +98,12 @@ pub fn session<'k>(
     )
 }
 
+/// The domain's types as the dialogue's [`PlaceView`] reads them (type →
+/// parent).
+pub fn domain_types(domain: &crate::owq::Domain) -> std::collections::BTreeMap<String, String> {
+    domain.types.iter().cloned().collect()
+}
+
 /// Runs a prepared scenario like [`run`] and keeps the world's history.
 pub fn play(prepared: Prepared, config: &RunConfig) -> Played {
     let Prepared {
@@ -110,9 +116,13 @@ pub fn play(prepared: Prepared, config: &RunConfig) -> Played {
     } = prepared;
     let start = robot_start(&model);
     let known = start.map.clone();
+    let words = mappings.places.clone();
+    let types = domain_types(&domain);
     let view = PlaceView {
         map: &known,
         here: None,
+        words: &words,
+        types: &types,
     };
     let world = simulator(&scenario, &model, domain.task());
     let mind = Mind {

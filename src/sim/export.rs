@@ -58,12 +58,7 @@ pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
         if !known(l) {
             continue;
         }
-        let kind = match loc.kind {
-            LocationKind::Room(_) if Some(l) == end_room && knowledge.knows("endroom") => "endroom",
-            LocationKind::Room(_) => "room",
-            LocationKind::Hallway => "hallway",
-        };
-        add(kind, &loc.name);
+        add(export_type(loc, Some(l) == end_room, knowledge), &loc.name);
     }
     for (human, _) in &model.humans {
         add("human", human);
@@ -136,6 +131,20 @@ pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
     ProblemFacts { objects, init }
 }
 
+/// The type a known location is exported as: the room at the hallway's
+/// end is an `endroom` only when the robot knows which room that is.
+fn export_type(
+    loc: &super::topology::Location,
+    is_end: bool,
+    knowledge: &Knowledge,
+) -> &'static str {
+    match loc.kind {
+        LocationKind::Room(_) if is_end && knowledge.knows("endroom") => "endroom",
+        LocationKind::Room(_) => "room",
+        LocationKind::Hallway => "hallway",
+    }
+}
+
 /// The building as the robot knows it (`world::map::KnownMap`): known
 /// locations with their door colours and which room ends each hallway
 /// when the robot knows that. Never items, never faults.
@@ -149,6 +158,7 @@ pub fn known_map(model: &MapModel, knowledge: &Knowledge) -> KnownMap {
         .filter(|(l, _)| known(*l))
         .map(|(l, loc)| KnownLocation {
             name: loc.name.clone(),
+            type_name: export_type(loc, Some(l) == topology.end_room(), knowledge).to_string(),
             kind: if loc.kind.is_room() {
                 PlaceKind::Room
             } else {

@@ -5,7 +5,8 @@
 //! [`PLACED`] `(at X L)` for whatever a line puts in a location (the robot,
 //! humans, items, objects), [`CONNECTED`] `(connected A B)` both ways for
 //! every passage, [`DISTANCE`] `(= (distance A B) S)` for its walking time,
-//! [`DOOR_COLOUR`] `(doorcolor R C)`, and the types [`ROBOT`], [`HUMAN`],
+//! [`DOOR_COLOUR`] `(doorcolor R C)`, [`END_OF`] `(endof R H)` for the room
+//! the topology puts at the end of hallway H, and the types [`ROBOT`], [`HUMAN`],
 //! [`ITEM`], `room`/`endroom`/`hallway` and [`COLOUR`]. Facts of predicates
 //! the domain lacks are left out; `fact` lines add any other fact of the
 //! domain. Nothing here names an action or a predicate of a particular
@@ -25,6 +26,8 @@ pub const CONNECTED: &str = "connected";
 pub const DISTANCE: &str = "distance";
 /// `(doorcolor R C)`: a door of room R has colour C.
 pub const DOOR_COLOUR: &str = "doorcolor";
+/// `(endof R H)`: room R is at the end of hallway H (the map's topology).
+pub const END_OF: &str = "endof";
 /// The type of the map's robot.
 pub const ROBOT: &str = "robot";
 /// The type of the map's humans.
@@ -110,6 +113,11 @@ impl Truth {
                 for colour in topology.door_colours(l) {
                     ordered.push(Atom::new(DOOR_COLOUR, &[&loc.name, colour]));
                 }
+            }
+        }
+        for end in &topology.hallway_ends {
+            if let Some((room, _)) = end.room {
+                ordered.push(Atom::new(END_OF, &[name(room), name(end.hallway)]));
             }
         }
         ordered.extend(model.facts.iter().map(|f| f.atom.clone()));

@@ -25,6 +25,9 @@ pub struct KnownLocation {
     pub name: String,
     /// Room or hallway.
     pub kind: PlaceKind,
+    /// The type the world gives it in the planning problem, which place
+    /// words name (a KB's `place_word` entries).
+    pub type_name: String,
     /// The colours of its doors.
     pub door_colours: Vec<String>,
 }
@@ -63,8 +66,8 @@ pub struct KnownMap {
 pub enum PlaceQuery {
     /// A location by its name.
     Named(String),
-    /// Every room, or every hallway.
-    Any(PlaceKind),
+    /// Every location of the kind asked for.
+    Any,
     /// The room the robot is in (`here`).
     RobotIsIn {
         /// Where the robot believes it is.
@@ -109,29 +112,34 @@ impl KnownMap {
         self.locations.iter().find(|l| l.name == name)
     }
 
-    /// Resolves a query.
+    /// Resolves a query among the rooms.
     pub fn resolve(&self, query: &PlaceQuery) -> Resolution {
-        let rooms = self.locations.iter().filter(|l| l.kind == PlaceKind::Room);
+        self.resolve_among(query, &|l| l.kind == PlaceKind::Room)
+    }
+
+    /// Resolves a query among the locations `fits` accepts (a named
+    /// location is found whatever its kind).
+    pub fn resolve_among(
+        &self,
+        query: &PlaceQuery,
+        fits: &dyn Fn(&KnownLocation) -> bool,
+    ) -> Resolution {
+        let among = || self.locations.iter().filter(|l| fits(l));
         let mut names: Vec<String> = match query {
             PlaceQuery::Named(n) => self
                 .location(n)
                 .map(|l| l.name.clone())
                 .into_iter()
                 .collect(),
-            PlaceQuery::Any(kind) => self
-                .locations
-                .iter()
-                .filter(|l| l.kind == *kind)
-                .map(|l| l.name.clone())
-                .collect(),
+            PlaceQuery::Any => among().map(|l| l.name.clone()).collect(),
             PlaceQuery::RobotIsIn { here } => here
                 .as_deref()
                 .and_then(|h| self.location(h))
-                .filter(|l| l.kind == PlaceKind::Room)
+                .filter(|l| fits(l))
                 .map(|l| l.name.clone())
                 .into_iter()
                 .collect(),
-            PlaceQuery::WithDoor { colour } => rooms
+            PlaceQuery::WithDoor { colour } => among()
                 .filter(|l| l.door_colours.iter().any(|c| c == colour))
                 .map(|l| l.name.clone())
                 .collect(),

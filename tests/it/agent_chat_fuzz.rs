@@ -150,9 +150,12 @@ fn drive(lines: &[Line], scripted: bool) -> Time {
     let p = prepared();
     let config = RunConfig::default();
     let start = play::robot_start(&p.model);
+    let types = play::domain_types(&p.domain);
     let view = PlaceView {
         map: &start.map,
         here: None,
+        words: &p.mappings.places,
+        types: &types,
     };
     let mut session = play::session(p, &view, &config);
     if scripted {
