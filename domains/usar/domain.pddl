@@ -11,6 +11,12 @@
 ; finds the item there ((found ?i ?l), (at ?i ?l)); the executive replans
 ; when the world says otherwise.
 ;
+; walkalong is the sensing action for the room at a hallway's end, when the
+; robot does not know which room that is: walking the hallway to its end
+; closes the world for one endroom and one hallway ((walked ?e ?h)) and,
+; optimistically, finds a room there ((endof ?e ?h)); the world's map says
+; which room ends the hallway.
+;
 ; Names and argument orders are the vocabulary contract shared with the
 ; simulator and the planner (briefs/USAR.md): extend, never rename.
 
@@ -35,7 +41,9 @@
     (hascolor ?i - item ?c - color)
     (hassymbol ?i - item ?s - symbol)
     (hasshape ?i - item ?s - shape)
-    (doorcolor ?l - room ?c - color))
+    (doorcolor ?l - room ?c - color)
+    (endof ?e - room ?h - hallway)
+    (walked ?e - endroom ?h - hallway))
 
   (:functions
     (distance ?a - location ?b - location) - number)
@@ -56,6 +64,14 @@
     :effect (and (at end (lookedfor ?i ?l))
                  (at end (found ?i ?l))
                  (at end (at ?i ?l))))
+
+  (:durative-action walkalong
+    :parameters (?r - robot ?e - endroom ?h - hallway)
+    :duration (= ?duration 3)
+    :condition (and (at start (not (walked ?e ?h)))
+                    (over all (at ?r ?h)))
+    :effect (and (at end (walked ?e ?h))
+                 (at end (endof ?e ?h))))
 
   (:durative-action pickup
     :parameters (?r - robot ?i - item ?l - location)

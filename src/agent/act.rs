@@ -67,7 +67,14 @@ impl<W: World> World for Interrupting<'_, W> {
             }
         }
         let types = &self.types;
-        let type_of = |name: &str| types.get(name).cloned();
+        // A runtime object made during this run (a search hinted at a
+        // place found on the way) is named after its type.
+        let type_of = |name: &str| {
+            types
+                .get(name)
+                .cloned()
+                .or_else(|| crate::owq::problem::runtime_type(name).map(str::to_string))
+        };
         for report in crate::goals::reports(self.mappings, &step, &type_of) {
             self.reports
                 .push((step.end.seconds(), (self.phrase)(&report)));

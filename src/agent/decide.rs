@@ -21,6 +21,9 @@ use super::transcript::BeliefSign;
 pub(super) struct Submitted {
     pub(super) goals: Vec<GoalId>,
     pub(super) owqg: Option<OwqgId>,
+    /// The OWQG that senses for a place the search needs first (the room
+    /// at the end of the hallway).
+    pub(super) referent: Option<OwqgId>,
 }
 
 /// What the robot has asked the planner for, and how it went.
@@ -215,27 +218,14 @@ impl<W: World> Session<'_, W> {
                 });
                 entry.goals.push(id);
             }
-            Submission::Owqg(mut o) => {
-                for g in &mut o.goals {
+            Submission::Referent { mut find, then } => {
+                for g in &mut find.goals {
                     g.deadline = self.ledger.deadline;
                 }
-                // A new search for the same goal (wider, after a hint
-                // proved wrong) replaces the old one and does not look
-                // again where the old one found nothing.
-                let before = self
-                    .ledger
-                    .submitted
-                    .get_mut(&BeliefKey::from(key))
-                    .and_then(|s| s.owqg.take());
-                let id = self.problem.submit_owqg(o);
-                if let Some(old) = before {
-                    let searched = self.problem.owqg_progress(old).empty;
-                    self.problem
-                        .withdraw_owqg(old, "a wider search replaces it");
-                    self.problem.skip_searched(id, &searched);
-                }
-                entry.owqg = Some(id);
+                entry.referent = Some(self.problem.submit_owqg(*find));
+                self.submit_owqg(key, *then, &mut entry);
             }
+            Submission::Owqg(o) => self.submit_owqg(key, o, &mut entry),
         }
         let slot = self
             .ledger
@@ -244,8 +234,33 @@ impl<W: World> Session<'_, W> {
             .or_default();
         slot.goals.extend(entry.goals);
         slot.owqg = slot.owqg.or(entry.owqg);
+        slot.referent = slot.referent.or(entry.referent);
         self.progress.dirty = true;
         self.progress.dirty_again = true;
+    }
+
+    /// Submits a goal's OWQG; a new search for the same goal replaces the
+    /// old one.
+    fn submit_owqg(&mut self, key: &Sem, mut o: crate::owq::Owqg, entry: &mut Submitted) {
+        for g in &mut o.goals {
+            g.deadline = self.ledger.deadline;
+        }
+        // A new search for the same goal (wider, after a hint proved
+        // wrong) replaces the old one and does not look again where the
+        // old one found nothing.
+        let before = self
+            .ledger
+            .submitted
+            .get_mut(&BeliefKey::from(key))
+            .and_then(|s| s.owqg.take());
+        let id = self.problem.submit_owqg(o);
+        if let Some(old) = before {
+            let searched = self.problem.owqg_progress(old).empty;
+            self.problem
+                .withdraw_owqg(old, "a wider search replaces it");
+            self.problem.skip_searched(id, &searched);
+        }
+        entry.owqg = Some(id);
     }
 
     /// Drops every planner goal, runtime object and OWQG goal a belief
@@ -254,8 +269,8 @@ impl<W: World> Session<'_, W> {
         for id in &s.goals {
             self.problem.remove_goal(*id);
         }
-        if let Some(k) = s.owqg {
-            self.problem.withdraw_owqg(k, "the goal was withdrawn");
+        for k in s.owqg.iter().chain(&s.referent) {
+            self.problem.withdraw_owqg(*k, "the goal was withdrawn");
         }
         // Goals the executive was pursuing and the problem no longer has
         // end as withdrawn, not as still pursued.

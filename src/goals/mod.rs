@@ -30,6 +30,7 @@
 mod key;
 pub mod mapping;
 pub mod places;
+mod placing;
 mod report;
 mod setback;
 mod terms;
@@ -37,6 +38,7 @@ mod terms;
 pub use key::BeliefKey;
 pub use mapping::GoalMappings;
 pub use places::{PlaceView, Placed};
+use placing::SearchPlace;
 pub use report::reports;
 pub use setback::Setback;
 pub use setback::is_manager_form;
@@ -47,7 +49,7 @@ use crate::owq::{GoalTemplate, OpenProblem, Owqg, Quantifier, Template};
 use crate::syntax::kb::ast::{Term, TermKind};
 use crate::world::Atom;
 use crate::world::map::KnownMap;
-use mapping::{Mapping, Quant, parts, var_name};
+use mapping::{Mapping, Quant, parts};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 use terms::{any_fact, atom_of, match_fact, template};
@@ -66,12 +68,27 @@ pub enum Submission {
     },
     /// An open world quantified goal.
     Owqg(Owqg),
+    /// An OWQG over a place the robot cannot yet identify (the room at the
+    /// end of the hallway): `find` senses for the place as a runtime object
+    /// of its type, `then` searches the objects of that type once found.
+    Referent {
+        /// The search for the place.
+        find: Box<Owqg>,
+        /// The search hinted there.
+        then: Box<Owqg>,
+    },
 }
 
 impl fmt::Display for Submission {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Submission::Goal { atom, reward, .. } => write!(f, "goal {atom} [{reward}]"),
+            Submission::Referent { find, then } => write!(
+                f,
+                "{}; then {}",
+                Submission::Owqg((**find).clone()),
+                Submission::Owqg((**then).clone())
+            ),
             Submission::Owqg(o) => {
                 let q = match o.quantifier {
                     Quantifier::Forall => "forall",
@@ -414,58 +431,6 @@ impl GoalManager {
         out
     }
 
-    /// What the robot believes about places becomes problem facts by the
-    /// mappings' `learn` entries (`bel(self, at(H, Place))` → `(at H room)`).
-    fn learn_places(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
-        let view = self.view(ctx);
-        let mut learned = Vec::new();
-        for b in self.beliefs.values() {
-            let Some(("bel", [me, inner])) = b.functor() else {
-                continue;
-            };
-            if me.as_sym() != Some("self") {
-                continue;
-            }
-            for l in &self.mappings.learn {
-                let mut bindings = Bindings::new();
-                if !match_term(&l.belief, inner, &mut bindings)
-                    || !self.condition(&l.condition, &bindings, ctx)
-                {
-                    continue;
-                }
-                let Some(place) = bindings.get(&l.place) else {
-                    continue;
-                };
-                let Placed::At(rooms) = view.place(place) else {
-                    continue;
-                };
-                let [room] = rooms.as_slice() else {
-                    continue;
-                };
-                bindings.insert(l.place.clone(), Sem::sym(room));
-                let Some(fact) = atom_of(&l.fact, &bindings, ctx.robot) else {
-                    continue;
-                };
-                bindings.remove(&l.place);
-                let replaces: Vec<Atom> = ctx
-                    .problem
-                    .facts
-                    .iter()
-                    .filter(|f| {
-                        **f != fact && match_fact(&l.fact, f, &mut bindings.clone(), ctx.robot)
-                    })
-                    .cloned()
-                    .collect();
-                learned.push((fact, replaces));
-            }
-        }
-        for (fact, replaces) in learned {
-            if self.learned.insert(fact.clone()) {
-                out.push(Decision::Learn { fact, replaces });
-            }
-        }
-    }
-
     /// `bel(self, deadline(5, minute))` → an absolute deadline, from the
     /// moment it was heard; a newer deadline replaces an older one.
     fn learn_deadline(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
@@ -509,27 +474,6 @@ impl GoalManager {
             && wanted.functor().is_some_and(|(f, args)| self.mappings.covers(f, args.len())))
     }
 
-    /// The robot's view of the map from where it believes it is.
-    fn view<'c>(&'c self, ctx: &Context<'c>) -> PlaceView<'c> {
-        let here = self.mappings.robot_at.as_ref().and_then(|pattern| {
-            ctx.problem.facts.iter().find_map(|fact| {
-                let mut b = Bindings::new();
-                if !match_fact(pattern, fact, &mut b, ctx.robot) {
-                    return None;
-                }
-                let var = parts(pattern)?.1.iter().find_map(var_name)?;
-                let place = b.get(var)?.as_sym()?;
-                fact.args.iter().find(|a| *a == place).map(String::as_str)
-            })
-        });
-        PlaceView {
-            map: ctx.map,
-            here,
-            words: &self.mappings.places,
-            types: &ctx.problem.types,
-        }
-    }
-
     /// The reward of a priority.
     fn reward(&self, urgency: &Sem) -> f64 {
         self.mappings
@@ -537,24 +481,6 @@ impl GoalManager {
             .iter()
             .find(|(p, _)| match_term(p, urgency, &mut Bindings::new()))
             .map_or(0.0, |(_, r)| *r)
-    }
-
-    /// Binds each `place(P)` variable of `m` to the one known location its
-    /// term resolves to in the robot's map; the place term it could not
-    /// resolve, if any.
-    fn resolve_places(&self, m: &Mapping, b: &mut Bindings, ctx: &Context<'_>) -> Result<(), Sem> {
-        for p in &m.places {
-            let Some(term) = b.get(p).cloned() else {
-                continue;
-            };
-            match self.view(ctx).place(&term) {
-                Placed::At(rooms) if rooms.len() == 1 => {
-                    b.insert(p.clone(), Sem::sym(&rooms[0]));
-                }
-                _ => return Err(term),
-            }
-        }
-        Ok(())
     }
 
     /// The first mapping of `wanted`'s form whose conditions hold.
@@ -669,48 +595,28 @@ impl GoalManager {
             .search
             .as_ref()
             .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
-        let hinted = m
-            .hint
-            .as_ref()
-            .and_then(|(r, belief)| self.hint(key, r, belief, b));
-        let rooms = match &hinted {
-            Some(place) => match self.view(ctx).place(place) {
-                Placed::At(rooms) => Some(rooms),
-                // The robot cannot tell which place is meant: it says so
-                // before the search covers every place.
-                Placed::Unknown => {
-                    notes.push(Decision::Say(Sem::app(
-                        "unresolved",
-                        vec![Sem::sym(&thing), place.clone()],
-                    )));
-                    None
-                }
-                Placed::Nothing => {
-                    notes.push(Decision::Say(Sem::app(
-                        "unplaced",
-                        vec![Sem::sym(&thing), place.clone()],
-                    )));
-                    None
-                }
-            },
-            None => None,
-        };
         let mut bindings = b.clone();
-        let over = match rooms.as_deref() {
-            Some([room]) => {
-                bindings.insert(search.place.clone(), Sem::sym(room));
-                Vec::new()
-            }
-            _ => {
-                let over_type = match &search.over.kind {
-                    TermKind::Symbol(t) => t.clone(),
-                    _ => return Err(Blocked::Refused(Sem::sym("no_search"))),
-                };
-                let place_var = search.place.to_lowercase();
-                vars.insert(search.place.clone(), place_var.clone());
-                vec![(place_var, over_type)]
-            }
-        };
+        let (over, referent) =
+            match self.search_place(key, m, b, &thing, applied.reward, ctx, notes) {
+                SearchPlace::At(room) => {
+                    bindings.insert(search.place.clone(), Sem::sym(&room));
+                    (Vec::new(), None)
+                }
+                SearchPlace::Everywhere => {
+                    let over_type = match &search.over.kind {
+                        TermKind::Symbol(t) => t.clone(),
+                        _ => return Err(Blocked::Refused(Sem::sym("no_search"))),
+                    };
+                    let place_var = search.place.to_lowercase();
+                    vars.insert(search.place.clone(), place_var.clone());
+                    (vec![(place_var, over_type)], None)
+                }
+                SearchPlace::Referent { find, type_name } => {
+                    let place_var = search.place.to_lowercase();
+                    vars.insert(search.place.clone(), place_var.clone());
+                    (vec![(place_var, type_name)], Some(find))
+                }
+            };
         let closure = template(&search.closure, &bindings, &vars, ctx.robot)
             .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
         let located = m
@@ -727,7 +633,7 @@ impl GoalManager {
             reward: Some(applied.reward),
             deadline: None,
         };
-        Ok(Submission::Owqg(Owqg {
+        let owqg = Owqg {
             quantifier: match open.quantifier {
                 Quant::All => Quantifier::Forall,
                 Quant::One => Quantifier::Exists,
@@ -737,46 +643,14 @@ impl GoalManager {
             closure,
             facts,
             goals: vec![goal],
-        }))
-    }
-
-    /// The place a goal's hint names, when the robot's map resolves it
-    /// (the search starts there).
-    fn hinted_place(&self, key: &Sem, ctx: &Context<'_>) -> Option<Sem> {
-        let Some(("goal", [_, wanted, urgency])) = key.functor() else {
-            return None;
         };
-        let applied = self.applying(wanted, urgency, ctx)?;
-        let (r, belief) = applied.mapping.hint.as_ref()?;
-        let place = self.hint(key, r, belief, &applied.bindings)?;
-        matches!(self.view(ctx).place(&place), Placed::At(_)).then_some(place)
-    }
-
-    /// Where the goal's hint says to look: the `owqg_openvar` belief of the
-    /// goal's OWQG, or the belief the mapping names (`bel(_, at(X, R))`);
-    /// nothing once the hint proved wrong.
-    fn hint(&self, key: &Sem, place: &str, belief: &Term, b: &Bindings) -> Option<Sem> {
-        if self.unhinted.contains(&BeliefKey::from(key)) {
-            return None;
-        }
-        let owqg = Sem::app(
-            "owqg",
-            key.functor().map(|(_, a)| a.to_vec()).unwrap_or_default(),
-        );
-        self.beliefs
-            .values()
-            .find_map(|x| match x.functor() {
-                Some(("owqg_openvar", [o, p])) if *o == owqg => Some(p.clone()),
-                _ => None,
-            })
-            .or_else(|| {
-                self.beliefs.values().find_map(|x| {
-                    let mut found = b.clone();
-                    match_term(belief, x, &mut found)
-                        .then(|| found.get(place).cloned())
-                        .flatten()
-                })
-            })
+        Ok(match referent {
+            Some(find) => Submission::Referent {
+                find: Box::new(find),
+                then: Box::new(owqg),
+            },
+            None => Submission::Owqg(owqg),
+        })
     }
 
     /// The runtime objects' facts from `appearance(T, …)` beliefs, or the

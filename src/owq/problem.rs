@@ -230,6 +230,15 @@ pub struct TimedFact {
     pub value: bool,
 }
 
+/// The sensed type a runtime object's name carries: runtime objects are
+/// named `type!n` ([`OpenProblem`] makes them so), which tells the type of
+/// one made after a caller took its copy of the objects.
+pub fn runtime_type(name: &str) -> Option<&str> {
+    let (type_name, n) = name.rsplit_once('!')?;
+    (!type_name.is_empty() && !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        .then_some(type_name)
+}
+
 /// The problem as the executive believes it now.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct OpenProblem {
@@ -317,6 +326,35 @@ impl OpenProblem {
                 origin,
             },
         );
+        let mut created = Vec::new();
+        for k in (0..self.owqgs.len()).map(OwqgId) {
+            if self.owqgs[k.0]
+                .over
+                .iter()
+                .any(|(_, t)| self.is_subtype(type_name, t))
+                && !self.existential_satisfied(k)
+            {
+                created.extend(self.instantiate_owqg(k, Some(name)));
+            }
+        }
+        created
+    }
+
+    /// Narrows a known object's type to its subtype `type_name` (sensing
+    /// showed which room ends the hallway: `room4` is an `endroom`); every
+    /// OWQG over the narrower type gets an instance for it, as for a new
+    /// object. Returns the new instances; nothing when `type_name` is not
+    /// strictly below the object's type.
+    pub fn refine_type(&mut self, name: &str, type_name: &str) -> Vec<InstanceId> {
+        let Some(current) = self.objects.get(name).map(|o| o.type_name.clone()) else {
+            return Vec::new();
+        };
+        if current == type_name || !self.is_subtype(type_name, &current) {
+            return Vec::new();
+        }
+        if let Some(o) = self.objects.get_mut(name) {
+            o.type_name = type_name.to_string();
+        }
         let mut created = Vec::new();
         for k in (0..self.owqgs.len()).map(OwqgId) {
             if self.owqgs[k.0]

@@ -19,6 +19,8 @@ use std::fmt;
 pub struct SenseReport {
     /// Objects that entered the problem.
     pub new_objects: Vec<String>,
+    /// Known objects whose type sensing narrowed, with the new type.
+    pub refined: Vec<(String, String)>,
     /// Believed facts the world said are false.
     pub contradicted: Vec<Atom>,
     /// Facts observed true that were not believed.
@@ -36,6 +38,7 @@ impl SenseReport {
     /// assume (any change at all beyond expected effects).
     pub fn is_news(&self) -> bool {
         !(self.new_objects.is_empty()
+            && self.refined.is_empty()
             && self.contradicted.is_empty()
             && self.learned.is_empty()
             && self.closed.is_empty()
@@ -48,6 +51,9 @@ impl fmt::Display for SenseReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for o in &self.new_objects {
             writeln!(f, "new object {o}")?;
+        }
+        for (o, t) in &self.refined {
+            writeln!(f, "refined {o} - {t}")?;
         }
         for a in &self.contradicted {
             writeln!(f, "contradicted {a}")?;
@@ -94,6 +100,13 @@ pub fn apply_observations(problem: &mut OpenProblem, observations: &[Observation
                     }
                     problem.add_object(name, type_name, Origin::Sensed);
                     report.new_objects.push(name.clone());
+                } else {
+                    // A known object seen to be of a narrower type.
+                    let before = problem.objects.get(name).map(|o| o.type_name.clone());
+                    problem.refine_type(name, type_name);
+                    if before.as_ref() != problem.objects.get(name).map(|o| &o.type_name) {
+                        report.refined.push((name.clone(), type_name.clone()));
+                    }
                 }
                 batch.insert(name.clone());
             }

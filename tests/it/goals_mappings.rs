@@ -332,3 +332,90 @@ fn a_noun_whose_type_the_domain_lacks_is_a_warning_without_new_types() {
     assert!(!format!("{out}{err}").contains("W0214"), "{out}{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A building of no scenario (tests/fixtures/maps/vault.map) where the
+/// robot does not know which room ends the hallway; `end` names the room
+/// the map puts there, and the medkit is in it.
+fn vault_building(end: &str) -> MapModel {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/maps/vault.map");
+    let text = std::fs::read_to_string(path).expect("vault.map");
+    // The garage and the vault trade places: the other one ends the hallway.
+    let text = match end {
+        "vault" => text,
+        _ => text
+            .replace("room garage 'g'", "room garage 'v' endroom")
+            .replace("room vault 'v' endroom", "room vault 'g'")
+            .replace("medkit in vault", "medkit in garage"),
+    };
+    let (model, d) = load_map(&text, SourceId(0));
+    assert!(!d.iter().any(|d| d.is_error()), "{d:?}");
+    model.expect("the map loads")
+}
+
+/// The S2 dialogue's beliefs: "the room at the end of the hallway" is a
+/// description the robot's map cannot resolve. The goal manager's search
+/// is an OWQG over a runtime end room (paper, section 5), the same
+/// whichever room really ends the hallway: it names no room.
+#[test]
+fn an_unknown_end_room_is_a_runtime_object_whatever_room_it_is() {
+    let p = prepared();
+    let beliefs = [
+        "goal(self, have(cmdrZ, medkit), high)",
+        "appearance(medkit, hascolor(white))",
+        "bel(self, at(medkit, described(room, end_of(hallway))))",
+    ];
+    let vault = texts(&decide(&p, &vault_building("vault"), &beliefs));
+    let garage = texts(&decide(&p, &vault_building("garage"), &beliefs));
+    assert_eq!(vault, garage);
+    let submit = vault
+        .iter()
+        .find(|t| t.starts_with("submit"))
+        .expect("a submission");
+    assert!(
+        submit.contains("owqg exists () sense ?e - endroom closure (walked ?e hall)"),
+        "{submit}"
+    );
+    assert!(
+        submit.contains("then owqg exists (?r - endroom)"),
+        "{submit}"
+    );
+    assert!(
+        !submit.contains("vault") && !submit.contains("garage"),
+        "{submit}"
+    );
+    assert!(
+        !vault.iter().any(|t| t.starts_with("say unresolved")),
+        "{vault:?}"
+    );
+}
+
+/// The whole loop in that building: the first plan walks the hallway to
+/// its end, the world says which room that is, and the first room searched
+/// is that one (the vault, or the garage when it ends the hallway), where
+/// the medkit is; no other room is searched.
+#[test]
+fn the_robot_walks_the_hallway_then_searches_the_room_at_its_end() {
+    let s2 = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s2.scenario");
+    for end in ["vault", "garage"] {
+        let mut sources = Sources::new();
+        let (p, d) = play::prepare(&s2, &DiskLoader, &mut sources);
+        assert!(!d.iter().any(|d| d.is_error()), "{d:?}");
+        let mut p = p.expect("s2 loads");
+        p.model = vault_building(end);
+        let t = play::run(p, &cindy::agent::RunConfig::default()).0;
+        let text = t.to_string();
+        let walk = text.find("(walkalong cindy endroom!1 hall)");
+        let first_look = text.find("(lookfor cindy medkit!");
+        assert!(walk.is_some() && walk < first_look, "{text}");
+        let looks: Vec<&str> = text
+            .lines()
+            .filter(|l| l.contains("[act] (lookfor"))
+            .collect();
+        assert_eq!(looks.len(), 1, "{text}");
+        assert!(looks[0].contains(&format!(" {end})")), "{text}");
+        assert!(
+            t.outcome.holdings.iter().any(|h| h == "cmdrZ has mk1"),
+            "{text}"
+        );
+    }
+}

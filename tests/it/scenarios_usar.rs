@@ -148,7 +148,7 @@ fn s1_absent_medkit_is_reported_and_nobody_gets_one() {
 }
 
 #[test]
-fn s2_searches_rooms_and_delivers() {
+fn s2_finds_the_room_at_the_end_of_the_hallway_searches_it_and_delivers() {
     let t = run("s2");
     // Paper, section 3: the need is acknowledged; only the hint makes the
     // medkit an object the robot may fetch, and then it asks.
@@ -163,11 +163,28 @@ fn s2_searches_rooms_and_delivers() {
             &[
                 "Okay. Should I get one for him?",
                 "What does it look like?",
+                "I found a medkit.",
+                "Where is he?",
                 "Here is the medkit"
             ]
         ),
         "{t}"
     );
+    // Paper, section 5: the OWQG is over the room at the end of the
+    // hallway; the robot walks the hallway to find it, then searches that
+    // room, and no other.
+    let actions: Vec<&str> = t
+        .entries
+        .iter()
+        .filter_map(|e| match &e.kind {
+            agent::EntryKind::Action { command, .. } => Some(command.as_str()),
+            _ => None,
+        })
+        .collect();
+    let walk = actions.iter().position(|c| c.starts_with("(walkalong"));
+    let looks: Vec<&&str> = actions.iter().filter(|c| c.starts_with("(lookfor")).collect();
+    assert!(walk.is_some(), "{t}");
+    assert_eq!(looks, [&"(lookfor cindy medkit!1 room4)"], "{t}");
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
     insta::assert_snapshot!(t.to_string());
 }
@@ -293,8 +310,13 @@ fn forget_the_medkit_mid_task_withdraws_the_goal_and_the_robot_stops() {
         "{t}"
     );
     assert!(t.outcome.holdings.is_empty(), "{t}");
+    // Only finding the room at the end of the hallway was achieved, not
+    // the withdrawn goal's fetch.
     assert!(
-        t.outcome.goals.iter().all(|g| !g.contains("achieved")),
+        t.outcome
+            .goals
+            .iter()
+            .all(|g| !g.contains("achieved") || g.contains("(endof ")),
         "{t}"
     );
     insta::assert_snapshot!(t.to_string());
@@ -323,7 +345,11 @@ fn a_newer_deadline_replaces_the_older_one_mid_task() {
         })
         .collect();
     assert_eq!(deadlines.len(), 2, "{t}");
-    assert!(t.outcome.holdings.is_empty(), "{t}");
+    // The end room is found and searched in time; nobody says where
+    // Commander Z is, so the robot asks and keeps the medkit.
+    assert!(holds(&t, "cindy holds mk1"), "{t}");
+    assert!(!holds(&t, "cmdrZ has mk1"), "{t}");
+    assert!(said_in_order(&t, &["I found a medkit.", "Where is he?"]), "{t}");
     insta::assert_snapshot!(t.to_string());
 }
 
