@@ -182,7 +182,10 @@ fn s2_finds_the_room_at_the_end_of_the_hallway_searches_it_and_delivers() {
         })
         .collect();
     let walk = actions.iter().position(|c| c.starts_with("(walkalong"));
-    let looks: Vec<&&str> = actions.iter().filter(|c| c.starts_with("(lookfor")).collect();
+    let looks: Vec<&&str> = actions
+        .iter()
+        .filter(|c| c.starts_with("(lookfor"))
+        .collect();
     assert!(walk.is_some(), "{t}");
     assert_eq!(looks, [&"(lookfor cindy medkit!1 room4)"], "{t}");
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
@@ -349,7 +352,10 @@ fn a_newer_deadline_replaces_the_older_one_mid_task() {
     // Commander Z is, so the robot asks and keeps the medkit.
     assert!(holds(&t, "cindy holds mk1"), "{t}");
     assert!(!holds(&t, "cmdrZ has mk1"), "{t}");
-    assert!(said_in_order(&t, &["I found a medkit.", "Where is he?"]), "{t}");
+    assert!(
+        said_in_order(&t, &["I found a medkit.", "Where is he?"]),
+        "{t}"
+    );
     insta::assert_snapshot!(t.to_string());
 }
 
