@@ -142,6 +142,7 @@ impl<W: World> Session<'_, W> {
             self.ledger.records.insert(id, r);
         }
         let mut spoken = Vec::new();
+        self.report_reached(&mut spoken);
         self.report_setbacks(&mut spoken);
         let decisions = self.consult(GoalManager::after_execution);
         for d in decisions {

@@ -37,6 +37,8 @@ pub(super) struct Ledger {
     /// The last way the world made a command fail (a blocked door, a
     /// person not there): the reason a goal that became unreachable gives.
     pub(super) last_failure: Option<crate::world::Failure>,
+    /// Belief goals whose arrival was said ("I am in room 3 now.").
+    pub(super) announced: std::collections::BTreeSet<BeliefKey>,
 }
 
 impl<W: World> Session<'_, W> {
@@ -97,6 +99,9 @@ impl<W: World> Session<'_, W> {
         for d in decisions {
             self.apply(d, &mut spoken);
         }
+        // After the withdrawals: "Stop." ends a pause with nothing to go on with.
+        let paused = self.pause_changes(&added, &removed);
+        spoken.extend(paused);
         // A goal of the robot's that no mapping covers is not planned for:
         // say so, rather than let "Okay." pass for a promise.
         let unmapped: Vec<Sem> = added
@@ -121,17 +126,23 @@ impl<W: World> Session<'_, W> {
         }
     }
 
+    /// Whether `term` is `withdrawn(G)` for a goal G already reached.
+    fn says_reached_withdrawn(&self, term: &Sem) -> bool {
+        matches!(term.functor(), Some(("withdrawn", [goal])) if self.reached(&BeliefKey::from(goal)))
+    }
+
     /// Whether `belief` is `goal(self, G, _)` with a form neither a goal
     /// mapping nor the goal manager itself takes.
     fn unmapped_own_goal(&self, belief: &Sem) -> bool {
-        matches!(belief.functor(), Some(("goal", [me, wanted, _]))
-        if me.as_sym() == Some("self")
-            && wanted
-                .functor()
-                .is_some_and(|(f, args)| {
-                    !self.goals.mappings().covers(f, args.len())
-                        && !crate::goals::is_manager_form(f, args.len())
-                }))
+        !super::control::is_pause(belief)
+            && matches!(belief.functor(), Some(("goal", [me, wanted, _]))
+            if me.as_sym() == Some("self")
+                && wanted
+                    .functor()
+                    .is_some_and(|(f, args)| {
+                        !self.goals.mappings().covers(f, args.len())
+                            && !crate::goals::is_manager_form(f, args.len())
+                    }))
     }
 
     /// Asks the goal manager (`decide` or `after_execution`) with the
@@ -168,6 +179,8 @@ impl<W: World> Session<'_, W> {
             Decision::AskAgain(q) => spoken.extend(self.dialogue.ask_again(&q)),
             // A goal with no `say` template is taken on silently.
             Decision::Commit(goal) => spoken.extend(self.dialogue.say(&goal)),
+            // A goal already reached is not given up when it is dropped.
+            Decision::Say(term) if self.says_reached_withdrawn(&term) => {}
             Decision::Say(term) => {
                 let text = self.dialogue.say(&term);
                 spoken.push(text.unwrap_or_else(|| format!("({term})")));

@@ -25,6 +25,7 @@
 //! the turn changed ([`act`]).
 
 mod act;
+mod control;
 mod decide;
 mod fate;
 pub mod scenario;
@@ -96,6 +97,9 @@ struct Progress {
     horizon: Option<Time>,
     /// Why the run stopped, in words.
     stop: String,
+    /// The robot was told to wait: the executive is not entered until it
+    /// is told to go on ([`control`]).
+    paused: bool,
 }
 
 /// The knowledge base a session thinks with.
@@ -198,7 +202,7 @@ impl<'k, W: World> Session<'k, W> {
 
     /// Whether the robot has something to do (a plan to run or make).
     pub fn busy(&self) -> bool {
-        self.progress.dirty
+        self.progress.dirty && !self.progress.paused
     }
 
     /// Each planner goal and its status, in goal order.
@@ -266,7 +270,7 @@ impl<'k, W: World> Session<'k, W> {
                 self.hear(&turn);
                 continue;
             }
-            if self.progress.dirty && self.now() < until {
+            if self.progress.dirty && !self.progress.paused && self.now() < until {
                 let before = (self.now(), self.transcript.entries.len());
                 self.act();
                 let moved = self.now() > before.0 || self.transcript.entries.len() > before.1;
@@ -294,13 +298,17 @@ impl<'k, W: World> Session<'k, W> {
                 self.hear(&turn);
                 continue;
             }
-            if self.progress.dirty {
+            if self.progress.dirty && !self.progress.paused {
                 self.act();
                 continue;
             }
             match self.turns.next_time() {
                 Some(t) => {
                     let _ = self.world.wait_until(t.min(limit.after(Time(1))));
+                }
+                None if self.progress.paused => {
+                    self.progress.stop = "waiting, as told, and nobody speaks".into();
+                    return;
                 }
                 None => {
                     if self.progress.stop.is_empty() {

@@ -23,15 +23,26 @@ impl<W: crate::world::World> Session<'_, W> {
                 }
                 _ => None,
             });
-        let doing = self
-            .goals
-            .goals()
-            .values()
-            .filter(|(_, state)| matches!(state, GoalState::Submitted | GoalState::Waiting(_)))
-            .filter_map(|(key, _)| match key.functor() {
-                Some(("goal", [_, wanted, _])) => Some(wanted.clone()),
-                _ => None,
-            })
+        // Waiting comes first: it is what the robot does now.
+        let paused = self
+            .progress
+            .paused
+            .then(|| Sem::app(crate::executive::PAUSE_FORM, vec![Sem::sym("self")]));
+        let doing = paused
+            .into_iter()
+            .chain(
+                self.goals
+                    .goals()
+                    .iter()
+                    .filter(|(slot, (_, state))| {
+                        matches!(state, GoalState::Submitted | GoalState::Waiting(_))
+                            && !self.reached(slot)
+                    })
+                    .filter_map(|(_, (key, _))| match key.functor() {
+                        Some(("goal", [_, wanted, _])) => Some(wanted.clone()),
+                        _ => None,
+                    }),
+            )
             .collect();
         Situation { place, doing }
     }

@@ -20,11 +20,11 @@ use crate::nl::lexicon::Lexicon;
 use crate::nl::sem::Sem;
 use crate::nl::{Sentence, Turn, Understander, Utterance};
 use crate::source::SourceId;
-use crate::syntax::kb::ast::{Item, KbFile, PragmaticRule, Section};
+use crate::syntax::kb::ast::{Ident, Item, KbFile, PragmaticRule, Section, Term, TermKind};
 use answer::Situation;
 use beliefs::{BeliefChange, Beliefs, ChangeKind};
 use pragmatics::{Heard, Update};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 /// What the dialogue needs from the KB: the lexicon, the templates and the
@@ -81,6 +81,11 @@ pub struct DialogueState {
     pub titles: BTreeMap<String, String>,
     /// Names of people met without a title (`bob` → `Bob`).
     pub names: BTreeMap<String, String>,
+    /// Declared genders (`gender(ann, female)` in the beliefs), for the
+    /// pronouns generation uses.
+    pub genders: BTreeMap<String, String>,
+    /// Everyone believed a person (`human(ann)`): never "it".
+    pub people: BTreeSet<String>,
 }
 
 impl DialogueState {
@@ -216,6 +221,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             listener: self.me.clone(),
         };
         self.current_speaker = Some(speaker.clone());
+        self.refresh_people();
         let understander = Understander {
             lexicon: &self.kb.lexicon,
             places: self.places,
@@ -233,6 +239,9 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             match sentence {
                 Sentence::Understood(u) => {
                     let report = self.sentence(u);
+                    if !report.changes.is_empty() {
+                        self.refresh_people();
+                    }
                     self.read_changes(&report.changes, &mut says, &mut questions);
                     for q in &report.asked {
                         says.extend(self.answer(q));
@@ -347,6 +356,12 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     /// (the words are known, what they ask of the robot is not), or
     /// nothing new.
     fn gap(&self, u: &Utterance, report: &SentenceReport) -> String {
+        // What the KB says of this very utterance changing nothing
+        // ("Stop." with nothing to stop), before the general gaps.
+        let unchanged = Sem::app("unchanged", vec![report_pattern(report)]);
+        if let Some(text) = self.render(TemplateKind::Fail, &unchanged) {
+            return text;
+        }
         let text = Sem::Str(u.text.clone());
         let term = if report.ruled {
             Sem::app("nothing_new", vec![text])
@@ -363,6 +378,11 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     /// robot's situation and beliefs say, or that it does not know.
     fn answer(&mut self, question: &Sem) -> Vec<String> {
         let mut candidates = self.situation.facts(&self.me);
+        if self.situation == Situation::default() {
+            // Nobody runs the robot (the dialogue alone): what it does is
+            // the goals it has adopted.
+            candidates.extend(self.adopted_goals());
+        }
         let believed = Sem::app("bel", vec![self.me.clone(), question.clone()]);
         for fact in self.beliefs.query(&answer::question_pattern(&believed)) {
             if let Some(("bel", [_, content])) = fact.functor() {
@@ -383,6 +403,44 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             .iter()
             .filter_map(|f| self.say(&Sem::app("answer", vec![f.clone()])))
             .collect()
+    }
+
+    /// `doing(self, G)` for each goal `goal(self, G, _)` the robot believes.
+    fn adopted_goals(&mut self) -> Vec<Sem> {
+        let pattern = variables_pattern("goal", &[Some(self.me.clone()), None, None]);
+        self.beliefs
+            .query(&pattern)
+            .into_iter()
+            .filter_map(|g| match g.functor() {
+                Some(("goal", [_, wanted, _])) => {
+                    Some(Sem::app("doing", vec![self.me.clone(), wanted.clone()]))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Who the beliefs say is a person, and their declared genders, for
+    /// the pronouns generation picks.
+    fn refresh_people(&mut self) {
+        let humans = self.beliefs.query(&variables_pattern("human", &[None]));
+        self.state.people = humans
+            .iter()
+            .filter_map(|h| match h.functor() {
+                Some(("human", [who])) => Some(who.to_string()),
+                _ => None,
+            })
+            .collect();
+        let genders = self
+            .beliefs
+            .query(&variables_pattern("gender", &[None, None]));
+        self.state.genders = genders
+            .iter()
+            .filter_map(|g| match g.functor() {
+                Some(("gender", [who, gender])) => Some((who.to_string(), gender.to_string())),
+                _ => None,
+            })
+            .collect();
     }
 
     /// A description the robot's map resolved to one of its places
@@ -528,6 +586,19 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 {
                     self.mention_args(&c.fact)
                 }
+                // A goal of the robot's given up ("Stop.", "Continue."
+                // ending a pause) is said, as its adoption was (one never
+                // announced, such as the helping principle's, goes silently).
+                (ChangeKind::Removed, Some(("goal", [who, ..])))
+                    if !self.defer_commitments
+                        && *who == self.me
+                        && self.render(TemplateKind::Say, &c.fact).is_some() =>
+                {
+                    let withdrawn = Sem::app("withdrawn", vec![c.fact.clone()]);
+                    if let Some(text) = self.render(TemplateKind::Say, &withdrawn) {
+                        says.push(text);
+                    }
+                }
                 (ChangeKind::Added, _) => {
                     if let Some(text) = self.render(TemplateKind::Say, &c.fact) {
                         says.push(text);
@@ -549,6 +620,8 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             discourse: &self.discourse,
             titles: &self.state.titles,
             names: &self.state.names,
+            genders: &self.state.genders,
+            people: &self.state.people,
             me: self.me.clone(),
             you,
         };
@@ -573,6 +646,32 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 self.discourse.mention(s, EntityKind::Person);
             }
         }
+    }
+}
+
+/// `functor(A1, …)` with each `None` a fresh variable, as a query pattern.
+fn variables_pattern(functor: &str, args: &[Option<Sem>]) -> Term {
+    let span = crate::source::Span::new(SourceId(0), 0, 0);
+    let args = args
+        .iter()
+        .enumerate()
+        .map(|(k, a)| match a {
+            Some(sem) => answer::question_pattern(sem),
+            None => Term {
+                kind: TermKind::Variable(format!("V{k}")),
+                span,
+            },
+        })
+        .collect();
+    Term {
+        kind: TermKind::Compound {
+            functor: Ident {
+                name: functor.to_string(),
+                span,
+            },
+            args,
+        },
+        span,
     }
 }
 

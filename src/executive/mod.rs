@@ -37,6 +37,18 @@ use crate::world::{Command, Observation, Outcome, Time, World};
 use status::Statuses;
 use std::collections::BTreeMap;
 
+/// The goal form of a pause, `goal(self, paused(self), _)`: the KB's
+/// rules believe it for "Wait." and take it back for "Continue."; while it
+/// is believed the agent does not enter the executive (the action under
+/// way has ended, no new step starts), and when it goes the remaining
+/// goals are planned afresh. No goal mapping is needed for it.
+pub const PAUSE_FORM: &str = "paused";
+
+/// Whether a goal of this functor and arity is the executive's pause.
+pub fn is_pause_form(functor: &str, arity: usize) -> bool {
+    functor == PAUSE_FORM && arity == 1
+}
+
 /// How the executive runs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExecConfig {

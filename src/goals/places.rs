@@ -68,6 +68,8 @@ impl PlaceView<'_> {
                 here: self.here.map(str::to_string),
             }),
             ("end_of", [_]) => Some(PlaceQuery::EndOfHallway),
+            // "room 3": the place the map names by its kind and number.
+            ("numbered", [n]) => Some(PlaceQuery::Named(format!("{kind}{n}"))),
             ("has", [door, colour]) if door.as_sym() == Some("door") => match colour.functor()? {
                 ("hascolor", [c]) => Some(PlaceQuery::WithDoor {
                     colour: c.as_sym()?.to_string(),

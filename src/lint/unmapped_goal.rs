@@ -63,7 +63,10 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
             _ => {}
         }
         for (name, arity, term) in forms {
-            if mappings.covers(&name, arity) || !seen.insert((name.clone(), arity)) {
+            if mappings.covers(&name, arity)
+                || crate::executive::is_pause_form(&name, arity)
+                || !seen.insert((name.clone(), arity))
+            {
                 continue;
             }
             out.push(

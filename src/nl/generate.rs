@@ -11,6 +11,7 @@
 //! | `fail(not_understood(T), "I did not understand \"{text:T}\".").` | how to report a failure |
 //! | `noun(medkit, "medkit").` | the word for a type |
 //! | `person(commander, "commander", he, him).` | how to refer to someone with a title |
+//! | `pronouns(female, she, her).` | the pronouns for people a belief `gender(P, female)` says it of; `pronouns(person, they, them)` for any other person (a title's own pronouns come before it) |
 //! | `silent(itk(self, goal(self, have(_, _), _))).` | an intention to know the robot settles by reasoning, never asks |
 //! | `verb(be, "is", "are", "am").` | a verb's forms: third person singular, plural (and "you"), first person singular |
 //!
@@ -90,6 +91,12 @@ pub struct RefContext<'a> {
     pub titles: &'a BTreeMap<String, String>,
     /// Names of people without a title (`bob` → `Bob`).
     pub names: &'a BTreeMap<String, String>,
+    /// Declared genders of people (`ann` → `female`, from the beliefs'
+    /// `gender(ann, female)`), for their pronouns.
+    pub genders: &'a BTreeMap<String, String>,
+    /// Everyone the beliefs say is a person (`human(ann)`), so that a
+    /// person is never "it".
+    pub people: &'a std::collections::BTreeSet<String>,
     /// The robot itself (`self`).
     pub me: Sem,
     /// Whom the robot is talking to.
@@ -102,9 +109,14 @@ pub struct Generator {
     templates: Vec<Template>,
     nouns: BTreeMap<String, String>,
     people: BTreeMap<String, PersonForm>,
+    /// Pronouns by gender (`female` → she/her; `person`: the default).
+    pronouns: BTreeMap<String, (String, String)>,
     silent: Vec<Term>,
     verbs: BTreeMap<String, VerbForms>,
 }
+
+/// The gender a `pronouns` entry names for people with none declared.
+const DEFAULT_GENDER: &str = "person";
 
 const SLOTS: [&str; 10] = [
     "a", "the", "one", "subj", "obj", "text", "noun", "name", "verb", "place",
@@ -131,7 +143,7 @@ impl Generator {
         let bad = |message: &str| {
             Diagnostic::error("E0811", message.to_string())
                 .with_primary(term.span, "this entry")
-                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2, person/4, verb/3, verb/4 and silent/1")
+                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2, person/4, pronouns/3, verb/3, verb/4 and silent/1")
         };
         let TermKind::Compound { functor, args } = &term.kind else {
             return Err(bad(
@@ -201,6 +213,14 @@ impl Generator {
                         object,
                     },
                 );
+            }
+            (None, "pronouns", [gender, subject, object]) => {
+                let (Some(gender), Some(subject), Some(object)) =
+                    (text(gender), text(subject), text(object))
+                else {
+                    return Err(bad("write `pronouns(female, she, her)`"));
+                };
+                self.pronouns.insert(gender, (subject, object));
             }
             _ => {
                 return Err(bad(&format!(
@@ -331,6 +351,29 @@ impl Generator {
         })
     }
 
+    /// The pronouns for a person: those of a declared gender, else those
+    /// of their title, else the KB's default for people (`pronouns(person,
+    /// they, them)`). `None` for what is not a person ("it").
+    fn pronouns_of(
+        &self,
+        v: &Sem,
+        titled: Option<&PersonForm>,
+        ctx: &RefContext<'_>,
+    ) -> Option<(String, String)> {
+        let id = v.to_string();
+        if let Some(p) = ctx.genders.get(&id).and_then(|g| self.pronouns.get(g)) {
+            return Some(p.clone());
+        }
+        if let Some(p) = titled {
+            return Some((p.subject.clone(), p.object.clone()));
+        }
+        let person = ctx.people.contains(&id) || ctx.names.contains_key(&id);
+        person
+            .then(|| self.pronouns.get(DEFAULT_GENDER).cloned())
+            .flatten()
+            .or_else(|| person.then(|| ("they".to_string(), "them".to_string())))
+    }
+
     fn refer(&self, how: &str, v: &Sem, ctx: &RefContext<'_>) -> String {
         if *v == ctx.me {
             return if how == "obj" {
@@ -339,7 +382,9 @@ impl Generator {
                 "I".into()
             };
         }
-        if *v == ctx.you {
+        // Addressing someone ("Here is the cup, Ann.") names them even
+        // when they are the one spoken to.
+        if *v == ctx.you && how != "name" {
             return "you".into();
         }
         if let Some(name) = ctx.names.get(&v.to_string())
@@ -353,6 +398,12 @@ impl Generator {
             .get(&v.to_string())
             .and_then(|k| self.people.get(k).map(|p| (k, p)));
         let salient = ctx.discourse.is_salient(v);
+        if salient
+            && matches!(how, "subj" | "obj")
+            && let Some((subject, object)) = self.pronouns_of(v, person.map(|(_, p)| p), ctx)
+        {
+            return if how == "subj" { subject } else { object };
+        }
         match (how, person) {
             ("noun", _) => self.noun(v),
             ("name", Some((_, p))) => address(&p.noun, &v.to_string()),

@@ -45,9 +45,12 @@ fn no_bare_okay_without_a_change_in_the_dialogue_fixtures() {
 
 #[test]
 fn no_bare_okay_without_a_change_in_the_scenarios() {
-    let dir = crate::nl_support::root().join("domains/usar/scenarios");
-    let scenarios = crate::nl_support::fixtures(&dir, "scenario");
-    assert!(scenarios.len() >= 10);
+    let root = crate::nl_support::root();
+    let scenarios: Vec<_> = ["domains/usar/scenarios", "domains/household/scenarios"]
+        .iter()
+        .flat_map(|dir| crate::nl_support::fixtures(&root.join(dir), "scenario"))
+        .collect();
+    assert!(scenarios.len() >= 20);
     let config = RunConfig {
         trace: true,
         ..RunConfig::default()

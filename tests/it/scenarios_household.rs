@@ -53,6 +53,8 @@ scenario!(flat_blue_cup, "flat-blue-cup");
 scenario!(flat_second_request, "flat-second-request");
 scenario!(flat_sticky_cupboard, "flat-sticky-cupboard");
 scenario!(flat_towel_absent, "flat-towel-absent");
+scenario!(flat_go_to_kitchen, "flat-go-to-kitchen");
+scenario!(flat_wait_continue, "flat-wait-continue");
 scenario!(office_kitchenette_blocked, "office-kitchenette-blocked");
 scenario!(office_plate, "office-plate");
 scenario!(office_towel, "office-towel");
@@ -70,9 +72,11 @@ fn every_scenario_of_the_directory_is_played_here() {
     let played = [
         "flat-blue-cup",
         "flat-cup",
+        "flat-go-to-kitchen",
         "flat-second-request",
         "flat-sticky-cupboard",
         "flat-towel-absent",
+        "flat-wait-continue",
         "office-kitchenette-blocked",
         "office-plate",
         "office-towel",
