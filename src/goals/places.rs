@@ -102,6 +102,8 @@ impl PlaceView<'_> {
                 here: self.here.map(str::to_string),
             }),
             ("end_of", [_]) => Some(PlaceQuery::EndOfHallway),
+            // "room 3": the place the map names by its kind and number.
+            ("numbered", [n]) => Some(PlaceQuery::Named(format!("{kind}{n}"))),
             ("has", [part, property]) => {
                 let (property, [colour]) = property.functor()? else {
                     return None;
