@@ -256,7 +256,7 @@ impl Generator {
                 // "they need").
                 let mut said: BTreeMap<&str, String> = BTreeMap::new();
                 let mut text = String::new();
-                for p in &t.pieces {
+                for (i, p) in t.pieces.iter().enumerate() {
                     match p {
                         Piece::Text(s) => text.push_str(s),
                         Piece::Slot { how, var, arg } => {
@@ -265,7 +265,12 @@ impl Generator {
                                 continue;
                             };
                             let words = match arg {
-                                Some(lemma) => self.agree(lemma, v, said.get(var.as_str()), ctx),
+                                Some(lemma) => {
+                                    let subject = said.get(var.as_str()).cloned().or_else(|| {
+                                        self.said_later(&t.pieces[i + 1..], var, v, ctx)
+                                    });
+                                    self.agree(lemma, v, subject.as_ref(), ctx)
+                                }
                                 None if how == "place" => self.place(v, ctx),
                                 None => self.refer(how, v, ctx),
                             };
@@ -290,6 +295,25 @@ impl Generator {
             Sem::Str(s) => s.clone(),
             other => other.to_string(),
         }
+    }
+
+    /// The words a later slot of the same variable becomes, for a verb
+    /// said before its subject ("Where are they?").
+    fn said_later(
+        &self,
+        rest: &[Piece],
+        var: &str,
+        v: &Sem,
+        ctx: &RefContext<'_>,
+    ) -> Option<String> {
+        rest.iter().find_map(|p| match p {
+            Piece::Slot {
+                how,
+                var: w,
+                arg: None,
+            } if w == var && how != "place" => Some(self.refer(how, v, ctx)),
+            _ => None,
+        })
     }
 
     /// The form of verb `lemma` agreeing with its subject `v`: "I am",
