@@ -154,6 +154,9 @@ pub struct ReplyParts {
     pub generic: Option<String>,
     /// Sentences not understood.
     pub failures: Vec<String>,
+    /// Words it did not know in sentences it otherwise understood, said
+    /// last ("Okay. I do not know the word \"shiny\".").
+    pub unknown_words: Vec<String>,
 }
 
 impl ReplyParts {
@@ -168,6 +171,7 @@ impl ReplyParts {
             line.extend(self.generic.iter().cloned());
         }
         line.extend(self.failures.iter().cloned());
+        line.extend(self.unknown_words.iter().cloned());
         (!line.is_empty()).then(|| line.join(" "))
     }
 }
@@ -232,12 +236,14 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let mut acks = Vec::new();
         let mut says = Vec::new();
         let mut failures = Vec::new();
+        let mut unknown_words = Vec::new();
         let mut questions = Vec::new();
         let mut generic = false;
         let mut reasked: Option<Sem> = None;
         for sentence in &heard.sentences {
             match sentence {
                 Sentence::Understood(u) => {
+                    unknown_words.extend(self.unknown_words(u));
                     let report = self.sentence(u);
                     if !report.changes.is_empty() {
                         self.refresh_people();
@@ -284,6 +290,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             ack: acks.into_iter().next(),
             says,
             failures,
+            unknown_words,
             ..ReplyParts::default()
         };
         for q in &questions {
@@ -349,6 +356,28 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     /// The text of `say(value)` without changing the discourse.
     pub fn phrase(&self, value: &Sem) -> Option<String> {
         self.render(TemplateKind::Say, value)
+    }
+
+    /// A line for each adjective the parser had to guess ("the magenta
+    /// door"): what the robot believes of it stands on a word with no
+    /// meaning, so the teammate hears which word it did not know. Guessed
+    /// names ("Commander Z") and nouns ("a radio", a thing of a new type,
+    /// which the open world allows) get none.
+    fn unknown_words(&self, u: &Utterance) -> Vec<String> {
+        u.guesses
+            .iter()
+            .filter_map(|g| match g.functor() {
+                Some(("guessed", [word, kind])) if kind.as_sym() == Some("adjective") => {
+                    let word = word.to_string().replace('_', " ");
+                    let term = Sem::app("unknown_word", vec![Sem::Str(word.clone())]);
+                    Some(
+                        self.render(TemplateKind::Fail, &term)
+                            .unwrap_or_else(|| format!("I do not know the word \"{word}\".")),
+                    )
+                }
+                _ => None,
+            })
+            .collect()
     }
 
     /// What to say for an understood sentence that changed nothing: no
