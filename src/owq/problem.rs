@@ -326,18 +326,7 @@ impl OpenProblem {
                 origin,
             },
         );
-        let mut created = Vec::new();
-        for k in (0..self.owqgs.len()).map(OwqgId) {
-            if self.owqgs[k.0]
-                .over
-                .iter()
-                .any(|(_, t)| self.is_subtype(type_name, t))
-                && !self.existential_satisfied(k)
-            {
-                created.extend(self.instantiate_owqg(k, Some(name)));
-            }
-        }
-        created
+        self.instantiate_for(name, type_name)
     }
 
     /// Narrows a known object's type to its subtype `type_name` (sensing
@@ -355,6 +344,13 @@ impl OpenProblem {
         if let Some(o) = self.objects.get_mut(name) {
             o.type_name = type_name.to_string();
         }
+        self.instantiate_for(name, type_name)
+    }
+
+    /// New instances, with `name` as their runtime object, of every OWQG
+    /// quantified over `type_name` or a supertype (an existential one only
+    /// while unsatisfied).
+    fn instantiate_for(&mut self, name: &str, type_name: &str) -> Vec<InstanceId> {
         let mut created = Vec::new();
         for k in (0..self.owqgs.len()).map(OwqgId) {
             if self.owqgs[k.0]

@@ -211,6 +211,20 @@ impl Context<'_, '_> {
         )
     }
 
+    /// The relaxed plan of a successor and its makespan estimate, counted
+    /// as an evaluation; `None` (counted as a dead end) when the relaxed
+    /// plan fails or the estimate reaches the makespan bound.
+    fn score(&self, state: &State, stats: &mut SearchStats) -> Option<(Estimate, Option<f64>)> {
+        stats.evaluated += 1;
+        let scored = self
+            .evaluate(state)
+            .and_then(|est| self.makespan(state, &est).ok().map(|t| (est, t)));
+        if scored.is_none() {
+            stats.dead_ends += 1;
+        }
+        scored
+    }
+
     /// Whether `state` is new (or, under a makespan bound, reached earlier
     /// than before); records it.
     fn admit(&mut self, state: &State) -> bool {

@@ -95,13 +95,7 @@ pub(super) fn run(
                 });
                 return (Some(extract(nodes, child_id)), StopReason::Solved);
             }
-            stats.evaluated += 1;
-            let Some(est) = cx.evaluate(&state) else {
-                stats.dead_ends += 1;
-                continue;
-            };
-            let Ok(t) = cx.makespan(&state, &est) else {
-                stats.dead_ends += 1;
+            let Some((est, t)) = cx.score(&state, stats) else {
                 continue;
             };
             if est.value < best_h {

@@ -125,13 +125,7 @@ pub(super) fn run(
             });
             return (Some(extract(nodes, id)), StopReason::Solved);
         }
-        stats.evaluated += 1;
-        let Some(est) = cx.evaluate(&state) else {
-            stats.dead_ends += 1;
-            continue;
-        };
-        let Ok(t) = cx.makespan(&state, &est) else {
-            stats.dead_ends += 1;
+        let Some((est, t)) = cx.score(&state, stats) else {
             continue;
         };
         dynamics.startable(&state, &mut starts);
