@@ -6,7 +6,7 @@ use super::{
     over_bound,
 };
 use crate::planner::limits::StopReason;
-use crate::planner::state::Step;
+use crate::planner::state::{State, Step};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -84,16 +84,9 @@ pub(super) fn run(
             if over_bound(query, &state) || !cx.admit(&state) {
                 continue;
             }
-            let child_id = nodes.len() as u32;
             if dynamics.is_goal(&state, query.goal) {
-                nodes.push(Node {
-                    state,
-                    parent: id,
-                    step,
-                    depth,
-                    accepted: None,
-                });
-                return (Some(extract(nodes, child_id)), StopReason::Solved);
+                let goal_id = push_child(&mut nodes, state, id, step, depth);
+                return (Some(extract(nodes, goal_id)), StopReason::Solved);
             }
             let Some((est, t)) = cx.score(&state, stats) else {
                 continue;
@@ -115,19 +108,27 @@ pub(super) fn run(
                 Op::Start(a) => helpful.binary_search(&a).is_ok(),
                 Op::Advance => needs_end || helpful.is_empty(),
             };
+            let child_id = push_child(&mut nodes, state, id, step, depth);
             if is_pref {
                 preferred.push(Reverse((prio, child_id)));
             }
             regular.push(Reverse((prio, child_id)));
             types.push((key, depth), child_id);
-            nodes.push(Node {
-                state,
-                parent: id,
-                step,
-                depth,
-                accepted: None,
-            });
             helpful_of.push((est.helpful, est.needs_pending_end));
         }
     }
+}
+
+/// Stores a generated successor of node `parent` (eager nodes carry no
+/// landmark acceptance) and returns its id.
+fn push_child(nodes: &mut Vec<Node>, state: State, parent: u32, step: Step, depth: u32) -> u32 {
+    let id = nodes.len() as u32;
+    nodes.push(Node {
+        state,
+        parent,
+        step,
+        depth,
+        accepted: None,
+    });
+    id
 }
