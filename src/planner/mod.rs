@@ -26,6 +26,7 @@ pub mod landmarks;
 pub mod limits;
 mod mutex;
 pub mod plan;
+mod polish;
 pub mod postprocess;
 pub mod psp;
 pub mod schedule;
@@ -43,6 +44,8 @@ pub use warm::{WarmReport, WarmStart, plan_warm};
 
 use crate::ground::{Condition, GroundTask};
 use heuristic::Relaxed;
+use polish::polish;
+pub use polish::{PolishBudget, polish_budget};
 use state::{Dynamics, Step};
 use std::time::{Duration, Instant};
 
@@ -144,7 +147,7 @@ struct Driver<'t> {
     /// The task's landmarks, generated when a search first asks for them.
     landmarks: Option<std::rc::Rc<landmarks::LandmarkGraph>>,
     /// When every search stops, whatever its share of the time (the
-    /// polish's time budget, [`polish_time`]); the shares are still taken
+    /// polish's time budget, [`polish_budget`]); the shares are still taken
     /// of the whole time left, so a node-bounded polish is not changed by
     /// it until it binds.
     stop_searches_at: Option<Instant>,
@@ -555,85 +558,6 @@ fn plan_hard(
         polish(driver, &goal, on_improve);
     }
     first
-}
-
-/// The polish's expansion budget beyond the first search's `first`
-/// expansions: [`POLISH_FACTOR`] times as many again plus
-/// [`POLISH_BASE`], at most [`POLISH_MAX`]. The budget grows with the
-/// first search, so a task whose first plan took a few dozen expansions
-/// pays little for a polish that rarely shortens it, while a harder one
-/// gets room for its first bounded search to expand something.
-pub fn polish_budget(first: u64) -> u64 {
-    first
-        .saturating_mul(POLISH_FACTOR)
-        .saturating_add(POLISH_BASE)
-        .min(POLISH_MAX)
-}
-
-/// See [`polish_budget`].
-pub const POLISH_FACTOR: u64 = 4;
-/// See [`polish_budget`].
-pub const POLISH_BASE: u64 = 150;
-/// See [`polish_budget`].
-pub const POLISH_MAX: u64 = 3_000;
-
-/// The polish is skipped when the first plan is within this fraction of
-/// the temporal relaxed lower bound on the makespan: too little to gain
-/// for the search.
-const POLISH_MIN_GAIN: f64 = 0.02;
-
-/// A short anytime improvement after the first plan, bounded by
-/// expansions ([`polish_budget`], so that the plan does not depend on the
-/// machine's load): the bounded searches of [`improve_makespan`] aim a
-/// quarter below the incumbent and prune by the makespan estimate, so they
-/// find much shorter plans in few expansions when there are any. It stops
-/// at the first bounded search that expands states and finds nothing
-/// (each later one aims lower or searches differently, and rarely finds
-/// what the first did not), and is skipped when the
-/// first plan is already close to the lower bound ([`POLISH_MIN_GAIN`]).
-fn polish(driver: &mut Driver<'_>, goal: &Condition, on_improve: &mut dyn FnMut(&FoundPlan)) {
-    if !driver.dynamics.task.is_temporal() || little_to_gain(driver, goal) {
-        return;
-    }
-    let saved = driver.limits.nodes;
-    let spent = driver.stats.expanded;
-    let cap = spent.saturating_add(polish_budget(spent));
-    driver.limits.nodes = Some(saved.map_or(cap, |n| n.min(cap)));
-    driver.stop_searches_at = Some(Instant::now() + polish_time(driver.started.elapsed()));
-    improve(driver, goal, true, on_improve);
-    driver.limits.nodes = saved;
-    driver.stop_searches_at = None;
-}
-
-/// The polish's time budget after a first plan that took `first`: as long
-/// again, at least [`POLISH_MIN_TIME`]. On large tasks an expansion costs
-/// far more than on small ones, so the node budget alone let the polish
-/// take several times the first search's time; on small tasks the node
-/// budget ends it long before the floor (so their plans do not depend on
-/// the machine's load).
-pub fn polish_time(first: Duration) -> Duration {
-    first.max(POLISH_MIN_TIME)
-}
-
-/// See [`polish_time`].
-pub const POLISH_MIN_TIME: Duration = Duration::from_millis(500);
-
-/// Whether the best plan's makespan is within [`POLISH_MIN_GAIN`] of the
-/// temporal relaxed lower bound from the initial state (when durations
-/// are fixed, so that it is one: [`Relaxed::makespan_lower_bound`]).
-fn little_to_gain(driver: &Driver<'_>, goal: &Condition) -> bool {
-    let task = driver.dynamics.task;
-    let Some(best) = driver.best.as_ref().map(|b| b.value.makespan) else {
-        return true;
-    };
-    let mut facts = goal.pos.clone();
-    facts.extend(task.goal_deadlines.iter().map(|d| d.fact));
-    facts.sort();
-    facts.dedup();
-    driver
-        .relaxed
-        .makespan_lower_bound(task, &driver.dynamics.initial(), &facts)
-        .is_some_and(|lb| best <= lb * (1.0 + POLISH_MIN_GAIN) + 1e-6)
 }
 
 /// The search configurations anytime improvement cycles through: one

@@ -215,7 +215,8 @@ fn polish_keeps_the_first_plan_or_a_shorter_valid_one() {
         "{polished} not shorter than {first}"
     );
     assert!(
-        polished_nodes <= first_nodes + planner::polish_budget(first_nodes),
+        polished_nodes
+            <= first_nodes + planner::polish_budget(first_nodes, std::time::Duration::ZERO).nodes,
         "{polished_nodes} expansions for a first plan of {first_nodes}"
     );
 }
