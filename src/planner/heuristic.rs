@@ -10,6 +10,7 @@
 //! from best supporters of an additive cost propagation, and its first
 //! layer gives the helpful actions (preferred operators).
 
+use super::lists::Lists;
 use super::state::State;
 use crate::ground::{ActionId, FactId, GroundTask};
 use std::cell::RefCell;
@@ -72,13 +73,19 @@ pub(super) fn compressed_ops(task: &GroundTask) -> Vec<RelaxedOp> {
 /// The relaxed task, built once per ground task.
 pub struct Relaxed {
     ops: Vec<RelaxedOp>,
-    by_pre: Vec<Vec<u32>>,
+    /// Each fact's operators (those with it among their conditions) and
+    /// each operator's adds, back to back: the propagation's two walks.
+    by_pre: Lists,
+    adds: Lists,
+    /// The operators without conditions (they fire first in every state).
+    unconditional: Vec<u32>,
+    /// Each operator's count before a propagation: no cost yet, all its
+    /// conditions unsatisfied.
+    fresh: Vec<OpCount>,
     /// Each operator's cost under [`CostModel::Unit`] and
     /// [`CostModel::Metric`] (0 for artificial actions).
     unit_cost: Vec<f64>,
     metric_cost: Vec<f64>,
-    /// Number of conditions of each operator (copied per call).
-    pre_len: Vec<u32>,
     /// Buffers of the cost propagation and relaxed-plan extraction, kept
     /// between calls (they run once per evaluated state).
     work: RefCell<Work>,
@@ -87,9 +94,11 @@ pub struct Relaxed {
     /// The same actions split at their start and end, for the makespan
     /// estimates: `timed[o]` is `ops[o]` split.
     timed: Vec<TimedOp>,
-    timed_by_pre: Vec<Vec<u32>>,
-    /// Number of conditions of each timed operator (copied per call).
-    timed_pre_len: Vec<u32>,
+    timed_by_pre: Lists,
+    /// The timed operators without conditions.
+    timed_unconditional: Vec<u32>,
+    /// Each timed operator's count before a propagation.
+    timed_fresh: Vec<OpCount>,
     /// Each action's duration when no numeric effect can change it (0 for
     /// instantaneous actions); `None` when it must be read in the state.
     fixed_duration: Vec<Option<f64>>,
@@ -99,12 +108,21 @@ pub struct Relaxed {
     n_facts: usize,
 }
 
+/// What a propagation knows of one operator: the sum (h_add) or the
+/// maximum (the makespan estimate) of its satisfied conditions' values,
+/// and how many of its conditions are not yet settled; side by side, so
+/// that settling a fact touches one place per operator.
+#[derive(Clone, Copy, Debug, Default)]
+struct OpCount {
+    value: f64,
+    unsat: u32,
+}
+
 /// Reused buffers of [`Relaxed::makespan_left`].
 #[derive(Default)]
 struct Scratch {
     time: Vec<f64>,
-    unsat: Vec<u32>,
-    ready: Vec<f64>,
+    counts: Vec<OpCount>,
     done: Vec<bool>,
     is_goal: Vec<bool>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
@@ -117,8 +135,7 @@ struct Scratch {
 struct Work {
     cost: Vec<f64>,
     support: Vec<u32>,
-    unsat: Vec<u32>,
-    op_cost: Vec<f64>,
+    counts: Vec<OpCount>,
     done: Vec<bool>,
     is_goal: Vec<bool>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
@@ -208,21 +225,19 @@ impl Relaxed {
                 ea
             })
             .collect();
-        let mut by_pre = vec![Vec::new(); n_facts];
-        for (o, op) in ops.iter().enumerate() {
-            for &p in &op.pre {
-                by_pre[p as usize].push(o as u32);
-            }
-        }
+        let by_pre = Lists::inverse(n_facts, ops.len(), |o| &ops[o].pre);
         let timed = timed_ops(task);
         debug_assert!(timed.iter().zip(&ops).all(|(t, o)| t.action == o.action));
         debug_assert_eq!(timed.len(), ops.len());
-        let mut timed_by_pre = vec![Vec::new(); n_facts];
-        for (o, op) in timed.iter().enumerate() {
-            for &p in &op.pre {
-                timed_by_pre[p as usize].push(o as u32);
-            }
-        }
+        let timed_by_pre = Lists::inverse(n_facts, timed.len(), |o| &timed[o].pre);
+        let fresh = |pre: &[u32]| OpCount {
+            value: 0.0,
+            unsat: pre.len() as u32,
+        };
+        let unconditional = |pres: &mut dyn Iterator<Item = &[u32]>| -> Vec<u32> {
+            let ids = pres.enumerate().filter(|(_, p)| p.is_empty());
+            ids.map(|(o, _)| o as u32).collect()
+        };
         let cost_of = |op: &RelaxedOp, model: CostModel| {
             let a = task.action(op.action);
             match model {
@@ -234,12 +249,15 @@ impl Relaxed {
         Relaxed {
             unit_cost: ops.iter().map(|o| cost_of(o, CostModel::Unit)).collect(),
             metric_cost: ops.iter().map(|o| cost_of(o, CostModel::Metric)).collect(),
-            pre_len: ops.iter().map(|o| o.pre.len() as u32).collect(),
             work: RefCell::new(Work::default()),
+            adds: Lists::new(ops.iter().map(|o| o.add.as_slice())),
+            unconditional: unconditional(&mut ops.iter().map(|o| o.pre.as_slice())),
+            fresh: ops.iter().map(|o| fresh(&o.pre)).collect(),
             ops,
             by_pre,
             end_adds,
-            timed_pre_len: timed.iter().map(|o| o.pre.len() as u32).collect(),
+            timed_unconditional: unconditional(&mut timed.iter().map(|o| o.pre.as_slice())),
+            timed_fresh: timed.iter().map(|o| fresh(&o.pre)).collect(),
             timed,
             timed_by_pre,
             fixed_duration: fixed_durations(task),
@@ -271,8 +289,7 @@ impl Relaxed {
         let mut scratch = self.scratch.borrow_mut();
         let Scratch {
             time,
-            unsat,
-            ready,
+            counts,
             done,
             is_goal,
             heap,
@@ -283,10 +300,8 @@ impl Relaxed {
         done.resize(self.n_facts, false);
         is_goal.clear();
         is_goal.resize(self.n_facts, false);
-        unsat.clear();
-        unsat.extend_from_slice(&self.timed_pre_len);
-        ready.clear();
-        ready.resize(self.timed.len(), 0.0);
+        counts.clear();
+        counts.extend_from_slice(&self.timed_fresh);
         heap.clear();
         let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             if t < time[f as usize] {
@@ -321,10 +336,8 @@ impl Relaxed {
                 reach(f, left, time, heap);
             }
         }
-        for o in 0..self.timed.len() {
-            if self.timed[o].pre.is_empty() {
-                fire(o, 0.0, time, heap);
-            }
+        for &o in &self.timed_unconditional {
+            fire(o as usize, 0.0, time, heap);
         }
         let settled = s.facts.iter().map(|f| (0.0, f.0));
         let mut settled = settled.peekable();
@@ -349,12 +362,13 @@ impl Relaxed {
                     return Some(latest);
                 }
             }
-            for &o in &self.timed_by_pre[fi] {
-                let o = o as usize;
-                ready[o] = ready[o].max(t);
-                unsat[o] -= 1;
-                if unsat[o] == 0 {
-                    fire(o, ready[o], time, heap);
+            for &o in self.timed_by_pre.get(fi) {
+                let count = &mut counts[o as usize];
+                count.value = count.value.max(t);
+                count.unsat -= 1;
+                if count.unsat == 0 {
+                    let ready = count.value;
+                    fire(o as usize, ready, time, heap);
                 }
             }
         }
@@ -422,8 +436,7 @@ impl Relaxed {
         let Work {
             cost,
             support,
-            unsat,
-            op_cost,
+            counts,
             done,
             is_goal,
             heap,
@@ -436,16 +449,13 @@ impl Relaxed {
         cost.resize(self.n_facts, f64::INFINITY);
         support.clear();
         support.resize(self.n_facts, NO_SUPPORT);
-        unsat.clear();
-        unsat.extend_from_slice(&self.pre_len);
-        op_cost.clear();
-        op_cost.resize(self.ops.len(), 0.0);
+        counts.clear();
+        counts.extend_from_slice(&self.fresh);
         done.clear();
         done.resize(self.n_facts, false);
         heap.clear();
         for f in s.facts.iter() {
             cost[f.0 as usize] = 0.0;
-            heap.push(Reverse((to_key(0.0), f.0)));
         }
         for r in &s.running {
             for &f in &self.end_adds[r.action.0 as usize] {
@@ -462,7 +472,7 @@ impl Relaxed {
                     support: &mut Vec<u32>,
                     heap: &mut BinaryHeap<_>| {
             let total = c + op_cost_of[o];
-            for &f in &self.ops[o].add {
+            for &f in self.adds.get(o) {
                 if total < cost[f as usize] {
                     cost[f as usize] = total;
                     support[f as usize] = o as u32;
@@ -470,12 +480,10 @@ impl Relaxed {
                 }
             }
         };
-        for (o, op) in self.ops.iter().enumerate() {
-            if op.pre.is_empty() {
-                fired[o] = sequence;
-                sequence += 1;
-                fire(o, 0.0, cost, support, heap);
-            }
+        for &o in &self.unconditional {
+            fired[o as usize] = sequence;
+            sequence += 1;
+            fire(o as usize, 0.0, cost, support, heap);
         }
         is_goal.clear();
         is_goal.resize(self.n_facts, false);
@@ -483,7 +491,25 @@ impl Relaxed {
         for g in goal.unwrap_or_default() {
             is_goal[g.0 as usize] = true;
         }
-        while let Some(Reverse((key, f))) = heap.pop() {
+        // The state's facts cost 0: they are taken in order between the
+        // heap's entries of cost 0 without going through it (the order is
+        // the heap's: by cost, then by fact).
+        let zero = to_key(0.0);
+        let mut in_state = s.facts.iter().map(|f| f.0).peekable();
+        loop {
+            let from_state = match (in_state.peek(), heap.peek()) {
+                (Some(&f), Some(&Reverse(top))) => (zero, f) < top,
+                (Some(_), None) => true,
+                (None, _) => false,
+            };
+            let (key, f) = if from_state {
+                (zero, in_state.next().unwrap_or_default())
+            } else {
+                match heap.pop() {
+                    Some(Reverse(entry)) => entry,
+                    None => break,
+                }
+            };
             let c = from_key(key);
             let fi = f as usize;
             if done[fi] || c > cost[fi] {
@@ -499,15 +525,15 @@ impl Relaxed {
                     break;
                 }
             }
-            for &o in &self.by_pre[fi] {
-                let o = o as usize;
-                op_cost[o] += c;
-                unsat[o] -= 1;
-                if unsat[o] == 0 {
-                    fired[o] = sequence;
+            for &o in self.by_pre.get(fi) {
+                let count = &mut counts[o as usize];
+                count.value += c;
+                count.unsat -= 1;
+                if count.unsat == 0 {
+                    let base = count.value;
+                    fired[o as usize] = sequence;
                     sequence += 1;
-                    let base = op_cost[o];
-                    fire(o, base, cost, support, heap);
+                    fire(o as usize, base, cost, support, heap);
                 }
             }
         }

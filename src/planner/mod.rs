@@ -24,6 +24,7 @@ mod facts;
 pub mod heuristic;
 pub mod landmarks;
 pub mod limits;
+mod lists;
 mod mutex;
 pub mod plan;
 mod polish;
