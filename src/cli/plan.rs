@@ -42,8 +42,8 @@ pub struct Args {
     anytime: bool,
     /// Without --anytime: do not follow the first plan with a short
     /// search for a shorter one (by default up to four times as many
-    /// expansions again as the first plan took, plus 150, at most 3,000, and no longer than the
-    /// first plan took, at least 0.5 s).
+    /// expansions again as the first plan took, plus 150, at most 3,000, and for no longer
+    /// than the first plan took, plus 30 ms).
     /// A problem with `:open` blocks is never polished: its plan ends at
     /// the first sensing action.
     #[arg(long)]

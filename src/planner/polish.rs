@@ -43,9 +43,9 @@ pub const POLISH_NODE_BASE: u64 = 150;
 /// See [`polish_budget`].
 pub const POLISH_NODE_MAX: u64 = 3_000;
 /// See [`polish_budget`].
-pub const POLISH_TIME_FACTOR: f64 = 0.5;
+pub const POLISH_TIME_FACTOR: f64 = 1.0;
 /// See [`polish_budget`].
-pub const POLISH_TIME_BASE: Duration = Duration::from_millis(20);
+pub const POLISH_TIME_BASE: Duration = Duration::from_millis(30);
 
 /// The polish is skipped when the first plan is within this fraction of
 /// the temporal relaxed lower bound on the makespan: too little to gain
@@ -105,10 +105,10 @@ mod tests {
     fn the_budget_is_a_share_of_the_first_search() {
         let small = polish_budget(40, Duration::from_millis(2));
         assert_eq!(small.nodes, 4 * 40 + 150);
-        assert_eq!(small.time, Duration::from_millis(21));
+        assert_eq!(small.time, Duration::from_millis(32));
         let large = polish_budget(20_000, Duration::from_secs(2));
         assert_eq!(large.nodes, POLISH_NODE_MAX);
-        assert_eq!(large.time, Duration::from_millis(1_020));
+        assert_eq!(large.time, Duration::from_millis(2_030));
         assert!(polish_budget(0, Duration::ZERO).time < Duration::from_millis(50));
     }
 }
