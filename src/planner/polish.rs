@@ -22,10 +22,10 @@ pub struct PolishBudget {
 /// grow with the first search, so the polish costs a fixed share of what
 /// the plan cost to find on tasks of every size: a task solved in a few
 /// dozen expansions pays a few milliseconds, a large one is not polished
-/// for much longer than it was searched. On small tasks the node budget
-/// ends the polish before its time (so their plans do not depend on the
-/// machine's load); on large tasks, whose expansions cost far more, the
-/// time does.
+/// for much longer than it was searched. A bounded search's expansion
+/// costs more than a first search's (it also runs the makespan estimate
+/// in every state), so on most tasks the time ends the polish; where the
+/// node budget does, the plan does not depend on the machine's load.
 pub fn polish_budget(expanded: u64, took: Duration) -> PolishBudget {
     PolishBudget {
         nodes: expanded
