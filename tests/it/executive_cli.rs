@@ -2,28 +2,21 @@
 //! observation files of tests/fixtures/execute: `<problem>--<case>.obs` runs
 //! `<problem>.pddl`. Each timeline is snapshotted; the command itself
 //! validates every plan prefix and exits non-zero if one is invalid.
+use crate::common::cases::{Cases, files, stem};
 use crate::common::{cindy, execute_usar};
-
-use std::path::Path;
 
 #[test]
 fn every_observation_fixture_runs_to_a_valid_timeline() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/execute");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "obs"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 8);
-    for f in files {
-        let name = f.file_stem().unwrap().to_string_lossy().into_owned();
-        let problem = name.split("--").next().unwrap();
+    let mut cases = Cases::new();
+    cases.each(&files("tests/fixtures/execute", "obs"), |path| {
+        let name = stem(path);
+        let problem = name.split("--").next().unwrap_or_default();
         let obs = format!("tests/fixtures/execute/{name}.obs");
         let pddl = format!("domains/usar/problems/{problem}.pddl");
         let out = execute_usar(&name, &pddl, &obs);
         insta::assert_snapshot!(name, out);
-    }
+    });
+    cases.finish(8);
 }
 
 #[test]

@@ -16,7 +16,7 @@
 //! (see docs/fuzzing.md).
 use cindy::source::{MemoryLoader, Sources};
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -57,29 +57,17 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every file under `dirs` (relative to the crate root) ending in `ext`.
+/// The text of every file under `dirs` (relative to the crate root)
+/// ending in `ext`, in path order; a folder without one fails the test.
 fn files(dirs: &[&str], ext: &str) -> Vec<String> {
-    fn walk(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
-        let Ok(entries) = std::fs::read_dir(dir) else {
-            return;
-        };
-        for entry in entries.filter_map(Result::ok) {
-            let path = entry.path();
-            if path.is_dir() {
-                walk(&path, ext, out);
-            } else if path.extension().is_some_and(|e| e == ext) {
-                out.push(path);
-            }
-        }
-    }
-    let mut paths = Vec::new();
-    for dir in dirs {
-        walk(&root().join(dir), ext, &mut paths);
-    }
+    let mut paths: Vec<PathBuf> = dirs
+        .iter()
+        .flat_map(|dir| crate::common::cases::files_deep(dir, ext))
+        .collect();
     paths.sort();
     paths
         .iter()
-        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .map(|p| std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
         .collect()
 }
 

@@ -2,6 +2,7 @@
 //! small IPC problems (snapshots of the dump and of the statistics without
 //! phase times).
 
+use crate::common::cases::{Cases, files, stem};
 use cindy::ground::{GroundOptions, GroundStats, GroundTask, ground};
 use cindy::source::Sources;
 use std::path::{Path, PathBuf};
@@ -122,50 +123,39 @@ fn every_ipc_problem_grounds() {
     };
     let mut problems = Vec::new();
     for track in ["classical", "softgoals", "temporal"] {
-        let mut domains: Vec<PathBuf> = std::fs::read_dir(root.join(track))
-            .expect("track")
-            .flatten()
-            .map(|e| e.path())
-            .filter(|p| p.is_dir())
-            .collect();
-        domains.sort();
-        for d in domains {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(&d)
-                .expect("domain dir")
-                .flatten()
-                .map(|e| e.path())
-                .filter(|p| {
-                    let n = p.file_name().unwrap_or_default().to_string_lossy();
-                    n.starts_with('p') && n.ends_with(".pddl")
-                })
-                .collect();
-            files.sort();
-            problems.extend(files);
+        let domains = std::fs::read_dir(root.join(track)).expect("track");
+        for domain in domains.flatten().filter(|d| d.path().is_dir()) {
+            problems.extend(
+                files(domain.path(), "pddl")
+                    .into_iter()
+                    .filter(|p| stem(p).starts_with('p')),
+            );
         }
     }
-    assert!(problems.len() >= 300, "found {}", problems.len());
-    let mut failures = Vec::new();
-    for pf in &problems {
-        let stem = pf.file_stem().unwrap_or_default().to_string_lossy();
-        let own = pf.with_file_name(format!("domain-{stem}.pddl"));
-        let df = if own.exists() {
-            own
-        } else {
-            pf.with_file_name("domain.pddl")
-        };
-        let mut sources = Sources::new();
-        let dt = std::fs::read_to_string(&df).expect("domain file");
-        let pt = std::fs::read_to_string(pf).expect("problem file");
-        let did = sources.add(df.display().to_string(), dt.clone());
-        let pid = sources.add(pf.display().to_string(), pt.clone());
-        let (task, _) = cindy::pddl::load(&dt, did, &pt, pid);
-        let Some(task) = task else {
-            failures.push(format!("{}: does not load", pf.display()));
-            continue;
-        };
-        if let Err(e) = ground(&task, &GroundOptions::default()) {
-            failures.push(format!("{}: {}", pf.display(), e.message));
-        }
+    problems.sort();
+    let mut cases = Cases::new();
+    cases.each(&problems, grounds);
+    cases.finish(300);
+}
+
+/// The problem `pf` (with `domain-pNN.pddl` beside it, else
+/// `domain.pddl`) loads and grounds without an error.
+fn grounds(pf: &Path) {
+    let stem = pf.file_stem().unwrap_or_default().to_string_lossy();
+    let own = pf.with_file_name(format!("domain-{stem}.pddl"));
+    let df = if own.exists() {
+        own
+    } else {
+        pf.with_file_name("domain.pddl")
+    };
+    let mut sources = Sources::new();
+    let dt = std::fs::read_to_string(&df).expect("domain file");
+    let pt = std::fs::read_to_string(pf).expect("problem file");
+    let did = sources.add(df.display().to_string(), dt.clone());
+    let pid = sources.add(pf.display().to_string(), pt.clone());
+    let (task, _) = cindy::pddl::load(&dt, did, &pt, pid);
+    let task = task.unwrap_or_else(|| panic!("{}: does not load", pf.display()));
+    if let Err(e) = ground(&task, &GroundOptions::default()) {
+        panic!("{}: {}", pf.display(), e.message);
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

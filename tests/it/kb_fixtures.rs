@@ -80,36 +80,39 @@ fn every_bad_fixture_is_diagnosed() {
     // Each fixture is its own case: a failure is collected and the walk
     // goes on, so one broken fixture does not hide the others.
     let mut failures = Vec::new();
-    insta::glob!("../fixtures/kb/bad", "*", |path| {
-        let name = path
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned();
-        // Only the fixtures expected.txt lists (checked above to be every
-        // one): not expected.txt itself, nor what other tests create here.
-        let Some((_, codes)) = expected.iter().find(|(n, _)| *n == name) else {
-            return;
-        };
-        let (status, _, stderr) = cindy_in(&dir, &["check", &name]);
-        for code in codes {
-            if !stderr.contains(&format!("[{code}]")) {
-                failures.push(format!("{name}: no {code} in\n{stderr}"));
+    crate::common::cases::each_fixture(
+        crate::common::cases::files("tests/fixtures/kb/bad", "*"),
+        |path| {
+            let name = path
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            // Only the fixtures expected.txt lists (checked above to be every
+            // one): not expected.txt itself, nor what other tests create here.
+            let Some((_, codes)) = expected.iter().find(|(n, _)| *n == name) else {
+                return;
+            };
+            let (status, _, stderr) = cindy_in(&dir, &["check", &name]);
+            for code in codes {
+                if !stderr.contains(&format!("[{code}]")) {
+                    failures.push(format!("{name}: no {code} in\n{stderr}"));
+                }
             }
-        }
-        let wants_error = codes.iter().any(|c| c.starts_with('E'));
-        if status != if wants_error { 1 } else { 0 } {
-            failures.push(format!("{name}: exit status {status}\n{stderr}"));
-        }
-        let snapshot = format!(
-            "{}── $ cindy check {name} (exit {status}) ──\n{stderr}",
-            fixture_sources(&dir.join(&name), &dir)
-        );
-        // The snapshot keeps its name: no `@file` suffix from the glob.
-        let mut settings = insta::Settings::clone_current();
-        settings.remove_snapshot_suffix();
-        settings.bind(|| insta::assert_snapshot!(name.trim_end_matches(".kb"), snapshot));
-    });
+            let wants_error = codes.iter().any(|c| c.starts_with('E'));
+            if status != if wants_error { 1 } else { 0 } {
+                failures.push(format!("{name}: exit status {status}\n{stderr}"));
+            }
+            let snapshot = format!(
+                "{}── $ cindy check {name} (exit {status}) ──\n{stderr}",
+                fixture_sources(&dir.join(&name), &dir)
+            );
+            // The snapshot keeps its name: no `@file` suffix from the glob.
+            let mut settings = insta::Settings::clone_current();
+            settings.remove_snapshot_suffix();
+            settings.bind(|| insta::assert_snapshot!(name.trim_end_matches(".kb"), snapshot));
+        },
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

@@ -2,11 +2,12 @@
 //! (spans aside), formatting is idempotent, comments survive, and the shipped
 //! KB and the good fixtures are already in canonical form.
 
+use crate::common::cases::{Cases, files_deep};
 use cindy::source::Sources;
 use cindy::syntax::kb::ast::KbFile;
 use cindy::syntax::kb::format::format_file;
 use cindy::syntax::kb::{ParseOptions, parse};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn parse_clean(name: &str, text: &str) -> KbFile {
     let mut sources = Sources::new();
@@ -22,70 +23,74 @@ fn shape(file: &KbFile) -> serde_json::Value {
     serde_json::to_value(file).expect("serialise")
 }
 
-fn kb_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).expect("dir").flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            kb_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "kb") {
-            out.push(path);
-        }
+/// Whether `text` parses without errors; the bad fixtures whose mistakes
+/// are not syntax errors are part of the corpus too.
+fn parses(text: &str) -> bool {
+    let mut sources = Sources::new();
+    let id = sources.add("x", text.to_string());
+    let (_, diags) = parse(text, id, &ParseOptions::default());
+    diags.iter().all(|d| !d.is_error())
+}
+
+/// Parse → format → parse gives the same tree, and formatting again
+/// changes nothing; `false` when `path` does not parse.
+fn round_trips(path: &Path) -> bool {
+    let name = path.display().to_string();
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false; // the fixtures of text that is not UTF-8
+    };
+    if !parses(&text) {
+        return false;
     }
+    let first = parse_clean(&name, &text);
+    let printed = format_file(&text, &first);
+    let second = parse_clean(&name, &printed);
+    assert_eq!(shape(&first), shape(&second), "{name}:\n{printed}");
+    let again = format_file(&printed, &second);
+    assert_eq!(printed, again, "{name}: formatting is not idempotent");
+    true
+}
+
+/// The file at `path` is in canonical form.
+fn is_canonical(path: &Path) {
+    let text = std::fs::read_to_string(path).expect("read");
+    let file = parse_clean(&path.display().to_string(), &text);
+    assert_eq!(
+        format_file(&text, &file),
+        text,
+        "{} is not canonical",
+        path.display()
+    );
 }
 
 /// Every .kb text that parses without errors: the shipped KB, the good
 /// fixtures and those bad fixtures whose mistakes are not syntax errors.
-fn corpus() -> Vec<(String, String)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut paths = Vec::new();
-    kb_files(&root.join("kb"), &mut paths);
-    kb_files(&root.join("tests/fixtures/kb"), &mut paths);
-    paths.sort();
-    paths
-        .into_iter()
-        .filter_map(|p| {
-            let text = std::fs::read_to_string(&p).ok()?;
-            let mut sources = Sources::new();
-            let id = sources.add("x", text.clone());
-            let (_, diags) = parse(&text, id, &ParseOptions::default());
-            diags
-                .iter()
-                .all(|d| !d.is_error())
-                .then(|| (p.display().to_string(), text))
-        })
-        .collect()
-}
-
 #[test]
 fn parse_format_parse_gives_the_same_tree() {
-    let corpus = corpus();
-    assert!(corpus.len() >= 25, "corpus too small: {}", corpus.len());
-    for (name, text) in corpus {
-        let first = parse_clean(&name, &text);
-        let printed = format_file(&text, &first);
-        let second = parse_clean(&name, &printed);
-        assert_eq!(shape(&first), shape(&second), "{name}:\n{printed}");
-        let again = format_file(&printed, &second);
-        assert_eq!(printed, again, "{name}: formatting is not idempotent");
+    let mut cases = Cases::new();
+    let mut parsed = 0;
+    let mut case = |path: &Path| {
+        cases.run(path, || {
+            if round_trips(path) {
+                parsed += 1;
+            }
+        })
+    };
+    for dir in ["kb", "tests/fixtures/kb"] {
+        files_deep(dir, "kb").iter().for_each(|p| case(p));
     }
+    cases.finish(25);
+    assert!(parsed >= 25, "corpus too small: {parsed}");
 }
 
 #[test]
 fn the_shipped_kb_and_good_fixtures_are_canonical() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut paths = Vec::new();
-    kb_files(&root.join("kb"), &mut paths);
-    kb_files(&root.join("tests/fixtures/kb/ok"), &mut paths);
-    for path in paths {
-        let text = std::fs::read_to_string(&path).expect("read");
-        let file = parse_clean(&path.display().to_string(), &text);
-        assert_eq!(
-            format_file(&text, &file),
-            text,
-            "{} is not canonical",
-            path.display()
-        );
+    let mut cases = Cases::new();
+    let mut case = |path: &Path| cases.run(path, || is_canonical(path));
+    for dir in ["kb", "tests/fixtures/kb/ok"] {
+        files_deep(dir, "kb").iter().for_each(|p| case(p));
     }
+    cases.finish(10);
 }
 
 #[test]

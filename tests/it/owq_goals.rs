@@ -9,33 +9,14 @@
 //! (tests/fixtures/owq/goals-unsupported, and a domain with a derived
 //! predicate) is diagnosed with E0860 at the file, line and column of the
 //! construct.
+use crate::common::cases::{Cases, files, stem};
 use crate::common::{cindy, execute_usar};
-
-use std::path::{Path, PathBuf};
-
-fn fixtures(dir: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("fixture folder")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "pddl"))
-        .collect();
-    files.sort();
-    files
-}
-
-fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
-}
 
 #[test]
 fn compound_goals_run_to_valid_timelines() {
-    let files = fixtures("tests/fixtures/owq/goals");
-    assert!(files.len() >= 6);
-    for f in files {
-        let name = stem(&f);
+    let mut cases = Cases::new();
+    cases.each(&files("tests/fixtures/owq/goals", "pddl"), |path| {
+        let name = stem(path);
         let pddl = format!("tests/fixtures/owq/goals/{name}.pddl");
         let obs = format!("tests/fixtures/owq/goals/{name}.obs");
         let out = execute_usar(&name, &pddl, &obs);
@@ -44,7 +25,8 @@ fn compound_goals_run_to_valid_timelines() {
             "{name}: the compound goal is not achieved\n{out}"
         );
         insta::assert_snapshot!(name, out);
-    }
+    });
+    cases.finish(6);
 }
 
 #[test]
@@ -74,27 +56,32 @@ fn warm_and_cold_replanning_give_valid_timelines() {
 
 #[test]
 fn unsupported_goal_forms_are_diagnosed() {
-    let files = fixtures("tests/fixtures/owq/goals-unsupported");
-    assert!(files.len() >= 4);
-    for f in files {
-        let name = stem(&f);
-        let pddl = format!("tests/fixtures/owq/goals-unsupported/{name}.pddl");
-        let (code, out, err) = cindy(&[
-            "execute",
-            "domains/usar/domain.pddl",
-            &pddl,
-            "--observations",
-            "tests/fixtures/owq/goals-unsupported/none.obs",
-        ]);
-        assert_ne!(code, 0, "{name}: accepted\n{out}");
-        assert!(
-            err.contains("E0860") || out.contains("E0860"),
-            "{name}: {err}"
-        );
-        let at = format!("{name}.pddl:");
-        assert!(err.contains(&at), "{name}: no file:line:column\n{err}");
-        insta::assert_snapshot!(format!("unsupported-{name}"), format!("{out}{err}"));
-    }
+    let mut cases = Cases::new();
+    cases.each(
+        &files("tests/fixtures/owq/goals-unsupported", "pddl"),
+        |path| unsupported_is_diagnosed(&stem(path)),
+    );
+    cases.finish(4);
+}
+
+/// `name.pddl` of goals-unsupported is refused with E0860 at its place.
+fn unsupported_is_diagnosed(name: &str) {
+    let pddl = format!("tests/fixtures/owq/goals-unsupported/{name}.pddl");
+    let (code, out, err) = cindy(&[
+        "execute",
+        "domains/usar/domain.pddl",
+        &pddl,
+        "--observations",
+        "tests/fixtures/owq/goals-unsupported/none.obs",
+    ]);
+    assert_ne!(code, 0, "{name}: accepted\n{out}");
+    assert!(
+        err.contains("E0860") || out.contains("E0860"),
+        "{name}: {err}"
+    );
+    let at = format!("{name}.pddl:");
+    assert!(err.contains(&at), "{name}: no file:line:column\n{err}");
+    insta::assert_snapshot!(format!("unsupported-{name}"), format!("{out}{err}"));
 }
 
 /// The open-world planner refuses derived predicates at the `(:derived …)`

@@ -23,14 +23,10 @@ fn fixture_dir(kind: &str) -> PathBuf {
 
 /// The fixtures of `kind`, without the helper domains.
 fn fixtures(kind: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(fixture_dir(kind))
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
+    crate::common::cases::files(fixture_dir(kind), "pddl")
+        .into_iter()
         .filter(|p| is_fixture(p))
-        .collect();
-    files.sort();
-    files
+        .collect()
 }
 
 /// Whether `path` is a fixture, not a helper domain (`_domain.pddl`,
@@ -81,8 +77,6 @@ fn snapshot(kind: &str, path: &Path, body: &str) {
     settings.set_snapshot_path(format!("snapshots/pddl_{kind}"));
     settings.set_prepend_module_to_snapshot(false);
     settings.set_input_file(path);
-    // Inside `insta::glob!` the snapshot keeps its name: no `@file` suffix.
-    settings.remove_snapshot_suffix();
     settings
         .bind(|| insta::assert_snapshot!(name, format!("--- input\n{input}\n--- output\n{body}")));
 }
@@ -93,7 +87,7 @@ fn bad_fixtures_report_their_mistakes() {
     assert!(files.len() >= 20, "only {} bad fixtures", files.len());
     // Each fixture is its own case: failures are collected, the walk goes on.
     let mut failures = Vec::new();
-    insta::glob!("../fixtures/pddl/bad", "*.pddl", |path| {
+    crate::common::cases::each_fixture(fixtures("bad"), |path| {
         if !is_fixture(path) {
             return;
         }
@@ -110,7 +104,7 @@ fn bad_fixtures_report_their_mistakes() {
 fn ok_fixtures_load_cleanly() {
     assert!(!fixtures("ok").is_empty(), "no ok fixtures");
     let mut failures = Vec::new();
-    insta::glob!("../fixtures/pddl/ok", "*.pddl", |path| {
+    crate::common::cases::each_fixture(fixtures("ok"), |path| {
         if !is_fixture(path) {
             return;
         }

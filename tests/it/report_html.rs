@@ -353,15 +353,8 @@ fn chromium_renders_the_plan_gantt_chart() {
 /// it in under a second (the page's own performance.now() mark).
 #[test]
 fn the_largest_scenario_page_is_small_and_fast() {
-    let dir = root().join("domains/usar/scenarios");
     let mut largest: Option<(usize, PathBuf, String)> = None;
-    let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "scenario"))
-        .collect();
-    names.sort();
-    for scenario in names {
+    for scenario in crate::common::cases::files("domains/usar/scenarios", "scenario") {
         let name = scenario.file_stem().unwrap().to_string_lossy().into_owned();
         let s = scenario.display().to_string();
         let (path, page) = page_of(&["run", &s], &format!("size-{name}"));

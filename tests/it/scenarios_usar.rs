@@ -1,41 +1,20 @@
 //! The project's scenarios end to end (S1–S5 of SCENARIOS.md, their faulted
-//! variants and the mid-task instructions): each transcript is a snapshot,
-//! each scenario's own expectations must hold, and the final world state
-//! (who has what) is asserted here too.
+//! variants and the mid-task instructions): every scenario of
+//! domains/usar/scenarios is its own case (its `expect` lines must hold and
+//! its transcript must be the stored `.expected`, as `cindy test` checks),
+//! and the tests below assert what the paper says of each run, the final
+//! world state (who has what) included.
 
+use crate::common::cases::{Cases, files};
+use crate::common::scenario::{assert_expected, play_checked, play_with, prepare, scenario_path};
 use cindy::agent::{self, RunConfig, Transcript};
 use cindy::cli::DiskLoader;
 use cindy::source::Sources;
 use std::path::PathBuf;
 
-fn scenario_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("domains/usar/scenarios")
-        .join(format!("{name}.scenario"))
-}
-
-fn run_with(name: &str, config: &RunConfig) -> Transcript {
-    let mut sources = Sources::new();
-    let (prepared, diagnostics) =
-        cindy::play::prepare(&scenario_path(name), &DiskLoader, &mut sources);
-    let errors: Vec<String> = diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .map(|d| d.message.clone())
-        .collect();
-    assert!(errors.is_empty(), "{name}: {errors:?}");
-    let prepared = prepared.unwrap_or_else(|| panic!("{name} did not load"));
-    cindy::play::run(prepared, config).0
-}
-
+/// The USAR scenario `name`, played; its `expect` lines must hold.
 fn run(name: &str) -> Transcript {
-    let t = run_with(name, &RunConfig::default());
-    assert!(
-        t.outcome.failed_expectations.is_empty(),
-        "{name}: {:?}\n{t}",
-        t.outcome.failed_expectations
-    );
-    t
+    play_checked(&scenario_path("usar", name))
 }
 
 fn holds(t: &Transcript, what: &str) -> bool {
@@ -55,36 +34,21 @@ fn said_in_order(t: &Transcript, needles: &[&str]) -> bool {
     true
 }
 
-macro_rules! snapshot_scenario {
-    ($test:ident, $name:expr) => {
-        #[test]
-        fn $test() {
-            let t = run($name);
-            insta::assert_snapshot!(t.to_string());
-        }
-    };
+#[test]
+fn every_scenario_meets_its_expectations_and_its_transcript() {
+    let mut cases = Cases::new();
+    cases.each(&files("domains/usar/scenarios", "scenario"), |path| {
+        assert_expected(path, &play_checked(path))
+    });
+    cases.finish(20);
 }
-
-snapshot_scenario!(s1_medkit_absent, "s1-medkit-absent");
-snapshot_scenario!(s1_new_goal_mid_task, "s1-new-goal-mid-task");
-snapshot_scenario!(s2_door_blocked, "s2-door-blocked");
-snapshot_scenario!(s3_deadline_mid_task, "s3-deadline");
-snapshot_scenario!(s3_relocated, "s3-relocated");
-snapshot_scenario!(s4_commander_moved, "s4-commander-moved");
-snapshot_scenario!(s5_insists, "s5-insists");
-snapshot_scenario!(h1_hint_wrong, "h1-hint-wrong");
-snapshot_scenario!(h1_told_wrong_room, "h1-told-wrong-room");
-snapshot_scenario!(h1_door_blocked, "h1-door-blocked");
 
 /// A KB whose `hint_failed` policy is `widen`: when the hinted room holds
 /// nothing the robot says so, says it looks elsewhere, and does, without
 /// asking and without searching the hinted room again.
 #[test]
 fn a_wrong_hint_widens_the_search_by_the_kbs_policy() {
-    let mut sources = Sources::new();
-    let (prepared, diagnostics) =
-        cindy::play::prepare(&scenario_path("h1-hint-wrong"), &DiskLoader, &mut sources);
-    let mut prepared = prepared.unwrap_or_else(|| panic!("h1 loads: {diagnostics:?}"));
+    let mut prepared = prepare(&scenario_path("usar", "h1-hint-wrong"));
     prepared.mappings.hint_failed = cindy::goals::mapping::HintPolicy::Widen;
     let t = cindy::play::run(prepared, &RunConfig::default()).0;
     assert!(
@@ -133,7 +97,6 @@ fn s1_questions_come_in_the_papers_order_and_the_commander_gets_the_medkit() {
     );
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
     assert_eq!(t.outcome.robot_at, "room2");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -189,7 +152,6 @@ fn s2_finds_the_room_at_the_end_of_the_hallway_searches_it_and_delivers() {
     assert!(walk.is_some(), "{t}");
     assert_eq!(looks, [&"(lookfor cindy medkit!1 room4)"], "{t}");
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -203,14 +165,12 @@ fn s3_finds_both_medkits_and_asks_nothing() {
         "{t}"
     );
     assert!(!t.robot_lines().any(|l| l.contains('?')), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
 fn s4_delivers_the_one_medkit() {
     let t = run("s4");
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -226,7 +186,6 @@ fn s5_plans_nothing_to_fetch() {
         assert!(!acted, "{name} planned or acted:\n{t}");
         assert!(t.outcome.holdings.is_empty());
     }
-    insta::assert_snapshot!(run("s5").to_string());
 }
 
 #[test]
@@ -285,7 +244,6 @@ fn where_is_the_commander_is_asked_once_the_robot_holds_the_medkit() {
         .map(|e| e.time);
     assert!(asked_at.is_some() && asked_at >= picked_at, "{t}");
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -322,7 +280,6 @@ fn forget_the_medkit_mid_task_withdraws_the_goal_and_the_robot_stops() {
             .all(|g| !g.contains("achieved") || g.contains("(endof ")),
         "{t}"
     );
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -333,7 +290,6 @@ fn cancel_that_mid_task_stops_a_search_of_every_room() {
         "{t}"
     );
     assert!(t.outcome.holdings.is_empty(), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -356,7 +312,6 @@ fn a_newer_deadline_replaces_the_older_one_mid_task() {
         said_in_order(&t, &["I found a medkit.", "Where is he?"]),
         "{t}"
     );
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
@@ -369,45 +324,18 @@ fn hurry_mid_task_sets_the_kbs_deadline_and_the_robot_makes_it() {
         "{t}"
     );
     assert!(holds(&t, "cmdrZ has mk1"), "{t}");
-    insta::assert_snapshot!(t.to_string());
 }
 
 #[test]
 fn same_scenario_and_seed_give_identical_output() {
     for name in ["s1", "s3-relocated", "s2-door-blocked", "s2-forget"] {
-        let a = run_with(name, &RunConfig::default());
-        let b = run_with(name, &RunConfig::default());
+        let path = scenario_path("usar", name);
+        let a = play_with(&path, &RunConfig::default());
+        let b = play_with(&path, &RunConfig::default());
         assert_eq!(a.to_string(), b.to_string(), "{name}");
-        let ja = serde_json::to_string(&a).unwrap_or_default();
-        let jb = serde_json::to_string(&b).unwrap_or_default();
+        let ja = serde_json::to_string(&a).expect("the transcript serialises");
+        let jb = serde_json::to_string(&b).expect("the transcript serialises");
         assert_eq!(ja, jb, "{name}");
-    }
-}
-
-#[test]
-fn the_stored_expectations_match() {
-    // What `cindy test` checks, so `cargo test` catches a stale .expected.
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .map(|d| {
-            d.filter_map(Result::ok)
-                .map(|e| e.path())
-                .filter(|p| p.extension().is_some_and(|x| x == "scenario"))
-                .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    assert!(names.len() >= 10, "{names:?}");
-    for name in names {
-        let t = run(&name);
-        let expected =
-            std::fs::read_to_string(dir.join(format!("{name}.expected"))).unwrap_or_default();
-        assert_eq!(
-            expected,
-            t.to_string(),
-            "{name}: run `cindy test --bless` after checking the diff"
-        );
     }
 }
 

@@ -2,6 +2,7 @@
 //! descriptions, renderings and the trace of its scenario plan, snapshotted;
 //! and every malformed map of tests/fixtures/maps/err with its diagnostics.
 
+use crate::common::cases::{each_fixture, files, stem};
 use cindy::diag;
 use cindy::sim::describe::{self, Place};
 use cindy::sim::export::{self, Knowledge};
@@ -9,24 +10,6 @@ use cindy::sim::{SimConfig, Simulator, load_map, render, run, trace};
 use cindy::source::Sources;
 use cindy::syntax::plan::parse_plan;
 use cindy::world::Time;
-use std::path::{Path, PathBuf};
-
-/// The files with extension `ext` in `dir`, sorted.
-fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
-    let mut out: Vec<PathBuf> = std::fs::read_dir(&root)
-        .unwrap_or_else(|e| panic!("{}: {e}", root.display()))
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == ext))
-        .collect();
-    out.sort();
-    out
-}
-
-fn stem(path: &Path) -> String {
-    path.file_stem().unwrap().to_string_lossy().into_owned()
-}
 
 fn topology_report(model: &cindy::sim::MapModel) -> String {
     let knowledge = Knowledge::of_map(model);
@@ -122,7 +105,7 @@ fn malformed_maps_get_diagnostics() {
     assert!(maps.len() >= 10);
     // Each map is its own case: failures are collected, the walk goes on.
     let mut failures = Vec::new();
-    insta::glob!("../fixtures/maps/err", "*.map", |path| {
+    each_fixture(files("tests/fixtures/maps/err", "map"), |path| {
         let name = stem(path);
         let text = std::fs::read_to_string(path).expect("a readable fixture");
         let mut sources = Sources::new();
@@ -136,10 +119,7 @@ fn malformed_maps_get_diagnostics() {
             failures.push(format!("{name}: a model exactly when there is no error"));
         }
         let rendered = diag::render(&diagnostics, &sources, false);
-        // The snapshot keeps its name: no `@file` suffix from the glob.
-        insta::with_settings!({ snapshot_suffix => "" }, {
-            insta::assert_snapshot!(format!("err_{name}"), format!("{text}\n---\n{rendered}"));
-        });
+        insta::assert_snapshot!(format!("err_{name}"), format!("{text}\n---\n{rendered}"));
     });
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

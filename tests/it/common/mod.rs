@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests that run the `cindy` binary.
 
+pub mod cases;
 pub mod owq;
+pub mod scenario;
 pub mod world;
 
 use std::io::{Read, Write};
