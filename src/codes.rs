@@ -69,16 +69,6 @@ fn others() -> Vec<Code> {
     use crate::syntax::plan::codes as plan;
     vec![
         code(
-            logic::UNSAFE_RULE,
-            "a rule the engine cannot run safely (a variable no positive condition binds)",
-            KB,
-        ),
-        code(
-            logic::UNSTRATIFIABLE,
-            "a predicate depends on its own negation (the rules cannot be stratified)",
-            KB,
-        ),
-        code(
             logic::BAD_CONFIDENCE,
             "a confidence that is not an interval inside [0, 1]",
             KB,
@@ -91,7 +81,7 @@ fn others() -> Vec<Code> {
         code(logic::ARITHMETIC_IN_ATOM, "arithmetic inside an atom", KB),
         code(
             logic::BAD_LITERAL,
-            "a rule literal that is not an atom or a variable",
+            "a rule literal that is not an atom (a body literal may be a variable), or a rule without a head",
             KB,
         ),
         code(

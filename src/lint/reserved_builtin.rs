@@ -17,7 +17,7 @@ use crate::diag::Diagnostic;
 use crate::logic::builtins;
 
 /// The code.
-pub const CODE: &str = "E0213";
+pub const CODE: &str = crate::logic::builtins::RESERVED;
 
 /// Runs the lint: one error per defining use.
 pub fn check(program: &Program) -> Vec<Diagnostic> {

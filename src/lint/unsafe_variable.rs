@@ -1,4 +1,6 @@
-//! Unsafe variables (`E0201`, `E0202`).
+//! Unsafe variables (`E0201`, `E0202`) in the KB's text; the faults, their
+//! codes and words are [`crate::logic::safety`]'s, which the rule compiler
+//! reports too.
 //!
 //! **What it finds.** A variable is *bound* when a positive condition
 //! mentions it (`p(X)` in a rule body, the utterance pattern or a positive
@@ -18,14 +20,15 @@
 
 use super::program::{Program, RuleVars, literal_vars};
 use crate::diag::Diagnostic;
+use crate::logic::safety::{self, ConditionKind};
 use crate::source::Span;
 use crate::syntax::kb::ast::*;
 use std::collections::BTreeSet;
 
 /// Code for unbound variables in heads and effects.
-pub const HEAD_CODE: &str = "E0201";
+pub const HEAD_CODE: &str = safety::UNSAFE_HEAD;
 /// Code for unbound variables in negated and comparison conditions.
-pub const CONDITION_CODE: &str = "E0202";
+pub const CONDITION_CODE: &str = safety::UNSAFE_CONDITION;
 
 /// `E0201`: unbound variables (and `_`) in heads and effects.
 pub fn check_heads(program: &Program) -> Vec<Diagnostic> {
@@ -54,23 +57,10 @@ fn report_unbound(
         if bound.binds(name) || !reported.insert(*name) {
             continue;
         }
-        out.push(
-            Diagnostic::error(
-                HEAD_CODE,
-                format!("unsafe variable `{name}`: no condition binds it"),
-            )
-            .with_primary(*span, format!("used in the {place} but never bound"))
-            .with_help(format!(
-                "add a positive condition that mentions `{name}`, or replace it with a constant"
-            )),
-        );
+        out.push(safety::unsafe_head(name, place, Some(*span)));
     }
     for span in wildcards {
-        out.push(
-            Diagnostic::error(HEAD_CODE, format!("`_` in a {place} stands for nothing"))
-                .with_primary(*span, "`_` matches anything but binds no value")
-                .with_help("use a variable bound by a condition, or a constant"),
-        );
+        out.push(safety::wildcard_in_head(place, Some(*span)));
     }
 }
 
@@ -93,20 +83,11 @@ fn report_conditions<'a>(
 ) {
     let mut reported = BTreeSet::new();
     for literal in bound.conditions {
-        let (what, help) = match literal {
+        let kind = match literal {
             Literal::Positive(_) => continue,
-            Literal::Negative { .. } => (
-                "under `not`",
-                "bind it in a positive condition first: `not` can only test values it is given",
-            ),
-            Literal::Compare { .. } => (
-                "in a comparison",
-                "bind it in a positive condition, or with `X = …` from bound values",
-            ),
-            Literal::Variable(_) => (
-                "as a condition",
-                "bind it to a whole term first, e.g. `itk(self, G), G`",
-            ),
+            Literal::Negative { .. } => ConditionKind::Negated,
+            Literal::Compare { .. } => ConditionKind::Comparison,
+            Literal::Variable(_) => ConditionKind::Variable,
         };
         vars.clear();
         literal_vars(literal, vars);
@@ -114,11 +95,7 @@ fn report_conditions<'a>(
             if bound.binds(name) || !reported.insert(name) {
                 continue;
             }
-            out.push(
-                Diagnostic::error(CONDITION_CODE, format!("unsafe variable `{name}` {what}"))
-                    .with_primary(span, "no positive condition binds it")
-                    .with_help(help),
-            );
+            out.push(safety::unsafe_condition(name, kind, Some(span)));
         }
     }
 }

@@ -1,4 +1,6 @@
-//! Negation through recursion (`E0206`).
+//! Negation through recursion (`E0206`) in the KB's text; the fault, its
+//! code and words are [`crate::logic::safety`]'s, which the rule compiler
+//! reports too.
 //!
 //! **What it finds.** A predicate that depends, through a chain of belief
 //! rules, on the negation of itself — for instance `p(X), not q(X) => r(X).`
@@ -17,11 +19,12 @@
 
 use super::program::{PredicateKey, Program, literal_atom};
 use crate::diag::Diagnostic;
+use crate::logic::safety;
 use crate::logic::strata::{Dependencies, NegativeCycle};
 use crate::source::Span;
 
 /// The code.
-pub const CODE: &str = "E0206";
+pub const CODE: &str = safety::NEGATION_CYCLE;
 
 /// What a dependency edge shows: the body literal's atom and the head atom
 /// of the first rule that made it.
@@ -68,17 +71,19 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
 /// `head` along the path.
 fn report(cycle: &NegativeCycle<PredicateKey, Place>) -> Diagnostic {
     let (u, v) = (cycle.body, cycle.head);
-    let mut chain = vec![format!("{v} depends on not {u}")];
-    let mut d = Diagnostic::error(CODE, format!("`{u}` depends on its own negation"))
+    let chain: Vec<String> = cycle
+        .path
+        .iter()
+        .map(|(from, to, _)| format!("{to} depends on {from}"))
+        .collect();
+    let mut d = safety::negation_cycle(&u, &v, &chain)
         .with_primary(cycle.negated.literal, format!("`not {}` here", u.name))
         .with_secondary(cycle.negated.head, format!("concludes `{}`", v.name));
     for (from, to, place) in &cycle.path {
-        chain.push(format!("{to} depends on {from}"));
         d = d.with_secondary(
             place.head,
             format!("`{}` depends on `{}` here", to.name, from.name),
         );
     }
-    d.with_note(format!("cycle: {}", chain.join(", ")))
-        .with_help("negation needs an order: what `not` asks about must not depend on the rule's own conclusion")
+    d
 }

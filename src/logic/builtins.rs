@@ -10,6 +10,10 @@
 
 use super::program::Builtin;
 
+/// Code for a fact, rule or declaration of a built-in predicate: the KB
+/// lint reports it in the text, the rule compiler for a rule it is given.
+pub const RESERVED: &str = "E0213";
+
 /// What kind of built-in an entry is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BuiltinKind {

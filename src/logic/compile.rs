@@ -22,6 +22,7 @@
 
 use super::conf::Conf;
 use super::program::{BodyLit, Builtin, Pat, Program, Var};
+use super::safety::{self, ConditionKind};
 use super::term::{Pred, Sym, TermId, TermStore};
 use crate::diag::Diagnostic;
 use crate::source::Span;
@@ -317,8 +318,14 @@ impl IndexTable {
     }
 }
 
-fn rule_error(rule: &super::program::Rule, message: String, help: &str) -> Diagnostic {
-    let d = Diagnostic::error(super::codes::UNSAFE_RULE, message).with_help(help.to_string());
+/// A rule the engine cannot run, under `code`, pointing at the rule.
+fn rule_error(
+    code: &'static str,
+    rule: &super::program::Rule,
+    message: String,
+    help: &str,
+) -> Diagnostic {
+    let d = Diagnostic::error(code, message).with_help(help.to_string());
     match rule.span {
         Some(span) => d.with_primary(span, "in this rule"),
         None => d,
@@ -336,6 +343,7 @@ fn compile_rule(
         match head.pred(store) {
             Some(p) if Builtin::find(store.name(p.name), p.arity as usize).is_some() => {
                 return Err(rule_error(
+                    super::builtins::RESERVED,
                     rule,
                     format!(
                         "rule `{}` derives `{}/{}`, which is a built-in",
@@ -346,31 +354,40 @@ fn compile_rule(
                     "rename the predicate; built-ins cannot be derived",
                 ));
             }
-            Some(p)
-                if !head.has_arith()
-                    && !{
-                        let mut w = false;
-                        has_wild(head, &mut w);
-                        w
-                    } =>
-            {
-                head_preds.push(p)
+            Some(_) if has_wild(head) => {
+                return Err(safety::wildcard_in_head("head", rule.span)
+                    .with_note(format!("in rule `{}`", rule.name)));
             }
-            _ => {
+            Some(_) if head.has_arith() => {
                 return Err(rule_error(
+                    super::codes::ARITHMETIC_IN_ATOM,
+                    rule,
+                    format!(
+                        "arithmetic inside the head `{}` of rule `{}`",
+                        pat_text(store, rule, head),
+                        rule.name
+                    ),
+                    "bind the value in the body first: `N = M + 1 => p(N)`",
+                ));
+            }
+            Some(p) => head_preds.push(p),
+            None => {
+                return Err(rule_error(
+                    super::codes::BAD_LITERAL,
                     rule,
                     format!(
                         "a head of rule `{}` is not an atom: {}",
                         rule.name,
                         pat_text(store, rule, head)
                     ),
-                    "a head must be `name` or `name(args)` without arithmetic or `_`",
+                    "a head must be `name` or `name(args)`",
                 ));
             }
         }
     }
     if rule.heads.is_empty() {
         return Err(rule_error(
+            super::codes::BAD_LITERAL,
             rule,
             format!("rule `{}` has no head", rule.name),
             "write at least one atom after `=>`",
@@ -409,15 +426,8 @@ fn compile_rule(
             let mut vars = Vec::new();
             h.vars(&mut vars);
             match vars.iter().find(|v| !bound.contains(&v.0)) {
-                Some(v) => Err(rule_error(
-                    rule,
-                    format!(
-                        "variable `{}` in the head of rule `{}` is not bound by its body",
-                        var_name(rule, *v),
-                        rule.name
-                    ),
-                    "every head variable must appear in a positive body atom or be bound with `=`",
-                )),
+                Some(v) => Err(safety::unsafe_head(var_name(rule, *v), "head", rule.span)
+                    .with_note(format!("in rule `{}`", rule.name))),
                 None => Ok(to_expr(h)),
             }
         })
@@ -565,6 +575,7 @@ fn order(
         };
         let pred = p.pred(store).ok_or_else(|| {
             rule_error(
+                super::codes::BAD_LITERAL,
                 rule,
                 format!("a body literal of rule `{}` is not an atom", rule.name),
                 "write `name(args)`, a comparison, or a variable bound to an atom",
@@ -572,6 +583,7 @@ fn order(
         })?;
         if p.has_arith() {
             return Err(rule_error(
+                super::codes::ARITHMETIC_IN_ATOM,
                 rule,
                 format!(
                     "arithmetic inside the atom `{}` of rule `{}`",
@@ -596,33 +608,30 @@ fn unreachable_literal() -> Step {
     Step::Holds(u16::MAX, 0)
 }
 
+/// `E0202`: the body literal `j` of `rule` uses a variable nothing bound
+/// before it.
 fn unsafe_literal(
     store: &TermStore,
     rule: &super::program::Rule,
     j: usize,
     bound: &FxHashSet<u16>,
 ) -> Diagnostic {
+    let lit = &rule.body[j];
     let mut vars = Vec::new();
-    lit_vars(&rule.body[j], &mut vars);
-    let unbound: Vec<&str> = vars
-        .iter()
-        .filter(|v| !bound.contains(&v.0))
-        .map(|v| var_name(rule, *v))
-        .collect();
-    rule_error(
-        rule,
-        format!(
-            "in rule `{}`, `{}` uses {} before any positive atom binds it",
-            rule.name,
-            lit_text(store, rule, &rule.body[j]),
-            unbound
-                .iter()
-                .map(|v| format!("`{v}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        "negations, comparisons, built-ins and variable literals need their variables bound by a positive atom",
-    )
+    lit_vars(lit, &mut vars);
+    let unbound = vars.iter().find(|v| !bound.contains(&v.0)).copied();
+    let kind = match lit {
+        BodyLit::Neg(_) => ConditionKind::Negated,
+        BodyLit::Cmp(..) => ConditionKind::Comparison,
+        BodyLit::Holds(_) => ConditionKind::Variable,
+        BodyLit::Builtin(..) | BodyLit::Pos(_) => ConditionKind::Builtin,
+    };
+    let name = unbound.map_or("?", |v| var_name(rule, v));
+    safety::unsafe_condition(name, kind, rule.span).with_note(format!(
+        "in rule `{}`: `{}`",
+        rule.name,
+        lit_text(store, rule, lit)
+    ))
 }
 
 fn lit_vars(lit: &BodyLit, out: &mut Vec<Var>) {
@@ -678,9 +687,7 @@ fn filter_step(
                 name: Sym(u32::MAX),
                 arity: 0,
             });
-            let mut wild = false;
-            has_wild(p, &mut wild);
-            let index = if wild {
+            let index = if has_wild(p) {
                 index_for(pred, p, bound, table)
             } else {
                 None
@@ -719,11 +726,11 @@ fn filter_step(
     }
 }
 
-fn has_wild(p: &Pat, out: &mut bool) {
+fn has_wild(p: &Pat) -> bool {
     match p {
-        Pat::Wild => *out = true,
-        Pat::App(_, args) => args.iter().for_each(|a| has_wild(a, out)),
-        _ => {}
+        Pat::Wild => true,
+        Pat::App(_, args) => args.iter().any(has_wild),
+        _ => false,
     }
 }
 

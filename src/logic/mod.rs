@@ -50,6 +50,7 @@ pub mod explain;
 pub mod limits;
 pub mod lower;
 pub mod program;
+pub mod safety;
 pub mod strata;
 pub mod term;
 #[doc(hidden)]

@@ -2,7 +2,7 @@
 //!
 //! One implementation for both places that need it: the lint
 //! `negation-through-recursion` (`E0206`, over the KB's text, for authors)
-//! and the rule compiler ([`super::compile`]: `E0402` and the strata the
+//! and the rule compiler ([`super::compile`]: `E0206` and the strata the
 //! engine evaluates in). A rule adds an edge from each body predicate to
 //! each head predicate, marked when the body literal is negated; a
 //! strongly connected component holding a marked edge is a cycle through

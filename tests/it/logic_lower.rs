@@ -55,3 +55,32 @@ fn what_the_engine_cannot_run_is_diagnosed() {
 fn unsafe_negation_points_at_the_rule() {
     insta::assert_snapshot!(lower_text("bad: not p(X) => q(a).\n"));
 }
+
+/// Unsafe variables and cycles through negation keep one code whoever
+/// finds them: the lints of `cindy check` in the text (tests/fixtures/kb/bad
+/// expected.txt) and the rule compiler when the KB is loaded unchecked.
+#[test]
+fn the_compiler_reports_the_lints_codes_for_the_same_fault() {
+    for (fixture, code) in [
+        ("negation_cycle.kb", "E0206"),
+        ("negation_of_itself.kb", "E0206"),
+        ("unsafe_comparison.kb", "E0202"),
+        ("unsafe_negation.kb", "E0202"),
+        ("unsafe_head_variable.kb", "E0201"),
+        ("wildcard_in_head.kb", "E0201"),
+    ] {
+        let path = format!(
+            "{}/tests/fixtures/kb/bad/{fixture}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(&path).expect("the fixture");
+        let out = lower_text(&text);
+        assert!(out.contains(&format!("[{code}]")), "{fixture}: {out}");
+        let (_, _, checked) =
+            crate::common::cindy(&["check", &format!("tests/fixtures/kb/bad/{fixture}")]);
+        assert!(
+            checked.contains(&format!("[{code}]")),
+            "{fixture}: {checked}"
+        );
+    }
+}

@@ -1,11 +1,12 @@
 //! The compiled rules' strata, from the predicate dependency graph
 //! ([`crate::logic::strata`], which the lints share): a cycle through
-//! negation is `E0402`; otherwise a predicate's stratum is the highest over
+//! negation is [`crate::logic::safety::negation_cycle`] (`E0206`); otherwise a predicate's stratum is the highest over
 //! its dependencies (+1 across a negation).
 
 use super::{CRule, Expr, MPat, Plan, Step};
 use crate::diag::Diagnostic;
-use crate::logic::strata::Dependencies;
+use crate::logic::safety;
+use crate::logic::strata::{Dependencies, NegativeCycle};
 use crate::logic::term::{Pred, TermStore};
 use rustc_hash::FxHashMap;
 use std::collections::BTreeSet;
@@ -56,7 +57,7 @@ pub(super) fn stratify(
         }
     }
     for cycle in graph.negative_cycles(|rule| *rule) {
-        errors.push(unstratifiable(store, &rules[*cycle.negated], cycle.body));
+        errors.push(unstratifiable(store, rules, &cycle));
     }
     let pred_stratum = graph.strata();
     let top = pred_stratum.values().copied().max().unwrap_or(0);
@@ -74,17 +75,21 @@ pub(super) fn stratify(
     (strata, pred_stratum)
 }
 
-/// `E0402`: `pred` depends on its own negation, through `rule`'s `not`.
-fn unstratifiable(store: &TermStore, rule: &CRule, pred: Pred) -> Diagnostic {
-    let d = Diagnostic::error(
-        crate::logic::codes::UNSTRATIFIABLE,
-        format!(
-            "`{}/{}` depends on its own negation, so the rules cannot be stratified",
-            store.name(pred.name),
-            pred.arity
-        ),
-    )
-    .with_help("break the cycle: a predicate must not be derived, directly or through other rules, from `not` of itself");
+/// `E0206`: `cycle.head` depends on `not cycle.body`, through the rule
+/// that closes the cycle.
+fn unstratifiable(
+    store: &TermStore,
+    rules: &[CRule],
+    cycle: &NegativeCycle<Pred, usize>,
+) -> Diagnostic {
+    let show = |p: Pred| format!("{}/{}", store.name(p.name), p.arity);
+    let chain: Vec<String> = cycle
+        .path
+        .iter()
+        .map(|(from, to, _)| format!("{} depends on {}", show(*to), show(*from)))
+        .collect();
+    let rule = &rules[*cycle.negated];
+    let d = safety::negation_cycle(&show(cycle.body), &show(cycle.head), &chain);
     match rule.span {
         Some(s) => d.with_primary(s, format!("rule `{}` closes the cycle", rule.name)),
         None => d,
