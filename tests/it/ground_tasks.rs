@@ -159,3 +159,33 @@ fn grounds(pf: &Path) {
         panic!("{}: {}", pf.display(), e.message);
     }
 }
+
+/// A goal whose disjunctive normal form is over the limit is refused with
+/// the limit's error, not grounded as a goal with no way to reach it (nor
+/// a preference dropped).
+#[test]
+fn a_goal_over_the_alternatives_limit_is_an_error() {
+    let domain = "(define (domain d) (:requirements :strips :disjunctive-preconditions)
+        (:predicates (p ?x) (q ?x)) (:constants a b c)
+        (:action go :parameters (?x) :precondition (q ?x) :effect (p ?x)))";
+    for goal in [
+        "(or (p a) (p b) (p c))",
+        "(preference pr (or (p a) (p b) (p c)))",
+    ] {
+        let problem = format!("(define (problem x) (:domain d) (:init (q a)) (:goal {goal}))");
+        let mut sources = Sources::new();
+        let did = sources.add("d.pddl", domain.to_string());
+        let pid = sources.add("p.pddl", problem.clone());
+        let (task, diagnostics) = cindy::pddl::load(domain, did, &problem, pid);
+        let task = task.unwrap_or_else(|| panic!("{goal}: does not load: {diagnostics:?}"));
+        let options = GroundOptions {
+            max_alternatives: 2,
+            ..GroundOptions::default()
+        };
+        match ground(&task, &options) {
+            Ok(_) => panic!("{goal}: grounded past the limit"),
+            Err(e) => assert_eq!(e.code, "E0901", "{goal}: {}", e.message),
+        }
+        assert!(ground(&task, &GroundOptions::default()).is_ok(), "{goal}");
+    }
+}

@@ -14,7 +14,7 @@ use crate::ground::task::{
 use crate::pddl::{self, BinOp, Expr, TimedEvent};
 
 impl Grounder<'_> {
-    pub(super) fn init_and_goals(&mut self) {
+    pub(super) fn init_and_goals(&mut self) -> Result<(), Diagnostic> {
         let task = self.task;
         let mut init = Vec::new();
         for f in &task.init.facts {
@@ -54,7 +54,7 @@ impl Grounder<'_> {
         for (k, item) in task.goals.items.iter().enumerate() {
             let mut b: Binding = vec![None; vars.len()];
             let g = self.cond(&item.condition, &vars, &mut b, Mode::Goal, true);
-            let alts = self.dnf(g).unwrap_or_default();
+            let alts = self.dnf(g)?;
             match item.reward {
                 None => {
                     if alts.len() == 1 {
@@ -88,7 +88,7 @@ impl Grounder<'_> {
                 instances.push(g.cond(&p.condition, &vars, b, Mode::Goal, true));
             });
             for gf in instances {
-                let alts = self.dnf(gf).unwrap_or_default();
+                let alts = self.dnf(gf)?;
                 self.soft(p.name.clone(), alts, reward, None);
             }
         }
@@ -100,6 +100,7 @@ impl Grounder<'_> {
             .iter()
             .map(|k| task.init.values.get(k).copied().unwrap_or(f64::NAN))
             .collect();
+        Ok(())
     }
 
     /// Grounds the trajectory constraints: `forall` expanded, conjunctions

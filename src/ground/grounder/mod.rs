@@ -382,7 +382,7 @@ fn run(
     let kept_fluents = g.fix.fluent_keys.len();
     let kept_warnings = g.fix.warnings.len();
     lap("instantiation", &mut stats);
-    g.init_and_goals();
+    g.init_and_goals()?;
     g.constraints()?;
     g.metric();
     g.set_costs();
