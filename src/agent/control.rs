@@ -122,13 +122,16 @@ impl<W: World> Session<'_, W> {
         let supports = self.dialogue.beliefs.query(&pattern);
         let mut removed = Vec::new();
         for fact in supports.iter().chain(std::iter::once(&key.0)) {
-            if let Ok(changes) = self.dialogue.beliefs.retract(fact) {
-                removed.extend(
+            match self.dialogue.beliefs.retract(fact) {
+                Ok(changes) => removed.extend(
                     changes
                         .into_iter()
                         .filter(|c| c.kind == ChangeKind::Removed)
                         .map(|c| c.fact),
-                );
+                ),
+                // An engine limit rolled the retraction back: the belief
+                // stays, and the trace says why.
+                Err(e) => self.trace("beliefs", format!("could not take back {fact}: {e}")),
             }
         }
         if removed.is_empty() {
