@@ -2,10 +2,11 @@
 //! the goal is under 100 ms of real time. Prints the median of repeated
 //! runs per stage (the machine is shared: medians, not single runs).
 
+#[path = "../tests/it/common/scenario.rs"]
+#[allow(dead_code)]
+mod scenario;
+
 use cindy::agent::RunConfig;
-use cindy::cli::DiskLoader;
-use cindy::source::Sources;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 fn median(mut v: Vec<Duration>) -> f64 {
@@ -14,18 +15,13 @@ fn median(mut v: Vec<Duration>) -> f64 {
 }
 
 fn main() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains/usar/scenarios/s1.scenario");
+    let path = scenario::scenario_path("usar", "s1");
     let runs = 21;
     let (mut load, mut total, mut dialogue, mut goals, mut exec) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..runs {
         let started = Instant::now();
-        let mut sources = Sources::new();
-        let (prepared, _) = cindy::play::prepare(&path, &DiskLoader, &mut sources);
-        let Some(prepared) = prepared else {
-            eprintln!("S1 did not load");
-            return;
-        };
+        let prepared = scenario::prepare(&path);
         load.push(started.elapsed());
         let started = Instant::now();
         let (t, times) = cindy::play::run(prepared, &RunConfig::default());

@@ -45,19 +45,10 @@ use cindy::planner::{self, PlanConfig, WarmStart, heuristic::Relaxed, psp, sched
 use cindy::world::{Atom, Observation};
 use criterion::{Criterion, criterion_group, criterion_main};
 
-/// The USAR domain (`domains/usar/domain.pddl`) for the open-world planner.
-fn usar_domain() -> Result<cindy::owq::Domain, Vec<cindy::diag::Diagnostic>> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/domains/usar/domain.pddl");
-    let text = std::fs::read_to_string(path).expect("domains/usar/domain.pddl");
-    let mut sources = cindy::source::Sources::new();
-    let id = sources.add("domains/usar/domain.pddl", text.clone());
-    let (task, diagnostics) = cindy::pddl::load_domain(&text, id);
-    match task {
-        Some(task) => cindy::owq::from_task(&task).map(|(d, _)| d),
-        None => Err(diagnostics.into_iter().filter(|d| d.is_error()).collect()),
-    }
-}
+#[path = "../tests/it/common/usar.rs"]
+mod usar;
 use std::time::{Duration, Instant};
+use usar::usar_domain;
 
 fn problem(rooms: usize) -> OpenProblem {
     let mut p = OpenProblem::new(&format!("hall-{rooms}"));
