@@ -118,3 +118,27 @@ pub fn each_fixture(fixtures: Vec<PathBuf>, case: impl FnMut(&Path)) {
     cases.each(&fixtures, case);
     cases.finish(0);
 }
+
+/// The walk runs every case and names each that failed.
+#[test]
+fn every_failing_case_is_named_after_all_ran() {
+    let fixtures: Vec<PathBuf> = ["a", "b", "c", "d"].map(PathBuf::from).into();
+    let mut ran = Vec::new();
+    let mut cases = Cases::new();
+    cases.each(&fixtures, |path| {
+        ran.push(path.display().to_string());
+        match path.to_str() {
+            Some("b") => panic!("b fails"),
+            Some("c") => assert_eq!(1 + 1, 3, "c fails"),
+            _ => {}
+        }
+    });
+    assert_eq!(ran, ["a", "b", "c", "d"]);
+    let failed = catch_unwind(AssertUnwindSafe(|| cases.finish(4)))
+        .expect_err("two cases failed")
+        .downcast::<String>()
+        .map(|m| *m)
+        .unwrap_or_default();
+    assert!(failed.contains("2 of 4 fixtures failed"), "{failed}");
+    assert!(failed.ends_with("\nb\nc"), "{failed}");
+}
