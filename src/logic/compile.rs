@@ -22,17 +22,19 @@
 
 use super::conf::Conf;
 use super::program::{BodyLit, Builtin, Pat, Program, Var};
-use super::safety::{self, ConditionKind};
+use super::safety;
 use super::term::{Pred, Sym, TermId, TermStore};
 use crate::diag::Diagnostic;
 use crate::source::Span;
 use crate::syntax::kb::ast::{ArithOp, CompareOp};
 use rustc_hash::{FxHashMap, FxHashSet};
 mod dump;
+mod errors;
 mod stratify;
 
 pub use dump::{Dump, rule_text};
 use dump::{lit_text, pat_text};
+use errors::{rule_error, unsafe_literal};
 use stratify::stratify;
 
 /// Most positions one index key covers; further bound positions are
@@ -318,20 +320,6 @@ impl IndexTable {
     }
 }
 
-/// A rule the engine cannot run, under `code`, pointing at the rule.
-fn rule_error(
-    code: &'static str,
-    rule: &super::program::Rule,
-    message: String,
-    help: &str,
-) -> Diagnostic {
-    let d = Diagnostic::error(code, message).with_help(help.to_string());
-    match rule.span {
-        Some(span) => d.with_primary(span, "in this rule"),
-        None => d,
-    }
-}
-
 fn compile_rule(
     store: &mut TermStore,
     rule: &super::program::Rule,
@@ -606,32 +594,6 @@ fn order(
 
 fn unreachable_literal() -> Step {
     Step::Holds(u16::MAX, 0)
-}
-
-/// `E0202`: the body literal `j` of `rule` uses a variable nothing bound
-/// before it.
-fn unsafe_literal(
-    store: &TermStore,
-    rule: &super::program::Rule,
-    j: usize,
-    bound: &FxHashSet<u16>,
-) -> Diagnostic {
-    let lit = &rule.body[j];
-    let mut vars = Vec::new();
-    lit_vars(lit, &mut vars);
-    let unbound = vars.iter().find(|v| !bound.contains(&v.0)).copied();
-    let kind = match lit {
-        BodyLit::Neg(_) => ConditionKind::Negated,
-        BodyLit::Cmp(..) => ConditionKind::Comparison,
-        BodyLit::Holds(_) => ConditionKind::Variable,
-        BodyLit::Builtin(..) | BodyLit::Pos(_) => ConditionKind::Builtin,
-    };
-    let name = unbound.map_or("?", |v| var_name(rule, v));
-    safety::unsafe_condition(name, kind, rule.span).with_note(format!(
-        "in rule `{}`: `{}`",
-        rule.name,
-        lit_text(store, rule, lit)
-    ))
 }
 
 fn lit_vars(lit: &BodyLit, out: &mut Vec<Var>) {
