@@ -57,6 +57,15 @@ impl<W: World> Session<'_, W> {
             return None;
         }
         if statuses.is_empty() {
+            // The place the search was to start from was sensed for and
+            // is not there (a hallway whose end has no room): the search
+            // over it has nowhere to look.
+            if let Some(r) = s.referent {
+                let found = self.problem.owqg_progress(r);
+                if found.open == 0 && found.found.is_empty() && !found.empty.is_empty() {
+                    return Some(Setback::NoReferent);
+                }
+            }
             // Every goal is gone: an OWQG that sensed everywhere it could
             // and found nothing.
             let p = progress?;

@@ -34,6 +34,9 @@ pub enum Setback {
         /// Where the robot looked for them.
         place: String,
     },
+    /// The place a hint named was sensed for and does not exist (no room
+    /// at the end of the hallway).
+    NoReferent,
     /// No plan reaches it.
     Unreachable,
     /// Its deadline cannot be met.
@@ -85,6 +88,14 @@ impl GoalManager {
                 }
                 None => out.push(said(Sem::app("nothing_found", vec![sought]))),
             },
+            Setback::NoReferent => {
+                let place = self
+                    .hinted
+                    .remove(&slot)
+                    .unwrap_or_else(|| Sem::sym("unknown"));
+                out.push(said(Sem::app("no_referent", vec![sought.clone(), place])));
+                self.after_wrong_hint(key, &slot, wanted, urgency, &sought, ctx, &mut out);
+            }
             Setback::Blocked { from, to } => out.push(said(Sem::app(
                 "blocked",
                 vec![self.place_words(ctx, from), self.place_words(ctx, to)],
