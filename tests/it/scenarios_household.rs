@@ -53,6 +53,7 @@ scenario!(flat_blue_cup, "flat-blue-cup");
 scenario!(flat_second_request, "flat-second-request");
 scenario!(flat_sticky_cupboard, "flat-sticky-cupboard");
 scenario!(flat_towel_absent, "flat-towel-absent");
+scenario!(flat_visitor_go_to, "flat-visitor-go-to");
 scenario!(flat_go_to_kitchen, "flat-go-to-kitchen");
 scenario!(flat_wait_continue, "flat-wait-continue");
 scenario!(office_kitchenette_blocked, "office-kitchenette-blocked");
@@ -76,6 +77,7 @@ fn every_scenario_of_the_directory_is_played_here() {
         "flat-second-request",
         "flat-sticky-cupboard",
         "flat-towel-absent",
+        "flat-visitor-go-to",
         "flat-wait-continue",
         "office-kitchenette-blocked",
         "office-plate",
