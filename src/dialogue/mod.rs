@@ -252,8 +252,9 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                     for q in &report.asked {
                         says.extend(self.answer(q));
                     }
-                    match self.render(TemplateKind::Ack, &report_pattern(&report)) {
-                        Some(text) => acks.push(text),
+                    let heard = report_pattern(&report);
+                    match self.render(TemplateKind::Ack, &heard) {
+                        Some(text) => acks.push((text, heard)),
                         None if !report.asked.is_empty() => {}
                         // "Okay." only for what really changed something.
                         None if report.changed => generic = true,
@@ -286,15 +287,28 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             // again, so the human knows what the robot waits for.
             reasked = Some(q);
         }
+        let first_ack = acks.into_iter().next();
         let mut parts = ReplyParts {
-            ack: acks.into_iter().next(),
+            ack: first_ack.as_ref().map(|(text, _)| text.clone()),
             says,
             failures,
             unknown_words,
             ..ReplyParts::default()
         };
         for q in &questions {
-            if let Some(text) = self.render(TemplateKind::Ask, q) {
+            // The acknowledgement and the first question after it, said as
+            // one sentence when the KB has an `ack(then(Heard, Q), …)`
+            // template for the pair ("Okay, should I get it for him?").
+            let joined = first_ack
+                .as_ref()
+                .filter(|_| parts.questions.is_empty())
+                .and_then(|(_, heard)| {
+                    let pair = Sem::app("then", vec![heard.clone(), q.clone()]);
+                    self.render(TemplateKind::Ack, &pair)
+                });
+            if let Some(text) = joined {
+                parts.ack = Some(text);
+            } else if let Some(text) = self.render(TemplateKind::Ask, q) {
                 parts.questions.push(text);
             }
             self.mention_args(q);

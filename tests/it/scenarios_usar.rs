@@ -161,7 +161,7 @@ fn s2_finds_the_room_at_the_end_of_the_hallway_searches_it_and_delivers() {
         said_in_order(
             &t,
             &[
-                "Okay. Should I get one for him?",
+                "Okay, should I get it for him?",
                 "What does it look like?",
                 "I found a medkit.",
                 "Where is he?",
@@ -249,7 +249,7 @@ fn s5_insists_refuses_without_promising_first() {
     );
     assert!(
         !t.robot_lines()
-            .any(|l| l.contains("Should I get one for him?")),
+            .any(|l| l.to_lowercase().contains("should i get")),
         "a need alone is no offer (paper, section 3):\n{t}"
     );
     assert!(
