@@ -29,6 +29,7 @@ pub mod from_map;
 pub mod ground;
 pub mod lower;
 pub mod problem;
+mod rescue;
 pub mod sense;
 
 pub use cut::{Cut, cut_after_sensing};
@@ -186,6 +187,7 @@ fn plan_once(
                 Some(w) => planner::plan_warm(&grounded.task, config, w, &mut |_| {}).0,
                 None => planner::plan(&grounded.task, config),
             };
+            let outcome = rescue::rescue(&grounded.task, config, outcome);
             (grounded, outcome)
         }
         Err(refused) => (grounder.ground_failed(problem), refused_outcome(&refused)),

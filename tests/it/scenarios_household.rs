@@ -58,6 +58,8 @@ scenario!(flat_wait_continue, "flat-wait-continue");
 scenario!(office_kitchenette_blocked, "office-kitchenette-blocked");
 scenario!(office_plate, "office-plate");
 scenario!(office_towel, "office-towel");
+scenario!(office_spoon, "office-spoon");
+scenario!(flat_new_goal_mid_task, "flat-new-goal-mid-task");
 
 #[test]
 fn every_scenario_of_the_directory_is_played_here() {
@@ -73,12 +75,14 @@ fn every_scenario_of_the_directory_is_played_here() {
         "flat-blue-cup",
         "flat-cup",
         "flat-go-to-kitchen",
+        "flat-new-goal-mid-task",
         "flat-second-request",
         "flat-sticky-cupboard",
         "flat-towel-absent",
         "flat-wait-continue",
         "office-kitchenette-blocked",
         "office-plate",
+        "office-spoon",
         "office-towel",
     ];
     assert_eq!(names, played);
