@@ -34,6 +34,31 @@ impl<W: World> Session<'_, W> {
         }
     }
 
+    /// The submitted belief goals none of whose planner goals was reached
+    /// and whose setback was never said: at the end of a run, goals the
+    /// robot dropped without a word (the outcome lists them, and the
+    /// scenario tests require there are none).
+    pub fn unreported(&self) -> Vec<String> {
+        self.ledger
+            .submitted
+            .iter()
+            .filter(|(key, s)| {
+                let mut ids = s.goals.clone();
+                if let Some(o) = s.owqg {
+                    ids.extend(self.problem.goals_of_owqg(o));
+                }
+                let reached = ids.iter().any(|id| {
+                    self.ledger
+                        .records
+                        .get(id)
+                        .is_some_and(|r| matches!(r.status, GoalStatus::Achieved { .. }))
+                });
+                !reached && !self.goals.was_set_back(&key.0)
+            })
+            .map(|(key, _)| key.0.to_string())
+            .collect()
+    }
+
     /// Why a submission stopped short, or `None` while any of its goals is
     /// pursued, achieved or not yet planned for.
     fn setback_of(&self, s: &super::decide::Submitted) -> Option<Setback> {
@@ -85,7 +110,7 @@ impl<W: World> Session<'_, W> {
             return Some(Setback::Deadline);
         }
         if !unreachable {
-            return None;
+            return skipped_setback(&statuses);
         }
         Some(match &self.ledger.last_failure {
             Some(Failure::Blocked { from, to }) => Setback::Blocked {
@@ -113,5 +138,46 @@ impl<W: World> Session<'_, W> {
             what: what.clone(),
             place: place.clone(),
         })
+    }
+}
+
+/// The setback of goals the planner skipped for its limits or their cost
+/// (none of them pursued, achieved, failed or unreachable).
+fn skipped_setback(statuses: &[Option<&GoalStatus>]) -> Option<Setback> {
+    let skipped = |cause: SkipCause| {
+        statuses
+            .iter()
+            .any(|st| matches!(st, Some(GoalStatus::Skipped { cause: c }) if *c == cause))
+    };
+    if skipped(SkipCause::Limits) {
+        Some(Setback::NoPlan)
+    } else if skipped(SkipCause::Unprofitable) {
+        Some(Setback::Unprofitable)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_goal_skipped_for_the_limits_or_its_cost_is_a_setback() {
+        let limits = GoalStatus::Skipped {
+            cause: SkipCause::Limits,
+        };
+        let cost = GoalStatus::Skipped {
+            cause: SkipCause::Unprofitable,
+        };
+        let superseded = GoalStatus::Skipped {
+            cause: SkipCause::Superseded("found elsewhere".into()),
+        };
+        assert_eq!(skipped_setback(&[Some(&limits)]), Some(Setback::NoPlan));
+        assert_eq!(
+            skipped_setback(&[Some(&cost), Some(&superseded)]),
+            Some(Setback::Unprofitable)
+        );
+        assert_eq!(skipped_setback(&[Some(&superseded)]), None);
     }
 }

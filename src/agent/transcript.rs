@@ -116,6 +116,10 @@ pub struct Outcome {
     pub stop: String,
     /// Expectations of the scenario that failed.
     pub failed_expectations: Vec<String>,
+    /// Submitted goals that ended neither reached nor said to have failed
+    /// ([`super::Session::unreported`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unreported: Vec<String>,
 }
 
 /// A whole run.
@@ -242,6 +246,9 @@ impl fmt::Display for Outcome {
         }
         for g in &self.goals {
             writeln!(f, "  goal {g}")?;
+        }
+        for g in &self.unreported {
+            writeln!(f, "  UNREPORTED: {g} ended without a word")?;
         }
         for e in &self.failed_expectations {
             writeln!(f, "  EXPECTATION FAILED: {e}")?;

@@ -305,8 +305,13 @@ impl GoalManager {
             .collect();
         for key in candidates {
             let slot = BeliefKey::from(&key);
-            if let Some((_, GoalState::Submitted | GoalState::Refused(_))) = self.goals.get(&slot) {
-                continue;
+            match self.goals.get(&slot) {
+                Some((_, GoalState::Submitted | GoalState::Refused(_))) => continue,
+                // After a wrong hint only the answer to "Should I look
+                // elsewhere?" goes on ([`GoalManager::look_elsewhere`]):
+                // compiled again, the goal would search where it looked.
+                Some((_, GoalState::Waiting(q))) if setback::asks_elsewhere(q) => continue,
+                _ => {}
             }
             let first = !self.goals.contains_key(&slot);
             let mut notes = Vec::new();

@@ -38,6 +38,10 @@ pub enum Setback {
     Unreachable,
     /// Its deadline cannot be met.
     Deadline,
+    /// The planner found no plan for it within its limits.
+    NoPlan,
+    /// Reaching it would cost more than it is worth.
+    Unprofitable,
 }
 
 impl GoalManager {
@@ -104,8 +108,16 @@ impl GoalManager {
             }
             Setback::Unreachable => out.push(said(Sem::sym("unreachable"))),
             Setback::Deadline => out.push(said(Sem::sym("too_late"))),
+            Setback::NoPlan => out.push(said(Sem::sym("no_plan"))),
+            Setback::Unprofitable => out.push(said(Sem::sym("not_worth"))),
         }
         out
+    }
+
+    /// Whether a setback of the belief goal `key` was said.
+    pub fn was_set_back(&self, key: &Sem) -> bool {
+        let slot = BeliefKey::from(key);
+        self.set_back.iter().any(|(k, _)| *k == slot)
     }
 
     /// A hint proved wrong: ask whether to look elsewhere, or widen the
@@ -230,6 +242,14 @@ fn mentions(term: &Sem, name: &str) -> bool {
         Sem::App(_, args) | Sem::Set(args) => args.iter().any(|a| mentions(a, name)),
         _ => false,
     }
+}
+
+/// Whether `question` is "Should I look elsewhere?"
+/// (`itk(self, goal(self, elsewhere(G), U))`).
+pub(super) fn asks_elsewhere(question: &Sem) -> bool {
+    matches!(question.functor(), Some(("itk", [_, g]))
+        if matches!(g.functor(), Some(("goal", [_, inner, _]))
+            if matches!(inner.functor(), Some((f, [_])) if f == ELSEWHERE)))
 }
 
 /// The goal form "Yes." to "Should I look elsewhere?" believes.

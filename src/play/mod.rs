@@ -188,5 +188,6 @@ pub fn outcome(session: &Session<'_, Simulator>, expect: &[Expectation]) -> Outc
         end: sim.now().seconds(),
         stop: session.stop().to_string(),
         failed_expectations: failed,
+        unreported: session.unreported(),
     }
 }

@@ -100,3 +100,35 @@ fn the_household_kb_passes_check_against_its_domain() {
     ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
 }
+
+/// Every scenario of both domains: no submitted goal ends neither reached
+/// nor said to have failed (skipped for the planner's limits or its cost,
+/// failed, unreachable, too late: each is said).
+#[test]
+fn no_goal_ends_without_a_word_in_any_scenario() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("domains");
+    let mut played = 0;
+    for domain in ["usar", "household"] {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join(domain).join("scenarios"))
+            .expect("the scenarios directory")
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "scenario"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let mut sources = Sources::new();
+            let (prepared, _) = play::prepare(&path, &DiskLoader, &mut sources);
+            let prepared = prepared.unwrap_or_else(|| panic!("{} did not load", path.display()));
+            let t = play::run(prepared, &RunConfig::default()).0;
+            assert!(
+                t.outcome.unreported.is_empty(),
+                "{}: {:?}\n{t}",
+                path.display(),
+                t.outcome.unreported
+            );
+            played += 1;
+        }
+    }
+    assert!(played > 30, "only {played} scenarios found");
+}
