@@ -37,8 +37,8 @@
 use cindy::executive::observed::ObservedWorld;
 use cindy::executive::{ExecConfig, Execution, execute};
 use cindy::owq::{
-    GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template, apply_observations,
-    replan, replan_warm,
+    AtomActions, GoalTemplate, Grounder, OpenProblem, Origin, Owqg, Quantifier, Template,
+    apply_observations, replan, replan_warm,
 };
 use cindy::planner::search::Guidance;
 use cindy::planner::{self, PlanConfig, WarmStart, heuristic::Relaxed, psp, schedule, state};
@@ -96,11 +96,16 @@ fn problem(rooms: usize) -> OpenProblem {
 
 /// The problem after the first round's sensing action found nothing (or,
 /// with `found`, a real medkit), and the first plan's uncommitted suffix.
-fn after_one_observation(rooms: usize, found: bool) -> (Grounder, OpenProblem, WarmStart) {
+/// Also the first round's ground actions, which the suffix's ids index.
+fn after_one_observation(
+    rooms: usize,
+    found: bool,
+) -> (Grounder, OpenProblem, WarmStart, AtomActions) {
     let mut p = problem(rooms);
     let mut grounder = Grounder::new(usar_domain().expect("the bundled USAR domain loads"));
     let first = replan(&mut grounder, &p, &PlanConfig::default());
     let sensing = first.cut.sensing.clone().expect("the first plan senses");
+    let previous = first.grounded.actions.clone();
     let plan = first.outcome.best.expect("a first plan").plan;
     let warm = WarmStart {
         steps: plan
@@ -133,7 +138,7 @@ fn after_one_observation(rooms: usize, found: bool) -> (Grounder, OpenProblem, W
         );
     }
     apply_observations(&mut p, &observed);
-    (grounder, p, warm)
+    (grounder, p, warm, previous)
 }
 
 /// Median of `runs` timings of `f`, in milliseconds.
@@ -270,7 +275,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("ground/cold/{rooms}"), |b| {
             b.iter(|| Grounder::new(domain.clone()).ground(&p))
         });
-        let (grounder, p, warm) = after_one_observation(rooms, false);
+        let (grounder, p, warm, previous) = after_one_observation(rooms, false);
         split(rooms, &grounder, &p, &warm);
         g.bench_function(format!("replan/after-one-observation/{rooms}"), |b| {
             b.iter_batched(
@@ -304,7 +309,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("replan/warm/{rooms}"), |b| {
             b.iter_batched(
                 || grounder.clone(),
-                |mut gr| replan_warm(&mut gr, &p, &PlanConfig::default(), &warm),
+                |mut gr| replan_warm(&mut gr, &p, &PlanConfig::default(), &warm, &previous),
                 criterion::BatchSize::SmallInput,
             )
         });
@@ -326,7 +331,7 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| executive_run(&start, warm_start))
             });
         }
-        let (grounder, p, _) = after_one_observation(rooms, true);
+        let (grounder, p, _, _) = after_one_observation(rooms, true);
         let mut probe = grounder.clone();
         let check = probe.ground(&p).stats;
         assert!(check.regrounded && check.incremental, "{check:?}");

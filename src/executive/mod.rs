@@ -31,7 +31,9 @@ pub use status::{GoalRecord, GoalStatus, SkipCause};
 pub use timeline::{Event, ReplanReason, StopCause};
 pub use updates::{ProblemUpdate, TimedUpdate, Updates};
 
-use crate::owq::{GoalId, Grounder, OpenProblem, Replan, apply_observations, replan, replan_warm};
+use crate::owq::{
+    AtomActions, GoalId, Grounder, OpenProblem, Replan, apply_observations, replan, replan_warm,
+};
 use crate::planner::{self, Plan, PlanConfig, WarmStart};
 use crate::world::{Command, Observation, Outcome, Time, World};
 use status::Statuses;
@@ -212,7 +214,9 @@ impl Run {
     ) {
         self.statuses.observe_problem(problem, at);
         let round = match self.warm_start(config) {
-            Some(warm) => replan_warm(grounder, problem, &config.plan, &warm),
+            Some((warm, previous)) => {
+                replan_warm(grounder, problem, &config.plan, &warm, &previous)
+            }
             None => replan(grounder, problem, &config.plan),
         };
         self.dispatched = 0;
@@ -234,15 +238,17 @@ impl Run {
 
     /// The last round's plan steps not dispatched yet, when warm starts
     /// are on and there are any: what the previous plan still meant to do.
-    fn warm_start(&self, config: &ExecConfig) -> Option<WarmStart> {
+    /// With the ground actions of that round, which the steps' ids index.
+    fn warm_start(&self, config: &ExecConfig) -> Option<(WarmStart, AtomActions)> {
         if !config.warm_start {
             return None;
         }
-        let best = self.rounds.last()?.replan.outcome.best.as_ref()?;
+        let round = &self.rounds.last()?.replan;
+        let best = round.outcome.best.as_ref()?;
         let mut steps = best.plan.steps.clone();
         steps.sort_by(|a, b| a.time.total_cmp(&b.time));
         let steps: Vec<_> = steps.into_iter().skip(self.dispatched).collect();
-        (!steps.is_empty()).then_some(WarmStart { steps })
+        (!steps.is_empty()).then(|| (WarmStart { steps }, round.grounded.actions.clone()))
     }
 
     /// Applies the updates that arrived up to `at` (all of them at their

@@ -76,23 +76,26 @@ pub fn replan(grounder: &mut Grounder, problem: &OpenProblem, config: &PlanConfi
 /// suffix ([`planner::plan_warm`]: mapped into the new ground task by
 /// action name, repaired, validated, and kept unless a short search finds
 /// a better plan). For an existential OWQG the previous round's choice is
-/// carried over: the candidate whose runtime object the suffix names is
-/// planned warm, the others cold.
+/// carried over: the candidate whose runtime object the suffix's actions
+/// (`previous`, the round's ground actions its steps' ids index) take as
+/// an argument is planned warm, the others cold.
 pub fn replan_warm(
     grounder: &mut Grounder,
     problem: &OpenProblem,
     config: &PlanConfig,
     warm: &WarmStart,
+    previous: &AtomActions,
 ) -> Replan {
-    replan_from(grounder, problem, config, Some(warm))
+    replan_from(grounder, problem, config, Some((warm, previous)))
 }
 
 fn replan_from(
     grounder: &mut Grounder,
     problem: &OpenProblem,
     config: &PlanConfig,
-    warm: Option<&WarmStart>,
+    warm_from: Option<(&WarmStart, &AtomActions)>,
 ) -> Replan {
+    let warm = warm_from.map(|(w, _)| w);
     let groups = existential_groups(problem);
     if groups.is_empty() {
         return plan_once(grounder, problem, config, warm);
@@ -101,7 +104,8 @@ fn replan_from(
     let mut chosen = None;
     for group in groups {
         let mut best: Option<(f64, OpenProblem, Replan)> = None;
-        let chosen_before = warm.and_then(|w| previous_choice(problem, &group, w));
+        let chosen_before =
+            warm_from.and_then(|(w, actions)| previous_choice(problem, &group, w, actions));
         for &keep in &group {
             let mut candidate = fixed.clone();
             suppress_goals(&mut candidate, &group, keep);
@@ -128,21 +132,28 @@ fn replan_from(
 }
 
 /// The instance of `group` the previous plan pursued: the one whose
-/// runtime object its remaining steps name (none, or several: unknown).
+/// runtime object is an argument of its remaining steps' actions, found by
+/// their ids in the previous round's `actions` (none, or several: unknown).
 fn previous_choice(
     problem: &OpenProblem,
     group: &[InstanceId],
     warm: &WarmStart,
+    actions: &AtomActions,
 ) -> Option<InstanceId> {
+    let args: Vec<Vec<String>> = warm
+        .steps
+        .iter()
+        .filter_map(|s| actions.get(s.action?))
+        .map(|a| a.command.args)
+        .collect();
     let named: Vec<InstanceId> = group
         .iter()
         .copied()
         .filter(|id| {
-            problem.instances.get(id).is_some_and(|i| {
-                warm.steps
-                    .iter()
-                    .any(|s| s.name.split_whitespace().any(|w| w == i.runtime))
-            })
+            problem
+                .instances
+                .get(id)
+                .is_some_and(|i| args.iter().any(|a| a.contains(&i.runtime)))
         })
         .collect();
     match named.as_slice() {

@@ -105,7 +105,7 @@ fn steps_the_new_task_lacks_are_dropped_and_the_rest_validates() {
         },
     );
     let warm = WarmStart { steps };
-    let round = replan_warm(&mut grounder, &p, &config(), &warm);
+    let round = replan_warm(&mut grounder, &p, &config(), &warm, &AtomActions::default());
     let best = round.outcome.best.expect("a plan");
     assert!(planner::validate(&round.grounded.task, &best.plan.steps).is_ok());
     assert!(
