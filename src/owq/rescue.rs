@@ -11,7 +11,8 @@
 //! goals hard: the planner's unbounded search for hard goals, under the
 //! configuration's own limits (time, memory, nodes). Its plan, valued on
 //! the original task, replaces the empty one only when its net benefit is
-//! higher. A round whose plan does something keeps it: the skipped goals
+//! higher. A round the configuration's limits stopped, or one with an
+//! expansion budget of its own, is not searched again. A round whose plan does something keeps it: the skipped goals
 //! are planned for again once it is done, from a state nearer to them.
 
 use crate::ground::GroundTask;
@@ -36,7 +37,9 @@ pub(super) fn rescue(task: &GroundTask, config: &PlanConfig, outcome: PlanOutcom
         .best
         .as_ref()
         .is_none_or(|b| b.plan.steps.is_empty());
-    if missed.is_empty() || !idle {
+    // A limit of the configuration that stopped the round stops it, and an
+    // expansion budget is the round's: a second search would exceed it.
+    if missed.is_empty() || !idle || outcome.stop.is_limit() || config.limits.nodes.is_some() {
         return outcome;
     }
     let mut hard = task.clone();
