@@ -121,6 +121,27 @@ struct Node {
     accepted: Option<Accepted>,
 }
 
+/// Appends a node to the search's arena and returns its id, the index
+/// its children's `parent` and plan extraction follow.
+fn push_node(
+    nodes: &mut Vec<Node>,
+    state: State,
+    parent: u32,
+    step: Step,
+    depth: u32,
+    accepted: Option<Accepted>,
+) -> u32 {
+    let id = nodes.len() as u32;
+    nodes.push(Node {
+        state,
+        parent,
+        step,
+        depth,
+        accepted,
+    });
+    id
+}
+
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Op {
     Start(ActionId),

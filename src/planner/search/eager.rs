@@ -3,10 +3,10 @@
 use super::open::{Novelty, Order, Prio, STALL_EXPANSIONS, TypeQueue, pop_alternating};
 use super::{
     Context, Found, Node, Op, Root, SearchStats, estimated_node_bytes, extract, key_of, limit_hit,
-    over_bound,
+    over_bound, push_node,
 };
 use crate::planner::limits::StopReason;
-use crate::planner::state::{State, Step};
+use crate::planner::state::Step;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -85,7 +85,7 @@ pub(super) fn run(
                 continue;
             }
             if dynamics.is_goal(&state, query.goal) {
-                let goal_id = push_child(&mut nodes, state, id, step, depth);
+                let goal_id = push_node(&mut nodes, state, id, step, depth, None);
                 return (Some(extract(nodes, goal_id)), StopReason::Solved);
             }
             let Some((est, t)) = cx.score(&state, stats) else {
@@ -108,7 +108,7 @@ pub(super) fn run(
                 Op::Start(a) => helpful.binary_search(&a).is_ok(),
                 Op::Advance => needs_end || helpful.is_empty(),
             };
-            let child_id = push_child(&mut nodes, state, id, step, depth);
+            let child_id = push_node(&mut nodes, state, id, step, depth, None);
             if is_pref {
                 preferred.push(Reverse((prio, child_id)));
             }
@@ -117,18 +117,4 @@ pub(super) fn run(
             helpful_of.push((est.helpful, est.needs_pending_end));
         }
     }
-}
-
-/// Stores a generated successor of node `parent` (eager nodes carry no
-/// landmark acceptance) and returns its id.
-fn push_child(nodes: &mut Vec<Node>, state: State, parent: u32, step: Step, depth: u32) -> u32 {
-    let id = nodes.len() as u32;
-    nodes.push(Node {
-        state,
-        parent,
-        step,
-        depth,
-        accepted: None,
-    });
-    id
 }

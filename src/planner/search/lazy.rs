@@ -5,7 +5,7 @@
 use super::open::{LazyOpen, Novelty, Order, STALL_EXPANSIONS};
 use super::{
     Context, Found, Node, Op, Root, SearchStats, estimated_node_bytes, extract, key_of, limit_hit,
-    over_bound,
+    over_bound, push_node,
 };
 use crate::ground::ActionId;
 use crate::planner::landmarks::{CountEstimate, LandmarkCount};
@@ -116,13 +116,7 @@ pub(super) fn run(
         stats.expanded += 1;
         let id = nodes.len() as u32;
         if dynamics.is_goal(&state, query.goal) {
-            nodes.push(Node {
-                state,
-                parent,
-                step,
-                depth,
-                accepted: None,
-            });
+            push_node(&mut nodes, state, parent, step, depth, None);
             return (Some(extract(nodes, id)), StopReason::Solved);
         }
         let Some((est, t)) = cx.score(&state, stats) else {
@@ -168,13 +162,7 @@ pub(super) fn run(
             needs_end: est.needs_pending_end,
         };
         push_successors(dynamics, &order, &expanded, &mut open, stats);
-        nodes.push(Node {
-            state,
-            parent,
-            step,
-            depth,
-            accepted,
-        });
+        push_node(&mut nodes, state, parent, step, depth, accepted);
     }
 }
 
