@@ -34,7 +34,7 @@ mod stratify;
 
 pub use dump::{Dump, rule_text};
 use dump::{lit_text, pat_text};
-use errors::{rule_error, unsafe_literal};
+use errors::{arithmetic_in_atom, rule_error, unsafe_literal};
 use stratify::stratify;
 
 /// Most positions one index key covers; further bound positions are
@@ -347,14 +347,11 @@ fn compile_rule(
                     .with_note(format!("in rule `{}`", rule.name)));
             }
             Some(_) if head.has_arith() => {
-                return Err(rule_error(
-                    super::codes::ARITHMETIC_IN_ATOM,
+                return Err(arithmetic_in_atom(
+                    store,
                     rule,
-                    format!(
-                        "arithmetic inside the head `{}` of rule `{}`",
-                        pat_text(store, rule, head),
-                        rule.name
-                    ),
+                    head,
+                    "head",
                     "bind the value in the body first: `N = M + 1 => p(N)`",
                 ));
             }
@@ -570,14 +567,11 @@ fn order(
             )
         })?;
         if p.has_arith() {
-            return Err(rule_error(
-                super::codes::ARITHMETIC_IN_ATOM,
+            return Err(arithmetic_in_atom(
+                store,
                 rule,
-                format!(
-                    "arithmetic inside the atom `{}` of rule `{}`",
-                    pat_text(store, rule, p),
-                    rule.name
-                ),
+                p,
+                "atom",
                 "bind the value first: `N = M + 1, p(N)`",
             ));
         }

@@ -2,9 +2,9 @@
 //! fault under its own code, and an unsafe variable as
 //! [`crate::logic::safety`] words it.
 
-use super::{lit_text, lit_vars, var_name};
+use super::{lit_text, lit_vars, pat_text, var_name};
 use crate::diag::Diagnostic;
-use crate::logic::program::{BodyLit, Rule};
+use crate::logic::program::{BodyLit, Pat, Rule};
 use crate::logic::safety::{self, ConditionKind};
 use crate::logic::term::TermStore;
 use rustc_hash::FxHashSet;
@@ -21,6 +21,27 @@ pub(super) fn rule_error(
         Some(span) => d.with_primary(span, "in this rule"),
         None => d,
     }
+}
+
+/// `E0405`: arithmetic written inside an atom of `rule` (`place` says
+/// which: its head or a body atom), which the engine cannot match.
+pub(super) fn arithmetic_in_atom(
+    store: &TermStore,
+    rule: &Rule,
+    atom: &Pat,
+    place: &str,
+    help: &str,
+) -> Diagnostic {
+    rule_error(
+        crate::logic::codes::ARITHMETIC_IN_ATOM,
+        rule,
+        format!(
+            "arithmetic inside the {place} `{}` of rule `{}`",
+            pat_text(store, rule, atom),
+            rule.name
+        ),
+        help,
+    )
 }
 
 /// `E0202`: the body literal `j` of `rule` uses a variable nothing bound
