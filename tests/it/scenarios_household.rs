@@ -3,16 +3,9 @@
 //! and its transcript must match the stored `.expected`, as `cindy test`
 //! checks.
 
-use crate::common::cases::{Cases, files};
-use crate::common::scenario::{assert_expected, play_checked};
-
 #[test]
 fn every_scenario_meets_its_expectations_and_its_transcript() {
-    let mut cases = Cases::new();
-    cases.each(&files("domains/household/scenarios", "scenario"), |path| {
-        assert_expected(path, &play_checked(path))
-    });
-    cases.finish(10);
+    crate::common::play_every_scenario("domains/household/scenarios", 10);
 }
 
 #[test]

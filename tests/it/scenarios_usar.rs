@@ -5,8 +5,7 @@
 //! and the tests below assert what the paper says of each run, the final
 //! world state (who has what) included.
 
-use crate::common::cases::{Cases, files};
-use crate::common::scenario::{assert_expected, play_checked, play_with, prepare, scenario_path};
+use crate::common::scenario::{play_checked, play_with, prepare, scenario_path};
 use cindy::agent::{self, RunConfig, Transcript};
 use cindy::cli::DiskLoader;
 use cindy::source::Sources;
@@ -36,11 +35,7 @@ fn said_in_order(t: &Transcript, needles: &[&str]) -> bool {
 
 #[test]
 fn every_scenario_meets_its_expectations_and_its_transcript() {
-    let mut cases = Cases::new();
-    cases.each(&files("domains/usar/scenarios", "scenario"), |path| {
-        assert_expected(path, &play_checked(path))
-    });
-    cases.finish(20);
+    crate::common::play_every_scenario("domains/usar/scenarios", 20);
 }
 
 /// A KB whose `hint_failed` policy is `widen`: when the hinted room holds

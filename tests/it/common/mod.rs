@@ -11,6 +11,17 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// Plays every scenario of the folder `dir` (relative to the project) as its
+/// own case: its `expect` lines must hold and its transcript must match its
+/// `.expected`, as `cindy test` checks; at least `at_least` must run.
+pub fn play_every_scenario(dir: &str, at_least: usize) {
+    let mut cases = cases::Cases::new();
+    cases.each(&cases::files(dir, "scenario"), |path| {
+        scenario::assert_expected(path, &scenario::play_checked(path))
+    });
+    cases.finish(at_least);
+}
+
 /// Runs the `cindy` binary from the crate root with colour off and returns
 /// `(exit code, stdout, stderr)`; a signal death reads as exit code -1.
 pub fn cindy(args: &[&str]) -> (i32, String, String) {
