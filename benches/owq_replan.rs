@@ -74,6 +74,7 @@ fn problem(rooms: usize) -> OpenProblem {
             over: Vec::new(),
             sense: ("mk".into(), "medkit".into()),
             closure: Template::parse("lookedfor", &["?mk", &room]),
+            within: Vec::new(),
             facts: vec![Template::parse("hascolor", &["?mk", "white"])],
             goals: vec![GoalTemplate {
                 template: Template::parse("found", &["?mk", &room]),

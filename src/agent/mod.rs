@@ -39,7 +39,7 @@ pub use transcript::{BeliefSign, Entry, EntryKind, Outcome, Transcript};
 use crate::dialogue::beliefs::EngineBeliefs;
 use crate::dialogue::{Dialogue, DialogueKb};
 use crate::executive::{ExecConfig, GoalRecord};
-use crate::goals::{GoalManager, GoalMappings};
+use crate::goals::{Abilities, GoalManager, GoalMappings};
 use crate::nl::discourse::PlaceMap;
 use crate::owq::{Domain, Grounder, OpenProblem, problem_from_map};
 use crate::source::{Sources, Span};
@@ -155,7 +155,7 @@ impl<'k, W: World> Session<'k, W> {
         dialogue.defer_commitments = true;
         Session {
             dialogue,
-            goals: GoalManager::new(mind.mappings),
+            goals: GoalManager::new(mind.mappings).with_abilities(Abilities::of(&mind.domain)),
             problem,
             grounder: Grounder::new(mind.domain),
             world,

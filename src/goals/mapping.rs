@@ -50,7 +50,9 @@
 //!   `if(Condition)`, `refuse(Why)`, `as(OtherForm)`, `achieve(Atom)`,
 //!   `provided(Atom)`, `meanwhile(Atom)`, `ask(Question)`,
 //!   `exists(V, T)` / `forall(V, T)`, `describe(T, Question)`,
-//!   `hint(R, Belief)`, `search(Closure, R, Type)`, `place(P)` (the form's
+//!   `hint(R, Belief)`, `search(Closure, R, Type)`, `within(Atom)` (a
+//!   hint's place `R` that is not the search's: the search covers the
+//!   places the known fact `Atom` relates to it), `place(P)` (the form's
 //!   `P` names a place: resolved in the robot's map first; a place it
 //!   does not know is refused as `unknown_place(P)`).
 //!
@@ -138,6 +140,11 @@ pub struct Mapping {
     pub hint: Option<(String, Term)>,
     /// `search(…)`.
     pub search: Option<Search>,
+    /// `within(Atom)`: when the hint's place is not the search's (a room
+    /// hinted, containers searched), the search covers only the places
+    /// for which these known facts hold of the hinted place
+    /// (`within(at(C, R))`).
+    pub within: Vec<Term>,
     /// `place(P)`: variables of the form that name places, resolved in the
     /// robot's map before the conditions are checked ("the kitchen" →
     /// `kitchen`).
@@ -513,7 +520,7 @@ fn report_when(t: &Term) -> Result<ReportWhen, Diagnostic> {
     }
 }
 
-const CLAUSES: &str = "clauses are if/1, refuse/1, as/1, place/1, achieve/1, provided/1, meanwhile/1, ask/1, exists/2, forall/2, describe/2, hint/2 and search/3";
+const CLAUSES: &str = "clauses are if/1, refuse/1, as/1, place/1, achieve/1, provided/1, meanwhile/1, ask/1, exists/2, forall/2, describe/2, hint/2, within/1 and search/3";
 
 fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnostic> {
     if parts(form).is_none() {
@@ -539,6 +546,7 @@ fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnos
         describe: None,
         hint: None,
         search: None,
+        within: Vec::new(),
         places: Vec::new(),
         span: entry.span,
     };
@@ -572,6 +580,7 @@ fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnos
             }
             ("describe", [t, q]) => m.describe = Some((t.clone(), q.clone())),
             ("hint", [r, b]) => m.hint = Some((var(r)?, b.clone())),
+            ("within", [x]) if parts(x).is_some() => m.within.push(x.clone()),
             ("place", [p]) => m.places.push(var(p)?),
             ("search", [closure, r, over]) => {
                 m.search = Some(Search {
@@ -594,6 +603,17 @@ fn mapping(entry: &Term, form: &Term, clauses: &Term) -> Result<Mapping, Diagnos
             entry,
             "a mapping needs `achieve(Atom)` (what the planner is to make true) or `as(Form)`",
             CLAUSES,
+        ));
+    }
+    let apart = match (&m.hint, &m.search) {
+        (Some((h, _)), Some(s)) => *h != s.place,
+        _ => false,
+    };
+    if apart && m.within.is_empty() {
+        return Err(bad(
+            entry,
+            "a hint whose place is not the search's needs `within(Atom)` to relate them",
+            "write `within(at(C, R))`: the search covers the places C the hinted place R holds",
         ));
     }
     if m.open.is_some() && m.search.is_none() {
@@ -666,6 +686,7 @@ impl GoalMappings {
             for t in [&m.achieve, &m.provided, &m.meanwhile]
                 .into_iter()
                 .flatten()
+                .chain(&m.within)
             {
                 atom(t, &mut v);
             }

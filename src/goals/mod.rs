@@ -27,6 +27,7 @@
 //! accepted it. It sees the world only as the robot knows it: the
 //! [`KnownMap`] and the planning problem.
 
+mod ability;
 mod key;
 pub mod mapping;
 pub mod places;
@@ -35,6 +36,7 @@ mod report;
 mod setback;
 mod terms;
 
+pub use ability::Abilities;
 pub use key::BeliefKey;
 pub use mapping::GoalMappings;
 pub use places::{PlaceView, Placed};
@@ -101,9 +103,10 @@ impl fmt::Display for Submission {
                     .iter()
                     .map(|g| format!("{} [{}]", g.template, g.reward.unwrap_or(0.0)))
                     .collect();
+                let within: String = o.within.iter().map(|w| format!(" within {w}")).collect();
                 write!(
                     f,
-                    "owqg {q} ({}) sense ?{} - {} closure {} facts ({}) goals ({})",
+                    "owqg {q} ({}){within} sense ?{} - {} closure {} facts ({}) goals ({})",
                     over.join(" "),
                     o.sense.0,
                     o.sense.1,
@@ -224,6 +227,9 @@ pub struct GoalManager {
     hinted: BTreeMap<BeliefKey, Sem>,
     /// Goals whose hint proved wrong: searched for everywhere.
     unhinted: BTreeSet<BeliefKey>,
+    /// What the domain's actions can sense and carry; without it every
+    /// type is taken to be one they can.
+    abilities: Option<Abilities>,
 }
 
 enum Blocked {
@@ -248,6 +254,13 @@ impl GoalManager {
             mappings,
             ..GoalManager::default()
         }
+    }
+
+    /// The same manager, refusing goals over types the domain's actions
+    /// cannot sense or carry (`abilities`).
+    pub fn with_abilities(mut self, abilities: Abilities) -> GoalManager {
+        self.abilities = Some(abilities);
+        self
     }
 
     /// The belief goals it knows and where they stand.
@@ -582,15 +595,27 @@ impl GoalManager {
         let Some(thing) = sensed.as_sym().map(str::to_string) else {
             return Err(Blocked::Refused(Sem::app("unknown_kind", vec![sensed])));
         };
-        if !ctx.problem.types.contains_key(&thing) {
-            // A type the domain lacks: a runtime subtype of the supertype
-            // the mappings declare, or, without one, said in words.
-            let Some(parent) = &self.mappings.new_types else {
+        let known = ctx.problem.types.contains_key(&thing);
+        // A type the domain lacks becomes a runtime subtype of the
+        // supertype the mappings declare, or, without one, is refused.
+        let kind = match (&self.mappings.new_types, known) {
+            (_, true) => thing.as_str(),
+            (Some(parent), false) => parent.as_str(),
+            (None, false) => {
                 return Err(Blocked::Refused(Sem::app("cannot_sense", vec![sensed])));
-            };
+            }
+        };
+        if let Some(why) = self
+            .abilities
+            .as_ref()
+            .and_then(|a| a.refusal(m, &open.var, kind, &sensed, ctx.problem))
+        {
+            return Err(Blocked::Refused(why));
+        }
+        if !known {
             notes.push(Decision::Declare {
                 name: thing.clone(),
-                parent: parent.clone(),
+                parent: kind.to_string(),
             });
         }
         let sense_var = open.var.to_lowercase();
@@ -601,27 +626,57 @@ impl GoalManager {
             .as_ref()
             .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
         let mut bindings = b.clone();
-        let (over, referent) =
+        let over_type = match &search.over.kind {
+            TermKind::Symbol(t) => t.clone(),
+            _ => return Err(Blocked::Refused(Sem::sym("no_search"))),
+        };
+        let place_var = search.place.to_lowercase();
+        // A hint whose place is not the search's (a room hinted, its
+        // containers searched): the search covers the places `within`
+        // relates to the hinted one.
+        let apart = m
+            .hint
+            .as_ref()
+            .map(|(h, _)| h.clone())
+            .filter(|h| *h != search.place && !m.within.is_empty());
+        let (over, referent, narrowed) =
             match self.search_place(key, m, b, &thing, applied.reward, ctx, notes) {
-                SearchPlace::At(room) => {
-                    bindings.insert(search.place.clone(), Sem::sym(&room));
-                    (Vec::new(), None)
-                }
+                SearchPlace::At(room) => match &apart {
+                    Some(h) => {
+                        bindings.insert(h.clone(), Sem::sym(&room));
+                        vars.insert(search.place.clone(), place_var.clone());
+                        (vec![(place_var, over_type)], None, true)
+                    }
+                    None => {
+                        bindings.insert(search.place.clone(), Sem::sym(&room));
+                        (Vec::new(), None, false)
+                    }
+                },
                 SearchPlace::Everywhere => {
-                    let over_type = match &search.over.kind {
-                        TermKind::Symbol(t) => t.clone(),
-                        _ => return Err(Blocked::Refused(Sem::sym("no_search"))),
-                    };
-                    let place_var = search.place.to_lowercase();
                     vars.insert(search.place.clone(), place_var.clone());
-                    (vec![(place_var, over_type)], None)
+                    (vec![(place_var, over_type)], None, false)
                 }
                 SearchPlace::Referent { find, type_name } => {
-                    let place_var = search.place.to_lowercase();
                     vars.insert(search.place.clone(), place_var.clone());
-                    (vec![(place_var, type_name)], Some(find))
+                    match &apart {
+                        Some(h) => {
+                            vars.insert(h.clone(), h.to_lowercase());
+                            let over = vec![(place_var, over_type), (h.to_lowercase(), type_name)];
+                            (over, Some(find), true)
+                        }
+                        None => (vec![(place_var, type_name)], Some(find), false),
+                    }
                 }
             };
+        let within = if narrowed {
+            m.within
+                .iter()
+                .map(|w| template(w, &bindings, &vars, ctx.robot))
+                .collect::<Option<Vec<_>>>()
+                .ok_or(Blocked::Refused(Sem::sym("no_search")))?
+        } else {
+            Vec::new()
+        };
         let closure = template(&search.closure, &bindings, &vars, ctx.robot)
             .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
         let located = m
@@ -646,6 +701,7 @@ impl GoalManager {
             over,
             sense: (sense_var, thing),
             closure,
+            within,
             facts,
             goals: vec![goal],
         };

@@ -280,6 +280,7 @@ impl GoalManager {
             over: Vec::new(),
             sense: (var, type_name.clone()),
             closure,
+            within: Vec::new(),
             facts: Vec::new(),
             goals: vec![GoalTemplate {
                 template: goal,

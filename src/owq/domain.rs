@@ -103,6 +103,40 @@ impl Domain {
             .collect()
     }
 
+    /// For each predicate some action makes true, the types each argument
+    /// position accepts there: the union, over the actions that add it, of
+    /// the types of the parameter written at that position (a constant
+    /// there adds nothing; an untyped parameter accepts `object`). Whether
+    /// any action can make `(lookedfor X …)` or `(has … X)` true of an
+    /// object of some type is read from it, with the type hierarchy.
+    pub fn added_argument_types(&self) -> BTreeMap<String, Vec<BTreeSet<String>>> {
+        let t = &self.task;
+        let mut out: BTreeMap<String, Vec<BTreeSet<String>>> = BTreeMap::new();
+        for a in &t.actions {
+            for e in effects_of(a) {
+                let m::EffectKind::Add(atom) = &e.kind else {
+                    continue;
+                };
+                let name = &t.predicate(atom.predicate).name;
+                let slots = out.entry(name.clone()).or_default();
+                slots.resize(slots.len().max(atom.args.len()), BTreeSet::new());
+                for (k, arg) in atom.args.iter().enumerate() {
+                    let m::Term::Var(v) = arg else {
+                        continue;
+                    };
+                    let types = &a.vars[v.index()].types;
+                    if types.is_empty() {
+                        slots[k].insert("object".to_string());
+                    }
+                    for ty in types {
+                        slots[k].insert(t.type_def(*ty).name.clone());
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// How long `command` takes with the function values `values`: its
     /// action's `(= ?duration …)` evaluated (numbers, function values and
     /// arithmetic); `None` when the action is unknown, has no fixed

@@ -23,9 +23,11 @@ pub struct OwqgProgress {
 
 impl OpenProblem {
     /// Adds an OWQG (instances over the objects known now) and returns its
-    /// identity.
+    /// identity; its instances at places the robot has already sensed are
+    /// closed at once from what it knows ([`super::sensed`]).
     pub fn submit_owqg(&mut self, owqg: Owqg) -> OwqgId {
         self.add_owqg(owqg);
+        super::sensed::close_sensed(self, &mut super::SenseReport::default());
         OwqgId(self.owqgs.len() - 1)
     }
 
@@ -162,6 +164,7 @@ mod tests {
             over: vec![("r".into(), "room".into())],
             sense: ("b".into(), "box".into()),
             closure: Template::parse("searched", &["?b", "?r"]),
+            within: Vec::new(),
             facts: Vec::new(),
             goals: vec![GoalTemplate {
                 template: Template::parse("seen", &["?b", "?r"]),

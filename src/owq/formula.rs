@@ -401,6 +401,7 @@ mod tests {
             over: Vec::new(),
             sense: ("m".into(), "room".into()),
             closure: Template::parse("searched", &["?m"]),
+            within: Vec::new(),
             facts: Vec::new(),
             goals: Vec::new(),
         });

@@ -405,6 +405,7 @@ fn owqg(task: &m::Task, o: &m::OpenGoal) -> Result<Owqg, Diagnostic> {
             task.types[o.sense_type.index()].name.clone(),
         ),
         closure: n.atom(&o.closure),
+        within: Vec::new(),
         facts: o.facts.iter().map(|a| n.atom(a)).collect(),
         goals,
     })

@@ -31,6 +31,7 @@ pub mod lower;
 pub mod problem;
 mod rescue;
 pub mod sense;
+pub mod sensed;
 
 pub use cut::{Cut, cut_after_sensing};
 pub use domain::Domain;

@@ -179,6 +179,10 @@ pub struct Owqg {
     pub sense: (String, String),
     /// The closure condition (`(lookedfor ?mk ?r)`).
     pub closure: Template,
+    /// Known facts a binding of the quantified variables must make true to
+    /// be an instance (`(at ?c kitchen)`: only the containers in the
+    /// kitchen a hint named); empty for every binding.
+    pub within: Vec<Template>,
     /// What holds of a sensed object (`(hascolor ?mk white)`): the visual
     /// descriptor a real object must match.
     pub facts: Vec<Template>,
@@ -263,6 +267,9 @@ pub struct OpenProblem {
     /// Facts that change at known future times, in time order; each is
     /// applied when the clock passes it ([`OpenProblem::advance_to`]).
     pub timed: Vec<TimedFact>,
+    /// Every closure the robot has made true (the places it has sensed),
+    /// so no OWQG senses there again ([`super::sensed`]).
+    pub sensed: BTreeSet<super::sensed::Sensed>,
     next_goal: u32,
     next_instance: u32,
     runtime_counter: BTreeMap<String, u32>,
@@ -514,6 +521,12 @@ impl OpenProblem {
         if let Some(name) = with {
             bindings.retain(|b| b.values().any(|v| v == name));
         }
+        let within = &self.owqgs[k.0].within;
+        bindings.retain(|b| {
+            within
+                .iter()
+                .all(|t| t.instantiate(b).is_some_and(|a| self.facts.contains(&a)))
+        });
         let mut created = Vec::new();
         for binding in bindings {
             let exists = self

@@ -9,7 +9,10 @@
 //! instantiated from the OWQG's templates. An existential OWQG that finds
 //! its object drops its other open instances.
 
-use super::problem::{Binding, GoalId, InstanceId, InstanceState, OpenProblem, Origin, Quantifier};
+use super::problem::{
+    Binding, GoalId, Instance, InstanceId, InstanceState, OpenProblem, Origin, Owqg, Quantifier,
+};
+use super::sensed::{Sensed, close_sensed};
 use crate::world::{Atom, Observation};
 use std::collections::BTreeSet;
 use std::fmt;
@@ -154,42 +157,58 @@ pub fn close_instances(
             .filter(|c| matches_owqg(problem, &owqg, &instance.binding, c, &places, seen))
             .cloned()
             .collect();
-        problem.retire_runtime(id);
-        for real in &found {
-            let mut b = instance.binding.clone();
-            b.insert(owqg.sense.0.clone(), real.clone());
-            let before: BTreeSet<GoalId> = problem.goals.keys().copied().collect();
-            problem.add_template_goals(&owqg, &b, id);
-            report.new_goals.extend(
-                problem
-                    .goals
-                    .keys()
-                    .filter(|g| !before.contains(g))
-                    .copied(),
-            );
-        }
-        if let Some(i) = problem.instances.get_mut(&id) {
-            i.state = InstanceState::Closed {
-                found: found.clone(),
-            };
-        }
-        report
-            .closed
-            .push((id, instance.runtime.clone(), found.clone()));
-        if owqg.quantifier == Quantifier::Exists && !found.is_empty() {
-            let others: Vec<(InstanceId, String)> = problem
-                .instances
-                .iter()
-                .filter(|(j, i)| {
-                    **j != id && i.owqg == instance.owqg && i.state == InstanceState::Open
-                })
-                .map(|(j, i)| (*j, i.runtime.clone()))
-                .collect();
-            let reason = format!("{} was found for {}", found.join(" "), instance.runtime);
-            for (j, runtime) in others {
-                problem.drop_instance(j, &reason);
-                report.dropped.push((j, runtime));
-            }
+        problem
+            .sensed
+            .insert(Sensed::of(&closure, &instance.runtime));
+        settle(problem, id, &instance, &owqg, found, report);
+    }
+    close_sensed(problem, report);
+}
+
+/// Closes instance `id` with the real objects `found` for it: its runtime
+/// object retires, each found object gets the OWQG's goals, and an
+/// existential OWQG that found one drops its other open instances.
+pub(super) fn settle(
+    problem: &mut OpenProblem,
+    id: InstanceId,
+    instance: &Instance,
+    owqg: &Owqg,
+    found: Vec<String>,
+    report: &mut SenseReport,
+) {
+    problem.retire_runtime(id);
+    for real in &found {
+        let mut b = instance.binding.clone();
+        b.insert(owqg.sense.0.clone(), real.clone());
+        let before: BTreeSet<GoalId> = problem.goals.keys().copied().collect();
+        problem.add_template_goals(owqg, &b, id);
+        report.new_goals.extend(
+            problem
+                .goals
+                .keys()
+                .filter(|g| !before.contains(g))
+                .copied(),
+        );
+    }
+    if let Some(i) = problem.instances.get_mut(&id) {
+        i.state = InstanceState::Closed {
+            found: found.clone(),
+        };
+    }
+    report
+        .closed
+        .push((id, instance.runtime.clone(), found.clone()));
+    if owqg.quantifier == Quantifier::Exists && !found.is_empty() {
+        let others: Vec<(InstanceId, String)> = problem
+            .instances
+            .iter()
+            .filter(|(j, i)| **j != id && i.owqg == instance.owqg && i.state == InstanceState::Open)
+            .map(|(j, i)| (*j, i.runtime.clone()))
+            .collect();
+        let reason = format!("{} was found for {}", found.join(" "), instance.runtime);
+        for (j, runtime) in others {
+            problem.drop_instance(j, &reason);
+            report.dropped.push((j, runtime));
         }
     }
 }
@@ -197,9 +216,9 @@ pub fn close_instances(
 /// Whether `candidate` is a real object that the OWQG instance sought: of
 /// the sensed type, every descriptor fact true of it, and seen together
 /// with each of the closure's other objects.
-fn matches_owqg(
+pub(super) fn matches_owqg(
     problem: &OpenProblem,
-    owqg: &super::problem::Owqg,
+    owqg: &Owqg,
     binding: &Binding,
     candidate: &str,
     places: &[String],

@@ -24,6 +24,7 @@ fn s1() -> OpenProblem {
         over: Vec::new(),
         sense: ("mk".into(), "medkit".into()),
         closure: Template::parse("lookedfor", &["?mk", "room1"]),
+        within: Vec::new(),
         facts: vec![Template::parse("hascolor", &["?mk", "white"])],
         goals: vec![GoalTemplate {
             template: Template::parse("has", &["cmdrZ", "?mk"]),

@@ -30,6 +30,7 @@ mod lsp_protocol;
 mod nl_lexicon;
 mod nl_properties;
 mod nl_support;
+mod owq_abilities;
 mod owq_goals;
 mod owq_plan_cli;
 mod owq_scenarios;

@@ -31,6 +31,7 @@ fn owqg(q: Quantifier) -> Owqg {
         over: vec![("r".into(), "room".into())],
         sense: ("mk".into(), "medkit".into()),
         closure: Template::parse("lookedfor", &["?mk", "?r"]),
+        within: Vec::new(),
         facts: vec![Template::parse("hascolor", &["?mk", "white"])],
         goals: vec![GoalTemplate {
             template: Template::parse("found", &["?mk", "?r"]),

@@ -26,6 +26,7 @@ fn hall(rooms: &[&str]) -> OpenProblem {
             over: Vec::new(),
             sense: ("mk".into(), "medkit".into()),
             closure: Template::parse("lookedfor", &["?mk", r]),
+            within: Vec::new(),
             facts: Vec::new(),
             goals: vec![GoalTemplate {
                 template: Template::parse("found", &["?mk", r]),

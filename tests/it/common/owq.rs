@@ -36,6 +36,7 @@ pub fn medkit_owqg(
             .collect(),
         sense: ("mk".into(), "medkit".into()),
         closure: Template::parse("lookedfor", &["?mk", closure_room]),
+        within: Vec::new(),
         facts: vec![
             Template::parse("hascolor", &["?mk", "white"]),
             Template::parse("hassymbol", &["?mk", "redcross"]),
