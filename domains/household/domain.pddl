@@ -9,6 +9,12 @@
 ; ((inside ?t ?c)); its closure is (searched ?t ?c). The simulator decides
 ; from the building's hidden truth what the robot really finds.
 ;
+; walkalong is the sensing action for the room at a hallway's end, when the
+; robot does not know which room that is: walking the hallway to its end
+; closes the world for one endroom and one hallway ((walked ?e ?h)) and,
+; optimistically, finds a room there ((endof ?e ?h)); the map's topology
+; says which room ends the hallway.
+;
 ; (hascolor ?t ?c) is no action's: the goal mappings' descriptions of what is
 ; sought ("a white cup") and the map's `color` attributes use it.
 ;
@@ -38,7 +44,9 @@
     (ontop ?t - item ?s - surface)
     (searched ?t - item ?c - container)
     (wiped ?s - surface)
-    (hascolor ?t - item ?c - color))
+    (hascolor ?t - item ?c - color)
+    (endof ?e - room ?h - hallway)
+    (walked ?e - endroom ?h - hallway))
 
   (:functions
     (distance ?a - location ?b - location) - number)
@@ -50,6 +58,14 @@
                     (over all (connected ?from ?to)))
     :effect (and (at start (not (at ?r ?from)))
                  (at end (at ?r ?to))))
+
+  (:durative-action walkalong
+    :parameters (?r - robot ?e - endroom ?h - hallway)
+    :duration (= ?duration 3)
+    :condition (and (at start (not (walked ?e ?h)))
+                    (over all (at ?r ?h)))
+    :effect (and (at end (walked ?e ?h))
+                 (at end (endof ?e ?h))))
 
   (:durative-action open
     :parameters (?r - robot ?c - container ?l - location)
