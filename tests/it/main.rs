@@ -34,6 +34,7 @@ mod owq_abilities;
 mod owq_goals;
 mod owq_plan_cli;
 mod owq_scenarios;
+mod owq_sensed;
 mod owq_updates;
 mod owq_variant;
 mod owq_warm;
