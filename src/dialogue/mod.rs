@@ -75,6 +75,9 @@ pub struct DialogueState {
     pub pending: Vec<Sem>,
     /// Every question ever asked (so none is asked twice).
     pub asked: Vec<Sem>,
+    /// Whom each pending question was asked of: only they can answer it
+    /// (a visitor's "Yes." does not confirm an offer made to a resident).
+    pub asked_of: Vec<(Sem, Sem)>,
     /// Who spoke last, and to whom.
     pub last: Option<Participants>,
     /// Titles of people met (`cmdrZ` → `commander`), from the guesses.
@@ -89,11 +92,46 @@ pub struct DialogueState {
 }
 
 impl DialogueState {
-    /// The facts pragmatic contexts can test.
-    fn facts(&self) -> Vec<Sem> {
-        let mut facts: Vec<Sem> = self
-            .pending
+    /// The pending questions `speaker` was asked (one asked before the
+    /// robot knew who would answer is anyone's).
+    pub fn pending_for(&self, speaker: &Sem) -> Vec<&Sem> {
+        self.pending
             .iter()
+            .filter(|q| {
+                self.asked_of
+                    .iter()
+                    .find(|(asked, _)| asked == *q)
+                    .is_none_or(|(_, whom)| whom == speaker)
+            })
+            .collect()
+    }
+
+    /// Who was asked `question`, when it is pending for someone else.
+    fn asked_someone_else(&self, speaker: &Sem) -> Option<&Sem> {
+        self.pending.iter().find_map(|q| {
+            self.asked_of
+                .iter()
+                .find(|(asked, whom)| asked == q && whom != speaker)
+                .map(|(_, whom)| whom)
+        })
+    }
+
+    /// Remembers a question as asked of `whom` and waiting for an answer.
+    fn ask(&mut self, question: &Sem, whom: Option<&Sem>) {
+        self.asked.push(question.clone());
+        self.pending.push(question.clone());
+        self.asked_of.retain(|(q, _)| q != question);
+        if let Some(whom) = whom {
+            self.asked_of.push((question.clone(), whom.clone()));
+        }
+    }
+
+    /// The facts pragmatic contexts can test when `speaker` speaks: the
+    /// questions pending for them.
+    fn facts(&self, speaker: &Sem) -> Vec<Sem> {
+        let mut facts: Vec<Sem> = self
+            .pending_for(speaker)
+            .into_iter()
             .map(|q| Sem::app("pending", vec![q.clone()]))
             .collect();
         if let Some(p) = &self.last {
@@ -148,10 +186,17 @@ pub struct ReplyParts {
     pub ack: Option<String>,
     /// Conclusions announced.
     pub says: Vec<String>,
-    /// Questions asked (new, or the open one asked again).
+    /// Questions this turn raised.
     pub questions: Vec<String>,
+    /// The question still open, asked again after an answer to the
+    /// human's own question, so the human knows what the robot waits for.
+    pub reasked: Vec<String>,
     /// "Okay.", when nothing more specific is said.
     pub generic: Option<String>,
+    /// The KB's generic acknowledgement (`ack(understood, …)`), whether or
+    /// not it is said: a line says it once, however many of its sentences
+    /// begin with it ("Okay. I will get one for him. I will not get …").
+    pub okay: Option<String>,
     /// Sentences not understood.
     pub failures: Vec<String>,
     /// Words it did not know in sentences it otherwise understood, said
@@ -161,7 +206,7 @@ pub struct ReplyParts {
 
 impl ReplyParts {
     /// The reply line with `more` said after the conclusions; the generic
-    /// acknowledgement only when nothing else is said.
+    /// acknowledgement only when nothing else answers the turn.
     pub fn line_with(&self, more: &[String]) -> Option<String> {
         let mut line: Vec<String> = self.ack.iter().cloned().collect();
         line.extend(self.says.iter().cloned());
@@ -170,10 +215,47 @@ impl ReplyParts {
         if line.is_empty() && self.failures.is_empty() {
             line.extend(self.generic.iter().cloned());
         }
+        line.extend(self.reasked.iter().cloned());
         line.extend(self.failures.iter().cloned());
         line.extend(self.unknown_words.iter().cloned());
+        let line = match &self.okay {
+            Some(okay) => once_okay(line, okay),
+            None => line,
+        };
         (!line.is_empty()).then(|| line.join(" "))
     }
+}
+
+/// The sentences of a line with the acknowledgement word (`okay`, "Okay.")
+/// said at most once: a later sentence that begins with it ("Okay. I will
+/// not …", "Okay, should I …") loses it, and one that is only that is left
+/// out.
+fn once_okay(line: Vec<String>, okay: &str) -> Vec<String> {
+    let stem = okay.trim_end_matches(|c: char| c.is_ascii_punctuation());
+    if stem.is_empty() {
+        return line;
+    }
+    let mut said = false;
+    let mut out = Vec::with_capacity(line.len());
+    for piece in line {
+        let rest = piece
+            .strip_prefix(stem)
+            .filter(|r| r.is_empty() || r.starts_with(['.', ',', '!']));
+        match rest {
+            Some(rest) if said => {
+                let rest = rest.trim_start_matches(['.', ',', '!']).trim_start();
+                if !rest.is_empty() {
+                    out.push(capitalise(rest));
+                }
+            }
+            Some(_) => {
+                said = true;
+                out.push(piece);
+            }
+            None => out.push(piece),
+        }
+    }
+    out
 }
 
 /// A dialogue with one robot over a belief store.
@@ -239,6 +321,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         let mut unknown_words = Vec::new();
         let mut questions = Vec::new();
         let mut generic = false;
+        let mut known = Vec::new();
         let mut reasked: Option<Sem> = None;
         for sentence in &heard.sentences {
             match sentence {
@@ -253,11 +336,23 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                         says.extend(self.answer(q));
                     }
                     let heard = report_pattern(&report);
-                    match self.render(TemplateKind::Ack, &heard) {
+                    // An acknowledgement only for what changed something:
+                    // a hint heard again is "I knew that already.".
+                    let ack = if report.changed {
+                        self.render(TemplateKind::Ack, &heard)
+                    } else {
+                        None
+                    };
+                    match ack {
                         Some(text) => acks.push((text, heard)),
                         None if !report.asked.is_empty() => {}
                         // "Okay." only for what really changed something.
                         None if report.changed => generic = true,
+                        // Something already known, said beside news, goes
+                        // without remark; alone, the turn is told so.
+                        None if report.ruled && self.unchanged_text(&report).is_none() => {
+                            known.push(self.gap(u, &report))
+                        }
                         None => failures.push(self.gap(u, &report)),
                     }
                     sentences.push(report);
@@ -276,15 +371,24 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 }
             }
         }
+        if !sentences.iter().any(|s: &SentenceReport| s.changed) {
+            failures.extend(known);
+        }
         let answered = self.answered;
         self.answered = false;
+        // Each question is asked once; the open one is asked again only
+        // after answering the human's own question ("Where are you?"), as
+        // a reminder of what the robot waits for.
+        let only_asked = !sentences.is_empty()
+            && sentences
+                .iter()
+                .all(|s: &SentenceReport| !s.asked.is_empty());
         if questions.is_empty()
             && !answered
+            && only_asked
             && failures.is_empty()
-            && let Some(q) = self.state.pending.first().cloned()
+            && let Some(q) = self.state.pending_for(speaker).first().cloned().cloned()
         {
-            // Nothing new to ask and the last question still open: ask it
-            // again, so the human knows what the robot waits for.
             reasked = Some(q);
         }
         let first_ack = acks.into_iter().next();
@@ -316,10 +420,11 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         if let Some(q) = &reasked
             && let Some(text) = self.render(TemplateKind::Ask, q)
         {
-            parts.questions.push(text);
+            parts.reasked.push(text);
         }
+        parts.okay = self.render(TemplateKind::Ack, &Sem::sym("understood"));
         if generic {
-            parts.generic = self.render(TemplateKind::Ack, &Sem::sym("understood"));
+            parts.generic = parts.okay.clone();
         }
         let replies: Vec<String> = parts.line_with(&[]).into_iter().collect();
         self.state.last = Some(Participants {
@@ -343,8 +448,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             return None;
         }
         let text = self.render(TemplateKind::Ask, question)?;
-        self.state.asked.push(question.clone());
-        self.state.pending.push(question.clone());
+        self.state.ask(question, self.current_speaker.as_ref());
         self.mention_args(question);
         Some(text)
     }
@@ -394,6 +498,13 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             .collect()
     }
 
+    /// What the KB says of this very utterance changing nothing ("Stop."
+    /// with nothing to stop), if anything.
+    fn unchanged_text(&self, report: &SentenceReport) -> Option<String> {
+        let unchanged = Sem::app("unchanged", vec![report_pattern(report)]);
+        self.render(TemplateKind::Fail, &unchanged)
+    }
+
     /// What to say for an understood sentence that changed nothing: no
     /// question to answer ("Yes." when nothing was asked), no rule for it
     /// (the words are known, what they ask of the robot is not), or
@@ -401,13 +512,17 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     fn gap(&self, u: &Utterance, report: &SentenceReport) -> String {
         // What the KB says of this very utterance changing nothing
         // ("Stop." with nothing to stop), before the general gaps.
-        let unchanged = Sem::app("unchanged", vec![report_pattern(report)]);
-        if let Some(text) = self.render(TemplateKind::Fail, &unchanged) {
+        if let Some(text) = self.unchanged_text(report) {
             return text;
         }
         let text = Sem::Str(u.text.clone());
         let term = if report.ruled {
             Sem::app("nothing_new", vec![text])
+        } else if u.kind == "ack"
+            && let Some(whom) = self.state.asked_someone_else(&u.speaker)
+            && self.state.pending_for(&u.speaker).is_empty()
+        {
+            Sem::app("asked_other", vec![whom.clone(), text])
         } else if u.kind == "ack" && self.state.pending.is_empty() {
             Sem::app("unasked", vec![u.semantics.clone(), text])
         } else {
@@ -512,6 +627,33 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             .collect()
     }
 
+    /// "She is in the kitchen." about Ann: the pronoun says Ann's gender
+    /// (by the KB's `pronouns` entries), believed from now on so the robot
+    /// speaks of her as the human did. Background, like a guess; a gender
+    /// already believed is kept.
+    fn genders_taught(&self, u: &Utterance) -> Vec<Update> {
+        u.resolutions
+            .iter()
+            .filter_map(|r| {
+                let Some(("pro", [Sem::Sym(word)])) = r.from.functor() else {
+                    return None;
+                };
+                let Sem::Sym(who) = &r.to else {
+                    return None;
+                };
+                if !self.state.people.contains(who) || self.state.genders.contains_key(who) {
+                    return None;
+                }
+                let gender = self.kb.generator.gender_of_pronoun(word)?;
+                Some(Update {
+                    rule: "pronoun".into(),
+                    assert: true,
+                    fact: Sem::app("gender", vec![r.to.clone(), Sem::sym(gender)]),
+                })
+            })
+            .collect()
+    }
+
     fn sentence(&mut self, u: &Utterance) -> SentenceReport {
         let u = u.clone();
         let mut updates = Vec::new();
@@ -532,6 +674,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             });
         }
         updates.extend(self.places_named(&u));
+        updates.extend(self.genders_taught(&u));
         let heard = Heard {
             kind: &u.kind,
             speaker: &u.speaker,
@@ -540,7 +683,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             modifiers: &u.modifiers,
         };
         let guesses = updates.len();
-        let state = self.state.facts();
+        let state = self.state.facts(&u.speaker);
         updates.extend(pragmatics::apply(
             &self.kb.rules,
             &heard,
@@ -615,8 +758,8 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                         && !questions.contains(&c.fact) =>
                 {
                     questions.push(c.fact.clone());
-                    self.state.asked.push(c.fact.clone());
-                    self.state.pending.push(c.fact.clone());
+                    let whom = self.current_speaker.clone();
+                    self.state.ask(&c.fact, whom.as_ref());
                 }
                 (ChangeKind::Added, Some(("itk", [who, _]))) if *who == self.me => {}
                 (ChangeKind::Removed, Some(("itk", _))) => {

@@ -233,6 +233,22 @@ impl Generator {
         Ok(())
     }
 
+    /// The gender whose pronouns include `word` ("she" → `female`), when
+    /// exactly one declared gender other than the default has it: a
+    /// pronoun used about a named person says their gender.
+    pub fn gender_of_pronoun(&self, word: &str) -> Option<&str> {
+        let mut found = self
+            .pronouns
+            .iter()
+            .filter(|(g, (subject, object))| {
+                g.as_str() != DEFAULT_GENDER
+                    && (subject.eq_ignore_ascii_case(word) || object.eq_ignore_ascii_case(word))
+            })
+            .map(|(g, _)| g.as_str());
+        let first = found.next()?;
+        found.next().is_none().then_some(first)
+    }
+
     /// Whether `question` is an intention to know the KB keeps unasked
     /// (`silent(…)`): one the robot settles by its own reasoning.
     pub fn is_silent(&self, question: &Sem) -> bool {
