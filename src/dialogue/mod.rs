@@ -641,7 +641,7 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
                 let Sem::Sym(who) = &r.to else {
                     return None;
                 };
-                if !self.state.people.contains(who) || self.state.genders.contains_key(who) {
+                if self.state.genders.contains_key(who) {
                     return None;
                 }
                 let gender = self.kb.generator.gender_of_pronoun(word)?;

@@ -444,6 +444,16 @@ impl Generator {
         {
             return if how == "subj" { subject } else { object };
         }
+        // A person without a title, not salient: by name ("for Ben").
+        let id = v.to_string();
+        if person.is_none() && how != "noun" && how != "text" {
+            if let Some(name) = ctx.names.get(&id) {
+                return name.clone();
+            }
+            if ctx.people.contains(&id) {
+                return capitalise_first(&id);
+            }
+        }
         match (how, person) {
             ("noun", _) => self.noun(v),
             ("name", Some((_, p))) => address(&p.noun, &v.to_string()),

@@ -5,6 +5,7 @@ mod common;
 mod dialogue_chat;
 mod dialogue_cli;
 mod dialogue_fixtures;
+mod dialogue_honest;
 mod dialogue_rules;
 mod dialogue_truthful;
 mod docs_architecture;
