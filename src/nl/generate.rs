@@ -233,6 +233,22 @@ impl Generator {
         Ok(())
     }
 
+    /// The gender whose pronouns include `word` ("she" → `female`), when
+    /// exactly one declared gender other than the default has it: a
+    /// pronoun used about a named person says their gender.
+    pub fn gender_of_pronoun(&self, word: &str) -> Option<&str> {
+        let mut found = self
+            .pronouns
+            .iter()
+            .filter(|(g, (subject, object))| {
+                g.as_str() != DEFAULT_GENDER
+                    && (subject.eq_ignore_ascii_case(word) || object.eq_ignore_ascii_case(word))
+            })
+            .map(|(g, _)| g.as_str());
+        let first = found.next()?;
+        found.next().is_none().then_some(first)
+    }
+
     /// Whether `question` is an intention to know the KB keeps unasked
     /// (`silent(…)`): one the robot settles by its own reasoning.
     pub fn is_silent(&self, question: &Sem) -> bool {
@@ -427,6 +443,16 @@ impl Generator {
             && let Some((subject, object)) = self.pronouns_of(v, person.map(|(_, p)| p), ctx)
         {
             return if how == "subj" { subject } else { object };
+        }
+        // A person without a title, not salient: by name ("for Ben").
+        let id = v.to_string();
+        if person.is_none() && how != "noun" && how != "text" {
+            if let Some(name) = ctx.names.get(&id) {
+                return name.clone();
+            }
+            if ctx.people.contains(&id) {
+                return capitalise_first(&id);
+            }
         }
         match (how, person) {
             ("noun", _) => self.noun(v),
