@@ -69,11 +69,6 @@ fn others() -> Vec<Code> {
     use crate::syntax::plan::codes as plan;
     vec![
         code(
-            logic::BAD_CONFIDENCE,
-            "a confidence that is not an interval inside [0, 1]",
-            KB,
-        ),
-        code(
             logic::FACT_NOT_GROUND,
             "a fact with a variable, `_` or arithmetic in it",
             KB,

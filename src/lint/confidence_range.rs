@@ -7,12 +7,18 @@
 //! **Why it matters.** Confidences are degrees of belief: `[1.2]` or
 //! `[0.9, 0.6]` has no meaning, and the engine would propagate nonsense.
 
+//!
+//! The engine reports the same fault under the same code and words when
+//! it lowers a KB that was not checked: both go through
+//! [`crate::logic::conf::Conf::written`].
+
 use super::program::Program;
 use crate::diag::Diagnostic;
-use crate::syntax::kb::ast::{Confidence, Item};
+use crate::logic::conf::{self, Conf};
+use crate::syntax::kb::ast::Item;
 
 /// The code.
-pub const CODE: &str = "E0209";
+pub const CODE: &str = conf::OUT_OF_RANGE;
 
 /// Runs the lint over facts and rules.
 pub fn check(program: &Program) -> Vec<Diagnostic> {
@@ -24,24 +30,6 @@ pub fn check(program: &Program) -> Vec<Diagnostic> {
             Item::Rule(r) => r.confidence.as_ref(),
             _ => None,
         })
-        .filter_map(check_one)
+        .filter_map(|c| Conf::written(c).err())
         .collect()
-}
-
-fn check_one(c: &Confidence) -> Option<Diagnostic> {
-    let in_range = |x: f64| (0.0..=1.0).contains(&x);
-    let problem = if !in_range(c.lo) || !in_range(c.hi) {
-        "confidences lie between 0 and 1"
-    } else if c.lo > c.hi {
-        "an interval's lower bound (belief) cannot exceed its upper bound (plausibility)"
-    } else {
-        return None;
-    };
-    Some(
-        Diagnostic::error(CODE, format!("confidence {c} is out of range"))
-            .with_primary(c.span, problem)
-            .with_help(
-                "write `[c]` with 0 ≤ c ≤ 1, or an interval `[lo, hi]` with 0 ≤ lo ≤ hi ≤ 1",
-            ),
-    )
 }

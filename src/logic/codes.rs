@@ -3,9 +3,8 @@
 //! pattern. Every code is in [`crate::codes`], the registry of all codes.
 //! Unsafe variables and cycles through negation are the faults of
 //! [`super::safety`] (`E0201`, `E0202`, `E0206`), whoever finds them; a
-//! rule for a built-in is [`super::builtins::RESERVED`] (`E0213`).
-/// A confidence that is not an interval inside [0, 1].
-pub const BAD_CONFIDENCE: &str = "E0403";
+//! rule for a built-in is [`super::builtins::RESERVED`] (`E0213`); a bad
+//! confidence is [`super::conf::OUT_OF_RANGE`] (`E0209`).
 /// A fact with a variable, `_` or arithmetic in it.
 pub const FACT_NOT_GROUND: &str = "E0404";
 /// Arithmetic inside an atom (only `is` and comparisons compute).

@@ -36,8 +36,15 @@
 //! confidences only shrink along derivations, consequences of an unadopted
 //! conclusion are unadopted too unless something else supports them.
 
+use crate::diag::Diagnostic;
+use crate::syntax::kb::ast::Confidence;
 use serde::Serialize;
 use std::fmt;
+
+/// Code for a written confidence that is not an interval inside [0, 1]:
+/// one code and one message whoever finds it, the KB lint in the text or
+/// the engine lowering a KB that was not checked ([`Conf::written`]).
+pub const OUT_OF_RANGE: &str = "E0209";
 
 /// A confidence interval `[lo, hi]`. Serialised as `{"lo", "hi"}` rounded
 /// to 6 decimals, like its text form.
@@ -65,6 +72,28 @@ impl Conf {
             .then_some(())
             .filter(|_| (lo..=1.0).contains(&hi))
             .map(|_| Conf { lo, hi })
+    }
+
+    /// The confidence written as `c` (`[c]` or `[lo, hi]`), or the
+    /// `E0209` diagnostic at it when it is not an interval inside [0, 1]
+    /// (a bound outside it, NaN, or `lo > hi`).
+    pub fn written(c: &Confidence) -> Result<Conf, Diagnostic> {
+        if let Some(conf) = Conf::interval(c.lo, c.hi) {
+            return Ok(conf);
+        }
+        let in_range = |x: f64| (0.0..=1.0).contains(&x);
+        let problem = if !in_range(c.lo) || !in_range(c.hi) {
+            "confidences lie between 0 and 1"
+        } else {
+            "an interval's lower bound (belief) cannot exceed its upper bound (plausibility)"
+        };
+        Err(
+            Diagnostic::error(OUT_OF_RANGE, format!("confidence {c} is out of range"))
+                .with_primary(c.span, problem)
+                .with_help(
+                    "write `[c]` with 0 ≤ c ≤ 1, or an interval `[lo, hi]` with 0 ≤ lo ≤ hi ≤ 1",
+                ),
+        )
     }
 
     /// Conjunction along a derivation: boundwise product.

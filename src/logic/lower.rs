@@ -49,22 +49,9 @@ pub fn lower(store: &mut TermStore, files: &[&ast::KbFile]) -> (Lowered, Vec<Dia
     (out, diags)
 }
 
-/// Lowers a confidence, checking `0 ≤ lo ≤ hi ≤ 1`.
+/// Lowers a confidence, checking `0 ≤ lo ≤ hi ≤ 1` ([`Conf::written`]).
 pub fn lower_conf(c: Option<&ast::Confidence>) -> Result<Conf, Diagnostic> {
-    let Some(c) = c else {
-        return Ok(Conf::ONE);
-    };
-    Conf::interval(c.lo, c.hi).ok_or_else(|| {
-        Diagnostic::error(
-            super::codes::BAD_CONFIDENCE,
-            format!(
-                "confidence [{}, {}] is not an interval inside [0, 1]",
-                c.lo, c.hi
-            ),
-        )
-        .with_primary(c.span, "here")
-        .with_help("write `[c]` with 0 ≤ c ≤ 1, or `[lo, hi]` with 0 ≤ lo ≤ hi ≤ 1")
-    })
+    c.map_or(Ok(Conf::ONE), Conf::written)
 }
 
 /// Lowers a ground fact.

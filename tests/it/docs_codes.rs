@@ -152,9 +152,9 @@ fn diagnostics_doc_is_the_registry() {
 
 #[test]
 fn explain_prints_a_code_and_refuses_an_unknown_one() {
-    let (status, out, _) = crate::common::cindy(&["explain", "e0403"]);
+    let (status, out, _) = crate::common::cindy(&["explain", "e0404"]);
     assert_eq!(status, 0);
-    assert!(out.starts_with("E0403 error: "), "{out}");
+    assert!(out.starts_with("E0404 error: "), "{out}");
     assert!(out.contains("docs/kb-language.md#diagnostics"), "{out}");
     let (status, _, err) = crate::common::cindy(&["explain", "E9999"]);
     assert_eq!(status, 1);
