@@ -257,7 +257,7 @@ impl GroundTask {
         let mut json = serde_json::json!({
             "domain": self.domain,
             "problem": self.problem,
-            "facts": self.facts,
+            "facts": self.facts.iter().map(|f| f.name.as_str()).collect::<Vec<_>>(),
             "fluents": self.fluents,
             "init": init,
             "init_values": values,

@@ -40,12 +40,13 @@ pub use constraints::{
 };
 pub use earliest::earliest_times;
 pub use grounder::{
-    Fallback, GroundOptions, GroundStats, Reusable, extend, ground, ground_keeping,
+    Fallback, GroundOptions, GroundStats, NotKept, Reusable, extend, ground, ground_keeping,
 };
 
 pub use expr::{Cmp, NumCond, NumEffect, NumExpr, UpdateOp};
 pub use nnf::{GroundLit, Nnf, Resolved};
 pub use task::{
     ActionCall, ActionId, Condition, ConditionalEffect, DurationBounds, Effect, FactId, FluentId,
-    GoalDeadline, GroundAction, GroundTask, Metric, MetricExpr, Snap, SoftGoal, TimedLiteral,
+    GoalDeadline, GroundAction, GroundFact, GroundTask, Metric, MetricExpr, Snap, SoftGoal,
+    TimedLiteral,
 };

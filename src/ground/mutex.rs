@@ -279,7 +279,7 @@ pub(super) fn prune(task: &mut GroundTask, max_facts: usize) -> MutexOutcome {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ground::task::{Effect, Snap};
+    use crate::ground::task::{Effect, GroundFact, Snap};
 
     fn action(name: &str, pre: &[u32], add: &[u32], del: &[u32]) -> GroundAction {
         let ids = |v: &[u32]| v.iter().map(|&f| FactId(f)).collect::<Vec<_>>();
@@ -317,7 +317,7 @@ mod tests {
                 "(handempty)",
                 "(on b b)",
             ]
-            .map(String::from)
+            .map(GroundFact::named)
             .to_vec(),
             init: vec![FactId(0), FactId(2), FactId(3)],
             actions: vec![

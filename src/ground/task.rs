@@ -8,6 +8,7 @@
 
 use super::expr::{NumCond, NumEffect, NumExpr};
 use crate::pddl::{GroundAtom, ObjectId};
+use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -356,6 +357,41 @@ pub struct Metric {
     pub expr: MetricExpr,
 }
 
+/// One ground fact: its typed atom, what later stages read, and its
+/// printed name, for dumps, plans and messages only.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GroundFact {
+    /// Predicate and object ids in the task it was grounded from; `None`
+    /// for artificial facts (`(goal-0-reached)`), facts over objects that
+    /// left, and facts of tasks built by hand.
+    pub atom: Option<GroundAtom>,
+    /// `(at cindy r1)`.
+    pub name: String,
+}
+
+impl GroundFact {
+    /// A fact with no typed atom: an artificial one, or one of a task built
+    /// by hand.
+    pub fn named(name: impl Into<String>) -> GroundFact {
+        GroundFact {
+            atom: None,
+            name: name.into(),
+        }
+    }
+}
+
+impl From<&str> for GroundFact {
+    fn from(name: &str) -> GroundFact {
+        GroundFact::named(name)
+    }
+}
+
+impl From<String> for GroundFact {
+    fn from(name: String) -> GroundFact {
+        GroundFact::named(name)
+    }
+}
+
 /// A fully ground planning task.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GroundTask {
@@ -363,13 +399,9 @@ pub struct GroundTask {
     pub domain: String,
     /// The problem's name.
     pub problem: String,
-    /// Fact names, `(at cindy r1)`, indexed by [`FactId`].
-    pub facts: Vec<String>,
-    /// The typed atom of each fact, indexed by [`FactId`] (predicate and
-    /// object ids of the task it was grounded from); `None`, or past the
-    /// end, for artificial facts, facts over objects that left, and tasks
-    /// built by hand. Read it with [`GroundTask::atom`].
-    pub atoms: Vec<Option<GroundAtom>>,
+    /// The facts, indexed by [`FactId`]: typed atoms with their printed
+    /// names ([`GroundTask::atom`], [`GroundTask::fact_name`]).
+    pub facts: Vec<GroundFact>,
     /// Fluent names, `(fuel plane1)`, indexed by [`FluentId`].
     pub fluents: Vec<String>,
     /// Facts true initially.
@@ -401,12 +433,12 @@ pub struct GroundTask {
 }
 
 impl GroundTask {
-    /// A name → fact index, for looking facts up by name.
-    pub fn fact_index(&self) -> BTreeMap<&str, FactId> {
+    /// A typed atom → fact index, for looking facts up by their atoms.
+    pub fn atom_index(&self) -> FxHashMap<&GroundAtom, FactId> {
         self.facts
             .iter()
             .enumerate()
-            .map(|(i, n)| (n.as_str(), FactId(i as u32)))
+            .filter_map(|(i, f)| Some((f.atom.as_ref()?, FactId(i as u32))))
             .collect()
     }
 
@@ -484,14 +516,16 @@ impl GroundTask {
         }
     }
 
-    /// The typed atom of a fact, if it has one (see [`GroundTask::atoms`]).
+    /// The typed atom of a fact, if it has one (see [`GroundFact::atom`]).
     pub fn atom(&self, f: FactId) -> Option<&GroundAtom> {
-        self.atoms.get(f.0 as usize).and_then(Option::as_ref)
+        self.facts.get(f.0 as usize).and_then(|f| f.atom.as_ref())
     }
 
     /// The printed name of a fact.
     pub fn fact_name(&self, f: FactId) -> &str {
-        self.facts.get(f.0 as usize).map_or("?", String::as_str)
+        self.facts
+            .get(f.0 as usize)
+            .map_or("?", |f| f.name.as_str())
     }
 
     /// The printed name of a fluent.

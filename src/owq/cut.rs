@@ -30,7 +30,7 @@ pub fn cut_after_sensing(grounded: &Grounded, plan: &Plan) -> Cut {
                     .add
                     .iter()
                     .chain(&a.end.add)
-                    .any(|f| grounded.closures.contains_key(&f.to_string()))
+                    .any(|f| grounded.closures.contains_key(f))
             })
     };
     let Some(k) = steps.iter().position(closes) else {

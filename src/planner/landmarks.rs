@@ -22,6 +22,7 @@
 
 use super::heuristic::{RelaxedOp, compressed_ops};
 use crate::ground::{FactId, GroundTask};
+use crate::pddl::PredicateId;
 use rustc_hash::FxHashMap;
 use std::time::Instant;
 
@@ -240,10 +241,10 @@ impl Builder<'_> {
         }
     }
 
-    /// The predicate of a fact, from its name `(pred arg …)`.
-    fn predicate(&self, f: u32) -> &str {
-        let name = self.task.facts[f as usize].trim_start_matches('(');
-        name.split([' ', ')']).next().unwrap_or(name)
+    /// The predicate of a fact, from its typed atom; a fact without one
+    /// (an artificial fact) is a predicate of its own.
+    fn predicate(&self, f: u32) -> Result<PredicateId, u32> {
+        self.task.atom(FactId(f)).map(|a| a.predicate).ok_or(f)
     }
 }
 
@@ -315,15 +316,16 @@ pub fn generate(task: &GroundTask, limits: &LandmarkLimits) -> LandmarkGraph {
         }
         // Disjunctions: per predicate, the facts of it the first achievers
         // need, when every achiever needs one (and none holds initially).
-        let mut by_pred: FxHashMap<String, (Vec<FactId>, usize)> = FxHashMap::default();
+        let mut by_pred: FxHashMap<Result<PredicateId, u32>, (Vec<FactId>, usize)> =
+            FxHashMap::default();
         for &o in &first {
-            let mut seen: Vec<&str> = Vec::new();
+            let mut seen: Vec<Result<PredicateId, u32>> = Vec::new();
             for &p in pres(o) {
                 if shared.contains(&p) {
                     continue;
                 }
                 let pred = b.predicate(p);
-                let entry = by_pred.entry(pred.to_string()).or_default();
+                let entry = by_pred.entry(pred).or_default();
                 entry.0.push(FactId(p));
                 if !seen.contains(&pred) {
                     seen.push(pred);
@@ -433,7 +435,8 @@ fn finish(task: &GroundTask, mut b: Builder<'_>, mut report: GenerationReport) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ground::{ActionId, Condition, Effect, GroundAction, Snap};
+    use crate::ground::{ActionId, Condition, Effect, GroundAction, GroundFact, Snap};
+    use crate::pddl::GroundAtom;
 
     fn act(name: &str, pre: &[u32], add: &[u32], del: &[u32]) -> GroundAction {
         let ids = |v: &[u32]| v.iter().map(|&f| FactId(f)).collect::<Vec<_>>();
@@ -460,9 +463,33 @@ mod tests {
         }
     }
 
+    /// Facts `(pred arg …)` with typed atoms, as a grounder gives them:
+    /// one predicate id per predicate name (arguments are not needed).
+    fn typed_facts(names: &[&str]) -> Vec<GroundFact> {
+        let mut predicates: Vec<&str> = Vec::new();
+        names
+            .iter()
+            .map(|&name| {
+                let p = name.trim_start_matches('(');
+                let p = p.split([' ', ')']).next().unwrap_or(p);
+                let id = predicates.iter().position(|q| *q == p).unwrap_or_else(|| {
+                    predicates.push(p);
+                    predicates.len() - 1
+                });
+                GroundFact {
+                    atom: Some(GroundAtom {
+                        predicate: PredicateId(id as u32),
+                        args: Vec::new(),
+                    }),
+                    name: name.to_string(),
+                }
+            })
+            .collect()
+    }
+
     fn task(facts: &[&str], init: &[u32], goal: &[u32], actions: Vec<GroundAction>) -> GroundTask {
         GroundTask {
-            facts: facts.iter().map(|s| s.to_string()).collect(),
+            facts: typed_facts(facts),
             init: init.iter().map(|&f| FactId(f)).collect(),
             goal: Condition {
                 pos: goal.iter().map(|&f| FactId(f)).collect(),
@@ -559,12 +586,7 @@ mod tests {
         let names: Vec<Vec<&str>> = g
             .landmarks
             .iter()
-            .map(|l| {
-                l.facts
-                    .iter()
-                    .map(|f| t.facts[f.0 as usize].as_str())
-                    .collect()
-            })
+            .map(|l| l.facts.iter().map(|f| t.fact_name(*f)).collect())
             .collect();
         for want in [
             vec!["(done)"],

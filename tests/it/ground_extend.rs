@@ -164,7 +164,7 @@ fn apply(t: &mut Task, a: &Addition, fresh: &mut usize) {
 /// actions and the numbering of facts.
 fn canonical(g: &GroundTask) -> String {
     let n = |ids: &[ground::FactId]| -> Vec<&str> {
-        let mut v: Vec<&str> = ids.iter().map(|f| g.facts[f.0 as usize].as_str()).collect();
+        let mut v: Vec<&str> = ids.iter().map(|f| g.fact_name(*f)).collect();
         v.sort();
         v
     };

@@ -12,10 +12,10 @@ struct Builder {
 
 impl Builder {
     fn fact(&mut self, name: &str) -> FactId {
-        if let Some(i) = self.task.facts.iter().position(|f| f == name) {
+        if let Some(i) = self.task.facts.iter().position(|f| f.name == name) {
             return FactId(i as u32);
         }
-        self.task.facts.push(name.to_string());
+        self.task.facts.push(name.into());
         FactId(self.task.facts.len() as u32 - 1)
     }
 

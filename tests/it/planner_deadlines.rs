@@ -25,7 +25,7 @@ fn load(problem: &str) -> GroundTask {
 fn fact(task: &GroundTask, name: &str) -> usize {
     task.facts
         .iter()
-        .position(|f| f == name)
+        .position(|f| f.name == name)
         .unwrap_or_else(|| panic!("no fact {name} in {:?}", task.facts))
 }
 

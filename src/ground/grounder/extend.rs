@@ -34,6 +34,7 @@
 //! analysis (which reasons from the real initial state) prunes them, never
 //! fewer, so every plan of the cold task is a plan of the extended one.
 
+use super::keep::NotKept;
 use super::schema::{effects_of, join_atoms, schema_conditions};
 use super::{
     Fixpoint, GroundOptions, GroundStats, Grounder, Miss, check_supported, ground_keeping, run,
@@ -43,6 +44,7 @@ use crate::ground::GroundTask;
 use crate::pddl::{self, GroundAtom, GroundFluent, ObjectId, Task, TypeId};
 use rustc_hash::FxHashSet;
 use std::fmt;
+use std::sync::Arc;
 
 /// A grounder's state right after instantiation, kept so that a later
 /// grounding of an extended task can continue from it ([`extend`]).
@@ -55,6 +57,9 @@ pub struct Reusable {
     /// The fixpoint and instantiations (without `seen`, which an
     /// extension rebuilds from `order`).
     fix: Fixpoint,
+    /// The ground task it gave, which a task that only removes can keep
+    /// ([`super::keep`]); `None` until [`ground_keeping`] sets it.
+    output: Option<Arc<GroundTask>>,
 }
 
 /// Why [`extend`] grounded from scratch instead of continuing the previous
@@ -129,7 +134,15 @@ impl Reusable {
             task: g.task.clone(),
             static_atoms: g.statics.atoms,
             fix,
+            output: None,
         }
+    }
+
+    /// Keeps `output`, the ground task this state gave, for
+    /// [`super::keep`].
+    pub(super) fn with_output(mut self, output: Arc<GroundTask>) -> Reusable {
+        self.output = Some(output);
+        self
     }
 
     /// Reached bindings (one per ground action before DNF splitting).
@@ -145,9 +158,13 @@ const MAX_STALE_SHARE: f64 = 0.25;
 /// …once more than this many facts are stale.
 const MIN_STALE_COMPACT: usize = 256;
 
-/// Grounds `task`, continuing from `previous` when `task` extends the task
-/// `previous` was made from (see the module docs); otherwise from scratch,
-/// with the reason in [`GroundStats::fallback`]. The result equals
+/// Grounds `task` from `previous`, the cheapest way that is sound: keeping
+/// `previous`'s ground task when `task` only removes ([`super::keep`]),
+/// else continuing its fixpoint when `task` extends the task `previous`
+/// was made from (see the module docs), else from scratch. Why it did not
+/// keep is [`GroundStats::not_kept`], why it grounded from scratch
+/// [`GroundStats::fallback`]; a kept task returns `previous` itself, so
+/// the next call compares with the last grounding that ran. The result equals
 /// [`super::ground`]'s up to the order of actions and fact ids when `task`
 /// only adds objects and facts.
 pub fn extend(
@@ -164,14 +181,42 @@ pub fn extend(
             return Ok((out, stats, warnings, reusable));
         }
     };
+    let started = std::time::Instant::now();
+    let kept = match &previous.output {
+        Some(output) => {
+            super::keep::keep(&previous.task, &previous.static_atoms, output, task, &map)
+        }
+        None => Err(NotKept::NoPreviousTask),
+    };
+    let not_kept = match kept {
+        Ok((out, retired)) => {
+            let stats = GroundStats {
+                incremental: true,
+                kept: true,
+                actions_retired: retired,
+                over_approximate: true,
+                schemas: task.actions.len(),
+                actions: out.actions.len(),
+                facts: out.facts.len(),
+                fluents: out.fluents.len(),
+                phases: vec![("total".into(), started.elapsed().as_secs_f64())],
+                ..GroundStats::default()
+            };
+            let warnings = previous.fix.warnings.clone();
+            return Ok((out, stats, warnings, previous));
+        }
+        Err(reason) => reason,
+    };
     let mut g = Grounder::new(task, *options);
     let mut stats = GroundStats {
         incremental: true,
+        not_kept: Some(not_kept),
         ..GroundStats::default()
     };
     if let Err(reason) = carry_over(previous, &map, &mut g, &mut stats) {
         let (out, mut stats, warnings, reusable) = ground_keeping(task, options)?;
         stats.fallback = Some(reason);
+        stats.not_kept = Some(not_kept);
         return Ok((out, stats, warnings, reusable));
     }
     let requantify = requantified_schemas(task, &g.new_objects, map.removed);
@@ -189,6 +234,7 @@ pub fn extend(
         stats.bindings_reused = carried;
         g.instantiate(carried, stats)
     })
+    .map(super::with_output)
 }
 
 /// Whether what an instantiation missed is there now.
@@ -200,27 +246,29 @@ fn found_now(g: &Grounder<'_>, m: &Miss) -> bool {
 }
 
 /// Old object ids → new ones (`None`: the object left).
-struct ObjectMap {
-    to_new: Vec<Option<ObjectId>>,
-    removed: bool,
+pub(super) struct ObjectMap {
+    pub(super) to_new: Vec<Option<ObjectId>>,
+    pub(super) removed: bool,
+    /// Every object kept its id and none was added.
+    pub(super) identity: bool,
 }
 
 impl ObjectMap {
-    fn atom(&self, a: &GroundAtom) -> Option<GroundAtom> {
+    pub(super) fn atom(&self, a: &GroundAtom) -> Option<GroundAtom> {
         Some(GroundAtom {
             predicate: a.predicate,
             args: self.args(&a.args)?,
         })
     }
 
-    fn fluent(&self, f: &GroundFluent) -> Option<GroundFluent> {
+    pub(super) fn fluent(&self, f: &GroundFluent) -> Option<GroundFluent> {
         Some(GroundFluent {
             function: f.function,
             args: self.args(&f.args)?,
         })
     }
 
-    fn args(&self, args: &[ObjectId]) -> Option<Vec<ObjectId>> {
+    pub(super) fn args(&self, args: &[ObjectId]) -> Option<Vec<ObjectId>> {
         args.iter()
             .map(|o| self.to_new.get(o.index()).copied().flatten())
             .collect()
@@ -274,7 +322,16 @@ fn extension_map(previous: &Reusable, task: &Task) -> Result<ObjectMap, Fallback
             }
         }
     }
-    Ok(ObjectMap { to_new, removed })
+    let identity = to_new.len() == task.objects.len()
+        && to_new
+            .iter()
+            .enumerate()
+            .all(|(i, o)| *o == Some(ObjectId(i as u32)));
+    Ok(ObjectMap {
+        to_new,
+        removed,
+        identity,
+    })
 }
 
 /// Moves `previous`'s state into `g` (set up for the new task), checking
@@ -436,17 +493,14 @@ fn carry_over(
         }
     }
     if stale > MIN_STALE_COMPACT
-        && stale as f64 > MAX_STALE_SHARE * previous.fix.fact_names.len().max(1) as f64
+        && stale as f64 > MAX_STALE_SHARE * previous.fix.fact_table.len().max(1) as f64
     {
         return Err(Fallback::TooManyStaleFacts);
     }
-    g.fix.fact_names = previous.fix.fact_names;
-    g.fix.fact_atoms = previous
-        .fix
-        .fact_atoms
-        .iter()
-        .map(|a| a.as_ref().and_then(|a| map.atom(a)))
-        .collect();
+    g.fix.fact_table = previous.fix.fact_table;
+    for fact in &mut g.fix.fact_table {
+        fact.atom = fact.atom.as_ref().and_then(|a| map.atom(a));
+    }
     for (k, id) in previous.fix.fluents {
         if let Some(k) = map.fluent(&k) {
             g.fix.fluents.insert(k, id);

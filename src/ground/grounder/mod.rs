@@ -27,17 +27,20 @@ mod extend;
 mod formula;
 mod goals;
 mod instantiate;
+mod keep;
 mod reach;
 mod schema;
 
 pub use extend::{Fallback, Reusable, extend};
+pub use keep::NotKept;
 
 use super::nnf::{GroundLit, Nnf};
-use super::task::{FactId, FluentId, GroundAction, GroundTask};
+use super::task::{FactId, FluentId, GroundAction, GroundFact, GroundTask};
 use crate::diag::Diagnostic;
 use crate::pddl::{Atom, EffectKind, GroundAtom, GroundFluent, ObjectId, Task, Term, TimedEvent};
 use rustc_hash::{FxHashMap, FxHashSet};
 use schema::effects_of;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Diagnostic codes of the grounder (range E0900–E0919, W0900–W0919).
@@ -116,6 +119,14 @@ pub struct GroundStats {
     pub incremental: bool,
     /// Why [`extend`] grounded from scratch instead.
     pub fallback: Option<Fallback>,
+    /// Whether [`extend`] kept the previous ground task (minus retired
+    /// actions, with a new initial state and goals).
+    pub kept: bool,
+    /// Why [`extend`] could not keep the previous ground task.
+    pub not_kept: Option<NotKept>,
+    /// Actions of the previous ground task dropped when it was kept (over
+    /// removed objects, or needing a removed static fact).
+    pub actions_retired: usize,
     /// Reached bindings carried over from the previous grounding.
     pub bindings_reused: usize,
     /// Carried-over bindings instantiated again (something their
@@ -211,11 +222,9 @@ struct Fixpoint {
     by_pred: Vec<Vec<Vec<ObjectId>>>,
     /// Fact ids of the atoms that became facts.
     facts: FxHashMap<GroundAtom, FactId>,
-    /// Fact names by id (artificial facts included).
-    fact_names: Vec<String>,
-    /// Typed atoms by fact id (`None`: artificial, or over an object that
-    /// left).
-    fact_atoms: Vec<Option<GroundAtom>>,
+    /// The facts by id (artificial facts included; an atom is `None` for
+    /// those and for facts over an object that left).
+    fact_table: Vec<GroundFact>,
     /// Fluent ids of the changing fluents.
     fluents: FxHashMap<GroundFluent, FluentId>,
     /// Changing fluents by id.
@@ -232,7 +241,7 @@ struct Fixpoint {
     joined: Vec<Option<Vec<usize>>>,
     /// The instantiated bindings, in `order`'s order.
     instances: Vec<Instance>,
-    /// Facts in `fact_names` over objects that left (extensions only).
+    /// Facts in `fact_table` over objects that left (extensions only).
     stale_facts: usize,
 }
 
@@ -317,7 +326,11 @@ pub fn ground(
     task: &Task,
     options: &GroundOptions,
 ) -> Result<(GroundTask, GroundStats, Vec<Diagnostic>), Diagnostic> {
-    let (out, stats, warnings, _) = ground_keeping(task, options)?;
+    check_supported(task)?;
+    let g = Grounder::new(task, *options);
+    let (out, stats, warnings, _) = run(g, GroundStats::default(), |g, stats| {
+        g.instantiate(0, stats)
+    })?;
     Ok((out, stats, warnings))
 }
 
@@ -332,7 +345,20 @@ pub fn ground_keeping(
     run(g, GroundStats::default(), |g, stats| {
         g.instantiate(0, stats)
     })
+    .map(with_output)
 }
+
+/// A grounding's result with its ground task also kept in its state, for
+/// [`extend`] to keep ([`keep`]).
+fn with_output(grounded: Grounded) -> Grounded {
+    let (out, stats, warnings, reusable) = grounded;
+    let out = Arc::new(out);
+    let reusable = reusable.with_output(Arc::clone(&out));
+    ((*out).clone(), stats, warnings, reusable)
+}
+
+/// What a grounding that keeps its state returns.
+type Grounded = (GroundTask, GroundStats, Vec<Diagnostic>, Reusable);
 
 fn check_supported(task: &Task) -> Result<(), Diagnostic> {
     if let Some(axiom) = task.axioms.first() {
@@ -378,7 +404,7 @@ fn run(
     lap("reachability", &mut stats);
     instantiate(&mut g, &mut stats)?;
     g.assemble()?;
-    let kept_facts = g.fix.fact_names.len();
+    let kept_facts = g.fix.fact_table.len();
     let kept_fluents = g.fix.fluent_keys.len();
     let kept_warnings = g.fix.warnings.len();
     lap("instantiation", &mut stats);
@@ -389,8 +415,7 @@ fn run(
     lap("goals and metric", &mut stats);
 
     let mut out = std::mem::take(&mut g.out);
-    out.facts = g.fix.fact_names.clone();
-    out.atoms = g.fix.fact_atoms.clone();
+    out.facts = g.fix.fact_table.clone();
     out.fluents = g
         .fix
         .fluent_keys
@@ -427,8 +452,7 @@ fn run(
         .push(("total".into(), started.elapsed().as_secs_f64()));
     // What goals, constraints and the metric added is theirs alone: the
     // state kept for an extension is the one right after instantiation.
-    g.fix.fact_names.truncate(kept_facts);
-    g.fix.fact_atoms.truncate(kept_facts);
+    g.fix.fact_table.truncate(kept_facts);
     g.fix.facts.retain(|_, id| (id.0 as usize) < kept_facts);
     g.fix.fluent_keys.truncate(kept_fluents);
     g.fix.fluents.retain(|_, id| (id.0 as usize) < kept_fluents);
@@ -487,17 +511,18 @@ impl<'t> Grounder<'t> {
         if let Some(&id) = self.fix.facts.get(&a) {
             return id;
         }
-        let id = FactId(self.fix.fact_names.len() as u32);
-        self.fix.fact_names.push(show_atom(self.task, &a));
-        self.fix.fact_atoms.push(Some(a.clone()));
+        let id = FactId(self.fix.fact_table.len() as u32);
+        self.fix.fact_table.push(GroundFact {
+            name: show_atom(self.task, &a),
+            atom: Some(a.clone()),
+        });
         self.fix.facts.insert(a, id);
         id
     }
 
     fn artificial_fact(&mut self, name: String) -> FactId {
-        let id = FactId(self.fix.fact_names.len() as u32);
-        self.fix.fact_names.push(name);
-        self.fix.fact_atoms.push(None);
+        let id = FactId(self.fix.fact_table.len() as u32);
+        self.fix.fact_table.push(GroundFact::named(name));
         self.out.artificial_facts.push(id);
         id
     }
@@ -532,5 +557,7 @@ impl<'t> Grounder<'t> {
     }
 }
 
+#[cfg(test)]
+mod keep_tests;
 #[cfg(test)]
 mod tests;

@@ -2,8 +2,9 @@
 //! ran and the plan cut reads, translated from the ground task on demand.
 
 use crate::ground::{self, ActionCall, ActionId, FactId, GroundTask};
-use crate::pddl::{GroundAtom, ObjectId, Task};
+use crate::pddl::{GroundAtom, ObjectId, PredicateId, Task};
 use crate::world::{Atom, Command};
+use rustc_hash::FxHashMap;
 use std::collections::BTreeSet;
 use std::sync::Arc;
 
@@ -16,16 +17,50 @@ pub(super) struct Names {
     predicates: Vec<String>,
     objects: Vec<String>,
     schemas: Vec<String>,
+    /// The ids of `predicates` and `objects` by name: how a problem's
+    /// atom becomes a typed one ([`Names::typed`]).
+    predicate_ids: FxHashMap<String, PredicateId>,
+    object_ids: FxHashMap<String, ObjectId>,
 }
 
 impl Names {
     /// The names of `task`'s tables.
     pub(super) fn of(task: &Task) -> Names {
+        let ids = |names: &[String]| -> FxHashMap<String, u32> {
+            names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.clone(), i as u32))
+                .collect()
+        };
+        let predicates: Vec<String> = task.predicates.iter().map(|p| p.name.clone()).collect();
+        let objects: Vec<String> = task.objects.iter().map(|o| o.name.clone()).collect();
         Names {
-            predicates: task.predicates.iter().map(|p| p.name.clone()).collect(),
-            objects: task.objects.iter().map(|o| o.name.clone()).collect(),
+            predicate_ids: ids(&predicates)
+                .into_iter()
+                .map(|(n, i)| (n, PredicateId(i)))
+                .collect(),
+            object_ids: ids(&objects)
+                .into_iter()
+                .map(|(n, i)| (n, ObjectId(i)))
+                .collect(),
+            predicates,
+            objects,
             schemas: task.actions.iter().map(|a| a.name.clone()).collect(),
         }
+    }
+
+    /// The typed atom of a problem's atom; `None` when the task has no
+    /// such predicate or object.
+    pub(super) fn typed(&self, a: &Atom) -> Option<GroundAtom> {
+        Some(GroundAtom {
+            predicate: *self.predicate_ids.get(&a.predicate)?,
+            args: a
+                .args
+                .iter()
+                .map(|x| self.object_ids.get(x).copied())
+                .collect::<Option<_>>()?,
+        })
     }
 
     fn object(&self, o: ObjectId) -> String {
@@ -55,21 +90,33 @@ impl Names {
             args: call.args.iter().map(|o| self.object(*o)).collect(),
         }
     }
+}
 
-    /// The ids of the objects called any of `names`.
-    pub(super) fn object_ids(&self, names: &BTreeSet<&str>) -> BTreeSet<ObjectId> {
-        (0..self.objects.len())
-            .filter(|&i| names.contains(self.objects[i].as_str()))
-            .map(|i| ObjectId(i as u32))
-            .collect()
+/// A ground task's facts by typed atom, with the names that turn a
+/// problem's atoms into typed ones: how the open-world wrapper finds the
+/// fact of an atom without printing it.
+#[derive(Clone, Debug, Default)]
+pub(super) struct FactIds {
+    names: Arc<Names>,
+    by_atom: FxHashMap<GroundAtom, FactId>,
+}
+
+impl FactIds {
+    /// The facts of `task`, whose ids `names` names.
+    pub(super) fn of(task: &GroundTask, names: Arc<Names>) -> FactIds {
+        FactIds {
+            by_atom: task
+                .atom_index()
+                .into_iter()
+                .map(|(a, f)| (a.clone(), f))
+                .collect(),
+            names,
+        }
     }
 
-    /// Per predicate id: whether it is one of `predicates`.
-    pub(super) fn predicate_mask(&self, predicates: &BTreeSet<String>) -> Vec<bool> {
-        self.predicates
-            .iter()
-            .map(|p| predicates.contains(p))
-            .collect()
+    /// The fact of the problem's atom `a`, if the task has it.
+    pub(super) fn get(&self, a: &Atom) -> Option<FactId> {
+        self.by_atom.get(&self.names.typed(a)?).copied()
     }
 }
 
@@ -148,10 +195,6 @@ impl AtomAction {
 pub struct AtomActions {
     /// The ground task the actions come from (before goals were set).
     task: Arc<GroundTask>,
-    /// When a reused grounding dropped actions (of retired objects and
-    /// closures): the id in `task` of each action the round's task kept,
-    /// indexed by the round's action id.
-    kept: Option<Arc<Vec<u32>>>,
     /// Predicates of closure conditions: an action adding one senses.
     closure_predicates: Arc<BTreeSet<String>>,
     /// The names behind the task's ids.
@@ -166,25 +209,8 @@ impl AtomActions {
     ) -> AtomActions {
         AtomActions {
             task,
-            kept: None,
             closure_predicates: Arc::new(closure_predicates.clone()),
             names,
-        }
-    }
-
-    /// The names behind the task's ids.
-    pub(super) fn names(&self) -> &Names {
-        &self.names
-    }
-
-    /// The same actions without those `retired` (sorted ids of `task`).
-    pub(super) fn without(&self, retired: &[u32]) -> AtomActions {
-        let kept = (0..self.task.actions.len() as u32)
-            .filter(|id| retired.binary_search(id).is_err())
-            .collect();
-        AtomActions {
-            kept: Some(Arc::new(kept)),
-            ..self.clone()
         }
     }
 
@@ -192,11 +218,7 @@ impl AtomActions {
     /// `None` for an artificial action, one without schema and argument
     /// ids, or an id the task does not have.
     pub fn get(&self, id: ActionId) -> Option<AtomAction> {
-        let index = match &self.kept {
-            Some(kept) => *kept.get(id.0 as usize)? as usize,
-            None => id.0 as usize,
-        };
-        let action = self.task.actions.get(index)?;
+        let action = self.task.actions.get(id.0 as usize)?;
         if action.artificial {
             return None;
         }

@@ -3,6 +3,7 @@
 //! deadlines the temporal relaxation proves unmeetable left out.
 
 use super::Excluded;
+use super::atoms::FactIds;
 use crate::ground::earliest_times;
 use crate::ground::{
     self, Condition, FactId, GoalDeadline, GroundLit, GroundOptions, GroundTask, Metric,
@@ -25,7 +26,7 @@ use std::collections::BTreeMap;
 /// (`goal_disjunctions` keeps the exact goal for the validator).
 pub(super) fn set_goals(
     task: &mut GroundTask,
-    facts: &BTreeMap<String, FactId>,
+    facts: &FactIds,
     problem: &OpenProblem,
     goals: &[Candidate],
     limits: &GroundOptions,
@@ -151,7 +152,8 @@ pub(super) fn set_goals(
 /// with several alternatives.
 fn reach_any(task: &mut GroundTask, name: &str, alternatives: &[Condition]) -> Condition {
     let fact = FactId(task.facts.len() as u32);
-    task.facts.push(format!("({name}-reached)"));
+    task.facts
+        .push(ground::GroundFact::named(format!("({name}-reached)")));
     task.artificial_facts.push(fact);
     task.actions
         .extend(ground::GroundAction::reaching(name, fact, alternatives));
@@ -182,14 +184,14 @@ impl Candidate {
     /// many.
     pub(super) fn alternatives(
         &self,
-        facts: &BTreeMap<String, FactId>,
+        facts: &FactIds,
         problem: &OpenProblem,
         limit: usize,
     ) -> Result<Vec<Condition>, String> {
         let resolved = self
             .ground
-            .map(&mut |(a, positive)| match facts.get(&a.to_string()) {
-                Some(&f) => Resolved::Lit(GroundLit::Fact(f, *positive)),
+            .map(&mut |(a, positive)| match facts.get(a) {
+                Some(f) => Resolved::Lit(GroundLit::Fact(f, *positive)),
                 None => Resolved::Const(problem.facts.contains(a) == *positive),
             })
             .simplified();

@@ -17,32 +17,34 @@
 //! Goals whose deadline the temporal relaxation proves unmeetable
 //! ([`crate::ground::earliest`]) are left out and reported.
 //!
-//! Replanning reuses grounding ([`Grounder::ground`]): when the update since
-//! the last grounding only removed objects or closed OWQG instances, changed
-//! facts to ones the previous grounding already reached, or dropped goals,
-//! the previous ground actions stay valid (relaxed reachability from the
-//! new state can only reach less), so they are kept, minus those of the
-//! retired objects and closures, and only init and goals are rebuilt.
+//! Replanning grounds incrementally through [`crate::ground::extend`]:
+//! when the update since the last grounding only removed objects or
+//! closed OWQG instances (their `open!P` facts went), changed facts to
+//! ones the previous ground task has, or dropped goals, the previous
+//! ground task is kept minus the actions of the retired objects and
+//! closures, and only init and goals are rebuilt; when it added objects
+//! and facts the previous fixpoint is continued; otherwise the problem is
+//! grounded from scratch, and the grounder says why
+//! ([`crate::ground::GroundStats`]).
 //!
 //! What the wrapper adds to [`crate::ground`] is kept small so that an
 //! incremental grounding stays cheaper than a cold one: the ground task is
-//! shared with the cache (one copy for the planner), ground actions are
-//! translated into atoms only when asked for by name ([`AtomActions`]: the
-//! executive and the plan cut ask for a plan's few dozen steps), retiring
-//! works on fact ids, and the temporal relaxation runs only when a goal has
-//! a deadline.
+//! shared with the translation into atoms, ground actions are translated
+//! only when asked for by id ([`AtomActions`]: the executive and the plan
+//! cut ask for a plan's few dozen steps), and the temporal relaxation runs
+//! only when a goal has a deadline.
 
 mod atoms;
 mod goals;
 mod task;
 
-use atoms::Names;
 pub use atoms::{AtomAction, AtomActions, AtomPart, WhenEffect};
+use atoms::{FactIds, Names};
 
 use super::domain::Domain;
 use super::problem::{GoalId, InstanceId, OpenProblem};
 use crate::diag::Diagnostic;
-use crate::ground::{self, FactId, GroundOptions, GroundTask};
+use crate::ground::{self, GroundOptions, GroundTask};
 use crate::ground::{Nnf, Resolved};
 use crate::pddl::Task;
 use crate::world::Atom;
@@ -54,8 +56,8 @@ use task::{gate, lower_problem};
 /// Counters of grounding work, for reports and benchmarks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct GroundStats {
-    /// Whether [`crate::ground`] ran (else the previous round's ground
-    /// actions were reused).
+    /// Whether the ground actions were grounded again (else the previous
+    /// round's ground task was kept, [`crate::ground::GroundStats::kept`]).
     pub regrounded: bool,
     /// Whether that grounding continued the previous one's relaxed
     /// fixpoint ([`crate::ground::extend`]: new objects and facts only
@@ -114,8 +116,8 @@ pub struct Grounded {
     pub hard: Vec<GoalId>,
     /// Goals left out, and why.
     pub excluded: BTreeMap<GoalId, Excluded>,
-    /// Open closure conditions (fact names) → the runtime object.
-    pub closures: BTreeMap<String, String>,
+    /// Open closure conditions → the runtime object.
+    pub closures: BTreeMap<Atom, String>,
     /// Work done.
     pub stats: GroundStats,
 }
@@ -145,42 +147,23 @@ struct Gated {
     task: Task,
 }
 
-/// What the last full grounding was made from, to decide whether its
-/// ground actions are still valid.
-#[derive(Clone, Debug)]
-struct Cache {
-    closure_predicates: BTreeSet<String>,
-    objects: BTreeMap<String, String>,
-    static_facts: BTreeSet<Atom>,
-    values: BTreeMap<Atom, f64>,
-    closures: BTreeSet<String>,
-    /// Goal literals the grounding was made for (relevance kept what
-    /// reaches them).
-    goals: BTreeSet<(Atom, bool)>,
-    task: Arc<GroundTask>,
-    facts: Arc<BTreeMap<String, FactId>>,
-    actions: AtomActions,
-}
-
-/// The open-world grounder: lowering, [`crate::ground`], and reuse of the
-/// previous grounding (see the module docs).
+/// The open-world grounder: lowering, and [`crate::ground`] continuing
+/// the previous grounding (see the module docs).
 #[derive(Clone, Debug)]
 pub struct Grounder {
     domain: Domain,
     statics: BTreeSet<String>,
     options: GroundOptions,
     gated: Option<Gated>,
-    cache: Option<Cache>,
-    /// The last full grounding's state, for [`crate::ground::extend`].
+    /// The last grounding's state, for [`crate::ground::extend`].
     reusable: Option<ground::Reusable>,
     /// [`crate::ground`]'s counters and phase times of the last full
     /// grounding (for benchmarks and reports).
     last_stats: Option<ground::GroundStats>,
 }
 
-/// A ground task with its actions in atoms and its fact ids by name (the
-/// maps shared with the cache).
-type Ground = (GroundTask, AtomActions, Arc<BTreeMap<String, FactId>>);
+/// A ground task with its actions in atoms and its fact ids by atom.
+type Ground = (GroundTask, AtomActions, FactIds);
 
 impl Grounder {
     /// A grounder for `domain`.
@@ -191,15 +174,14 @@ impl Grounder {
             statics,
             options: GroundOptions::default(),
             gated: None,
-            cache: None,
             reusable: None,
             last_stats: None,
         }
     }
 
     /// [`crate::ground`]'s statistics (counts, phase times, whether it
-    /// continued the previous fixpoint and why not) of the last grounding
-    /// that ran it; `None` before the first.
+    /// kept the previous task or continued the previous fixpoint, and why
+    /// not) of the last grounding; `None` before the first.
     pub fn last_ground_stats(&self) -> Option<&ground::GroundStats> {
         self.last_stats.as_ref()
     }
@@ -212,13 +194,11 @@ impl Grounder {
     /// Sets the grounder's limits (e.g. the action limit).
     pub fn set_options(&mut self, options: GroundOptions) {
         self.options = options;
-        self.cache = None;
         self.reusable = None;
     }
 
     /// Forgets the previous grounding, so the next one starts cold.
     pub fn clear_cache(&mut self) {
-        self.cache = None;
         self.reusable = None;
     }
 
@@ -242,27 +222,25 @@ impl Grounder {
             .map(|o| o.closure.predicate.clone())
             .collect();
         let open = problem.open_closures();
-        let closures: BTreeMap<String, String> = open
+        let closures: BTreeMap<Atom, String> = open
             .iter()
-            .filter_map(|(a, id)| Some((a.to_string(), problem.instances.get(id)?.runtime.clone())))
+            .filter_map(|(a, id)| Some((a.clone(), problem.instances.get(id)?.runtime.clone())))
             .collect();
         let (goals, mut excluded) = self.candidate_goals(problem);
-        let mut stats = GroundStats::default();
-        let reused = self.reuse(problem, &closure_predicates, &closures, &goals);
-        let (mut task, actions, facts) = match reused {
-            Some(((task, actions, facts), retired)) => {
-                stats.actions_reused = task.actions.len() as u32;
-                stats.actions_retired = retired;
-                (task, actions, facts)
-            }
-            None => {
-                stats.regrounded = true;
-                let (ground, incremental) =
-                    self.ground_cold(problem, &closure_predicates, &open, &closures, &goals)?;
-                stats.incremental = incremental;
-                ground
-            }
+        let ((mut task, actions, facts), ground_stats) =
+            self.ground_lowered(problem, &closure_predicates, &open, &goals)?;
+        let stats = GroundStats {
+            regrounded: !ground_stats.kept,
+            incremental: ground_stats.incremental && !ground_stats.kept,
+            actions_reused: if ground_stats.kept {
+                task.actions.len() as u32
+            } else {
+                0
+            },
+            actions_retired: ground_stats.actions_retired as u32,
+            ..GroundStats::default()
         };
+        self.last_stats = Some(ground_stats);
         task.problem = problem.name.clone();
         let (soft, hard) = set_goals(
             &mut task,
@@ -272,8 +250,11 @@ impl Grounder {
             &self.options,
             &mut excluded,
         );
-        stats.actions = task.actions.len() as u32;
-        stats.facts = task.facts.len() as u32;
+        let stats = GroundStats {
+            actions: task.actions.len() as u32,
+            facts: task.facts.len() as u32,
+            ..stats
+        };
         Ok(Grounded {
             task,
             actions,
@@ -334,143 +315,16 @@ impl Grounder {
         (goals, excluded)
     }
 
-    /// The previous grounding's task and actions, if still valid for
-    /// `problem` (see the module docs), with the count of actions retired.
-    fn reuse(
-        &self,
-        problem: &OpenProblem,
-        closure_predicates: &BTreeSet<String>,
-        closures: &BTreeMap<String, String>,
-        goals: &[Candidate],
-    ) -> Option<(Ground, u32)> {
-        let cache = self.cache.as_ref()?;
-        // Timed facts are relative to `now`, which moved: ground again.
-        if !problem.timed.is_empty() {
-            return None;
-        }
-        if cache.closure_predicates != *closure_predicates
-            || !closures.keys().all(|c| cache.closures.contains(c))
-            || !goals
-                .iter()
-                .flat_map(Candidate::literals)
-                .all(|l| cache.goals.contains(&l))
-        {
-            return None;
-        }
-        let objects = object_types(problem);
-        if !objects
-            .iter()
-            .all(|(n, t)| cache.objects.get(n).is_some_and(|c| c == t))
-        {
-            return None;
-        }
-        let removed: BTreeSet<&str> = cache
-            .objects
-            .keys()
-            .filter(|n| !objects.contains_key(*n))
-            .map(String::as_str)
-            .collect();
-        let survives = |a: &Atom| a.args.iter().all(|x| !removed.contains(x.as_str()));
-        let statics = self.static_facts(problem);
-        let expected: BTreeSet<&Atom> = cache.static_facts.iter().filter(|a| survives(a)).collect();
-        if statics.iter().collect::<BTreeSet<_>>() != expected {
-            return None;
-        }
-        let values: BTreeMap<&Atom, f64> = cache
-            .values
-            .iter()
-            .filter(|(a, _)| survives(a))
-            .map(|(a, v)| (a, *v))
-            .collect();
-        if problem.values.len() != values.len()
-            || !problem
-                .values
-                .iter()
-                .all(|(a, v)| values.get(a).is_some_and(|c| c.to_bits() == v.to_bits()))
-        {
-            return None;
-        }
-        let mut init = Vec::new();
-        for a in problem.facts.iter().filter(|a| !statics.contains(*a)) {
-            if self.domain.task().predicate_id(&a.predicate).is_none() {
-                continue;
-            }
-            init.push(*cache.facts.get(&a.to_string())?);
-        }
-        init.sort();
-        // Closure conditions no longer open: an action adding one senses
-        // for a runtime object that left.
-        let names = cache.actions.names();
-        let is_closure = names.predicate_mask(closure_predicates);
-        let closed: Vec<bool> = (0..cache.task.facts.len())
-            .map(|i| {
-                let f = FactId(i as u32);
-                cache
-                    .task
-                    .atom(f)
-                    .is_some_and(|a| is_closure[a.predicate.index()])
-                    && !closures.contains_key(cache.task.fact_name(f))
-            })
-            .collect();
-        let removed_ids = names.object_ids(&removed);
-        let closes = |snap: &ground::Snap| {
-            snap.eff
-                .add
-                .iter()
-                .chain(snap.cond_eff.iter().flat_map(|c| &c.effect.add))
-                .any(|f| closed[f.0 as usize])
-        };
-        let retired: Vec<u32> = cache
-            .task
-            .actions
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| {
-                !a.artificial
-                    && (a
-                        .call
-                        .as_ref()
-                        .is_some_and(|c| c.args.iter().any(|o| removed_ids.contains(o)))
-                        || closes(&a.start)
-                        || closes(&a.end))
-            })
-            .map(|(i, _)| i as u32)
-            .collect();
-        let mut task = (*cache.task).clone();
-        let mut id = 0;
-        task.actions.retain(|_| {
-            id += 1;
-            retired.binary_search(&(id - 1)).is_err()
-        });
-        task.init = init;
-        let gone = retired.len() as u32;
-        let actions = cache.actions.without(&retired);
-        Some(((task, actions, Arc::clone(&cache.facts)), gone))
-    }
-
-    /// Facts of `problem` over static predicates.
-    fn static_facts(&self, problem: &OpenProblem) -> BTreeSet<Atom> {
-        problem
-            .facts
-            .iter()
-            .filter(|a| self.statics.contains(&a.predicate))
-            .cloned()
-            .collect()
-    }
-
-    /// Lowers and grounds `problem` with [`crate::ground`] — continuing
-    /// the previous grounding ([`crate::ground::extend`]) when there is
-    /// one, which grounds from scratch itself when the new task is not an
-    /// extension — and remembers what the grounding was made from. Also
-    /// says whether the grounding was incremental.
-    fn ground_cold(
+    /// Lowers `problem` and grounds it with [`crate::ground`],
+    /// continuing the previous grounding ([`crate::ground::extend`]) when
+    /// there is one; with the grounder's statistics.
+    fn ground_lowered(
         &mut self,
         problem: &OpenProblem,
         closure_predicates: &BTreeSet<String>,
         open: &BTreeMap<Atom, InstanceId>,
-        closures: &BTreeMap<String, String>,
         goals: &[Candidate],
-    ) -> Result<(Ground, bool), Diagnostic> {
+    ) -> Result<(Ground, ground::GroundStats), Diagnostic> {
         if self
             .gated
             .as_ref()
@@ -494,37 +348,10 @@ impl Grounder {
             None => ground::ground_keeping(&lowered, &self.options)?,
         };
         self.reusable = Some(reusable);
-        let incremental = ground_stats.incremental;
-        self.last_stats = Some(ground_stats);
-        let facts: Arc<BTreeMap<String, FactId>> = Arc::new(
-            task.facts
-                .iter()
-                .enumerate()
-                .map(|(i, n)| (n.clone(), FactId(i as u32)))
-                .collect(),
-        );
+        let facts = FactIds::of(&task, Arc::clone(&names));
         let task = Arc::new(task);
         let actions = AtomActions::new(Arc::clone(&task), names, closure_predicates);
-        self.cache = Some(Cache {
-            closure_predicates: closure_predicates.clone(),
-            objects: object_types(problem),
-            static_facts: self.static_facts(problem),
-            values: problem.values.clone(),
-            closures: closures.keys().cloned().collect(),
-            goals: goals.iter().flat_map(Candidate::literals).collect(),
-            task: Arc::clone(&task),
-            facts: Arc::clone(&facts),
-            actions: actions.clone(),
-        });
-        let task = (*task).clone();
-        Ok(((task, actions, facts), incremental))
+        let task = Arc::try_unwrap(task).unwrap_or_else(|shared| (*shared).clone());
+        Ok(((task, actions, facts), ground_stats))
     }
-}
-
-fn object_types(problem: &OpenProblem) -> BTreeMap<String, String> {
-    problem
-        .objects
-        .iter()
-        .map(|(n, o)| (n.clone(), o.type_name.clone()))
-        .collect()
 }
