@@ -286,6 +286,23 @@ impl Relaxed {
     /// conditions are ignored. `goal` must be sorted. `None` when a goal is
     /// relaxed-unreachable.
     pub fn makespan_left(&self, task: &GroundTask, s: &State, goal: &[FactId]) -> Option<f64> {
+        self.makespan_left_before(task, s, goal, f64::INFINITY)
+    }
+
+    /// [`Relaxed::makespan_left`] when the last goal can hold before the
+    /// absolute time `limit` (`s.now` plus the estimate below it), else
+    /// `None`. Facts settle in the order of their times, so the
+    /// propagation gives up at the first fact settled at or after `limit`:
+    /// a state that cannot beat a makespan bound costs only the part of
+    /// the propagation below the bound, and the answer is the same as
+    /// comparing the full estimate with `limit`.
+    pub fn makespan_left_before(
+        &self,
+        task: &GroundTask,
+        s: &State,
+        goal: &[FactId],
+        limit: f64,
+    ) -> Option<f64> {
         let mut scratch = self.scratch.borrow_mut();
         let Scratch {
             time,
@@ -354,6 +371,9 @@ impl Relaxed {
             if done[fi] || t > time[fi] {
                 continue;
             }
+            if s.now + t >= limit {
+                return None;
+            }
             done[fi] = true;
             if is_goal[fi] {
                 latest = latest.max(t);
@@ -372,7 +392,7 @@ impl Relaxed {
                 }
             }
         }
-        (goals_left == 0).then_some(latest)
+        (goals_left == 0 && s.now + latest < limit).then_some(latest)
     }
 
     /// [`Relaxed::makespan_left`] from `s` when it is a lower bound on the
