@@ -23,10 +23,9 @@ pub struct PolishBudget {
 /// the plan cost to find on tasks of every size: a task solved in a few
 /// dozen expansions pays a few milliseconds, a large one is not polished
 /// for much longer than it was searched. A bounded search's expansion
-/// costs a little more than a first search's (it also runs the lower-bound
-/// propagation in the states its schedule puts at the bound), so on larger
-/// tasks the time ends the polish; where the node budget does, the plan
-/// does not depend on the machine's load.
+/// costs more than a first search's (it also runs the makespan estimate
+/// in every state), so on most tasks the time ends the polish; where the
+/// node budget does, the plan does not depend on the machine's load.
 pub fn polish_budget(expanded: u64, took: Duration) -> PolishBudget {
     PolishBudget {
         nodes: expanded
@@ -38,7 +37,7 @@ pub fn polish_budget(expanded: u64, took: Duration) -> PolishBudget {
 }
 
 /// See [`polish_budget`].
-pub const POLISH_NODE_FACTOR: u64 = 2;
+pub const POLISH_NODE_FACTOR: u64 = 4;
 /// See [`polish_budget`].
 pub const POLISH_NODE_BASE: u64 = 150;
 /// See [`polish_budget`].
@@ -105,7 +104,7 @@ mod tests {
     #[test]
     fn the_budget_is_a_share_of_the_first_search() {
         let small = polish_budget(40, Duration::from_millis(2));
-        assert_eq!(small.nodes, 2 * 40 + 150);
+        assert_eq!(small.nodes, 4 * 40 + 150);
         assert_eq!(small.time, Duration::from_millis(32));
         let large = polish_budget(20_000, Duration::from_secs(2));
         assert_eq!(large.nodes, POLISH_NODE_MAX);
