@@ -63,11 +63,10 @@ pub enum Evaluation {
 /// What orders states with equally long relaxed plans.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Guidance {
-    /// A temporal relaxed estimate of the makespan (the relaxed plan's
-    /// schedule, see [`makespan_estimate`]): plans that start actions in
-    /// parallel rather than chaining them come first. With a makespan
-    /// bound, it also prunes states whose lower bound
-    /// ([`Relaxed::makespan_left`]) reaches the bound.
+    /// A temporal relaxed estimate of the makespan (see
+    /// [`Relaxed::makespan_left`]): plans that start actions in parallel
+    /// rather than chaining them come first. With a makespan bound, it also
+    /// prunes states whose estimate reaches the bound.
     #[default]
     Makespan,
     /// Insertion order only (relaxed-plan length alone guides).
@@ -164,18 +163,13 @@ fn eventual_end(state: &State) -> f64 {
 }
 
 /// The estimated makespan of the best plan through `state` (whose relaxed
-/// plan is `est`), when the query asks for makespan guidance: the relaxed
-/// plan's own schedule ([`Estimate::time_left`]), which needs no second
-/// propagation. `Err(())` when the state cannot beat the query's makespan
-/// bound.
+/// plan is `est`), when the query asks for makespan guidance; `Err(())`
+/// when the state is a dead end or cannot beat the makespan bound.
 ///
-/// The schedule is no lower bound, so a state it puts at or past the bound
-/// is pruned only when the earliest-achiever estimate
-/// [`Relaxed::makespan_left`], which never exceeds it, also reaches the
-/// bound: pruning loses no state that could beat the bound in the
-/// relaxation, and a state the schedule keeps below the bound needs no
-/// second propagation. That one stops at the bound
-/// ([`Relaxed::makespan_left_before`]).
+/// Without a bound (a first plan is wanted) it is the relaxed plan's own
+/// schedule ([`Estimate::time_left`]): no second propagation, and it only
+/// breaks ties. Under a bound (the search for a shorter plan) it is
+/// [`bounded_estimate`], computed before the relaxed plan.
 fn makespan_estimate(
     query: &Query<'_>,
     relaxed: &Relaxed,
@@ -184,25 +178,54 @@ fn makespan_estimate(
     goal_facts: &[FactId],
     est: &Estimate,
 ) -> Result<Option<f64>, ()> {
+    match bounded_estimate(query, relaxed, dynamics, state, goal_facts)? {
+        Some(t) => Ok(Some(t)),
+        None => Ok(unbounded_estimate(query, dynamics, state, est)),
+    }
+}
+
+/// [`makespan_estimate`] without a makespan bound: the relaxed plan's
+/// schedule, when the query asks for makespan guidance.
+fn unbounded_estimate(
+    query: &Query<'_>,
+    dynamics: &Dynamics<'_>,
+    state: &State,
+    est: &Estimate,
+) -> Option<f64> {
+    let wanted = query.guidance == Guidance::Makespan && dynamics.task.is_temporal();
+    wanted.then(|| eventual_end(state).max(state.now + est.time_left))
+}
+
+/// [`makespan_estimate`] under a makespan bound: the earliest-achiever
+/// estimate [`Relaxed::makespan_left`], which never exceeds the relaxed
+/// plan's schedule, so pruning by it loses no state that could beat the
+/// bound in the relaxation, and it orders states near the bound finely.
+/// `Ok(None)` without a bound or makespan guidance. It needs no relaxed
+/// plan, so a state it prunes is never given one (its propagation also
+/// stops at the bound: [`Relaxed::makespan_left_before`]). A state is a
+/// dead end when either estimate fails, so the order changes no result.
+fn bounded_estimate(
+    query: &Query<'_>,
+    relaxed: &Relaxed,
+    dynamics: &Dynamics<'_>,
+    state: &State,
+    goal_facts: &[FactId],
+) -> Result<Option<f64>, ()> {
     if query.guidance != Guidance::Makespan || !dynamics.task.is_temporal() {
         return Ok(None);
     }
-    let end = eventual_end(state);
-    let estimate = end.max(state.now + est.time_left);
     let Some(bound) = query.makespan_bound else {
-        return Ok(Some(estimate));
+        return Ok(None);
     };
     let limit = bound - EPSILON / 2.0;
-    if estimate < limit {
-        return Ok(Some(estimate));
-    }
+    let end = eventual_end(state);
     if end >= limit {
         return Err(());
     }
-    relaxed
+    let left = relaxed
         .makespan_left_before(dynamics.task, state, goal_facts, limit)
         .ok_or(())?;
-    Ok(Some(estimate))
+    Ok(Some(end.max(state.now + left)))
 }
 
 /// What the search loops of one query share: the task's successor
@@ -229,26 +252,21 @@ impl Context<'_, '_> {
             .evaluate(self.task(), state, &self.goal_facts, CostModel::Unit)
     }
 
-    /// [`makespan_estimate`] of `state`, whose relaxed plan is `est`.
-    fn makespan(&self, state: &State, est: &Estimate) -> Result<Option<f64>, ()> {
-        makespan_estimate(
-            self.query,
-            self.relaxed,
-            self.dynamics,
-            state,
-            &self.goal_facts,
-            est,
-        )
-    }
-
     /// The relaxed plan of a successor and its makespan estimate, counted
     /// as an evaluation; `None` (counted as a dead end) when the relaxed
-    /// plan fails or the state cannot beat the makespan bound.
+    /// plan fails or the estimate reaches the makespan bound. Under a
+    /// bound the estimate comes first: a state it prunes needs no relaxed
+    /// plan.
     fn score(&self, state: &State, stats: &mut SearchStats) -> Option<(Estimate, Option<f64>)> {
         stats.evaluated += 1;
-        let scored = self
-            .evaluate(state)
-            .and_then(|est| self.makespan(state, &est).ok().map(|t| (est, t)));
+        let (cx, goal) = (self, &self.goal_facts);
+        let scored = bounded_estimate(cx.query, cx.relaxed, cx.dynamics, state, goal)
+            .ok()
+            .and_then(|bounded| {
+                let est = self.evaluate(state)?;
+                let t = bounded.or_else(|| unbounded_estimate(cx.query, cx.dynamics, state, &est));
+                Some((est, t))
+            });
         if scored.is_none() {
             stats.dead_ends += 1;
         }
