@@ -1,7 +1,10 @@
 //! Progress reports (paper, section 6): what an executed step gives to
 //! say, by the goal mappings' `report` entries, as terms for the KB's `say`
 //! templates: `report(found(medkit))` ("I found a medkit."),
-//! `report(not_found(medkit))`, `report(handed(medkit, cmdrZ))`.
+//! `report(not_found(medkit))`, `report(handed(medkit, cmdrZ))`. A step
+//! that found several new objects at once gives one report with their
+//! number, `report(several(found(cup), 2))` ("I found two cups."), not the
+//! same sentence again for each.
 
 use super::mapping::{GoalMappings, ReportWhen, Sighting, parts, var_name};
 use crate::nl::pattern::{Bindings, instantiate, match_term};
@@ -61,9 +64,11 @@ pub fn reports(
         let Some(term) = instantiate(&with_types(&r.term, &b, &type_name), &b) else {
             continue;
         };
-        for _ in 0..times {
-            out.push(Sem::app("report", vec![term.clone()]));
-        }
+        let said = match times {
+            1 => term,
+            n => Sem::app("several", vec![term, Sem::Int(n as i64)]),
+        };
+        out.push(Sem::app("report", vec![said]));
     }
     out
 }

@@ -10,6 +10,7 @@
 //! | `say(goal(self, have(H, X), _), "Okay. I will get {one:X} for {obj:H}.").` | how to announce a conclusion |
 //! | `fail(not_understood(T), "I did not understand \"{text:T}\".").` | how to report a failure |
 //! | `noun(medkit, "medkit").` | the word for a type |
+//! | `noun(box, "box", "boxes").` | the word for a type and its plural (without one, the plural is the word and "s") |
 //! | `person(commander, "commander", he, him).` | how to refer to someone with a title |
 //! | `pronouns(female, she, her).` | the pronouns for people a belief `gender(P, female)` says it of; `pronouns(person, they, them)` for any other person (a title's own pronouns come before it) |
 //! | `silent(itk(self, goal(self, have(_, _), _))).` | an intention to know the robot settles by reasoning, never asks |
@@ -19,7 +20,8 @@
 //! `the` ("the commander"), `one` ("one" when the type is the most salient,
 //! else "a medkit"), `subj`/`obj` (a pronoun when the referent is salient,
 //! else a description), `text` (a string as it is), `noun` (the bare word
-//! for a type: "medkit"), `name` (how to address someone: "Commander Z"),
+//! for a type: "medkit"), `nouns` (its plural: "medkits"), `count` (a
+//! number in words: "two"), `name` (how to address someone: "Commander Z"),
 //! `place` (a place: a `say(place(P), …)` template, "room 3", "the
 //! hallway"), `verb:Var:lemma` (the verb agreeing with Var: "I need", "you
 //! need", "he needs").
@@ -108,6 +110,8 @@ pub struct RefContext<'a> {
 pub struct Generator {
     templates: Vec<Template>,
     nouns: BTreeMap<String, String>,
+    /// Plurals declared by `noun/3`.
+    plurals: BTreeMap<String, String>,
     people: BTreeMap<String, PersonForm>,
     /// Pronouns by gender (`female` → she/her; `person`: the default).
     pronouns: BTreeMap<String, (String, String)>,
@@ -118,8 +122,8 @@ pub struct Generator {
 /// The gender a `pronouns` entry names for people with none declared.
 const DEFAULT_GENDER: &str = "person";
 
-const SLOTS: [&str; 10] = [
-    "a", "the", "one", "subj", "obj", "text", "noun", "name", "verb", "place",
+const SLOTS: [&str; 12] = [
+    "a", "the", "one", "subj", "obj", "text", "noun", "nouns", "count", "name", "verb", "place",
 ];
 
 impl Generator {
@@ -143,7 +147,7 @@ impl Generator {
         let bad = |message: &str| {
             Diagnostic::error("E0811", message.to_string())
                 .with_primary(term.span, "this entry")
-                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2, person/4, pronouns/3, verb/3, verb/4 and silent/1")
+                .with_help("entries are ack/2, ask/2, say/2, fail/2 (pattern, \"text\"), noun/2 or noun/3, person/4, pronouns/3, verb/3, verb/4 and silent/1")
         };
         let TermKind::Compound { functor, args } = &term.kind else {
             return Err(bad(
@@ -198,6 +202,14 @@ impl Generator {
                     return Err(bad("write `noun(type, \"word\")`"));
                 };
                 self.nouns.insert(ty, word);
+            }
+            (None, "noun", [ty, word, plural]) => {
+                let (Some(ty), Some(word), Some(plural)) = (text(ty), text(word), text(plural))
+                else {
+                    return Err(bad("write `noun(type, \"word\", \"plural\")`"));
+                };
+                self.nouns.insert(ty.clone(), word);
+                self.plurals.insert(ty, plural);
             }
             (None, "person", [kind, noun, subject, object]) => {
                 let (Some(kind), Some(noun), Some(subject), Some(object)) =
@@ -288,6 +300,8 @@ impl Generator {
                                     self.agree(lemma, v, subject.as_ref(), ctx)
                                 }
                                 None if how == "place" => self.place(v, ctx),
+                                None if how == "nouns" => self.plural(v),
+                                None if how == "count" => number_in_words(v),
                                 None => self.refer(how, v, ctx),
                             };
                             if arg.is_none() {
@@ -299,6 +313,15 @@ impl Generator {
                 }
                 Some(capitalise_sentences(&text))
             })
+    }
+
+    /// The plural of a type's word: declared by `noun/3`, else the word
+    /// and "s".
+    fn plural(&self, ty: &Sem) -> String {
+        match ty {
+            Sem::Sym(s) if self.plurals.contains_key(s) => self.plurals[s].clone(),
+            _ => format!("{}s", self.noun(ty)),
+        }
     }
 
     fn noun(&self, ty: &Sem) -> String {
@@ -573,4 +596,17 @@ fn parse_template(text: &str) -> Result<Vec<Piece>, String> {
         pieces.push(Piece::Text(rest.to_string()));
     }
     Ok(pieces)
+}
+
+/// A count as a listener hears it: "two" to "twelve" in words, larger
+/// numbers in digits.
+fn number_in_words(n: &Sem) -> String {
+    const WORDS: [&str; 13] = [
+        "no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+        "eleven", "twelve",
+    ];
+    match n {
+        Sem::Int(k) if (0..=12).contains(k) => WORDS[*k as usize].to_string(),
+        other => other.to_string(),
+    }
 }

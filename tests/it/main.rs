@@ -4,6 +4,7 @@ mod agent_chat_fuzz;
 mod common;
 mod dialogue_chat;
 mod dialogue_cli;
+mod dialogue_counts;
 mod dialogue_fixtures;
 mod dialogue_honest;
 mod dialogue_rules;
