@@ -39,7 +39,8 @@ pub use edit::{OwqgId, OwqgProgress};
 pub use formula::{GoalExpr, GoalFormula, GroundGoal};
 pub use from_map::problem_from_map;
 pub use ground::{
-    AtomAction, AtomActions, AtomPart, Excluded, GroundStats, Grounded, Grounder, WhenEffect,
+    AtomAction, AtomActions, AtomPart, Excluded, GroundStats, Grounded, Grounder, Unsupported,
+    WhenEffect,
 };
 pub use lower::from_task;
 pub use problem::{

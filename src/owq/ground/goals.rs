@@ -2,8 +2,8 @@
 //! its disjunctive normal form over the task's facts, hard and soft goals,
 //! deadlines the temporal relaxation proves unmeetable left out.
 
-use super::Excluded;
 use super::atoms::FactIds;
+use super::{Excluded, Unsupported};
 use crate::ground::earliest_times;
 use crate::ground::{
     self, Condition, FactId, GoalDeadline, GroundLit, GroundOptions, GroundTask, Metric,
@@ -111,9 +111,12 @@ pub(super) fn set_goals(
                     Ok([one]) => {
                         if let Some(deadline) = relative {
                             if !one.neg.is_empty() {
-                                excluded.insert(id, Excluded::Unsupported {
-                                    why: "a deadline on a hard goal that needs a fact false (deadlines are checked on facts reached)".into(),
-                                });
+                                excluded.insert(
+                                    id,
+                                    Excluded::Unsupported {
+                                        why: Unsupported::DeadlineOnNegation,
+                                    },
+                                );
                                 continue;
                             }
                             task.goal_deadlines.extend(
@@ -125,9 +128,12 @@ pub(super) fn set_goals(
                     }
                     Err(alts) => {
                         if relative.is_some() {
-                            excluded.insert(id, Excluded::Unsupported {
-                                why: "a deadline on a hard goal with alternatives (deadlines are checked on facts, not on a choice of them)".into(),
-                            });
+                            excluded.insert(
+                                id,
+                                Excluded::Unsupported {
+                                    why: Unsupported::DeadlineOnAlternatives,
+                                },
+                            );
                             continue;
                         }
                         let reached = reach_any(task, &format!("g{}", id.0), &alts);
@@ -187,7 +193,7 @@ impl Candidate {
         facts: &FactIds,
         problem: &OpenProblem,
         limit: usize,
-    ) -> Result<Vec<Condition>, String> {
+    ) -> Result<Vec<Condition>, Unsupported> {
         let resolved = self
             .ground
             .map(&mut |(a, positive)| match facts.get(a) {
@@ -195,9 +201,9 @@ impl Candidate {
                 None => Resolved::Const(problem.facts.contains(a) == *positive),
             })
             .simplified();
-        let alts = resolved.conditions(limit).ok_or_else(|| {
-            format!("the goal has more than {limit} alternatives in disjunctive normal form")
-        })?;
+        let alts = resolved
+            .conditions(limit)
+            .ok_or(Unsupported::TooManyAlternatives { limit })?;
         let mut out: Vec<Condition> = Vec::with_capacity(alts.len());
         for c in alts {
             if !out.contains(&c) {

@@ -98,8 +98,48 @@ pub enum Excluded {
     /// The goal is beyond what the ground task can express.
     Unsupported {
         /// What, precisely.
-        why: String,
+        why: Unsupported,
     },
+}
+
+/// What about a goal the ground task cannot express.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Unsupported {
+    /// Its disjunctive normal form has more than `limit` alternatives.
+    TooManyAlternatives {
+        /// The configured limit.
+        limit: usize,
+    },
+    /// A deadline on a hard goal that needs a fact false: deadlines are
+    /// checked on facts reached.
+    DeadlineOnNegation,
+    /// A deadline on a hard goal with alternatives: deadlines are checked
+    /// on facts, not on a choice of them.
+    DeadlineOnAlternatives,
+}
+
+/// Said in machine-readable output as its sentence, as people read it.
+impl serde::Serialize for Unsupported {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl std::fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Unsupported::TooManyAlternatives { limit } => write!(
+                f,
+                "the goal has more than {limit} alternatives in disjunctive normal form"
+            ),
+            Unsupported::DeadlineOnNegation => f.write_str(
+                "a deadline on a hard goal that needs a fact false (deadlines are checked on facts reached)",
+            ),
+            Unsupported::DeadlineOnAlternatives => f.write_str(
+                "a deadline on a hard goal with alternatives (deadlines are checked on facts, not on a choice of them)",
+            ),
+        }
+    }
 }
 
 /// A grounded problem: the task and the maps back to the problem.
