@@ -97,7 +97,12 @@ impl<W: World> Session<'_, W> {
         self.progress.dirty_again = false;
         let started = Instant::now();
         let dialogue = &self.dialogue;
-        let phrase = |term: &Sem| dialogue.phrase(term).unwrap_or_else(|| format!("({term})"));
+        let phrase = |term: &Sem| {
+            dialogue
+                .phrase(term)
+                .or_else(|| crate::goals::without_count(term).and_then(|t| dialogue.phrase(&t)))
+                .unwrap_or_else(|| format!("({term})"))
+        };
         let mut world = Interrupting {
             world: &mut self.world,
             until,

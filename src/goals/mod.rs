@@ -41,7 +41,7 @@ pub use key::BeliefKey;
 pub use mapping::GoalMappings;
 pub use places::{PlaceView, Placed};
 use placing::SearchPlace;
-pub use report::reports;
+pub use report::{reports, without_count};
 pub use setback::Setback;
 pub use setback::is_manager_form;
 

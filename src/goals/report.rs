@@ -73,6 +73,22 @@ pub fn reports(
     out
 }
 
+/// The single report a counted one stands for (`report(several(T, N))` →
+/// `report(T)`), said instead by a KB without a template for the count:
+/// once, never N times.
+pub fn without_count(report: &Sem) -> Option<Sem> {
+    let Sem::App(f, args) = report else {
+        return None;
+    };
+    match (f.as_str(), args.as_slice()) {
+        ("report", [Sem::App(several, inner)]) if several == "several" => match inner.as_slice() {
+            [term, Sem::Int(_)] => Some(Sem::app("report", vec![term.clone()])),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
 /// Whether an observed atom matches `pattern`, a bound variable matching
 /// any object of the same type.
 fn seen(

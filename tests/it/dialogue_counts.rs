@@ -51,3 +51,13 @@ fn a_declared_plural_is_used() {
     files.push(file);
     assert_eq!(phrases(&files, "box", &[3]), ["I found three boxes."]);
 }
+
+#[test]
+fn a_kb_without_a_count_template_says_the_single_report_once() {
+    let counted = found("medkit", 3);
+    assert_eq!(
+        cindy::goals::without_count(&counted),
+        Some(found("medkit", 1))
+    );
+    assert_eq!(cindy::goals::without_count(&found("medkit", 1)), None);
+}
