@@ -138,31 +138,45 @@ pub fn close_instances(
     batch: &BTreeSet<String>,
     report: &mut SenseReport,
 ) {
+    let batch: Vec<String> = batch.iter().cloned().collect();
     for (closure, id) in problem.open_closures() {
-        if !problem.facts.contains(&closure) {
-            continue;
+        if problem.facts.contains(&closure) {
+            close_with(problem, &closure, id, &batch, seen, report);
         }
-        let Some(instance) = problem.instances.get(&id).cloned() else {
-            continue;
-        };
-        let owqg = problem.owqgs[instance.owqg.0].clone();
-        let places: Vec<String> = closure
-            .args
-            .iter()
-            .filter(|a| **a != instance.runtime)
-            .cloned()
-            .collect();
-        let found: Vec<String> = batch
-            .iter()
-            .filter(|c| matches_owqg(problem, &owqg, &instance.binding, c, &places, seen))
-            .cloned()
-            .collect();
-        problem
-            .sensed
-            .insert(Sensed::of(&closure, &instance.runtime));
-        settle(problem, id, &instance, &owqg, found, report);
     }
     close_sensed(problem, report);
+}
+
+/// Closes instance `id`, whose `closure` the robot made true, with those of
+/// `candidates` that match its OWQG by what was `seen`, and records the
+/// sensing so that a later instance with the same closure closes at once.
+pub(super) fn close_with(
+    problem: &mut OpenProblem,
+    closure: &Atom,
+    id: InstanceId,
+    candidates: &[String],
+    seen: &[Atom],
+    report: &mut SenseReport,
+) {
+    let Some(instance) = problem.instances.get(&id).cloned() else {
+        return;
+    };
+    let owqg = problem.owqgs[instance.owqg.0].clone();
+    let places: Vec<String> = closure
+        .args
+        .iter()
+        .filter(|a| **a != instance.runtime)
+        .cloned()
+        .collect();
+    let found: Vec<String> = candidates
+        .iter()
+        .filter(|c| matches_owqg(problem, &owqg, &instance.binding, c, &places, seen))
+        .cloned()
+        .collect();
+    problem
+        .sensed
+        .insert(Sensed::of(closure, &instance.runtime));
+    settle(problem, id, &instance, &owqg, found, report);
 }
 
 /// Closes instance `id` with the real objects `found` for it: its runtime

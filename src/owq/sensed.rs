@@ -11,7 +11,7 @@
 //! knowledge, never the world's hidden truth.
 
 use super::problem::{InstanceId, OpenProblem, Origin};
-use super::sense::{SenseReport, matches_owqg, settle};
+use super::sense::{SenseReport, close_with};
 use crate::world::Atom;
 
 /// One sensing that happened: the closure's predicate and arguments, with
@@ -55,24 +55,13 @@ pub fn close_sensed(problem: &mut OpenProblem, report: &mut SenseReport) {
         return;
     }
     let known: Vec<Atom> = problem.facts.iter().cloned().collect();
+    let objects: Vec<String> = problem
+        .objects
+        .iter()
+        .filter(|(_, o)| !matches!(o.origin, Origin::Runtime { .. }))
+        .map(|(n, _)| n.clone())
+        .collect();
     for (closure, id) in due {
-        let Some(instance) = problem.instances.get(&id).cloned() else {
-            continue;
-        };
-        let owqg = problem.owqgs[instance.owqg.0].clone();
-        let places: Vec<String> = closure
-            .args
-            .iter()
-            .filter(|a| **a != instance.runtime)
-            .cloned()
-            .collect();
-        let found: Vec<String> = problem
-            .objects
-            .iter()
-            .filter(|(_, o)| !matches!(o.origin, Origin::Runtime { .. }))
-            .map(|(n, _)| n.clone())
-            .filter(|c| matches_owqg(problem, &owqg, &instance.binding, c, &places, &known))
-            .collect();
-        settle(problem, id, &instance, &owqg, found, report);
+        close_with(problem, &closure, id, &objects, &known, report);
     }
 }
