@@ -6,13 +6,10 @@
 //! a container named as a place is a place. Each behaviour in at least
 //! three wordings, in both shipped domains where it applies.
 
-use cindy::cli::DiskLoader;
 use cindy::dialogue::{Dialogue, TurnReport};
 use cindy::nl::discourse::NoMap;
 use cindy::nl::sem::Sem;
 use cindy::source::Sources;
-use cindy::syntax::kb::ast::KbFile;
-use cindy::syntax::kb::{LoadOptions, load};
 
 /// One human turn: who says it, what, and what the reply must (and must
 /// not) contain; `trace` is a piece the turn's full trace must contain.
@@ -53,23 +50,10 @@ impl Turn {
     }
 }
 
-fn files(dir: &str) -> Vec<KbFile> {
-    let kb = crate::nl_support::root().join(dir);
-    let mut sources = Sources::new();
-    let (loaded, diags) = load(
-        &[kb.join("robot.kb")],
-        &DiskLoader,
-        &mut sources,
-        &LoadOptions::with_root(&kb),
-    );
-    assert!(diags.iter().all(|d| !d.is_error()), "{dir} does not load");
-    loaded.files.into_iter().map(|f| f.ast).collect()
-}
-
 /// Plays the turns on a fresh dialogue over the KB in `dir`; returns every
 /// failed expectation.
 fn play(dir: &str, turns: &[Turn]) -> Vec<String> {
-    let files = files(dir);
+    let files = crate::nl_support::kb_files(dir);
     let (kb, beliefs) = crate::nl_support::build(&files);
     let mut dialogue = Dialogue::new(&kb, &NoMap, beliefs);
     let mut sources = Sources::new();

@@ -20,7 +20,13 @@ pub fn root() -> PathBuf {
 /// The shipped KB (kb/robot.kb and its includes), parsed; panics with the
 /// diagnostics if anything is wrong.
 pub fn shipped_files() -> Vec<KbFile> {
-    let kb = root().join("kb");
+    kb_files("kb")
+}
+
+/// The KB whose `robot.kb` is in `dir` (relative to the crate root), with
+/// its includes, parsed; panics with the diagnostics if anything is wrong.
+pub fn kb_files(dir: &str) -> Vec<KbFile> {
+    let kb = root().join(dir);
     let mut sources = Sources::new();
     let (loaded, diags) = load(
         &[kb.join("robot.kb")],
