@@ -25,6 +25,26 @@ pub(super) fn word(e: &SExpr) -> Option<String> {
     }
 }
 
+/// The type of `?g -goods`, a typed list whose `-` touches its type: a name
+/// cannot begin with `-`, so the word can only be the separator and a type
+/// (as VAL and the IPC domains written for it read it).
+fn glued_type(e: &SExpr) -> Option<Name> {
+    let (t, AtomKind::Name) = e.as_atom()? else {
+        return None;
+    };
+    let rest = t.strip_prefix('-')?;
+    if !rest.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        return None;
+    }
+    Some(Name {
+        text: rest.to_string(),
+        span: Span {
+            start: e.span.start + 1,
+            ..e.span
+        },
+    })
+}
+
 /// The lower-case keyword (with its `:`) of an atom.
 pub(super) fn keyword(e: &SExpr) -> Option<String> {
     match e.as_atom() {
@@ -288,6 +308,16 @@ impl Reader {
         let mut i = 0;
         while i < items.len() {
             let e = &items[i];
+            if let Some(ty) = glued_type(e) {
+                for name in pending.drain(..) {
+                    out.push(Typed {
+                        name,
+                        ty: TypeRef::Named(ty.clone()),
+                    });
+                }
+                i += 1;
+                continue;
+            }
             if word(e).as_deref() == Some("-") {
                 let Some(ty_expr) = items.get(i + 1) else {
                     self.error(
