@@ -395,7 +395,9 @@ impl<'t> Dynamics<'t> {
             Some(b) => b.choose(&s.values)?,
             None => 0.0,
         };
-        if act.duration.is_some() && duration < EPSILON {
+        // A duration of 0 is valid PDDL 2.1 (VAL accepts it): the end then
+        // happens at the start's time, applied by the next `advance`.
+        if act.duration.is_some() && duration < 0.0 {
             return None;
         }
         if !self.holds(s, &act.start.pre, duration) {

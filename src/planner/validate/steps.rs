@@ -172,8 +172,8 @@ pub(super) fn check_group(
                 ),
             ));
         }
-        if h.kind == Kind::Start && h.duration <= 0.0 {
-            return Err((k, "a durative action needs a positive duration".into()));
+        if h.kind == Kind::Start && h.duration < 0.0 {
+            return Err((k, "a durative action needs a duration of at least 0".into()));
         }
         if let Some(snap) = c.snap_of(h)
             && let Some(why) = c.failure(&snap.pre, h.duration)
