@@ -46,6 +46,7 @@ mod pddl_constraints;
 mod pddl_fixtures;
 mod pddl_models;
 mod pddl_proptest;
+mod pddl_unseen;
 mod planner_cli;
 mod planner_core;
 mod planner_deadlines;
