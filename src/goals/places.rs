@@ -185,6 +185,7 @@ mod tests {
             kind: PlaceKind::Room,
             type_name: "room".into(),
             door_colours: vec![colour.into()],
+            unseen_doors: 0,
         };
         KnownMap {
             locations: vec![
@@ -195,6 +196,7 @@ mod tests {
                     kind: PlaceKind::Hallway,
                     type_name: "hallway".into(),
                     door_colours: vec!["green".into(), "blue".into()],
+                    unseen_doors: 0,
                 },
             ],
             hallway_ends: vec![HallwayEnd {

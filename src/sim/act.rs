@@ -339,10 +339,33 @@ pub struct Rejection {
     pub reason: String,
 }
 
+/// The variables of a sensing action's closures (what it looks for and
+/// where: `?l ?c ?h` of `(doorslooked ?l ?c ?h)`).
+fn closure_vars(action: &Action, sensing: &Sensing) -> Vec<VarId> {
+    let (start, end) = effects(action);
+    start
+        .into_iter()
+        .chain(end)
+        .enumerate()
+        .filter(|(i, _)| sensing.closures.contains(i))
+        .filter_map(|(_, e)| match &e.kind {
+            EffectKind::Add(a) => Some(a),
+            _ => None,
+        })
+        .flat_map(|a| &a.args)
+        .filter_map(|t| match t {
+            Term::Var(v) => Some(*v),
+            Term::Object(_) => None,
+        })
+        .collect()
+}
+
 /// Binds a command to the action `name` of `domain`: arity and each
 /// argument's type. An argument the world does not have is accepted only
-/// for the parameter a sensing action looks for (a runtime object of the
-/// planner such as `medkit!1`).
+/// for a parameter of a sensing action's closure: the parameter it looks
+/// for (a runtime object of the planner such as `medkit!1`) or what it
+/// looks for it by (a colour no door of the world has), which it then
+/// does not find.
 pub fn bind(domain: &Task, truth: &Truth, name: &str, args: &[String]) -> Result<Bound, Rejection> {
     let reject = |arg, reason| Rejection { arg, reason };
     let Some(index) = domain.actions.iter().position(|a| a.name == name) else {
@@ -363,12 +386,12 @@ pub fn bind(domain: &Task, truth: &Truth, name: &str, args: &[String]) -> Result
         );
         return Err(reject(None, reason));
     }
-    let sought = sensing(action).sought;
+    let open = closure_vars(action, &sensing(action));
     let mut names = vec![None; action.vars.len()];
     for (k, (&v, arg)) in action.params.iter().zip(args).enumerate() {
         let var = &action.vars[v.index()];
         if truth.type_of(arg).is_none() {
-            if Some(v) != sought {
+            if !open.contains(&v) {
                 return Err(reject(
                     Some(k),
                     format!("`{arg}` is not an object of the world"),

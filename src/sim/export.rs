@@ -8,11 +8,13 @@
 //! item and nothing unknown; `(connected A B)` both ways for every passage between known
 //! locations; `(doorcolor R C)`; `(= (distance A B) S)` for every connected
 //! pair, from the shortest walk through the passage. Never exported: items
-//! (they are hidden until sensed), blocked doors and other faults. When
-//! `endroom` is unknown, the room at the end of the hallway is typed `room`.
+//! (they are hidden until sensed), blocked doors and other faults, door
+//! colours the map hides (`door 'c' COLOUR unknown`, `unknown doorcolor`).
+//! When `endroom` is unknown, the room at the end of the hallway is typed
+//! `room`.
 
 use super::model::MapModel;
-use super::topology::{LocId, LocationKind};
+use super::topology::{Door, LocId, LocationKind, Topology};
 use crate::world::Atom;
 use crate::world::map::{EndRoom, HallwayEnd, KnownLocation, KnownMap, PlaceKind};
 use std::collections::{BTreeMap, BTreeSet};
@@ -37,6 +39,34 @@ impl Knowledge {
     pub fn knows(&self, name: &str) -> bool {
         !self.unknown.contains(name)
     }
+
+    /// Whether the robot knows a door's colour at the start: neither the
+    /// door (`door 'c' COLOUR unknown`) nor every door (`unknown
+    /// doorcolor`) hides it.
+    pub fn knows_colour(&self, door: &Door) -> bool {
+        !door.colour_unknown && self.knows(DOOR_COLOURS)
+    }
+}
+
+/// The `unknown` word that hides the colour of every door.
+const DOOR_COLOURS: &str = "doorcolor";
+
+/// The colours of location `l`'s doors that the robot knows, sorted, and
+/// how many of its doors have a colour it does not know.
+fn door_colours<'t>(
+    topology: &'t Topology,
+    l: LocId,
+    knowledge: &Knowledge,
+) -> (Vec<&'t str>, usize) {
+    let doors = topology
+        .doors
+        .iter()
+        .filter(|d| d.joins.0 == l || d.joins.1 == l);
+    let (seen, unseen): (Vec<&Door>, Vec<&Door>) = doors.partition(|d| knowledge.knows_colour(d));
+    let mut colours: Vec<&str> = seen.iter().map(|d| d.colour.as_str()).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    (colours, unseen.len())
 }
 
 pub use crate::world::known::{InitFact, ProblemFacts};
@@ -106,7 +136,7 @@ pub fn export(model: &MapModel, knowledge: &Knowledge) -> ProblemFacts {
     }
     for (l, loc) in topology.locations.iter().enumerate() {
         if known(l) && loc.kind.is_room() {
-            for colour in topology.door_colours(l) {
+            for colour in door_colours(topology, l, knowledge).0 {
                 if topology
                     .doors
                     .iter()
@@ -156,19 +186,19 @@ pub fn known_map(model: &MapModel, knowledge: &Knowledge) -> KnownMap {
         .iter()
         .enumerate()
         .filter(|(l, _)| known(*l))
-        .map(|(l, loc)| KnownLocation {
-            name: loc.name.clone(),
-            type_name: export_type(loc, Some(l) == topology.end_room(), knowledge).to_string(),
-            kind: if loc.kind.is_room() {
-                PlaceKind::Room
-            } else {
-                PlaceKind::Hallway
-            },
-            door_colours: topology
-                .door_colours(l)
-                .into_iter()
-                .map(str::to_string)
-                .collect(),
+        .map(|(l, loc)| {
+            let (colours, unseen) = door_colours(topology, l, knowledge);
+            KnownLocation {
+                name: loc.name.clone(),
+                type_name: export_type(loc, Some(l) == topology.end_room(), knowledge).to_string(),
+                kind: if loc.kind.is_room() {
+                    PlaceKind::Room
+                } else {
+                    PlaceKind::Hallway
+                },
+                door_colours: colours.into_iter().map(str::to_string).collect(),
+                unseen_doors: unseen,
+            }
         })
         .collect();
     let hallway_ends = topology

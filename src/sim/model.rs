@@ -112,7 +112,7 @@ pub struct MapModel {
     /// written.
     pub durations: BTreeMap<String, (f64, Span)>,
     /// Names the robot does not know at the start (locations, humans,
-    /// `endroom`).
+    /// `endroom`, `doorcolor`).
     pub unknown: BTreeSet<String>,
     /// Scripted faults in declaration order.
     pub faults: Vec<Fault>,
@@ -310,6 +310,7 @@ fn check(map: &MapFile, topology: Topology, diagnostics: &mut Vec<Diagnostic>) -
     model.facts = facts(map, &names, diagnostics);
     for u in &map.unknown {
         let known = u.text == "endroom"
+            || u.text == "doorcolor"
             || names.locations.contains_key(&u.text)
             || names.humans.contains_key(&u.text);
         if known {
@@ -318,10 +319,13 @@ fn check(map: &MapFile, topology: Topology, diagnostics: &mut Vec<Diagnostic>) -
             diagnostics.push(
                 Diagnostic::error(
                     codes::UNKNOWN_NAME,
-                    format!("`{}` is not a location, a human or `endroom`", u.text),
+                    format!(
+                        "`{}` is not a location, a human, `endroom` or `doorcolor`",
+                        u.text
+                    ),
                 )
                 .with_primary(u.span, "cannot be unknown")
-                .with_help("`unknown` lists locations and humans the robot does not know at the start, or `endroom` (which room is at the end of the hallway); items are always hidden"),
+                .with_help("`unknown` lists locations and humans the robot does not know at the start, `endroom` (which room is at the end of the hallway) or `doorcolor` (the colour of every door; `door 'c' COLOUR unknown` hides one door's); items are always hidden"),
             );
         }
     }

@@ -6,7 +6,9 @@
 //! humans, items, objects), [`CONNECTED`] `(connected A B)` both ways for
 //! every passage, [`DISTANCE`] `(= (distance A B) S)` for its walking time,
 //! [`DOOR_COLOUR`] `(doorcolor R C)`, [`END_OF`] `(endof R H)` for the room
-//! the topology puts at the end of hallway H, and the types [`ROBOT`], [`HUMAN`],
+//! the topology puts at the end of hallway H, [`OPENS_ONTO`] `(opensonto R L)`
+//! for a door of room R into L (true, never said of an object by itself: a
+//! sensing action that claims it sees only the doors where it stands), and the types [`ROBOT`], [`HUMAN`],
 //! [`ITEM`], `room`/`endroom`/`hallway` and [`COLOUR`]. Facts of predicates
 //! the domain lacks are left out; `fact` lines add any other fact of the
 //! domain. Nothing here names an action or a predicate of a particular
@@ -28,6 +30,9 @@ pub const DISTANCE: &str = "distance";
 pub const DOOR_COLOUR: &str = "doorcolor";
 /// `(endof R H)`: room R is at the end of hallway H (the map's topology).
 pub const END_OF: &str = "endof";
+/// `(opensonto R L)`: a door of room R opens onto location L, so whoever
+/// stands in L sees that door.
+pub const OPENS_ONTO: &str = "opensonto";
 /// The type of the map's robot.
 pub const ROBOT: &str = "robot";
 /// The type of the map's humans.
@@ -129,6 +134,7 @@ impl Truth {
         values.retain(|a, _| domain.function_id(&a.predicate).is_some());
         let mut seen = BTreeSet::new();
         ordered.retain(|a| seen.insert(a.clone()));
+        seen.extend(opens_onto(model, domain));
         Truth {
             objects,
             index,
@@ -158,4 +164,27 @@ impl Truth {
             .find(|a| a.predicate == PLACED && a.args.len() == 2 && a.args[0] == who)
             .map(|a| a.args[1].as_str())
     }
+}
+
+/// `(opensonto R L)` for each door of a room R into L, when the domain has
+/// the predicate.
+fn opens_onto(model: &MapModel, domain: &Task) -> Vec<Atom> {
+    let declared = domain
+        .predicate_id(OPENS_ONTO)
+        .is_some_and(|p| domain.predicate(p).params.len() == 2);
+    if !declared {
+        return Vec::new();
+    }
+    let topology = &model.topology;
+    let name = |l: usize| topology.locations[l].name.as_str();
+    let mut out = Vec::new();
+    for d in &topology.doors {
+        let (a, b) = d.joins;
+        for (room, onto) in [(a, b), (b, a)] {
+            if topology.locations[room].kind.is_room() {
+                out.push(Atom::new(OPENS_ONTO, &[name(room), name(onto)]));
+            }
+        }
+    }
+    out
 }

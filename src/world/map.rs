@@ -28,8 +28,16 @@ pub struct KnownLocation {
     /// The type the world gives it in the planning problem, which place
     /// words name (a KB's `place_word` entries).
     pub type_name: String,
-    /// The colours of its doors.
+    /// The colours of its doors, as far as the robot knows them.
     pub door_colours: Vec<String>,
+    /// How many of its doors have a colour the robot does not know (it
+    /// learns one by looking at the door).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub unseen_doors: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Which room is at the end of a hallway, as far as the robot knows.
@@ -91,7 +99,8 @@ pub enum Resolution {
     Ambiguous(Vec<String>),
     /// Nothing the robot knows fits.
     Nothing,
-    /// The robot cannot tell without looking (which room ends the hallway).
+    /// The robot cannot tell without looking (which room ends the hallway,
+    /// which door has a colour it has not seen).
     Unknown,
 }
 
@@ -139,10 +148,18 @@ impl KnownMap {
                 .map(|l| l.name.clone())
                 .into_iter()
                 .collect(),
-            PlaceQuery::WithDoor { colour } => among()
-                .filter(|l| l.door_colours.iter().any(|c| c == colour))
-                .map(|l| l.name.clone())
-                .collect(),
+            PlaceQuery::WithDoor { colour } => {
+                let found: Vec<String> = among()
+                    .filter(|l| l.door_colours.iter().any(|c| c == colour))
+                    .map(|l| l.name.clone())
+                    .collect();
+                // No door the robot has seen has the colour, but some it
+                // has not seen might.
+                if found.is_empty() && among().any(|l| l.unseen_doors > 0) {
+                    return Resolution::Unknown;
+                }
+                found
+            }
             PlaceQuery::EndOfHallway => match self.hallway_ends.first().map(|h| &h.room) {
                 Some(EndRoom::Known(r)) => vec![r.clone()],
                 Some(EndRoom::Unknown) => return Resolution::Unknown,

@@ -88,13 +88,16 @@ pub struct LocationDecl {
     pub span: Span,
 }
 
-/// `door 'c' COLOUR`.
+/// `door 'c' COLOUR [unknown]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DoorDecl {
     /// The character door cells are drawn with.
     pub cell: CellChar,
     /// The colour of every door drawn with that character.
     pub colour: Name,
+    /// `unknown`: the world knows the colour, the robot does not until it
+    /// looks at the door.
+    pub colour_unknown: bool,
     /// The whole declaration.
     pub span: Span,
 }

@@ -199,13 +199,15 @@ impl MapParser {
                 Ok(())
             }
             "door" => {
-                let form = "door 'c' COLOUR";
+                let form = "door 'c' COLOUR [unknown]";
                 let cell = w.cell_char(form)?;
                 let colour = w.name("the door's colour", form)?;
+                let colour_unknown = w.optional_keyword("unknown");
                 w.finish(form)?;
                 self.map.doors.push(DoorDecl {
                     cell,
                     colour,
+                    colour_unknown,
                     span: line,
                 });
                 Ok(())

@@ -81,6 +81,9 @@ pub struct Location {
 pub struct Door {
     /// Its colour.
     pub colour: String,
+    /// Whether the robot does not know the colour at the start (`door 'c'
+    /// COLOUR unknown`): the world knows it, the robot sees it by looking.
+    pub colour_unknown: bool,
     /// Its cells in reading order.
     pub cells: Vec<Cell>,
     /// The two locations it joins (lower index first).

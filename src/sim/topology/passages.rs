@@ -59,6 +59,7 @@ pub(super) fn doors(
             }
             out.push(Door {
                 colour: map.doors[decl].colour.text.clone(),
+                colour_unknown: map.doors[decl].colour_unknown,
                 cells,
                 joins: (touches[0], touches[1]),
             });
