@@ -17,6 +17,13 @@
 ; optimistically, finds a room there ((endof ?e ?h)); the world's map says
 ; which room ends the hallway.
 ;
+; lookatdoors is the sensing action for a room known by its door's colour,
+; when the robot does not know the doors' colours: standing in a hallway,
+; it looks at the doors that open onto it, which closes the world for one
+; room, colour and hallway ((doorslooked ?l ?c ?h)) and, optimistically,
+; finds a door of that colour there ((doorcolor ?l ?c), (opensonto ?l ?h));
+; the world's map says which doors open onto the hallway and their colours.
+;
 ; Names and argument orders are the vocabulary contract shared with the
 ; simulator and the planner (briefs/USAR.md): extend, never rename.
 
@@ -43,7 +50,9 @@
     (hasshape ?i - item ?s - shape)
     (doorcolor ?l - room ?c - color)
     (endof ?e - room ?h - hallway)
-    (walked ?e - endroom ?h - hallway))
+    (walked ?e - endroom ?h - hallway)
+    (opensonto ?l - room ?h - location)
+    (doorslooked ?l - room ?c - color ?h - hallway))
 
   (:functions
     (distance ?a - location ?b - location) - number)
@@ -72,6 +81,15 @@
                     (over all (at ?r ?h)))
     :effect (and (at end (walked ?e ?h))
                  (at end (endof ?e ?h))))
+
+  (:durative-action lookatdoors
+    :parameters (?r - robot ?l - room ?c - color ?h - hallway)
+    :duration (= ?duration 2)
+    :condition (and (at start (not (doorslooked ?l ?c ?h)))
+                    (over all (at ?r ?h)))
+    :effect (and (at end (doorslooked ?l ?c ?h))
+                 (at end (doorcolor ?l ?c))
+                 (at end (opensonto ?l ?h))))
 
   (:durative-action pickup
     :parameters (?r - robot ?i - item ?l - location)

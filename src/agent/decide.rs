@@ -205,6 +205,12 @@ impl<W: World> Session<'_, W> {
                 self.progress.dirty = true;
             }
             Decision::Declare { name, parent } => self.problem.add_type(&name, &parent),
+            Decision::Object { name, type_name } => {
+                if !self.problem.objects.contains_key(&name) {
+                    self.problem
+                        .add_object(&name, &type_name, crate::owq::Origin::Known);
+                }
+            }
         }
     }
 

@@ -45,7 +45,12 @@
 //!   hallway) is a runtime object `E` of `Type` (`endroom`), found by the
 //!   sensing action whose closure is `Closure` (`walked(E, H)`) for the
 //!   goal `Goal` (`endof(E, H)`); the constraint's other variables name
-//!   known places. A search hinted there covers the objects of `Type`.
+//!   known places. A search hinted there covers the objects of `Type` (and,
+//!   when `Type` is the search's own type, only those the goal fact holds
+//!   of). A sixth argument `{over(V, T), word(V, T)}` types the closure's
+//!   variables the description does not name (`over`: sensed from each
+//!   object of `T`, the planner choosing where) and the description's
+//!   words that are not places (`word`: a colour, an object of `T`).
 //! - `map(Form, {Clause, …})`: a goal form and how to plan for it. Clauses:
 //!   `if(Condition)`, `refuse(Why)`, `as(OtherForm)`, `achieve(Atom)`,
 //!   `provided(Atom)`, `meanwhile(Atom)`, `ask(Question)`,
@@ -249,6 +254,47 @@ pub struct Referent {
     pub closure: Term,
     /// The goal that sends the robot to sense (`endof(E, H)`).
     pub goal: Term,
+    /// `over(V, Type)`: a variable of the closure the description does not
+    /// name, with its type: the place is sensed for from each object of
+    /// the type (each hallway), and the planner picks where.
+    pub over: Vec<(String, Term)>,
+    /// `word(V, Type)`: a variable the description binds to a word that
+    /// names an object of `Type` (a colour), which the robot knows of from
+    /// the words even before it has seen one.
+    pub words: Vec<(String, Term)>,
+}
+
+/// The `{over(V, Type), word(V, Type)}` set of a `referent` entry.
+#[allow(clippy::type_complexity)]
+fn referent_variables(
+    set: &Term,
+    help: &str,
+) -> Result<(Vec<(String, Term)>, Vec<(String, Term)>), Diagnostic> {
+    let TermKind::Set(items) = &set.kind else {
+        return Err(bad(set, "a referent's last argument is a set `{…}`", help));
+    };
+    let (mut over, mut words) = (Vec::new(), Vec::new());
+    for item in items {
+        let typed = match parts(item) {
+            Some((name, [v, t])) => match (var_name(v), &t.kind) {
+                (Some(v), TermKind::Symbol(_)) => Some((name, (v.to_string(), t.clone()))),
+                _ => None,
+            },
+            _ => None,
+        };
+        match typed {
+            Some(("over", pair)) => over.push(pair),
+            Some(("word", pair)) => words.push(pair),
+            _ => {
+                return Err(bad(
+                    item,
+                    "a referent's variables are `over(V, Type)` and `word(V, Type)`",
+                    help,
+                ));
+            }
+        }
+    }
+    Ok((over, words))
 }
 
 /// Every entry of the KB's `goals` sections.
@@ -307,7 +353,7 @@ fn bad(term: &Term, message: &str, help: &str) -> Diagnostic {
         .with_help(help.to_string())
 }
 
-const ENTRIES: &str = "entries are reward/2, robot_at/1, deadline/3, unit/2, hint_failed/1, new_types/1, appearance/3, learn/4, report/3, place_word/2, door_colour/2, referent/5 and map/2 (see docs/kb-language.md, section goals)";
+const ENTRIES: &str = "entries are reward/2, robot_at/1, deadline/3, unit/2, hint_failed/1, new_types/1, appearance/3, learn/4, report/3, place_word/2, door_colour/2, referent/5 or referent/6 and map/2 (see docs/kb-language.md, section goals)";
 
 impl GoalMappings {
     /// Reads every `section goals` of `sections`.
@@ -465,8 +511,8 @@ impl GoalMappings {
                 };
                 self.places.doors.push((p.clone(), q.clone()));
             }
-            ("referent", [constraint, var, kind, closure, goal]) => {
-                let help = "write `referent(end_of(H), E, endroom, walked(E, H), endof(E, H)).`";
+            ("referent", [constraint, var, kind, closure, goal, rest @ ..]) if rest.len() <= 1 => {
+                let help = "write `referent(end_of(H), E, endroom, walked(E, H), endof(E, H)).`, or with `{over(V, Type), word(V, Type)}` last";
                 let (Some(v), TermKind::Symbol(_)) = (var_name(var), &kind.kind) else {
                     return Err(bad(
                         term,
@@ -477,12 +523,18 @@ impl GoalMappings {
                 if parts(closure).is_none() || parts(goal).is_none() {
                     return Err(bad(term, "a referent's closure and goal are atoms", help));
                 }
+                let (over, words) = match rest.first() {
+                    Some(set) => referent_variables(set, help)?,
+                    None => (Vec::new(), Vec::new()),
+                };
                 self.referents.push(Referent {
                     constraint: constraint.clone(),
                     var: v.to_string(),
                     type_name: kind.clone(),
                     closure: closure.clone(),
                     goal: goal.clone(),
+                    over,
+                    words,
                 });
             }
             ("map", [form, clauses]) => self.maps.push(mapping(term, form, clauses)?),
@@ -657,8 +709,12 @@ impl GoalMappings {
             v.types.push((t.clone(), *span));
         }
         for r in &self.referents {
-            if let TermKind::Symbol(t) = &r.type_name.kind {
-                v.types.push((t.clone(), r.type_name.span));
+            for t in
+                std::iter::once(&r.type_name).chain(r.over.iter().chain(&r.words).map(|(_, t)| t))
+            {
+                if let TermKind::Symbol(name) = &t.kind {
+                    v.types.push((name.clone(), t.span));
+                }
             }
             atom(&r.closure, &mut v);
             atom(&r.goal, &mut v);

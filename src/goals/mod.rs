@@ -162,6 +162,14 @@ pub enum Decision {
         /// Its supertype (`item`).
         parent: String,
     },
+    /// An object the robot knows of from words before it has seen one (the
+    /// colour in "the room with the red door"), for a goal that names it.
+    Object {
+        /// Its name (`red`).
+        name: String,
+        /// Its type (`color`).
+        type_name: String,
+    },
 }
 
 impl fmt::Display for Decision {
@@ -176,6 +184,7 @@ impl fmt::Display for Decision {
             Decision::Learn { fact, .. } => write!(f, "learn {fact}"),
             Decision::Deadline(s) => write!(f, "deadline {s} s"),
             Decision::Declare { name, parent } => write!(f, "type {name} - {parent}"),
+            Decision::Object { name, type_name } => write!(f, "object {name} - {type_name}"),
         }
     }
 }
@@ -639,6 +648,7 @@ impl GoalManager {
             .as_ref()
             .map(|(h, _)| h.clone())
             .filter(|h| *h != search.place && !m.within.is_empty());
+        let mut referent_within = None;
         let (over, referent, narrowed) =
             match self.search_place(key, m, b, &thing, applied.reward, ctx, notes) {
                 SearchPlace::At(room) => match &apart {
@@ -656,8 +666,21 @@ impl GoalManager {
                     vars.insert(search.place.clone(), place_var.clone());
                     (vec![(place_var, over_type)], None, false)
                 }
-                SearchPlace::Referent { find, type_name } => {
+                SearchPlace::Referent {
+                    find,
+                    type_name,
+                    fact,
+                } => {
                     vars.insert(search.place.clone(), place_var.clone());
+                    // A referent whose type does not narrow the search (a
+                    // room known by its door) narrows it by its fact.
+                    if apart.is_none() && ctx.problem.is_subtype(&over_type, &type_name) {
+                        let at = BTreeMap::from([(fact.var.clone(), place_var.clone())]);
+                        referent_within = Some(
+                            template(&fact.goal, &fact.bindings, &at, ctx.robot)
+                                .ok_or(Blocked::Refused(Sem::sym("no_search")))?,
+                        );
+                    }
                     match &apart {
                         Some(h) => {
                             vars.insert(h.clone(), h.to_lowercase());
@@ -675,7 +698,7 @@ impl GoalManager {
                 .collect::<Option<Vec<_>>>()
                 .ok_or(Blocked::Refused(Sem::sym("no_search")))?
         } else {
-            Vec::new()
+            referent_within.into_iter().collect()
         };
         let closure = template(&search.closure, &bindings, &vars, ctx.robot)
             .ok_or(Blocked::Refused(Sem::sym("no_search")))?;
@@ -707,7 +730,7 @@ impl GoalManager {
         };
         Ok(match referent {
             Some(find) => Submission::Referent {
-                find: Box::new(find),
+                find,
                 then: Box::new(owqg),
             },
             None => Submission::Owqg(owqg),

@@ -24,10 +24,24 @@ pub(super) enum SearchPlace {
     /// search covers the objects of `type_name`.
     Referent {
         /// The OWQG that senses for the place.
-        find: Owqg,
+        find: Box<Owqg>,
         /// The place's type.
         type_name: String,
+        /// The referent's goal fact, for when the type alone does not
+        /// tell the place from the others: the search then covers only the
+        /// places the fact holds of.
+        fact: Box<ReferentFact>,
     },
+}
+
+/// A referent's goal fact (`doorcolor(D, C)` with `C` = `red`).
+pub(super) struct ReferentFact {
+    /// The variable that stands for the place (`D`).
+    pub(super) var: String,
+    /// The fact.
+    pub(super) goal: Term,
+    /// The description's bindings of its other variables.
+    pub(super) bindings: Bindings,
 }
 
 impl GoalManager {
@@ -196,8 +210,12 @@ impl GoalManager {
                 [room] => SearchPlace::At(room.clone()),
                 _ => SearchPlace::Everywhere,
             },
-            Placed::Unknown => match self.referent(&place, reward, ctx) {
-                Some((find, type_name)) => SearchPlace::Referent { find, type_name },
+            Placed::Unknown => match self.referent(&place, reward, ctx, notes) {
+                Some((find, type_name, fact)) => SearchPlace::Referent {
+                    find: Box::new(find),
+                    type_name,
+                    fact,
+                },
                 // The robot cannot tell which place is meant: it says so
                 // before the search covers every place.
                 None => {
@@ -246,6 +264,10 @@ impl GoalManager {
                 return None;
             }
             for (var, word) in b.clone() {
+                // A word that names no place (a colour) stays a word.
+                if r.words.iter().any(|(v, _)| *v == var) {
+                    continue;
+                }
                 let named = match word.as_sym() {
                     Some(w) if view.words.kind(w).is_some() => {
                         view.place(&Sem::app("described", vec![word.clone()]))
@@ -262,22 +284,50 @@ impl GoalManager {
     }
 
     /// The runtime place a description becomes: an OWQG that senses for
-    /// one object of the referent's type, with its goal.
-    fn referent(&self, place: &Sem, reward: f64, ctx: &Context<'_>) -> Option<(Owqg, String)> {
+    /// one object of the referent's type (from each object of its `over`
+    /// types), with its goal; the words it names that the problem lacks
+    /// become objects (`notes`).
+    fn referent(
+        &self,
+        place: &Sem,
+        reward: f64,
+        ctx: &Context<'_>,
+        notes: &mut Vec<Decision>,
+    ) -> Option<(Owqg, String, Box<ReferentFact>)> {
         let (r, b) = self.referent_bindings(place, ctx)?;
         let TermKind::Symbol(type_name) = &r.type_name.kind else {
             return None;
+        };
+        let symbol = |t: &Term| match &t.kind {
+            TermKind::Symbol(s) if ctx.problem.types.contains_key(s) => Some(s.clone()),
+            _ => None,
         };
         if !ctx.problem.types.contains_key(type_name) {
             return None;
         }
         let var = r.var.to_lowercase();
-        let vars = BTreeMap::from([(r.var.clone(), var.clone())]);
+        let mut vars = BTreeMap::from([(r.var.clone(), var.clone())]);
+        let mut over = Vec::new();
+        for (v, t) in &r.over {
+            vars.insert(v.clone(), v.to_lowercase());
+            over.push((v.to_lowercase(), symbol(t)?));
+        }
+        let mut objects = Vec::new();
+        for (v, t) in &r.words {
+            let word = b.get(v)?.as_sym()?.to_string();
+            if !ctx.problem.objects.contains_key(&word) {
+                objects.push(Decision::Object {
+                    name: word,
+                    type_name: symbol(t)?,
+                });
+            }
+        }
         let closure = template(&r.closure, &b, &vars, ctx.robot)?;
         let goal = template(&r.goal, &b, &vars, ctx.robot)?;
+        notes.extend(objects);
         let find = Owqg {
             quantifier: Quantifier::Exists,
-            over: Vec::new(),
+            over,
             sense: (var, type_name.clone()),
             closure,
             within: Vec::new(),
@@ -288,7 +338,12 @@ impl GoalManager {
                 deadline: None,
             }],
         };
-        Some((find, type_name.clone()))
+        let fact = Box::new(ReferentFact {
+            var: r.var.clone(),
+            goal: r.goal.clone(),
+            bindings: b,
+        });
+        Some((find, type_name.clone(), fact))
     }
 
     /// The known object a referent's goal fact says the description is,

@@ -372,6 +372,25 @@ impl OpenProblem {
         created
     }
 
+    /// New instances of every OWQG whose `within` facts a newly `learned`
+    /// fact may have made true for a binding that had none (a room seen to
+    /// have the door a search is restricted to); a withdrawn OWQG (no goals
+    /// left) and a satisfied existential one make none.
+    pub fn instantiate_within(&mut self, learned: &[Atom]) -> Vec<InstanceId> {
+        let mut created = Vec::new();
+        for k in (0..self.owqgs.len()).map(OwqgId) {
+            let o = &self.owqgs[k.0];
+            let touched = o
+                .within
+                .iter()
+                .any(|t| learned.iter().any(|a| a.predicate == t.predicate));
+            if touched && !o.goals.is_empty() && !self.existential_satisfied(k) {
+                created.extend(self.instantiate_owqg(k, None));
+            }
+        }
+        created
+    }
+
     /// Removes an object with every fact, value and goal that mentions it;
     /// OWQG instances quantified over it are dropped.
     pub fn remove_object(&mut self, name: &str) {

@@ -127,6 +127,9 @@ pub fn apply_observations(problem: &mut OpenProblem, observations: &[Observation
             }
         }
     }
+    if !report.learned.is_empty() {
+        problem.instantiate_within(&report.learned);
+    }
     close_instances(problem, &seen, &batch, &mut report);
     report
 }
