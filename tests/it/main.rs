@@ -33,6 +33,7 @@ mod nl_lexicon;
 mod nl_properties;
 mod nl_support;
 mod owq_abilities;
+mod owq_doors;
 mod owq_goals;
 mod owq_plan_cli;
 mod owq_scenarios;
