@@ -488,27 +488,36 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
     }
 
     /// A description the robot's map resolved to one of its places
-    /// ("the room at the end of the hallway" → `room4`) says what kind of
-    /// place that is (`room(room4)`), as the description would have: the
-    /// belief rules about located things need it. Background, like a
-    /// guess: not a change the speaker made.
+    /// ("the room at the end of the hallway" → `room4`, "the lab" → `lab`)
+    /// says what kind of place that is (`room(room4)`), as the description
+    /// would have, and what the map says it is: the belief rules about
+    /// located things need it. Background, like a guess: not a change the
+    /// speaker made.
     fn places_named(&self, u: &Utterance) -> Vec<Update> {
         let kinds = self.kb.lexicon.place_kinds();
-        u.resolutions
-            .iter()
-            .filter_map(|r| {
-                let (Sem::App(the, inner), Sem::Sym(_)) = (&r.from, &r.to) else {
-                    return None;
-                };
-                if the != "the" || inner.len() != 1 {
-                    return None;
+        let mut kinds_of = Vec::new();
+        for r in &u.resolutions {
+            let (Sem::App(the, inner), Sem::Sym(place)) = (&r.from, &r.to) else {
+                continue;
+            };
+            if the != "the" || inner.len() != 1 {
+                continue;
+            }
+            let described = crate::nl::discourse::place_description(&inner[0], kinds);
+            let kind_words = described.map(|d| d.kind).into_iter();
+            for kind in kind_words.chain(self.places.kind_of(place)) {
+                let fact = Sem::app(&kind, vec![r.to.clone()]);
+                if !kinds_of.contains(&fact) {
+                    kinds_of.push(fact);
                 }
-                let description = crate::nl::discourse::place_description(&inner[0], kinds)?;
-                Some(Update {
-                    rule: "place".into(),
-                    assert: true,
-                    fact: Sem::app(&description.kind, vec![r.to.clone()]),
-                })
+            }
+        }
+        kinds_of
+            .into_iter()
+            .map(|fact| Update {
+                rule: "place".into(),
+                assert: true,
+                fact,
             })
             .collect()
     }

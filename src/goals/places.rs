@@ -170,6 +170,18 @@ impl PlaceMap for PlaceView<'_> {
             _ => None,
         }
     }
+
+    /// The first place word (in the KB's order) whose type the known
+    /// location is of: `room` for a room or an end room, `hallway` for a
+    /// hallway.
+    fn kind_of(&self, name: &str) -> Option<String> {
+        let location = self.map.location(name)?;
+        self.words
+            .kinds
+            .iter()
+            .find(|(_, kind, _)| self.is_a(location, kind))
+            .map(|(word, _, _)| word.clone())
+    }
 }
 
 #[cfg(test)]
@@ -278,6 +290,26 @@ mod tests {
         assert_eq!(view.resolve(&here), Some(Sem::sym("lab")));
         assert_eq!(view.words_for("lab"), with_door("blue"));
         assert_eq!(view.words_for("hall"), Sem::sym("hall"));
+    }
+
+    #[test]
+    fn a_known_place_is_of_the_kind_its_type_falls_under() {
+        let (map, words) = (map(), words());
+        // An end room is a room; the words know only `room` and `hallway`.
+        let mut types = types();
+        types.insert("endroom".into(), "room".into());
+        let mut map = map;
+        map.locations[1].type_name = "endroom".into();
+        let view = PlaceView {
+            map: &map,
+            here: None,
+            words: &words,
+            types: &types,
+        };
+        assert_eq!(view.kind_of("kitchen").as_deref(), Some("room"));
+        assert_eq!(view.kind_of("lab").as_deref(), Some("room"));
+        assert_eq!(view.kind_of("hall").as_deref(), Some("hallway"));
+        assert_eq!(view.kind_of("cellar"), None);
     }
 
     #[test]

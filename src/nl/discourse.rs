@@ -110,6 +110,12 @@ impl fmt::Display for PlaceDescription {
 pub trait PlaceMap {
     /// The known place a description picks out, if exactly one fits.
     fn resolve(&self, description: &PlaceDescription) -> Option<Sem>;
+
+    /// The place word for what a known place is (`room` for the map's
+    /// `lab`), if the map has a place of that name: "the lab" names it
+    /// even when no word entry says so, and the belief rules about
+    /// located things need to know it is a room.
+    fn kind_of(&self, name: &str) -> Option<String>;
 }
 
 /// A map that knows no places: every description stays described.
@@ -118,6 +124,10 @@ pub struct NoMap;
 
 impl PlaceMap for NoMap {
     fn resolve(&self, _: &PlaceDescription) -> Option<Sem> {
+        None
+    }
+
+    fn kind_of(&self, _: &str) -> Option<String> {
         None
     }
 }
@@ -152,6 +162,13 @@ impl PlaceMap for KnownPlaces {
             return None;
         }
         Some(Sem::sym(&first.id))
+    }
+
+    fn kind_of(&self, name: &str) -> Option<String> {
+        self.places
+            .iter()
+            .find(|p| p.id == name)
+            .map(|p| p.kind.clone())
     }
 }
 
@@ -302,7 +319,8 @@ impl Discourse {
                     && !kinds.contains(sort)
                 {
                     // "the commander": the most salient person of that
-                    // sort; "the medkit": the type itself.
+                    // sort; "the lab": the known place of that name (the
+                    // name itself); "the medkit": the type itself.
                     let person = self.entities.iter().rev().find(|e| {
                         e.kind == EntityKind::Person && e.sort.as_deref() == Some(sort.as_str())
                     });

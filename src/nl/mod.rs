@@ -216,13 +216,28 @@ impl Understander<'_> {
             listener: who.listener.clone(),
             semantics,
             modifiers,
-            guesses: edge.guesses.clone(),
+            guesses: self.guesses_left(edge),
             surface,
             derivation: edge.to_string(),
             resolutions,
             vocative,
             text: String::new(),
         }
+    }
+
+    /// The guesses made for unknown words, except a noun the robot's map
+    /// names as one of its places ("the depot"): that word is known.
+    fn guesses_left(&self, edge: &Edge) -> Vec<Sem> {
+        edge.guesses
+            .iter()
+            .filter(|g| match g.functor() {
+                Some(("guessed", [Sem::Sym(word), Sem::Sym(kind)])) if kind == "noun" => {
+                    self.places.kind_of(word).is_none()
+                }
+                _ => true,
+            })
+            .cloned()
+            .collect()
     }
 
     /// Brings the sentence's names and types into the discourse, in order,
@@ -257,18 +272,19 @@ impl Understander<'_> {
                 discourse.mention_person(leaf.sem.clone(), sort);
                 continue;
             }
-            let kind = if self.lexicon.place_kinds().contains(id) {
-                Some(EntityKind::Place)
-            } else {
-                match family
-                    .as_deref()
-                    .and_then(|f| self.lexicon.referent_kind(f))
-                {
-                    Some("type") => Some(EntityKind::Type),
-                    Some("person") => Some(EntityKind::Person),
-                    _ => None,
-                }
-            };
+            let kind =
+                if self.lexicon.place_kinds().contains(id) || self.places.kind_of(id).is_some() {
+                    Some(EntityKind::Place)
+                } else {
+                    match family
+                        .as_deref()
+                        .and_then(|f| self.lexicon.referent_kind(f))
+                    {
+                        Some("type") => Some(EntityKind::Type),
+                        Some("person") => Some(EntityKind::Person),
+                        _ => None,
+                    }
+                };
             if let Some(kind) = kind {
                 discourse.mention(leaf.sem.clone(), kind);
             }

@@ -103,3 +103,39 @@ fn places_resolve_against_the_map() {
         "{trace}"
     );
 }
+
+/// A room the map names but no word entry mentions ("the depot") is that
+/// room, and a room: the hint makes the need a fetch the robot offers.
+#[test]
+fn a_room_named_by_the_map_alone_is_a_place() {
+    let files = crate::nl_support::shipped_files();
+    let place = |id: &str| KnownPlace {
+        id: id.into(),
+        kind: "room".into(),
+        facts: vec![],
+    };
+    let places = KnownPlaces {
+        places: vec![place("depot"), place("vault"), place("annex")],
+    };
+    for (hint, room) in [
+        ("There should be one in the depot.", "depot"),
+        ("One might be in the vault.", "vault"),
+        ("I think there is one in the annex.", "annex"),
+    ] {
+        let (kb, beliefs) = crate::nl_support::build(&files);
+        let text = format!("H: Commander Z needs a medical kit. {hint}");
+        let trace = crate::nl_support::run_transcript(&kb, beliefs, &places, &text);
+        assert!(
+            trace.contains(&format!("at(medkit, {room})")),
+            "{hint}\n{trace}"
+        );
+        assert!(
+            !trace.contains(&format!("guessed({room}, noun)")),
+            "{hint}\n{trace}"
+        );
+        assert!(
+            trace.contains("Should I get one for him?"),
+            "{hint}\n{trace}"
+        );
+    }
+}
