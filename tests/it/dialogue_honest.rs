@@ -334,3 +334,82 @@ fn a_container_named_as_the_place_is_a_place_and_the_offer_is_made_once() {
         ),
     ]);
 }
+
+#[test]
+fn a_request_put_as_a_question_or_politely_is_an_instruction() {
+    check(&[
+        (
+            USAR,
+            &[
+                h("Could you bring a medical kit to Commander Z?")
+                    .says(&["I will get one for him"])
+                    .not_says(&["did not understand"]),
+                h("Would you get a medkit for Commander Y, please?")
+                    .says(&["I will get one for him"]),
+                h("Please fetch a medkit for Commander W.").says(&["I will get one for him"]),
+                h("Give Commander V a medkit.").says(&["I will get one for him"]),
+                h("Can you find a medkit?").says(&["I will look for a medkit"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[
+                by("ann", "Could you bring a cup to Ben?").says(&["I will get one for"]),
+                by("ann", "Would you give me a towel, please?").says(&["I will get one for you"]),
+                by("ann", "Can you find a plate?").says(&["I will look for a plate"]),
+            ],
+        ),
+    ]);
+}
+
+#[test]
+fn a_need_said_politely_is_a_need() {
+    check(&[
+        (
+            USAR,
+            &[h("Commander Z would like a medical kit.")
+                .says(&["needs a medkit"])
+                .not_says(&["did not understand"])],
+        ),
+        (
+            USAR,
+            &[
+                h("Commander Z would like a medkit. There should be one in the kitchen.")
+                    .says(&["Should I get one for him?"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[
+                by("ann", "Ben would like a cup.").says(&["needs a cup"]),
+                by("ann", "I would like a towel.").says(&["need a towel"]),
+            ],
+        ),
+    ]);
+}
+
+#[test]
+fn thanks_get_a_reply_and_leave_an_open_question_open() {
+    check(&[
+        (
+            USAR,
+            &[h("Thanks.")
+                .says(&["You are welcome."])
+                .not_says(&["Okay", "changes nothing"])],
+        ),
+        (
+            USAR,
+            &[
+                h("Commander Z needs a medkit. There should be one in the kitchen."),
+                h("Thank you.").says(&["You are welcome."]),
+                h("Yes.").says(&["I will get one for him"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[by("ann", "Thank you.")
+                .says(&["You are welcome."])
+                .not_says(&["did not understand"])],
+        ),
+    ]);
+}
