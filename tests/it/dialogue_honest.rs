@@ -3,8 +3,10 @@
 //! "Okay." once; an instruction heard while a question is open is
 //! acknowledged; only the person asked answers a question; a hedge keeps
 //! the hint; a pronoun about a named person teaches how to speak of them;
-//! a container named as a place is a place. Each behaviour in at least
-//! three wordings, in both shipped domains where it applies.
+//! a container named as a place is a place; a request put as a question
+//! or politely is an instruction; thanks are answered and change nothing.
+//! Each behaviour in at least three wordings, in both shipped domains
+//! where it applies.
 
 use cindy::dialogue::{Dialogue, TurnReport};
 use cindy::nl::discourse::NoMap;
