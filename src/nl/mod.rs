@@ -79,6 +79,20 @@ impl fmt::Display for Utterance {
     }
 }
 
+/// The word of a pronoun the discourse could not resolve, if the meaning
+/// still has one (`pro(one)`).
+fn unresolved_pronoun(sem: &Sem) -> Option<String> {
+    match sem {
+        Sem::App(f, args) if f == "pro" => match args.as_slice() {
+            [Sem::Sym(word)] => Some(word.clone()),
+            _ => None,
+        },
+        Sem::App(_, args) | Sem::Set(args) => args.iter().find_map(unresolved_pronoun),
+        Sem::Lam(_, body) => unresolved_pronoun(body),
+        _ => None,
+    }
+}
+
 /// One sentence of a turn.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sentence {
@@ -163,6 +177,15 @@ impl Understander<'_> {
                 };
                 let mut u = self.utterance(&edge, kind, vocative, who, discourse);
                 u.text = slice(text, words);
+                // "Get one for him." with nothing mentioned: "one" stands
+                // for nothing, and the sentence cannot be acted on.
+                if let Some(word) = unresolved_pronoun(&u.semantics) {
+                    return Sentence::NotUnderstood {
+                        text: u.text,
+                        reason: format!("\"{word}\" refers to nothing mentioned"),
+                        unusable: vec![word],
+                    };
+                }
                 Sentence::Understood(Box::new(u))
             }
             ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {

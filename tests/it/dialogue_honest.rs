@@ -4,7 +4,8 @@
 //! acknowledged; only the person asked answers a question; a hedge keeps
 //! the hint; a pronoun about a named person teaches how to speak of them;
 //! a container named as a place is a place; a request put as a question
-//! or politely is an instruction; thanks are answered and change nothing.
+//! or politely is an instruction; thanks are answered and change nothing;
+//! a pronoun that refers to nothing mentioned is said not understood.
 //! Each behaviour in at least three wordings, in both shipped domains
 //! where it applies.
 
@@ -412,6 +413,29 @@ fn thanks_get_a_reply_and_leave_an_open_question_open() {
             &[by("ann", "Thank you.")
                 .says(&["You are welcome."])
                 .not_says(&["did not understand"])],
+        ),
+    ]);
+}
+
+#[test]
+fn a_pronoun_that_refers_to_nothing_is_said_not_understood() {
+    check(&[
+        (
+            USAR,
+            &[
+                h("Would you get one for Commander Y, please?")
+                    .says(&["did not understand \"one\""])
+                    .not_says(&["Okay", "pro("]),
+                h("Get it for Commander Y.")
+                    .says(&["did not understand \"it\""])
+                    .not_says(&["Okay", "pro("]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[by("ann", "Bring one to Ben.")
+                .says(&["did not understand \"one\""])
+                .not_says(&["Okay", "pro("])],
         ),
     ]);
 }
