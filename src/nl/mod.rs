@@ -79,6 +79,20 @@ impl fmt::Display for Utterance {
     }
 }
 
+/// The word of a pronoun the discourse could not resolve, if the meaning
+/// still has one (`pro(one)`).
+fn unresolved_pronoun(sem: &Sem) -> Option<String> {
+    match sem {
+        Sem::App(f, args) if f == "pro" => match args.as_slice() {
+            [Sem::Sym(word)] => Some(word.clone()),
+            _ => None,
+        },
+        Sem::App(_, args) | Sem::Set(args) => args.iter().find_map(unresolved_pronoun),
+        Sem::Lam(_, body) => unresolved_pronoun(body),
+        _ => None,
+    }
+}
+
 /// One sentence of a turn.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sentence {
@@ -163,6 +177,15 @@ impl Understander<'_> {
                 };
                 let mut u = self.utterance(&edge, kind, vocative, who, discourse);
                 u.text = slice(text, words);
+                // "Get one for him." with nothing mentioned: "one" stands
+                // for nothing, and the sentence cannot be acted on.
+                if let Some(word) = unresolved_pronoun(&u.semantics) {
+                    return Sentence::NotUnderstood {
+                        text: u.text,
+                        reason: format!("\"{word}\" refers to nothing mentioned"),
+                        unusable: vec![word],
+                    };
+                }
                 Sentence::Understood(Box::new(u))
             }
             ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {
@@ -216,13 +239,28 @@ impl Understander<'_> {
             listener: who.listener.clone(),
             semantics,
             modifiers,
-            guesses: edge.guesses.clone(),
+            guesses: self.guesses_left(edge),
             surface,
             derivation: edge.to_string(),
             resolutions,
             vocative,
             text: String::new(),
         }
+    }
+
+    /// The guesses made for unknown words, except a noun the robot's map
+    /// names as one of its places ("the depot"): that word is known.
+    fn guesses_left(&self, edge: &Edge) -> Vec<Sem> {
+        edge.guesses
+            .iter()
+            .filter(|g| match g.functor() {
+                Some(("guessed", [Sem::Sym(word), Sem::Sym(kind)])) if kind == "noun" => {
+                    self.places.kind_of(word).is_none()
+                }
+                _ => true,
+            })
+            .cloned()
+            .collect()
     }
 
     /// Brings the sentence's names and types into the discourse, in order,
@@ -257,18 +295,19 @@ impl Understander<'_> {
                 discourse.mention_person(leaf.sem.clone(), sort);
                 continue;
             }
-            let kind = if self.lexicon.place_kinds().contains(id) {
-                Some(EntityKind::Place)
-            } else {
-                match family
-                    .as_deref()
-                    .and_then(|f| self.lexicon.referent_kind(f))
-                {
-                    Some("type") => Some(EntityKind::Type),
-                    Some("person") => Some(EntityKind::Person),
-                    _ => None,
-                }
-            };
+            let kind =
+                if self.lexicon.place_kinds().contains(id) || self.places.kind_of(id).is_some() {
+                    Some(EntityKind::Place)
+                } else {
+                    match family
+                        .as_deref()
+                        .and_then(|f| self.lexicon.referent_kind(f))
+                    {
+                        Some("type") => Some(EntityKind::Type),
+                        Some("person") => Some(EntityKind::Person),
+                        _ => None,
+                    }
+                };
             if let Some(kind) = kind {
                 discourse.mention(leaf.sem.clone(), kind);
             }

@@ -3,8 +3,11 @@
 //! "Okay." once; an instruction heard while a question is open is
 //! acknowledged; only the person asked answers a question; a hedge keeps
 //! the hint; a pronoun about a named person teaches how to speak of them;
-//! a container named as a place is a place. Each behaviour in at least
-//! three wordings, in both shipped domains where it applies.
+//! a container named as a place is a place; a request put as a question
+//! or politely is an instruction; thanks are answered and change nothing;
+//! a pronoun that refers to nothing mentioned is said not understood.
+//! Each behaviour in at least three wordings, in both shipped domains
+//! where it applies.
 
 use cindy::dialogue::{Dialogue, TurnReport};
 use cindy::nl::discourse::NoMap;
@@ -331,6 +334,108 @@ fn a_container_named_as_the_place_is_a_place_and_the_offer_is_made_once() {
                     .trace(&["should(at(cup, described(container)))"]),
                 h("Yes.").says(&["I will get one for her"]),
             ],
+        ),
+    ]);
+}
+
+#[test]
+fn a_request_put_as_a_question_or_politely_is_an_instruction() {
+    check(&[
+        (
+            USAR,
+            &[
+                h("Could you bring a medical kit to Commander Z?")
+                    .says(&["I will get one for him"])
+                    .not_says(&["did not understand"]),
+                h("Would you get a medkit for Commander Y, please?")
+                    .says(&["I will get one for him"]),
+                h("Please fetch a medkit for Commander W.").says(&["I will get one for him"]),
+                h("Give Commander V a medkit.").says(&["I will get one for him"]),
+                h("Can you find a medkit?").says(&["I will look for a medkit"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[
+                by("ann", "Could you bring a cup to Ben?").says(&["I will get one for"]),
+                by("ann", "Would you give me a towel, please?").says(&["I will get one for you"]),
+                by("ann", "Can you find a plate?").says(&["I will look for a plate"]),
+            ],
+        ),
+    ]);
+}
+
+#[test]
+fn a_need_said_politely_is_a_need() {
+    check(&[
+        (
+            USAR,
+            &[h("Commander Z would like a medical kit.")
+                .says(&["needs a medkit"])
+                .not_says(&["did not understand"])],
+        ),
+        (
+            USAR,
+            &[
+                h("Commander Z would like a medkit. There should be one in the kitchen.")
+                    .says(&["Should I get one for him?"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[
+                by("ann", "Ben would like a cup.").says(&["needs a cup"]),
+                by("ann", "I would like a towel.").says(&["need a towel"]),
+            ],
+        ),
+    ]);
+}
+
+#[test]
+fn thanks_get_a_reply_and_leave_an_open_question_open() {
+    check(&[
+        (
+            USAR,
+            &[h("Thanks.")
+                .says(&["You are welcome."])
+                .not_says(&["Okay", "changes nothing"])],
+        ),
+        (
+            USAR,
+            &[
+                h("Commander Z needs a medkit. There should be one in the kitchen."),
+                h("Thank you.").says(&["You are welcome."]),
+                h("Yes.").says(&["I will get one for him"]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[by("ann", "Thank you.")
+                .says(&["You are welcome."])
+                .not_says(&["did not understand"])],
+        ),
+    ]);
+}
+
+#[test]
+fn a_pronoun_that_refers_to_nothing_is_said_not_understood() {
+    check(&[
+        (
+            USAR,
+            &[
+                h("Would you get one for Commander Y, please?")
+                    .says(&["did not understand \"one\""])
+                    .not_says(&["Okay", "pro("]),
+                h("Get it for Commander Y.")
+                    .says(&["did not understand \"it\""])
+                    .not_says(&["Okay", "pro("]),
+            ],
+        ),
+        (
+            HOUSEHOLD,
+            &[by("ann", "Bring one to Ben.")
+                .says(&["did not understand \"one\""])
+                .not_says(&["Okay", "pro("])],
         ),
     ]);
 }
