@@ -19,7 +19,7 @@ use crate::nl::discourse::{Discourse, EntityKind, Participants, PlaceMap};
 use crate::nl::generate::{Generator, RefContext, TemplateKind};
 use crate::nl::lexicon::Lexicon;
 use crate::nl::sem::Sem;
-use crate::nl::{Sentence, Understander, Utterance};
+use crate::nl::{Sentence, Turn, Understander, Utterance};
 use crate::source::SourceId;
 use crate::syntax::kb::ast::{Ident, Item, KbFile, PragmaticRule, Section, Term, TermKind};
 use answer::Situation;
@@ -186,8 +186,42 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
         }
     }
 
-    /// Handles one turn of `speaker`.
+    /// Handles one turn of `speaker`: understands it, takes in each
+    /// sentence, then puts the reply line together.
     pub fn hear(&mut self, speaker: &Sem, text: &str, source: SourceId) -> TurnReport {
+        let heard = self.understand(speaker, text, source);
+        let mut turn = Gathered::default();
+        for sentence in &heard.sentences {
+            match sentence {
+                Sentence::Understood(u) => self.take_understood(u, &mut turn),
+                Sentence::NotUnderstood { text, unusable, .. } => {
+                    let failure = self.not_understood(text, unusable);
+                    turn.failures.push(failure);
+                }
+            }
+        }
+        if !turn.sentences.iter().any(|s| s.changed) {
+            let known = std::mem::take(&mut turn.known);
+            turn.failures.extend(known);
+        }
+        let reasked = self.reminder(speaker, &turn);
+        let parts = self.reply_parts(&mut turn, reasked.as_ref());
+        let replies: Vec<String> = parts.line_with(&[]).into_iter().collect();
+        self.state.last = Some(Participants {
+            speaker: speaker.clone(),
+            listener: self.me.clone(),
+        });
+        TurnReport {
+            heard,
+            sentences: turn.sentences,
+            questions: turn.questions,
+            replies,
+            parts,
+        }
+    }
+
+    /// Parses and resolves the turn, with `speaker` talking to the robot.
+    fn understand(&mut self, speaker: &Sem, text: &str, source: SourceId) -> Turn {
         let who = Participants {
             speaker: speaker.clone(),
             listener: self.me.clone(),
@@ -199,131 +233,118 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
             places: self.places,
             limits: self.limits,
         };
-        let heard = understander.understand(text, source, &who, &mut self.discourse);
-        let mut sentences = Vec::new();
-        let mut acks = Vec::new();
-        let mut says = Vec::new();
-        let mut failures = Vec::new();
-        let mut unknown_words = Vec::new();
-        let mut questions = Vec::new();
-        let mut generic = false;
-        let mut known = Vec::new();
-        let mut reasked: Option<Sem> = None;
-        for sentence in &heard.sentences {
-            match sentence {
-                Sentence::Understood(u) => {
-                    unknown_words.extend(self.unknown_words(u));
-                    let report = self.sentence(u);
-                    if !report.changes.is_empty() {
-                        self.refresh_people();
-                    }
-                    self.read_changes(&report.changes, &mut says, &mut questions);
-                    for q in &report.asked {
-                        says.extend(self.answer(q));
-                    }
-                    let heard = report_pattern(&report);
-                    // An acknowledgement only for what changed something:
-                    // a hint heard again is "I knew that already.".
-                    let ack = if report.changed {
-                        self.render(TemplateKind::Ack, &heard)
-                    } else {
-                        None
-                    };
-                    match ack {
-                        Some(text) => acks.push((text, heard)),
-                        None if !report.asked.is_empty() => {}
-                        // "Okay." only for what really changed something.
-                        None if report.changed => generic = true,
-                        // Something already known, said beside news, goes
-                        // without remark; alone, the turn is told so.
-                        None if report.ruled && self.unchanged_text(&report).is_none() => {
-                            known.push(self.gap(u, &report))
-                        }
-                        None => failures.push(self.gap(u, &report)),
-                    }
-                    sentences.push(report);
-                }
-                Sentence::NotUnderstood { text, unusable, .. } => {
-                    let part = if unusable.is_empty() {
-                        text.clone()
-                    } else {
-                        unusable.join("\", \"")
-                    };
-                    let term = Sem::app("not_understood", vec![Sem::Str(part.clone())]);
-                    failures.push(
-                        self.render(TemplateKind::Fail, &term)
-                            .unwrap_or_else(|| format!("I did not understand \"{part}\".")),
-                    );
-                }
+        understander.understand(text, source, &who, &mut self.discourse)
+    }
+
+    /// One understood sentence: its updates, what they concluded, the
+    /// answers to its questions and how it is acknowledged.
+    fn take_understood(&mut self, u: &Utterance, turn: &mut Gathered) {
+        turn.unknown_words.extend(self.unknown_words(u));
+        let report = self.sentence(u);
+        if !report.changes.is_empty() {
+            self.refresh_people();
+        }
+        self.read_changes(&report.changes, &mut turn.says, &mut turn.questions);
+        for q in &report.asked {
+            let answers = self.answer(q);
+            turn.says.extend(answers);
+        }
+        let heard = report_pattern(&report);
+        // An acknowledgement only for what changed something:
+        // a hint heard again is "I knew that already.".
+        let ack = if report.changed {
+            self.render(TemplateKind::Ack, &heard)
+        } else {
+            None
+        };
+        match ack {
+            Some(text) => turn.acks.push((text, heard)),
+            None if !report.asked.is_empty() => {}
+            // "Okay." only for what really changed something.
+            None if report.changed => turn.generic = true,
+            // Something already known, said beside news, goes
+            // without remark; alone, the turn is told so.
+            None if report.ruled && self.unchanged_text(&report).is_none() => {
+                turn.known.push(self.gap(u, &report))
             }
+            None => turn.failures.push(self.gap(u, &report)),
         }
-        if !sentences.iter().any(|s: &SentenceReport| s.changed) {
-            failures.extend(known);
-        }
+        turn.sentences.push(report);
+    }
+
+    /// "I did not understand …", naming the parts it could not use.
+    fn not_understood(&self, text: &str, unusable: &[String]) -> String {
+        let part = if unusable.is_empty() {
+            text.to_string()
+        } else {
+            unusable.join("\", \"")
+        };
+        let term = Sem::app("not_understood", vec![Sem::Str(part.clone())]);
+        self.render(TemplateKind::Fail, &term)
+            .unwrap_or_else(|| format!("I did not understand \"{part}\"."))
+    }
+
+    /// The question to ask again, if any. Each question is asked once; the
+    /// open one is asked again only after answering the human's own
+    /// question ("Where are you?"), as a reminder of what the robot waits
+    /// for.
+    fn reminder(&mut self, speaker: &Sem, turn: &Gathered) -> Option<Sem> {
         let answered = self.answered;
         self.answered = false;
-        // Each question is asked once; the open one is asked again only
-        // after answering the human's own question ("Where are you?"), as
-        // a reminder of what the robot waits for.
-        let only_asked = !sentences.is_empty()
-            && sentences
-                .iter()
-                .all(|s: &SentenceReport| !s.asked.is_empty());
-        if questions.is_empty()
-            && !answered
-            && only_asked
-            && failures.is_empty()
-            && let Some(q) = self.state.pending_for(speaker).first().cloned().cloned()
-        {
-            reasked = Some(q);
+        let only_asked =
+            !turn.sentences.is_empty() && turn.sentences.iter().all(|s| !s.asked.is_empty());
+        if turn.questions.is_empty() && !answered && only_asked && turn.failures.is_empty() {
+            self.state.pending_for(speaker).first().cloned().cloned()
+        } else {
+            None
         }
-        let first_ack = acks.into_iter().next();
+    }
+
+    /// The pieces of the reply line: the first acknowledgement (joined with
+    /// the first question when the KB says how), conclusions, questions,
+    /// the reminder and "Okay." when nothing else answers.
+    fn reply_parts(&mut self, turn: &mut Gathered, reasked: Option<&Sem>) -> ReplyParts {
+        let first_ack = std::mem::take(&mut turn.acks).into_iter().next();
         let mut parts = ReplyParts {
             ack: first_ack.as_ref().map(|(text, _)| text.clone()),
-            says,
-            failures,
-            unknown_words,
+            says: std::mem::take(&mut turn.says),
+            failures: std::mem::take(&mut turn.failures),
+            unknown_words: std::mem::take(&mut turn.unknown_words),
             ..ReplyParts::default()
         };
-        for q in &questions {
-            // The acknowledgement and the first question after it, said as
-            // one sentence when the KB has an `ack(then(Heard, Q), …)`
-            // template for the pair ("Okay, should I get it for him?").
-            let joined = first_ack
-                .as_ref()
-                .filter(|_| parts.questions.is_empty())
-                .and_then(|(_, heard)| {
-                    let pair = Sem::app("then", vec![heard.clone(), q.clone()]);
-                    self.render(TemplateKind::Ack, &pair)
-                });
-            if let Some(text) = joined {
-                parts.ack = Some(text);
-            } else if let Some(text) = self.render(TemplateKind::Ask, q) {
-                parts.questions.push(text);
-            }
-            self.mention_args(q);
+        let heard = first_ack.as_ref().map(|(_, heard)| heard);
+        for q in &turn.questions {
+            self.put_question(q, heard, &mut parts);
         }
-        if let Some(q) = &reasked
+        if let Some(q) = reasked
             && let Some(text) = self.render(TemplateKind::Ask, q)
         {
             parts.reasked.push(text);
         }
         parts.okay = self.render(TemplateKind::Ack, &Sem::sym("understood"));
-        if generic {
+        if turn.generic {
             parts.generic = parts.okay.clone();
         }
-        let replies: Vec<String> = parts.line_with(&[]).into_iter().collect();
-        self.state.last = Some(Participants {
-            speaker: speaker.clone(),
-            listener: self.me.clone(),
-        });
-        TurnReport {
-            heard,
-            sentences,
-            questions,
-            replies,
-            parts,
+        parts
+    }
+
+    /// One question of the turn into the reply: the acknowledgement and the
+    /// first question after it are said as one sentence when the KB has an
+    /// `ack(then(Heard, Q), …)` template for the pair ("Okay, should I get
+    /// it for him?").
+    fn put_question(&mut self, q: &Sem, heard: Option<&Sem>, parts: &mut ReplyParts) {
+        let joined = heard
+            .filter(|_| parts.questions.is_empty())
+            .and_then(|heard| {
+                let pair = Sem::app("then", vec![heard.clone(), q.clone()]);
+                self.render(TemplateKind::Ack, &pair)
+            });
+        if let Some(text) = joined {
+            parts.ack = Some(text);
+        } else if let Some(text) = self.render(TemplateKind::Ask, q) {
+            parts.questions.push(text);
         }
+        self.mention_args(q);
     }
 
     /// Asks a question another component needs answered (the goal manager:
@@ -722,6 +743,22 @@ impl<'k, B: Beliefs> Dialogue<'k, B> {
 }
 
 /// `functor(A1, …)` with each `None` a fresh variable, as a query pattern.
+/// What the sentences of one turn gathered for its reply.
+#[derive(Default)]
+struct Gathered {
+    sentences: Vec<SentenceReport>,
+    /// Acknowledgements, each with the pattern of what it acknowledges.
+    acks: Vec<(String, Sem)>,
+    says: Vec<String>,
+    failures: Vec<String>,
+    unknown_words: Vec<String>,
+    questions: Vec<Sem>,
+    /// Something changed that no acknowledgement says: "Okay.".
+    generic: bool,
+    /// Sentences that told the robot only what it knew.
+    known: Vec<String>,
+}
+
 fn variables_pattern(functor: &str, args: &[Option<Sem>]) -> Term {
     let span = crate::source::Span::new(SourceId(0), 0, 0);
     let args = args
