@@ -81,12 +81,8 @@ impl GoalManager {
         match why {
             Setback::NothingFound => match self.hinted.remove(&slot) {
                 Some(place) => {
-                    // A place the dialogue resolved to a name is said as
-                    // the robot can describe it.
-                    let place = match place.as_sym() {
-                        Some(name) => self.place_words(ctx, name),
-                        None => place,
-                    };
+                    // The place as the hint named it: generation says it
+                    // in the teammate's words.
                     out.push(said(Sem::app("hint_wrong", vec![sought.clone(), place])));
                     self.after_wrong_hint(key, &slot, wanted, urgency, &sought, ctx, &mut out);
                 }
@@ -105,9 +101,10 @@ impl GoalManager {
                 vec![self.place_words(ctx, from), self.place_words(ctx, to)],
             ))),
             Setback::NotThere { what, place } => {
+                // Where the teammate said they were, as they said it.
                 out.push(said(Sem::app(
                     "not_there",
-                    vec![Sem::sym(what), self.place_words(ctx, place)],
+                    vec![Sem::sym(what), Sem::sym(place)],
                 )));
                 // The wrong place stays learned, so the belief it came from
                 // is not taken up again; a new answer names a new place.

@@ -170,10 +170,25 @@ impl fmt::Display for Resolution {
     }
 }
 
-/// The discourse model: mentioned entities, most salient last.
+/// The words a teammate last used for a thing, kept so replies can say it
+/// back as they said it ("survivors", "the kitchenette") rather than by
+/// the domain's name for it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Wording {
+    /// The words as written (a type's noun without its determiner, a
+    /// place's whole description: "survivors", "the room with the green
+    /// door").
+    pub words: String,
+    /// Whether the noun was a plural form.
+    pub plural: bool,
+}
+
+/// The discourse model: mentioned entities, most salient last, and how
+/// the teammates worded them.
 #[derive(Clone, Debug, Default)]
 pub struct Discourse {
     entities: Vec<Entity>,
+    wordings: Vec<(Sem, Wording)>,
 }
 
 /// Who is talking to whom, for `speaker`/`addressee`.
@@ -200,6 +215,22 @@ impl Discourse {
             .and_then(|e| e.sort.clone());
         self.entities.retain(|e| e.id != id);
         self.entities.push(Entity { id, kind, sort });
+    }
+
+    /// Remembers that a teammate called `id` by `wording` (the latest
+    /// wording of a thing is the one said back).
+    pub fn word(&mut self, id: Sem, wording: Wording) {
+        self.wordings.retain(|(w, _)| *w != id);
+        self.wordings.push((id, wording));
+    }
+
+    /// How a teammate last called `id`, if they did.
+    pub fn wording(&self, id: &Sem) -> Option<&Wording> {
+        self.wordings
+            .iter()
+            .rev()
+            .find(|(w, _)| w == id)
+            .map(|(_, words)| words)
     }
 
     /// Makes `id` the most salient person, of sort `sort`.

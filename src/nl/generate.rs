@@ -23,7 +23,10 @@
 //! for a type: "medkit"), `nouns` (its plural: "medkits"), `count` (a
 //! number in words: "two"), `name` (how to address someone: "Commander Z"),
 //! `place` (a place: a `say(place(P), …)` template, "room 3", "the
-//! hallway"), `verb:Var:lemma` (the verb agreeing with Var: "I need", "you
+//! hallway"), `said` (a thing as the teammate called it, in their number:
+//! "survivors", "a survivor"; else as `a`), `said_place` (a place as the
+//! teammate described it: "the kitchenette"; else as `place`),
+//! `verb:Var:lemma` (the verb agreeing with Var: "I need", "you
 //! need", "he needs").
 //! The first template of
 //! a kind whose pattern matches wins, so specific templates go first.
@@ -122,8 +125,21 @@ pub struct Generator {
 /// The gender a `pronouns` entry names for people with none declared.
 const DEFAULT_GENDER: &str = "person";
 
-const SLOTS: [&str; 12] = [
-    "a", "the", "one", "subj", "obj", "text", "noun", "nouns", "count", "name", "verb", "place",
+const SLOTS: [&str; 14] = [
+    "a",
+    "the",
+    "one",
+    "subj",
+    "obj",
+    "text",
+    "noun",
+    "nouns",
+    "count",
+    "name",
+    "verb",
+    "place",
+    "said",
+    "said_place",
 ];
 
 impl Generator {
@@ -300,6 +316,8 @@ impl Generator {
                                     self.agree(lemma, v, subject.as_ref(), ctx)
                                 }
                                 None if how == "place" => self.place(v, ctx),
+                                None if how == "said" => self.said(v, ctx),
+                                None if how == "said_place" => self.said_place(v, ctx),
                                 None if how == "nouns" => self.plural(v),
                                 None if how == "count" => number_in_words(v),
                                 None => self.refer(how, v, ctx),
@@ -350,7 +368,12 @@ impl Generator {
                 how,
                 var: w,
                 arg: None,
-            } if w == var && how != "place" => Some(self.refer(how, v, ctx)),
+            } if w == var && how == "said" => Some(self.said(v, ctx)),
+            Piece::Slot {
+                how,
+                var: w,
+                arg: None,
+            } if w == var && how != "place" && how != "said_place" => Some(self.refer(how, v, ctx)),
             _ => None,
         })
     }
@@ -374,6 +397,26 @@ impl Generator {
             forms.map_or_else(|| lemma.to_string(), |f| f.plural.clone())
         } else {
             forms.map_or_else(|| format!("{lemma}s"), |f| f.third_singular.clone())
+        }
+    }
+
+    /// A thing as the teammate last called it, with the number they used
+    /// ("survivors", "a survivor"); a thing they never named, as `a` says
+    /// it ("a human").
+    fn said(&self, v: &Sem, ctx: &RefContext<'_>) -> String {
+        match ctx.discourse.wording(v) {
+            Some(w) if w.plural => w.words.clone(),
+            Some(w) => with_article(&w.words),
+            None => self.refer("a", v, ctx),
+        }
+    }
+
+    /// A place as the teammate described it ("the kitchenette", "the room
+    /// at the end of the corridor"), else as `place` says it.
+    fn said_place(&self, v: &Sem, ctx: &RefContext<'_>) -> String {
+        match ctx.discourse.wording(v) {
+            Some(w) => w.words.clone(),
+            None => self.place(v, ctx),
         }
     }
 

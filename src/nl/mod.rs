@@ -163,6 +163,15 @@ impl Understander<'_> {
                 };
                 let mut u = self.utterance(&edge, kind, vocative, who, discourse);
                 u.text = slice(text, words);
+                self.remember_wordings(
+                    &edge,
+                    &u,
+                    &Said {
+                        text,
+                        tokens: &body,
+                    },
+                    discourse,
+                );
                 Sentence::Understood(Box::new(u))
             }
             ChartResult::Failed { unusable, reason } => Sentence::NotUnderstood {
@@ -173,6 +182,67 @@ impl Understander<'_> {
                     .collect(),
                 reason,
             },
+        }
+    }
+
+    /// Keeps how the sentence worded its things and places: each type noun
+    /// (with its number) and each place description it resolved, so a
+    /// reply can say them back in the teammate's words.
+    fn remember_wordings(
+        &self,
+        edge: &Edge,
+        u: &Utterance,
+        said: &Said<'_>,
+        discourse: &mut Discourse,
+    ) {
+        for leaf in edge.leaves() {
+            let (
+                Derivation::Leaf {
+                    family: Some(family),
+                    guess: None,
+                    ..
+                },
+                Sem::Sym(_),
+            ) = (&leaf.derivation, &leaf.sem)
+            else {
+                continue;
+            };
+            if self.lexicon.referent_kind(family) != Some("type") {
+                continue;
+            }
+            let plural = self
+                .lexicon
+                .inflections()
+                .iter()
+                .any(|(_, _, target)| target == family);
+            let words = said.words(leaf);
+            discourse.word(leaf.sem.clone(), discourse::Wording { words, plural });
+        }
+        let kinds = self.lexicon.place_kinds();
+        for r in &u.resolutions {
+            // A description relative to who speaks ("the room you are in")
+            // is not said back: it would name another place in the
+            // robot's mouth.
+            let described = match r.from.functor() {
+                Some(("the", [inner])) => {
+                    discourse::place_description(inner, kinds).is_some_and(|d| {
+                        !d.constraints
+                            .iter()
+                            .any(|c| matches!(c, discourse::PlaceConstraint::Contains(_)))
+                    })
+                }
+                _ => false,
+            };
+            if let Some(np) = described.then(|| edge_of(edge, &r.from)).flatten() {
+                let words = said.words(np);
+                discourse.word(
+                    r.to.clone(),
+                    discourse::Wording {
+                        words,
+                        plural: false,
+                    },
+                );
+            }
         }
     }
 
@@ -325,6 +395,44 @@ fn split_sentences(tokens: &[Token]) -> Vec<(Vec<Token>, Option<&Token>)> {
         out.push((current, None));
     }
     out
+}
+
+/// A sentence as written and its tokens, for the words under an edge.
+struct Said<'a> {
+    text: &'a str,
+    tokens: &'a [Token],
+}
+
+impl Said<'_> {
+    /// The words under `edge` as written, the first letter lowered when
+    /// they open the sentence.
+    fn words(&self, edge: &Edge) -> String {
+        let end = edge.end.min(self.tokens.len());
+        let words = slice(self.text, &self.tokens[edge.start.min(end)..end]);
+        if edge.start > 0 {
+            return words;
+        }
+        let mut chars = words.chars();
+        chars
+            .next()
+            .map(|c| c.to_lowercase().chain(chars).collect())
+            .unwrap_or_default()
+    }
+}
+
+/// The outermost edge of the derivation whose meaning (modifiers pulled
+/// out) is `target`.
+fn edge_of<'e>(edge: &'e Edge, target: &Sem) -> Option<&'e Edge> {
+    if pull_modifiers(&edge.sem, &mut Vec::new()).canonical() == *target {
+        return Some(edge);
+    }
+    match &edge.derivation {
+        Derivation::Leaf { .. } => None,
+        Derivation::Binary { left, right, .. } => {
+            edge_of(left, target).or_else(|| edge_of(right, target))
+        }
+        Derivation::Unary { child, .. } => edge_of(child, target),
+    }
 }
 
 /// The text from the first to the last token, as written.
