@@ -152,6 +152,10 @@ struct Driver<'t> {
     /// of the whole time left, so a node-bounded polish is not changed by
     /// it until it binds.
     stop_searches_at: Option<Instant>,
+    /// Evaluations shared by the first search and the bounded searches
+    /// after it ([`improve`]) when improvement follows, dropped when it
+    /// ends; `None` when nothing would read them again.
+    cache: Option<std::cell::RefCell<search::EvalCache>>,
 }
 
 /// The state space one search of the driver explores.
@@ -317,6 +321,7 @@ impl Driver<'_> {
             nodes,
             guidance,
             landmarks: landmarks.as_deref(),
+            cache: self.cache.as_ref(),
         };
         let query = search::Query {
             deadline: match (query.deadline, self.stop_searches_at) {
@@ -494,6 +499,7 @@ pub fn plan_with(
         improvements: Vec::new(),
         landmarks: None,
         stop_searches_at: None,
+        cache: None,
     };
     let init = driver.dynamics.initial();
     let mut hard: Vec<_> = task.goal.pos.clone();
@@ -540,7 +546,8 @@ pub fn plan_with(
 
 /// Plans for the hard goals; in anytime mode, then searches again under a
 /// shrinking makespan bound (or, with `polish_first`, for a few
-/// expansions: [`polish`]).
+/// expansions: [`polish`]). When either follows, the first search keeps
+/// its evaluations for them ([`search::EvalCache`]).
 fn plan_hard(
     driver: &mut Driver<'_>,
     anytime: bool,
@@ -548,6 +555,11 @@ fn plan_hard(
     on_improve: &mut dyn FnMut(&FoundPlan),
 ) -> StopReason {
     let goal = driver.dynamics.task.goal.clone();
+    if (anytime || polish_first) && driver.dynamics.task.is_temporal() {
+        driver.cache = Some(std::cell::RefCell::new(search::EvalCache::new(
+            cache_budget(&driver.limits),
+        )));
+    }
     let first = driver.run(&goal, None, 1.0, on_improve);
     if driver.best.is_none() {
         return first;
@@ -631,6 +643,11 @@ fn improve(
     let mut bound = driver
         .best_raw
         .or(driver.best.as_ref().map(|b| b.value.makespan));
+    if driver.cache.is_none() {
+        driver.cache = Some(std::cell::RefCell::new(search::EvalCache::new(
+            cache_budget(&driver.limits),
+        )));
+    }
     let stop = loop {
         let Some(b) = bound else {
             break StopReason::Exhausted;
@@ -678,5 +695,17 @@ fn improve(
         cut = FIRST_CUT;
     };
     (driver.evaluation, driver.guidance) = saved;
+    driver.cache = None;
     stop
 }
+
+/// The most the bounded searches' evaluation cache keeps: a quarter of
+/// the memory budget, at most [`CACHE_MAX_BYTES`].
+fn cache_budget(limits: &Limits) -> usize {
+    limits
+        .memory_bytes
+        .map_or(CACHE_MAX_BYTES, |m| (m / 4).min(CACHE_MAX_BYTES))
+}
+
+/// See [`cache_budget`].
+const CACHE_MAX_BYTES: usize = 256 << 20;

@@ -14,9 +14,12 @@ use super::landmarks::{Accepted, LandmarkGraph};
 use super::limits::StopReason;
 use super::state::{Dynamics, EPSILON, State, Step};
 use crate::ground::{ActionId, Condition, FactId, GroundTask};
+pub use cache::EvalCache;
 use closed::{Closed, Keyer};
+use std::cell::RefCell;
 use std::time::Instant;
 
+mod cache;
 mod closed;
 mod eager;
 mod lazy;
@@ -102,6 +105,9 @@ pub struct Query<'a> {
     /// list; successors reached by a helpful or a landmark-preferred action
     /// go into both preferred lists) instead of the type-based queue.
     pub landmarks: Option<&'a LandmarkGraph>,
+    /// Evaluations shared with the other searches of an improvement loop
+    /// (see [`EvalCache`]); its bytes count against `memory_bytes`.
+    pub cache: Option<&'a RefCell<EvalCache>>,
 }
 
 /// The result of one search.
@@ -222,9 +228,17 @@ fn bounded_estimate(
     if end >= limit {
         return Err(());
     }
-    let left = relaxed
-        .makespan_left_before(dynamics.task, state, goal_facts, limit)
-        .ok_or(())?;
+    let left = match query.cache {
+        Some(cache) => cache.borrow_mut().makespan_left_before(
+            relaxed,
+            dynamics.task,
+            state,
+            goal_facts,
+            limit,
+        ),
+        None => relaxed.makespan_left_before(dynamics.task, state, goal_facts, limit),
+    }
+    .ok_or(())?;
     Ok(Some(end.max(state.now + left)))
 }
 
@@ -248,8 +262,16 @@ impl Context<'_, '_> {
 
     /// The relaxed plan from `state` (`None`: a dead end).
     fn evaluate(&self, state: &State) -> Option<Estimate> {
-        self.relaxed
-            .evaluate(self.task(), state, &self.goal_facts, CostModel::Unit)
+        match self.query.cache {
+            Some(cache) => {
+                cache
+                    .borrow_mut()
+                    .evaluate(self.relaxed, self.task(), state, &self.goal_facts)
+            }
+            None => self
+                .relaxed
+                .evaluate(self.task(), state, &self.goal_facts, CostModel::Unit),
+        }
     }
 
     /// The relaxed plan of a successor and its makespan estimate, counted
@@ -387,7 +409,9 @@ fn estimated_node_bytes(first: &Node) -> usize {
 
 /// The limit a search loop has hit, if any. The clock and memory are looked
 /// at on the first turn and every 64th (they cost a system call); the node
-/// count at every turn, so node-limited runs are deterministic.
+/// count at every turn, so node-limited runs are deterministic. Without a
+/// probe, memory is the search's estimate `used_bytes` plus the shared
+/// evaluation cache's bytes.
 fn limit_hit(
     query: &Query,
     turn: u64,
@@ -401,7 +425,7 @@ fn limit_hit(
         let used = query
             .memory_probe
             .and_then(|p| p.bytes())
-            .unwrap_or(used_bytes);
+            .unwrap_or_else(|| used_bytes + query.cache.map_or(0, |c| c.borrow().bytes()));
         if query.memory_bytes.is_some_and(|m| used > m) {
             return Some(StopReason::MemoryLimit);
         }

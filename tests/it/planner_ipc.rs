@@ -448,6 +448,7 @@ fn the_landmark_search_finds_valid_sequential_plans() {
             nodes: Some(20_000),
             guidance: Guidance::Makespan,
             landmarks: Some(&graph),
+            cache: None,
         };
         let mut stats = SearchStats::default();
         let (found, stop) = search(&dynamics, &relaxed, &query, &mut stats);
