@@ -118,11 +118,7 @@ struct OpCount {
     unsat: u32,
 }
 
-/// Reused buffers of [`Relaxed::makespan_left`]. Between calls they hold
-/// what the last propagation wrote; the next call puts back only the
-/// entries it touched (`touched_facts`, `touched_ops`), so a propagation
-/// that settles a few facts before the bound stops it costs a few facts,
-/// not a pass over every fact and operator of the task.
+/// Reused buffers of [`Relaxed::makespan_left`].
 #[derive(Default)]
 struct Scratch {
     time: Vec<f64>,
@@ -130,114 +126,11 @@ struct Scratch {
     done: Vec<bool>,
     is_goal: Vec<bool>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
-    /// Facts given a time by the last propagation (only they can be done).
-    touched_facts: Vec<u32>,
-    /// Operators whose count the last propagation changed.
-    touched_ops: Vec<u32>,
-    /// The goal facts marked in `is_goal`.
-    goal_marks: Vec<u32>,
-}
-
-/// The part of [`Work`] that giving a fact a cost writes.
-struct Costing<'a> {
-    cost: &'a mut [f64],
-    support: &'a mut [u32],
-    heap: &'a mut BinaryHeap<Reverse<(u64, u32)>>,
-    touched: &'a mut Vec<u32>,
-}
-
-/// The part of [`Scratch`] that giving a fact a time writes.
-struct Timing<'a> {
-    time: &'a mut [f64],
-    heap: &'a mut BinaryHeap<Reverse<(u64, u32)>>,
-    touched: &'a mut Vec<u32>,
-}
-
-impl Work {
-    /// Puts the propagation's buffers back to their state before one: no
-    /// fact costed, supported, done or a goal, every operator's count
-    /// `fresh`.
-    fn reset_propagation(&mut self, n_facts: usize, fresh: &[OpCount]) {
-        if self.cost.len() != n_facts || self.counts.len() != fresh.len() {
-            self.cost = vec![f64::INFINITY; n_facts];
-            self.support = vec![NO_SUPPORT; n_facts];
-            self.done = vec![false; n_facts];
-            self.is_goal = vec![false; n_facts];
-            self.counts = fresh.to_vec();
-            self.touched_facts.clear();
-            self.touched_ops.clear();
-            self.goal_marks.clear();
-        }
-        for f in self.touched_facts.drain(..) {
-            self.cost[f as usize] = f64::INFINITY;
-            self.support[f as usize] = NO_SUPPORT;
-            self.done[f as usize] = false;
-        }
-        for o in self.touched_ops.drain(..) {
-            self.counts[o as usize] = fresh[o as usize];
-        }
-        for f in self.goal_marks.drain(..) {
-            self.is_goal[f as usize] = false;
-        }
-        self.heap.clear();
-    }
-
-    /// Puts the extraction's marks back: no operator marked, no action
-    /// counted, no fact seen (`ops[o].action` of each marked operator).
-    fn reset_extraction(&mut self, ops: &[RelaxedOp], n_facts: usize, n_actions: usize) {
-        if self.seen.len() != n_facts
-            || self.marked_op.len() != ops.len()
-            || self.counted.len() != n_actions
-        {
-            self.seen = vec![false; n_facts];
-            self.marked_op = vec![false; ops.len()];
-            self.counted = vec![false; n_actions];
-            self.plan_ops.clear();
-            self.seen_facts.clear();
-        }
-        for o in self.plan_ops.drain(..) {
-            self.marked_op[o as usize] = false;
-            self.counted[ops[o as usize].action.0 as usize] = false;
-        }
-        for f in self.seen_facts.drain(..) {
-            self.seen[f as usize] = false;
-        }
-        self.stack.clear();
-    }
-}
-
-impl Scratch {
-    /// Puts every buffer back to its state before a propagation: no fact
-    /// timed, done or a goal, every operator's count `fresh`.
-    fn reset(&mut self, n_facts: usize, fresh: &[OpCount]) {
-        if self.time.len() != n_facts || self.counts.len() != fresh.len() {
-            self.time = vec![f64::INFINITY; n_facts];
-            self.done = vec![false; n_facts];
-            self.is_goal = vec![false; n_facts];
-            self.counts = fresh.to_vec();
-            self.touched_facts.clear();
-            self.touched_ops.clear();
-            self.goal_marks.clear();
-        }
-        for f in self.touched_facts.drain(..) {
-            self.time[f as usize] = f64::INFINITY;
-            self.done[f as usize] = false;
-        }
-        for o in self.touched_ops.drain(..) {
-            self.counts[o as usize] = fresh[o as usize];
-        }
-        for f in self.goal_marks.drain(..) {
-            self.is_goal[f as usize] = false;
-        }
-        self.heap.clear();
-    }
 }
 
 /// Reused buffers of [`Relaxed::propagate`] and [`Relaxed::extract`]: a
 /// call resets them instead of allocating, so an evaluation allocates
-/// nothing but its result. Like [`Scratch`], a call puts back only the
-/// entries the last one touched (`touched_facts`, `touched_ops`,
-/// `goal_marks`, `seen_facts` and the plan's operators).
+/// nothing but its result.
 #[derive(Default)]
 struct Work {
     cost: Vec<f64>,
@@ -250,14 +143,6 @@ struct Work {
     seen: Vec<bool>,
     counted: Vec<bool>,
     stack: Vec<u32>,
-    /// Facts given a cost by the last propagation.
-    touched_facts: Vec<u32>,
-    /// Operators whose count the last propagation changed.
-    touched_ops: Vec<u32>,
-    /// The goal facts marked in `is_goal`.
-    goal_marks: Vec<u32>,
-    /// Facts marked in `seen` by the last extraction.
-    seen_facts: Vec<u32>,
     /// When each operator fired in the last propagation (a sequence
     /// number; read only for operators of the relaxed plan, which all
     /// fired in it, so it is never reset).
@@ -419,65 +304,57 @@ impl Relaxed {
         limit: f64,
     ) -> Option<f64> {
         let mut scratch = self.scratch.borrow_mut();
-        scratch.reset(self.n_facts, &self.timed_fresh);
         let Scratch {
             time,
             counts,
             done,
             is_goal,
             heap,
-            touched_facts,
-            touched_ops,
-            goal_marks,
         } = &mut *scratch;
-        // Every fact given a time is remembered the first time (the reset
-        // of the next call puts it back).
-        let reach = |f: u32, t: f64, timing: &mut Timing<'_>| {
-            let at = &mut timing.time[f as usize];
-            if t < *at {
-                if at.is_infinite() {
-                    timing.touched.push(f);
-                }
-                *at = t;
-                timing.heap.push(Reverse((to_key(t), f)));
+        time.clear();
+        time.resize(self.n_facts, f64::INFINITY);
+        done.clear();
+        done.resize(self.n_facts, false);
+        is_goal.clear();
+        is_goal.resize(self.n_facts, false);
+        counts.clear();
+        counts.extend_from_slice(&self.timed_fresh);
+        heap.clear();
+        let reach = |f: u32, t: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
+            if t < time[f as usize] {
+                time[f as usize] = t;
+                heap.push(Reverse((to_key(t), f)));
             }
         };
-        let fire = |o: usize, at: f64, timing: &mut Timing<'_>| {
+        let fire = |o: usize, at: f64, time: &mut Vec<f64>, heap: &mut BinaryHeap<_>| {
             let op = &self.timed[o];
             let d = self.duration_in(task, op.action, s);
             for &f in &op.start_add {
-                reach(f, at, timing);
+                reach(f, at, time, heap);
             }
             for &f in &op.end_add {
-                reach(f, at + d, timing);
+                reach(f, at + d, time, heap);
             }
         };
         let mut goals_left = goal.len();
         for g in goal {
             is_goal[g.0 as usize] = true;
-            goal_marks.push(g.0);
         }
-        let timing = &mut Timing {
-            time,
-            heap,
-            touched: touched_facts,
-        };
         let mut latest = 0.0f64;
         // The state's facts hold at time 0, before anything the heap can
         // hold: they are settled without going through it (the times, a
         // unique fixpoint, are the same).
         for f in s.facts.iter() {
-            timing.time[f.0 as usize] = 0.0;
-            timing.touched.push(f.0);
+            time[f.0 as usize] = 0.0;
         }
         for r in &s.running {
             let left = (r.end() - s.now).max(0.0);
             for &f in &self.end_adds[r.action.0 as usize] {
-                reach(f, left, timing);
+                reach(f, left, time, heap);
             }
         }
         for &o in &self.timed_unconditional {
-            fire(o as usize, 0.0, timing);
+            fire(o as usize, 0.0, time, heap);
         }
         let settled = s.facts.iter().map(|f| (0.0, f.0));
         let mut settled = settled.peekable();
@@ -485,13 +362,13 @@ impl Relaxed {
             let (t, f) = if let Some(next) = settled.next() {
                 next
             } else {
-                match timing.heap.pop() {
+                match heap.pop() {
                     Some(Reverse((t, f))) => (from_key(t), f),
                     None => break,
                 }
             };
             let fi = f as usize;
-            if done[fi] || t > timing.time[fi] {
+            if done[fi] || t > time[fi] {
                 continue;
             }
             if s.now + t >= limit {
@@ -507,14 +384,11 @@ impl Relaxed {
             }
             for &o in self.timed_by_pre.get(fi) {
                 let count = &mut counts[o as usize];
-                if count.unsat == self.timed_fresh[o as usize].unsat {
-                    touched_ops.push(o);
-                }
                 count.value = count.value.max(t);
                 count.unsat -= 1;
                 if count.unsat == 0 {
                     let ready = count.value;
-                    fire(o as usize, ready, timing);
+                    fire(o as usize, ready, time, heap);
                 }
             }
         }
@@ -579,7 +453,6 @@ impl Relaxed {
             CostModel::Unit => &self.unit_cost,
             CostModel::Metric => &self.metric_cost,
         };
-        work.reset_propagation(self.n_facts, &self.fresh);
         let Work {
             cost,
             support,
@@ -588,64 +461,55 @@ impl Relaxed {
             is_goal,
             heap,
             fired,
-            touched_facts,
-            touched_ops,
-            goal_marks,
             ..
         } = work;
         fired.resize(self.ops.len(), 0);
         let mut sequence = 0u32;
+        cost.clear();
+        cost.resize(self.n_facts, f64::INFINITY);
+        support.clear();
+        support.resize(self.n_facts, NO_SUPPORT);
+        counts.clear();
+        counts.extend_from_slice(&self.fresh);
+        done.clear();
+        done.resize(self.n_facts, false);
+        heap.clear();
         for f in s.facts.iter() {
             cost[f.0 as usize] = 0.0;
-            touched_facts.push(f.0);
         }
         for r in &s.running {
             for &f in &self.end_adds[r.action.0 as usize] {
                 if cost[f as usize] > 0.0 {
-                    if cost[f as usize].is_infinite() {
-                        touched_facts.push(f);
-                    }
                     cost[f as usize] = 0.0;
                     support[f as usize] = PENDING;
                     heap.push(Reverse((to_key(0.0), f)));
                 }
             }
         }
-        // Every fact given a cost is remembered the first time (the reset
-        // of the next call puts it back).
-        let fire = |o: usize, c: f64, costing: &mut Costing<'_>| {
+        let fire = |o: usize,
+                    c: f64,
+                    cost: &mut Vec<f64>,
+                    support: &mut Vec<u32>,
+                    heap: &mut BinaryHeap<_>| {
             let total = c + op_cost_of[o];
             for &f in self.adds.get(o) {
-                let at = &mut costing.cost[f as usize];
-                if total < *at {
-                    if at.is_infinite() {
-                        costing.touched.push(f);
-                    }
-                    *at = total;
-                    costing.support[f as usize] = o as u32;
-                    costing.heap.push(Reverse((to_key(total), f)));
+                if total < cost[f as usize] {
+                    cost[f as usize] = total;
+                    support[f as usize] = o as u32;
+                    heap.push(Reverse((to_key(total), f)));
                 }
             }
-        };
-        let costing = &mut Costing {
-            cost,
-            support,
-            heap,
-            touched: touched_facts,
         };
         for &o in &self.unconditional {
             fired[o as usize] = sequence;
             sequence += 1;
-            fire(o as usize, 0.0, costing);
+            fire(o as usize, 0.0, cost, support, heap);
         }
-        let mut goals_left = goal.map(|g| {
-            g.iter()
-                .filter(|f| costing.cost[f.0 as usize] != 0.0)
-                .count()
-        });
+        is_goal.clear();
+        is_goal.resize(self.n_facts, false);
+        let mut goals_left = goal.map(|g| g.iter().filter(|f| cost[f.0 as usize] != 0.0).count());
         for g in goal.unwrap_or_default() {
             is_goal[g.0 as usize] = true;
-            goal_marks.push(g.0);
         }
         // The state's facts cost 0: they are taken in order between the
         // heap's entries of cost 0 without going through it (the order is
@@ -653,7 +517,7 @@ impl Relaxed {
         let zero = to_key(0.0);
         let mut in_state = s.facts.iter().map(|f| f.0).peekable();
         loop {
-            let from_state = match (in_state.peek(), costing.heap.peek()) {
+            let from_state = match (in_state.peek(), heap.peek()) {
                 (Some(&f), Some(&Reverse(top))) => (zero, f) < top,
                 (Some(_), None) => true,
                 (None, _) => false,
@@ -661,14 +525,14 @@ impl Relaxed {
             let (key, f) = if from_state {
                 (zero, in_state.next().unwrap_or_default())
             } else {
-                match costing.heap.pop() {
+                match heap.pop() {
                     Some(Reverse(entry)) => entry,
                     None => break,
                 }
             };
             let c = from_key(key);
             let fi = f as usize;
-            if done[fi] || c > costing.cost[fi] {
+            if done[fi] || c > cost[fi] {
                 continue;
             }
             done[fi] = true;
@@ -683,16 +547,13 @@ impl Relaxed {
             }
             for &o in self.by_pre.get(fi) {
                 let count = &mut counts[o as usize];
-                if count.unsat == self.fresh[o as usize].unsat {
-                    touched_ops.push(o);
-                }
                 count.value += c;
                 count.unsat -= 1;
                 if count.unsat == 0 {
                     let base = count.value;
                     fired[o as usize] = sequence;
                     sequence += 1;
-                    fire(o as usize, base, costing);
+                    fire(o as usize, base, cost, support, heap);
                 }
             }
         }
@@ -709,7 +570,6 @@ impl Relaxed {
         goal: &[FactId],
         model: CostModel,
     ) -> Estimate {
-        work.reset_extraction(&self.ops, self.n_facts, task.actions.len());
         let Work {
             support,
             marked_op,
@@ -717,9 +577,16 @@ impl Relaxed {
             counted,
             stack,
             plan_ops,
-            seen_facts,
             ..
         } = work;
+        plan_ops.clear();
+        marked_op.clear();
+        marked_op.resize(self.ops.len(), false);
+        seen.clear();
+        seen.resize(self.n_facts, false);
+        counted.clear();
+        counted.resize(task.actions.len(), false);
+        stack.clear();
         stack.extend(goal.iter().map(|g| g.0));
         let mut est = Estimate::default();
         while let Some(f) = stack.pop() {
@@ -728,7 +595,6 @@ impl Relaxed {
                 continue;
             }
             seen[fi] = true;
-            seen_facts.push(f);
             match support[fi] {
                 NO_SUPPORT => {}
                 PENDING => est.needs_pending_end = true,
