@@ -81,6 +81,10 @@ while read -r set dom prob; do
         status=solved; mk="$(makespan_of "$plan")"
       else
         status=invalid
+        # validate.sh can reject a valid plan (it greps VAL's output through
+        # a pipe under pipefail): ask VAL itself before counting it invalid.
+        out="$(timeout 120 "$VENV/bin/Validate" -t 0.001 "$dom" "$prob" "$plan" 2>&1)"
+        if grep -q '^Plan valid' <<< "$out"; then status=solved; mk="$(makespan_of "$plan")"; fi
       fi
     fi
     echo "$set,$name,$pname,$eng,$actions,$facts,$status,$secs,$found,$mk,$exp,$ev,$sps" >> "$OUT"
