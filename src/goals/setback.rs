@@ -194,45 +194,80 @@ impl GoalManager {
     /// `goal(self, elsewhere(W), U)`: the goal over `W` waiting for that
     /// answer is searched for without its hint.
     pub(super) fn look_elsewhere(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
-        let agreed: Vec<Sem> = self
-            .beliefs
-            .values()
-            .filter_map(|b| match b.functor() {
-                Some(("goal", [me, inner, _])) if me.as_sym() == Some("self") => {
-                    match inner.functor() {
-                        Some((f, [w])) if f == ELSEWHERE => Some(w.clone()),
-                        _ => None,
-                    }
-                }
-                _ => None,
-            })
-            .collect();
+        let agreed = self.answered_elsewhere(|b| match b.functor() {
+            Some(("goal", [me, inner, _])) if me.as_sym() == Some("self") => Some(inner),
+            _ => None,
+        });
         for wanted in agreed {
-            let waiting: Vec<(BeliefKey, Sem)> = self
-                .goals
-                .iter()
-                .filter(|(_, (k, st))| {
-                    matches!(st, GoalState::Waiting(_))
-                        && matches!(k.functor(), Some(("goal", [_, w, _])) if *w == wanted)
-                        && !self.unhinted.contains(&BeliefKey::from(k))
-                })
-                .map(|(slot, (k, _))| (slot.clone(), k.clone()))
-                .collect();
-            for (slot, key) in waiting {
-                let sought = match key.functor() {
-                    Some(("goal", [_, w, u])) => self
-                        .applying(w, u, ctx)
-                        .and_then(|a| Some((a.mapping.open.as_ref()?.of.clone(), a.bindings)))
-                        .and_then(|(of, b)| instantiate(&of, &b))
-                        .unwrap_or_else(|| wanted.clone()),
-                    _ => wanted.clone(),
-                };
+            for (slot, key) in self.waiting_for_elsewhere(&wanted) {
+                let sought = self.sought(&key, &wanted, ctx);
                 out.push(Decision::Say(Sem::app(
                     "setback",
                     vec![key.clone(), Sem::app("widened", vec![sought])],
                 )));
                 self.widen(&key, &slot, ctx, out);
             }
+        }
+    }
+
+    /// "No." to "Should I look elsewhere?" (the KB believes
+    /// `turned_down(goal(self, elsewhere(W), U))`): the goal over `W`
+    /// waiting for that answer is given up, and that is said.
+    pub(super) fn elsewhere_turned_down(&mut self, ctx: &Context<'_>, out: &mut Vec<Decision>) {
+        let declined = self.answered_elsewhere(|b| match b.functor() {
+            Some((TURNED_DOWN, [goal])) => match goal.functor() {
+                Some(("goal", [me, inner, _])) if me.as_sym() == Some("self") => Some(inner),
+                _ => None,
+            },
+            _ => None,
+        });
+        for wanted in declined {
+            for (slot, key) in self.waiting_for_elsewhere(&wanted) {
+                let sought = self.sought(&key, &wanted, ctx);
+                let given_up = Sem::app(
+                    "setback",
+                    vec![key.clone(), Sem::app("not_widened", vec![sought])],
+                );
+                out.push(Decision::Say(given_up.clone()));
+                self.goals.insert(slot, (key, GoalState::Refused(given_up)));
+            }
+        }
+    }
+
+    /// The `W` of every belief `inner_of` reads an `elsewhere(W)` goal from.
+    fn answered_elsewhere<'b>(&'b self, inner_of: impl Fn(&'b Sem) -> Option<&'b Sem>) -> Vec<Sem> {
+        self.beliefs
+            .values()
+            .filter_map(|b| match inner_of(b)?.functor() {
+                Some((f, [w])) if f == ELSEWHERE => Some(w.clone()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The goals over `wanted` that wait for "Should I look elsewhere?".
+    fn waiting_for_elsewhere(&self, wanted: &Sem) -> Vec<(BeliefKey, Sem)> {
+        self.goals
+            .iter()
+            .filter(|(_, (k, st))| {
+                matches!(st, GoalState::Waiting(q) if asks_elsewhere(q))
+                    && matches!(k.functor(), Some(("goal", [_, w, _])) if w == wanted)
+                    && !self.unhinted.contains(&BeliefKey::from(k))
+            })
+            .map(|(slot, (k, _))| (slot.clone(), k.clone()))
+            .collect()
+    }
+
+    /// What a goal looks for (its OWQG's type under the goal's bindings),
+    /// for saying so; the goal form itself when it has no OWQG.
+    fn sought(&self, key: &Sem, wanted: &Sem, ctx: &Context<'_>) -> Sem {
+        match key.functor() {
+            Some(("goal", [_, w, u])) => self
+                .applying(w, u, ctx)
+                .and_then(|a| Some((a.mapping.open.as_ref()?.of.clone(), a.bindings)))
+                .and_then(|(of, b)| instantiate(&of, &b))
+                .unwrap_or_else(|| wanted.clone()),
+            _ => wanted.clone(),
         }
     }
 
@@ -262,6 +297,10 @@ pub(super) fn asks_elsewhere(question: &Sem) -> bool {
 
 /// The goal form "Yes." to "Should I look elsewhere?" believes.
 const ELSEWHERE: &str = "elsewhere";
+
+/// What the KB believes of a goal the robot asked about and was told
+/// "No." (`turned_down(G)`).
+const TURNED_DOWN: &str = "turned_down";
 
 /// Whether the goal manager takes a robot goal of this form itself, without
 /// a goal mapping (the answer to its own question after a setback).
