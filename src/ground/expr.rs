@@ -206,26 +206,29 @@ pub struct NumEffect {
 }
 
 impl NumEffect {
-    /// The fluent's new value given the state before the happening.
-    pub fn apply(&self, values: &[f64], duration: f64) -> f64 {
-        let old = values
-            .get(self.fluent.0 as usize)
-            .copied()
-            .unwrap_or(f64::NAN);
-        let v = self.expr.eval(values, duration);
-        match self.op {
+    /// Applies the effect to `values`, the state being built, with its
+    /// expression evaluated in `before`, the state before the happening.
+    /// Applied in turn, the simultaneous increases and decreases of one
+    /// fluent add up (two actions starting together that both add to
+    /// `total-cost` add both), as VAL reads them.
+    pub fn apply_onto(&self, before: &[f64], values: &mut [f64], duration: f64) {
+        let v = self.expr.eval(before, duration);
+        let Some(slot) = values.get_mut(self.fluent.0 as usize) else {
+            return;
+        };
+        *slot = match self.op {
             UpdateOp::Assign => v,
-            UpdateOp::Increase => old + v,
-            UpdateOp::Decrease => old - v,
-            UpdateOp::ScaleUp => old * v,
+            UpdateOp::Increase => *slot + v,
+            UpdateOp::Decrease => *slot - v,
+            UpdateOp::ScaleUp => *slot * v,
             UpdateOp::ScaleDown => {
                 if v == 0.0 {
                     f64::NAN
                 } else {
-                    old / v
+                    *slot / v
                 }
             }
-        }
+        };
     }
 }
 

@@ -307,33 +307,28 @@ impl<'t> Dynamics<'t> {
     fn apply_snaps(&self, s: &mut State, snaps: &[(&Snap, f64)]) {
         let before_facts = s.facts.clone();
         let before_values = s.values.clone();
-        let mut adds = Vec::new();
-        let mut dels = Vec::new();
-        let mut nums = Vec::new();
+        let mut taken: Vec<(&Effect, f64)> = Vec::new();
         for (snap, d) in snaps {
-            let mut take = |e: &Effect| {
-                dels.extend(&e.del);
-                adds.extend(&e.add);
-                for n in &e.num {
-                    nums.push((n.fluent, n.apply(&before_values, *d)));
-                }
-            };
-            take(&snap.eff);
+            taken.push((&snap.eff, *d));
             for ConditionalEffect { when, effect } in &snap.cond_eff {
                 if when.holds(|f| before_facts.contains(f), &before_values, *d) {
-                    take(effect);
+                    taken.push((effect, *d));
                 }
             }
         }
-        for f in dels {
-            s.facts.remove(f);
+        for (e, _) in &taken {
+            for f in &e.del {
+                s.facts.remove(*f);
+            }
         }
-        for f in adds {
-            s.facts.insert(f);
+        for (e, _) in &taken {
+            for f in &e.add {
+                s.facts.insert(*f);
+            }
         }
-        for (f, v) in nums {
-            if let Some(slot) = s.values.get_mut(f.0 as usize) {
-                *slot = v;
+        for (e, d) in &taken {
+            for n in &e.num {
+                n.apply_onto(&before_values, &mut s.values, *d);
             }
         }
     }

@@ -76,3 +76,12 @@ fn zero_duration_actions() {
     assert_eq!(plan.matches("(pulse left) [0.000]").count(), 3, "{plan}");
     insta::assert_snapshot!("unseen_zero_duration", plan);
 }
+
+/// Two actions that start at one instant and both increase a fluent add
+/// both increases (5 + 7), in the planner's state and in the validator.
+#[test]
+fn simultaneous_increases_add_up() {
+    let plan = solved("simultaneous-costs");
+    assert!(plan.contains("cost 12\n"), "{plan}");
+    insta::assert_snapshot!("unseen_simultaneous_costs", plan);
+}

@@ -193,9 +193,7 @@ pub(super) fn apply_group(c: &mut Checker<'_>, group: &[Happening]) {
     let mut take = |e: &Effect, d: f64| {
         dels.extend(e.del.iter().copied());
         adds.extend(e.add.iter().copied());
-        for n in &e.num {
-            nums.push((n.fluent, n.apply(&values, d)));
-        }
+        nums.extend(e.num.iter().cloned().map(|n| (n, d)));
     };
     for h in group {
         if let Kind::Literal(i) = h.kind {
@@ -222,7 +220,7 @@ pub(super) fn apply_group(c: &mut Checker<'_>, group: &[Happening]) {
     for f in adds {
         c.facts[f.0 as usize] = true;
     }
-    for (f, v) in nums {
-        c.values[f.0 as usize] = v;
+    for (n, d) in nums {
+        n.apply_onto(&values, &mut c.values, d);
     }
 }
