@@ -193,7 +193,7 @@ impl StepStates {
     }
 }
 
-impl Checker<'_> {
+impl<'t> Checker<'t> {
     fn describe(&self, h: &Happening, steps: &[PlanStep]) -> String {
         match h.kind {
             Kind::Start => format!("start of ({})", steps[h.step].name),
@@ -233,7 +233,7 @@ impl Checker<'_> {
         None
     }
 
-    fn snap_of(&self, h: &Happening) -> Option<&Snap> {
+    fn snap_of(&self, h: &Happening) -> Option<&'t Snap> {
         let a = self.task.action(h.action?);
         match h.kind {
             Kind::Start | Kind::Instant => Some(&a.start),

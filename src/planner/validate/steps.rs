@@ -185,34 +185,32 @@ pub(super) fn check_group(
 }
 
 pub(super) fn apply_group(c: &mut Checker<'_>, group: &[Happening]) {
-    let mut adds = Vec::new();
-    let mut dels = Vec::new();
-    let mut nums = Vec::new();
     let facts = c.facts.clone();
     let values = c.values.clone();
-    let mut take = |e: &Effect, d: f64| {
-        dels.extend(e.del.iter().copied());
-        adds.extend(e.add.iter().copied());
-        nums.extend(e.num.iter().cloned().map(|n| (n, d)));
-    };
+    let mut adds = Vec::new();
+    let mut dels = Vec::new();
+    let mut taken: Vec<(&Effect, f64)> = Vec::new();
     for h in group {
         if let Kind::Literal(i) = h.kind {
             let t = &c.task.timed_literals[i];
-            let lit = Effect {
-                add: if t.value { vec![t.fact] } else { Vec::new() },
-                del: if t.value { Vec::new() } else { vec![t.fact] },
-                num: Vec::new(),
-            };
-            take(&lit, 0.0);
+            if t.value {
+                adds.push(t.fact);
+            } else {
+                dels.push(t.fact);
+            }
             continue;
         }
         let Some(snap) = c.snap_of(h) else { continue };
-        take(&snap.eff, h.duration);
+        taken.push((&snap.eff, h.duration));
         for ce in &snap.cond_eff {
             if ce.when.holds(|f| facts[f.0 as usize], &values, h.duration) {
-                take(&ce.effect, h.duration);
+                taken.push((&ce.effect, h.duration));
             }
         }
+    }
+    for (e, _) in &taken {
+        dels.extend(e.del.iter().copied());
+        adds.extend(e.add.iter().copied());
     }
     for f in dels {
         c.facts[f.0 as usize] = false;
@@ -220,7 +218,9 @@ pub(super) fn apply_group(c: &mut Checker<'_>, group: &[Happening]) {
     for f in adds {
         c.facts[f.0 as usize] = true;
     }
-    for (n, d) in nums {
-        n.apply_onto(&values, &mut c.values, d);
+    for (e, d) in &taken {
+        for n in &e.num {
+            n.apply_onto(&values, &mut c.values, *d);
+        }
     }
 }
